@@ -1,0 +1,43 @@
+# Surfel: surface modeling with oriented particles (Szeliski & Tonnesen 1992).
+# SPDX-License-Identifier: GPL-3.0-or-later
+cmake_minimum_required(VERSION 3.25)
+project(Surfel VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SURFEL_BUILD_TESTS "Build the test suite" ON)
+option(SURFEL_BUILD_BENCH "Build the benchmarks" ON)
+option(SURFEL_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
+set(SURFEL_SANITIZER "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
+
+add_compile_options(-Wall -Wextra)
+if(SURFEL_WARNINGS_AS_ERRORS)
+  add_compile_options(-Werror)
+endif()
+if(SURFEL_SANITIZER)
+  add_compile_options(-fsanitize=${SURFEL_SANITIZER} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${SURFEL_SANITIZER})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+# OpenMP splits the force pass over the cores. libgomp is not built with TSan
+# instrumentation, so thread-sanitizer builds use the serial path instead.
+if(NOT SURFEL_SANITIZER MATCHES "thread")
+  find_package(OpenMP REQUIRED)
+endif()
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
+
+add_subdirectory(model)
+add_subdirectory(app)
+if(SURFEL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

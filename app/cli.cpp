@@ -1,0 +1,246 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli.h"
+
+#include "model/io/scene_file.h"
+#include "model/scenes/generators.h"
+#include "model/world.h"
+
+#include <QCommandLineParser>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QTextStream>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace surfel::app {
+
+using namespace surfel::model;
+
+namespace {
+
+constexpr int kBadInput = 2;
+const QString kDefaultScene = ":/scenes/default.surfel";
+
+/// Thrown for bad input; main turns it into one stderr line and exit 2.
+struct UsageError {
+    QString message;
+};
+
+QTextStream& out() {
+    static QTextStream s(stdout);
+    return s;
+}
+
+/// `:default` names the scene embedded in the executable.
+QString scenePath(const QString& arg) { return arg == ":default" ? kDefaultScene : arg; }
+
+World load(const QString& arg) {
+    try {
+        return io::loadScene(scenePath(arg));
+    } catch (const io::SceneError& e) {
+        throw UsageError{QString::fromStdString(e.what())};
+    }
+}
+
+void save(const World& w, const QString& path) {
+    try {
+        io::saveScene(w, path);
+    } catch (const io::SceneError& e) {
+        throw UsageError{QString::fromStdString(e.what())};
+    }
+}
+
+QStringList parse(QCommandLineParser& p, const QStringList& args, const QString& usage, int positional) {
+    p.addHelpOption();
+    if (!p.parse(args)) throw UsageError{p.errorText()};
+    if (p.isSet("help")) {
+        out() << "usage: " << usage << "\n" << p.helpText();
+        out().flush();
+        std::exit(0);
+    }
+    QStringList pos = p.positionalArguments();
+    pos.removeFirst();   // the subcommand
+    if (pos.size() != positional) throw UsageError{"usage: " + usage};
+    return pos;
+}
+
+double positiveNumber(const QCommandLineParser& p, const QString& name, double fallback) {
+    if (!p.isSet(name)) return fallback;
+    bool ok = false;
+    const double v = p.value(name).toDouble(&ok);
+    if (!ok || !std::isfinite(v) || v <= 0)
+        throw UsageError{QString("--%1 must be a positive number, got '%2'").arg(name, p.value(name))};
+    return v;
+}
+
+int positiveInt(const QCommandLineParser& p, const QString& name, int fallback, int maxValue) {
+    if (!p.isSet(name)) return fallback;
+    bool ok = false;
+    const long long v = p.value(name).toLongLong(&ok);
+    if (!ok || v < 1 || v > maxValue)
+        throw UsageError{QString("--%1 must be an integer in 1..%2, got '%3'").arg(name).arg(maxValue).arg(p.value(name))};
+    return int(v);
+}
+
+int cmdNew(const QStringList& args) {
+    QCommandLineParser p;
+    p.addOption({"count", "Number of particles (about).", "N", "400"});
+    p.addOption({"r0", "Natural spacing.", "R", "1"});
+    p.addOption({{"o", "output"}, "Scene file to write.", "SCENE"});
+    const QString usage = "surfel new sheet|sphere|cylinder|torus [--count N] [--r0 R] -o SCENE";
+    const QStringList pos = parse(p, args, usage, 1);
+    if (!p.isSet("output")) throw UsageError{"missing -o SCENE; " + usage};
+    const int count = positiveInt(p, "count", 400, 5'000'000);
+    const double r0 = positiveNumber(p, "r0", 1.0);
+    World w;
+    if (!scenes::byName(pos[0].toStdString(), count, r0, w))
+        throw UsageError{QString("unknown shape '%1' (sheet, sphere, cylinder, torus)").arg(pos[0])};
+    save(w, p.value("output"));
+    out() << "wrote " << p.value("output") << ": " << w.particles().size() << " particles, r0 " << r0 << "\n";
+    return 0;
+}
+
+int cmdRelax(const QStringList& args) {
+    QCommandLineParser p;
+    p.addOption({"steps", "Number of time steps.", "N", "100"});
+    p.addOption({{"o", "output"}, "Scene file to write (default: none).", "OUT"});
+    p.addOption({"threads", "Threads for the force pass (default: all cores).", "T"});
+    const QString usage = "surfel relax SCENE --steps N [-o OUT] [--threads T]";
+    const QStringList pos = parse(p, args, usage, 1);
+    const int steps = positiveInt(p, "steps", 100, 100'000'000);
+    World w = load(pos[0]);
+    if (p.isSet("threads")) {
+        Params prm = w.params();
+        prm.threads = positiveInt(p, "threads", 1, 256);
+        w.setParams(prm);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    StepResult last;
+    for (int s = 0; s < steps; ++s) {
+        last = w.step();
+        if (!last.ok) {
+            std::fprintf(stderr, "surfel: %s: %s\n", qPrintable(pos[0]), last.error.c_str());
+            if (p.isSet("output")) save(w, p.value("output"));
+            return 1;
+        }
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double potential = w.potentialEnergy(), kinetic = w.kineticEnergy();
+    out() << QString("%1 particles, %2 steps in %3 s: %4 steps/s\n")
+                 .arg(w.particles().size()).arg(steps).arg(secs, 0, 'f', 3).arg(steps / secs, 0, 'f', 1);
+    out() << QString("energy %1 (potential %2, kinetic %3), max force %4\n")
+                 .arg(potential + kinetic, 0, 'g', 10).arg(potential, 0, 'g', 10)
+                 .arg(kinetic, 0, 'g', 6).arg(last.maxForce, 0, 'g', 6);
+    if (p.isSet("output")) {
+        save(w, p.value("output"));
+        out() << "wrote " << p.value("output") << "\n";
+    }
+    return 0;
+}
+
+/// Mean distance to the nearest neighbour, from the solver's neighbour list.
+double meanNearestSpacing(World& w) {
+    ForceField& ff = w.forceField();
+    const auto& pts = w.particles().p;
+    if (pts.size() < 2) return 0;
+    ff.rebuild(pts);
+    std::vector<double> best(pts.size(), INFINITY);
+    const auto& list = ff.list();
+    for (int k = 0; k < int(pts.size()); ++k) {
+        const int i = list.order()[k];
+        for (int e = list.offset()[k]; e < list.offset()[k + 1]; ++e) {
+            const int j = list.partner()[e];
+            const double d = (pts[i] - pts[j]).norm();
+            best[i] = std::min(best[i], d);
+            best[j] = std::min(best[j], d);
+        }
+    }
+    double sum = 0;
+    int n = 0;
+    for (double d : best)
+        if (std::isfinite(d)) { sum += d; ++n; }
+    return n ? sum / n : 0;
+}
+
+int cmdInfo(const QStringList& args) {
+    QCommandLineParser p;
+    p.addOption({"json", "Print one JSON object."});
+    const QString usage = "surfel info SCENE [--json]";
+    const QStringList pos = parse(p, args, usage, 1);
+    World w = load(pos[0]);
+    const ParticleSet& s = w.particles();
+    int fixed = 0, unoriented = 0, asleep = 0;
+    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+    for (int i = 0; i < s.size(); ++i) {
+        fixed += s.has(i, Fixed);
+        unoriented += s.has(i, Unoriented);
+        asleep += s.has(i, Asleep);
+        lo = i ? lo.cwiseMin(s.p[i]) : s.p[i];
+        hi = i ? hi.cwiseMax(s.p[i]) : s.p[i];
+    }
+    const Params& prm = w.params();
+    const QJsonObject o{
+        {"file", pos[0]},
+        {"particles", s.size()},
+        {"fixed", fixed},
+        {"unoriented", unoriented},
+        {"asleep", asleep},
+        {"springs", int(w.springs().size())},
+        {"r0", prm.r0},
+        {"spacing", toString(prm.spacing)},
+        {"integrator", toString(prm.integrator)},
+        {"dt", prm.dt},
+        {"alpha_lj", prm.alphaLJ},
+        {"alpha_p", prm.alphaP},
+        {"alpha_n", prm.alphaN},
+        {"alpha_c", prm.alphaC},
+        {"psi_a", prm.psiA},
+        {"psi_b", prm.psiB},
+        {"cutoff", prm.cutoff},
+        {"bbox_min", QJsonArray{lo.x(), lo.y(), lo.z()}},
+        {"bbox_max", QJsonArray{hi.x(), hi.y(), hi.z()}},
+        {"mean_nearest_spacing", meanNearestSpacing(w)},
+        {"potential_energy", w.potentialEnergy()},
+        {"kinetic_energy", w.kineticEnergy()},
+    };
+    if (p.isSet("json")) {
+        out() << QJsonDocument(o).toJson(QJsonDocument::Compact) << "\n";
+        return 0;
+    }
+    for (auto it = o.begin(); it != o.end(); ++it) {
+        const QJsonValue v = it.value();
+        QString text = v.isArray() ? QString("[%1, %2, %3]").arg(v[0].toDouble()).arg(v[1].toDouble()).arg(v[2].toDouble())
+                                   : v.toVariant().toString();
+        out() << it.key() << ": " << text << "\n";
+    }
+    return 0;
+}
+
+}  // namespace
+
+int runCli(const QStringList& args) {
+    const QString usage =
+        "usage: surfel <command> ...\n"
+        "  new sheet|sphere|cylinder|torus [--count N] [--r0 R] -o SCENE\n"
+        "  relax SCENE --steps N [-o OUT] [--threads T]\n"
+        "  info SCENE [--json]\n"
+        "SCENE may be ':default', the scene embedded in surfel.\n";
+    if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
+        (args.size() < 2 ? std::fputs(qPrintable(usage), stderr) : std::fputs(qPrintable(usage), stdout));
+        return args.size() < 2 ? kBadInput : 0;
+    }
+    try {
+        const QString cmd = args[1];
+        if (cmd == "new") return cmdNew(args);
+        if (cmd == "relax") return cmdRelax(args);
+        if (cmd == "info") return cmdInfo(args);
+        throw UsageError{QString("unknown command '%1'; run 'surfel --help'").arg(cmd)};
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "surfel: %s\n", qPrintable(e.message));
+        return kBadInput;
+    }
+}
+
+}  // namespace surfel::app

@@ -1,0 +1,26 @@
+# surfel_model: the particle world and its solver thread. Pure C++ and Eigen.
+add_library(surfel_model STATIC
+  params.cpp
+  pair_kernel.cpp
+  particles.cpp
+  neighbours.cpp
+  force_field.cpp
+  integrators.cpp
+  world.cpp
+  snapshot.cpp
+  solver_host.cpp
+  scenes/generators.cpp
+)
+target_include_directories(surfel_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(surfel_model PUBLIC Eigen3::Eigen Threads::Threads)
+if(TARGET OpenMP::OpenMP_CXX)
+  target_link_libraries(surfel_model PUBLIC OpenMP::OpenMP_CXX)
+endif()
+# -ffp-contract=off: the same results with or without FMA contraction across builds
+target_compile_options(surfel_model PRIVATE -ffp-contract=off)
+
+# surfel_model_io: scene files (JSON through QtCore, atomic saves).
+add_library(surfel_model_io STATIC
+  io/scene_file.cpp
+)
+target_link_libraries(surfel_model_io PUBLIC surfel_model Qt6::Core)

@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "force_field.h"
+
+#include "particles.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace surfel::model {
+
+void ForceField::setParams(const Params& p) {
+    m_params = p;
+    m_k = KernelConstants::from(p);
+    m_list.invalidate();
+}
+
+int ForceField::threadCount() const {
+#ifdef _OPENMP
+    return m_params.threads > 0 ? m_params.threads : omp_get_num_procs();
+#else
+    return 1;
+#endif
+}
+
+const std::vector<int>& ForceField::rebuild(const std::vector<Vec3>& p) {
+    m_list.build(p, m_params.listRadius());
+    return m_list.order();
+}
+
+void ForceField::computeNormals(const ConfigView& c) {
+    const int n = int(c.p.size());
+    m_normals.resize(n);
+    for (int i = 0; i < n; ++i) m_normals[i] = c.q[i] * Vec3::UnitZ();
+}
+
+static bool oriented(std::uint8_t flags) {
+    return !(flags & ParticleFlag::Unoriented);
+}
+
+double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) const {
+    const auto& order = m_list.order();
+    const auto& offset = m_list.offset();
+    const auto& partner = m_list.partner();
+    double energy = 0;
+    PairResult r;
+    for (int k = m_list.blockBegin()[b]; k < m_list.blockBegin()[b + 1]; ++k) {
+        const int i = order[k];
+        const Vec3 pi = c.p[i], ni = m_normals[i];
+        const bool oi = oriented(c.flags[i]);
+        Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+        for (int e = offset[k]; e < offset[k + 1]; ++e) {
+            const int j = partner[e];
+            if (!evaluatePair(m_k, c.p[j] - pi, ni, m_normals[j], oi && oriented(c.flags[j]), r))
+                continue;
+            fi += r.f;
+            ti += r.ti;
+            out.f[j] -= r.f;
+            out.t[j] += r.tj;
+            energy += r.e;
+        }
+        out.f[i] += fi;
+        out.t[i] += ti;
+    }
+    return energy;
+}
+
+void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
+    const int n = int(c.p.size());
+    if (m_list.stale(c.p, 0.5 * m_params.skin * m_params.r0)) rebuild(c.p);
+    computeNormals(c);
+    out.f.assign(n, Vec3::Zero());
+    out.t.assign(n, Vec3::Zero());
+    const int blocks = m_list.blockCount();
+    m_blockEnergy.assign(blocks, 0.0);
+    for (int phase = 0; phase < 2; ++phase) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threadCount()) if (blocks > 2)
+        for (int b = phase; b < blocks; b += 2) m_blockEnergy[b] = evaluateBlock(b, c, out);
+    }
+    out.energy = 0;
+    for (double e : m_blockEnergy) out.energy += e;   // fixed order: deterministic
+}
+
+void ForceField::evaluateBruteForce(const ConfigView& c, ForceResult& out) const {
+    const int n = int(c.p.size());
+    std::vector<Vec3> normals(n);
+    for (int i = 0; i < n; ++i) normals[i] = c.q[i] * Vec3::UnitZ();
+    out.f.assign(n, Vec3::Zero());
+    out.t.assign(n, Vec3::Zero());
+    out.energy = 0;
+    PairResult r;
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            if (!evaluatePair(m_k, c.p[j] - c.p[i], normals[i], normals[j],
+                              oriented(c.flags[i]) && oriented(c.flags[j]), r))
+                continue;
+            out.f[i] += r.f;
+            out.f[j] -= r.f;
+            out.t[i] += r.ti;
+            out.t[j] += r.tj;
+            out.energy += r.e;
+        }
+}
+
+}  // namespace surfel::model

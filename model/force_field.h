@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Internal forces and torques of a particle configuration (paper eq. 9-10
+/// without damping and external forces), over a cached neighbour list.
+///
+/// Each unordered pair is evaluated once (pair_kernel.h). Threads work on
+/// slab blocks in two phases (even blocks, then odd): a block's pairs touch
+/// only its own and the next block, so no two threads write one particle,
+/// and each particle's sum runs in an order fixed by the block layout, not by
+/// the thread count: results are bitwise identical for 1 or 2 threads.
+
+#include "neighbours.h"
+#include "pair_kernel.h"
+#include "params.h"
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+namespace surfel::model {
+
+using Quat = Eigen::Quaterniond;
+
+/// A configuration to evaluate: positions, frames and the oriented flag.
+struct ConfigView {
+    const std::vector<Vec3>& p;
+    const std::vector<Quat>& q;
+    const std::vector<std::uint8_t>& flags;   // ParticleFlag bits
+};
+
+struct ForceResult {
+    std::vector<Vec3> f, t;   ///< force and torque per particle
+    double energy = 0;        ///< internal energy E_int (note 2.4)
+};
+
+class ForceField {
+public:
+    void setParams(const Params& p);
+    const Params& params() const { return m_params; }
+
+    /// Neighbour-list evaluation; rebuilds the list if it is stale.
+    void evaluate(const ConfigView& c, ForceResult& out);
+    /// O(N^2) reference over all pairs (tests and benchmarks).
+    void evaluateBruteForce(const ConfigView& c, ForceResult& out) const;
+
+    /// Forces a rebuild before the next evaluation (after edits).
+    void invalidate() { m_list.invalidate(); }
+    /// Rebuilds now; returns the cache-friendly order of the particles
+    /// (see NeighbourList::order) for the caller to apply with relabel().
+    const std::vector<int>& rebuild(const std::vector<Vec3>& p);
+    void relabel(const std::vector<int>& order) { m_list.relabel(order); }
+    const NeighbourList& list() const { return m_list; }
+
+    /// Threads used by the force pass (1 when built without OpenMP).
+    int threadCount() const;
+
+private:
+    void computeNormals(const ConfigView& c);
+    double evaluateBlock(int b, const ConfigView& c, ForceResult& out) const;
+
+    Params m_params;
+    KernelConstants m_k;
+    NeighbourList m_list;
+    std::vector<Vec3> m_normals;
+    std::vector<double> m_blockEnergy;
+};
+
+}  // namespace surfel::model

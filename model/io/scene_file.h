@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Scene files: versioned JSON (format "surfel-scene") holding parameters,
+/// particles (ids, full state, flags), springs and solids. Written
+/// atomically through QSaveFile so a crash mid-save leaves the old file.
+
+#include "../world.h"
+
+#include <QByteArray>
+#include <QString>
+#include <stdexcept>
+
+namespace surfel::model::io {
+
+constexpr int kSceneVersion = 1;
+
+/// A file that cannot be read or does not hold a valid scene. what() names
+/// the file and the problem in one line.
+class SceneError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+QByteArray serializeScene(const World& w);
+/// Parses scene JSON; `name` is used in error messages.
+World parseScene(const QByteArray& data, const QString& name);
+
+World loadScene(const QString& path);
+void saveScene(const World& w, const QString& path);
+
+}  // namespace surfel::model::io

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "neighbours.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+namespace surfel::model {
+
+namespace {
+
+using Cell = std::array<std::int64_t, 3>;   // (major, second, third) axis
+
+struct CellRange {
+    Cell cell;
+    int begin, end;   // traversal positions
+};
+
+/// The 13 neighbour offsets lexicographically after (0, 0, 0): visiting
+/// them (plus the own cell) from every cell meets each pair of adjacent
+/// cells once. All have a major-axis offset of 0 or +1.
+std::vector<Cell> forwardOffsets() {
+    std::vector<Cell> out;
+    for (int a = -1; a <= 1; ++a)
+        for (int b = -1; b <= 1; ++b)
+            for (int c = -1; c <= 1; ++c) {
+                const Cell d{a, b, c};
+                if (d > Cell{0, 0, 0}) out.push_back(d);
+            }
+    return out;
+}
+
+}  // namespace
+
+void NeighbourList::build(const std::vector<Eigen::Vector3d>& p, double radius, int targetBlocks) {
+    const int n = int(p.size());
+    m_order.resize(n);
+    m_offset.assign(n + 1, 0);
+    m_partner.clear();
+    m_blockBegin.assign(1, 0);
+    m_builtAt = p;
+    m_valid = true;
+    ++m_builds;
+    if (n == 0) return;
+
+    // axes by decreasing extent, so slabs cut the longest side
+    Eigen::Vector3d lo = p[0], hi = p[0];
+    for (const auto& x : p) {
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+    }
+    std::array<int, 3> axis{0, 1, 2};
+    const Eigen::Vector3d ext = hi - lo;
+    std::sort(axis.begin(), axis.end(), [&](int a, int b) { return ext[a] > ext[b]; });
+
+    const double inv = 1.0 / radius;
+    std::vector<Cell> cellOf(n);
+    for (int i = 0; i < n; ++i)
+        for (int d = 0; d < 3; ++d)
+            cellOf[i][d] = std::int64_t(
+                std::clamp(std::floor((p[i][axis[d]] - lo[axis[d]]) * inv), 0.0, 1e15));
+
+    for (int i = 0; i < n; ++i) m_order[i] = i;
+    std::sort(m_order.begin(), m_order.end(), [&](int a, int b) {
+        return cellOf[a] != cellOf[b] ? cellOf[a] < cellOf[b] : a < b;
+    });
+
+    std::vector<CellRange> cells;
+    for (int k = 0; k < n; ++k) {
+        const Cell& c = cellOf[m_order[k]];
+        if (cells.empty() || cells.back().cell != c) cells.push_back({c, k, k});
+        cells.back().end = k + 1;
+    }
+    auto findCell = [&](const Cell& c) -> const CellRange* {
+        auto it = std::lower_bound(cells.begin(), cells.end(), c,
+                                   [](const CellRange& r, const Cell& x) { return r.cell < x; });
+        return it != cells.end() && it->cell == c ? &*it : nullptr;
+    };
+
+    static const std::vector<Cell> offsets = forwardOffsets();
+    const double r2 = radius * radius;
+    std::vector<const CellRange*> stencil;
+    m_partner.reserve(std::size_t(n) * 16);
+    for (const CellRange& cr : cells) {
+        stencil.clear();
+        for (const Cell& d : offsets)
+            if (const CellRange* other =
+                    findCell({cr.cell[0] + d[0], cr.cell[1] + d[1], cr.cell[2] + d[2]}))
+                stencil.push_back(other);
+        for (int k = cr.begin; k < cr.end; ++k) {
+            const int i = m_order[k];
+            const Eigen::Vector3d pi = p[i];
+            for (int l = k + 1; l < cr.end; ++l)
+                if ((p[m_order[l]] - pi).squaredNorm() < r2) m_partner.push_back(m_order[l]);
+            for (const CellRange* o : stencil)
+                for (int l = o->begin; l < o->end; ++l)
+                    if ((p[m_order[l]] - pi).squaredNorm() < r2) m_partner.push_back(m_order[l]);
+            m_offset[k + 1] = int(m_partner.size());
+        }
+    }
+
+    // Blocks are runs of whole slabs (cells with one major coordinate), closed
+    // once they hold about n / targetBlocks particles. Partners are in the same
+    // or the next slab, hence in the same or the next block.
+    const int want = std::max(1, n / std::max(1, targetBlocks));
+    int inBlock = 0;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+        inBlock += cells[c].end - cells[c].begin;
+        const bool slabEnds = c + 1 == cells.size() || cells[c + 1].cell[0] != cells[c].cell[0];
+        if (slabEnds && (inBlock >= want || c + 1 == cells.size())) {
+            m_blockBegin.push_back(cells[c].end);
+            inBlock = 0;
+        }
+    }
+}
+
+bool NeighbourList::stale(const std::vector<Eigen::Vector3d>& p, double halfSkin) const {
+    if (!m_valid || p.size() != m_builtAt.size()) return true;
+    const double h2 = halfSkin * halfSkin;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if ((p[i] - m_builtAt[i]).squaredNorm() > h2) return true;
+    return false;
+}
+
+void NeighbourList::relabel(const std::vector<int>& order) {
+    std::vector<int> newIndex(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) newIndex[order[k]] = int(k);
+    for (int& i : m_order) i = newIndex[i];
+    for (int& j : m_partner) j = newIndex[j];
+    std::vector<Eigen::Vector3d> built(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) built[k] = m_builtAt[order[k]];
+    m_builtAt.swap(built);
+}
+
+}  // namespace surfel::model

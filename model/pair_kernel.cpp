@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "pair_kernel.h"
+
+namespace surfel::model {
+
+KernelConstants KernelConstants::from(const Params& p) {
+    KernelConstants k;
+    k.spacing = p.spacing;
+    k.r0 = p.r0;
+    k.eps = p.epsilon;
+    k.n = p.ljN;
+    k.m = p.ljM;
+    k.ljScale = p.epsilon / double(p.ljN - p.ljM);
+    k.morseAlpha = p.morseAlpha / p.r0;
+    k.aLJ = p.alphaLJ;
+    k.aP = p.alphaP;
+    k.aN = p.alphaN;
+    k.aC = p.alphaC;
+    k.orientation = p.alphaP != 0 || p.alphaN != 0 || p.alphaC != 0;
+    k.K = p.psiK;
+    const double a = p.psiA * p.r0, b = p.psiB * p.r0;
+    k.invA2 = 1 / (a * a);
+    k.c = p.anisotropic ? 1 / (b * b) - 1 / (a * a) : 0.0;
+    k.rc = p.cutoff * p.r0;
+    k.rs = p.cutoffStart * p.r0;
+    k.rc2 = k.rc * k.rc;
+    // value and slope of the LJ curve at the cap, for the linear continuation
+    k.capR = 0;
+    spacingPotential(k, p.ljCap * p.r0, k.capPhi, k.capDphi);
+    k.capR = p.ljCap * p.r0;
+    return k;
+}
+
+}  // namespace surfel::model

@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The interaction of one unordered particle pair: energy, force and torques
+/// of E = S(rho) * 1/2 (E_ij + E_ji), paper eq. 2-8 with the note's 1/2
+/// convention (2.4), the anisotropic weight psi evaluated in the frame of the
+/// first particle of each ordered pair (2.3) and a C1 cutoff taper S.
+///
+/// Gradients follow note 3.2, summed over both orders so that shared factors
+/// (psi_i + psi_j, the spacing term) are computed once. Inline because it is
+/// the innermost loop of every force pass.
+
+#include "params.h"
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace surfel::model {
+
+using Vec3 = Eigen::Vector3d;
+
+/// Parameters of the kernel in the form the inner loop needs them.
+struct KernelConstants {
+    SpacingKind spacing = SpacingKind::LennardJones;
+    double r0 = 1, eps = 1;
+    int n = 12, m = 6;
+    double ljScale = 0;            // eps / (n - m)
+    double capR = 0, capPhi = 0, capDphi = 0;
+    double morseAlpha = 6;         // absolute (1 / length)
+    double aLJ = 1, aP = 0, aN = 0, aC = 0;
+    bool orientation = false;      // any orientation weight non-zero
+    double K = 1, invA2 = 1, c = 0;
+    double rc = 2.5, rs = 2.0, rc2 = 6.25;
+
+    static KernelConstants from(const Params& p);
+};
+
+/// exp(x) for |x| <= 700 (clamped beyond) to about 2 ulp. Our own because libm's exp is an out-of-line
+/// call that costs 5-30x more in this loop (it cannot be inlined or
+/// vectorised, and on AVX-512 machines its SSE entry stalls when a library
+/// left the upper vector state dirty; measured 37 ns per call in the CLI).
+inline double fastExp(double x) {
+    if (x < -700) return 0;
+    if (x > 700) x = 700;
+    constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+    constexpr double kInvLn2 = 1.44269504088896338700e+00;
+    constexpr double kRound = 6755399441055744.0;   // 1.5 * 2^52: adding it rounds to an integer
+    const double kf = (x * kInvLn2 + kRound) - kRound;
+    const double r = (x - kf * kLn2Hi) - kf * kLn2Lo;   // |r| <= ln2 / 2
+    // Taylor series to r^12: truncation below 2e-16 relative for |r| <= 0.347
+    double p = 1.0 / 479001600;
+    p = p * r + 1.0 / 39916800;
+    p = p * r + 1.0 / 3628800;
+    p = p * r + 1.0 / 362880;
+    p = p * r + 1.0 / 40320;
+    p = p * r + 1.0 / 5040;
+    p = p * r + 1.0 / 720;
+    p = p * r + 1.0 / 120;
+    p = p * r + 1.0 / 24;
+    p = p * r + 1.0 / 6;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    // scale by 2^k; below 2^-1022 split the scaling to stay exact
+    const int k = int(kf);
+    if (k < -1020) return std::ldexp(p, k);
+    const std::uint64_t bits = std::uint64_t(k + 1023) << 52;
+    double scale;
+    std::memcpy(&scale, &bits, sizeof scale);
+    return p * scale;
+}
+
+inline double ipow(double x, int k) {
+    double r = 1;
+    for (; k > 0; k >>= 1, x *= x)
+        if (k & 1) r *= x;
+    return r;
+}
+
+/// Spacing potential phi(rho) and phi'(rho) (note 2.1): LJ n-m continued
+/// linearly below capR (so squeezed particles get a bounded push), or Morse.
+inline void spacingPotential(const KernelConstants& k, double rho, double& phi, double& dphi) {
+    if (k.spacing == SpacingKind::Morse) {
+        const double e1 = fastExp(-k.morseAlpha * (rho - k.r0));
+        phi = k.eps * (e1 * e1 - 2 * e1);
+        dphi = 2 * k.morseAlpha * k.eps * (e1 - e1 * e1);
+        return;
+    }
+    if (rho < k.capR) {
+        phi = k.capPhi + k.capDphi * (rho - k.capR);
+        dphi = k.capDphi;
+        return;
+    }
+    const double x = k.r0 / rho;
+    const double xm = ipow(x, k.m), xn = ipow(x, k.n);
+    phi = k.ljScale * (k.m * xn - k.n * xm);
+    dphi = k.ljScale * k.n * k.m / rho * (xm - xn);
+}
+
+/// Result of one unordered pair (i, j): force on i (the force on j is -f),
+/// torques on i and j, and the pair energy.
+struct PairResult {
+    Vec3 f, ti, tj;
+    double e;
+};
+
+/// r = p_j - p_i. Returns false (and leaves out untouched) when the pair is
+/// beyond the cutoff or coincident (no direction to push along).
+inline bool evaluatePair(const KernelConstants& k, const Vec3& r, const Vec3& ni, const Vec3& nj,
+                         bool bothOriented, PairResult& out) {
+    const double rho2 = r.squaredNorm();
+    if (rho2 >= k.rc2 || rho2 < 1e-24 * k.r0 * k.r0) return false;
+    const double rho = std::sqrt(rho2);
+
+    double phi, dphi;
+    spacingPotential(k, rho, phi, dphi);
+    double e = k.aLJ * phi;
+    Vec3 gR = (k.aLJ * dphi / rho) * r;   // gradient of the pair energy w.r.t. r
+    Vec3 gWi = Vec3::Zero(), gWj = Vec3::Zero();
+
+    if (bothOriented && k.orientation) {
+        const double sPi = ni.dot(r), sPj = nj.dot(r);
+        const double sC = sPi + sPj;                      // (n_i + n_j) . r
+        const double dd = (ni - nj).squaredNorm();
+        const double base = -0.5 * rho2 * k.invA2;
+        const double psiI = k.K * fastExp(base - 0.5 * k.c * sPi * sPi);
+        const double psiJ = k.K * fastExp(base - 0.5 * k.c * sPj * sPj);
+        const double gI = k.aP * sPi * sPi + k.aN * dd + k.aC * sC * sC;
+        const double gJ = k.aP * sPj * sPj + k.aN * dd + k.aC * sC * sC;
+        e += 0.5 * (psiI * gI + psiJ * gJ);
+        // coefficients shared by the force and the torques (derivation in README)
+        const double aI = psiI * sPi * (k.aP - 0.5 * k.c * gI);
+        const double aJ = psiJ * sPj * (k.aP - 0.5 * k.c * gJ);
+        const double cS = k.aC * sC * (psiI + psiJ);
+        const double cN = k.aN * (psiI + psiJ);
+        const Vec3 crossI = ni.cross(r), crossJ = nj.cross(r), crossN = ni.cross(nj);
+        gR += (-0.5 * k.invA2 * (psiI * gI + psiJ * gJ)) * r + (aI + cS) * ni + (aJ + cS) * nj;
+        gWi = (aI + cS) * crossI - cN * crossN;
+        gWj = (aJ + cS) * crossJ + cN * crossN;
+    }
+
+    if (rho > k.rs) {   // C1 taper S = (1 - x^2)^2 on [rs, rc]
+        const double w = k.rc - k.rs, x = (rho - k.rs) / w, s1 = 1 - x * x;
+        const double s = s1 * s1, ds = -4 * x * s1 / w;
+        gR = s * gR + (e * ds / rho) * r;
+        gWi *= s;
+        gWj *= s;
+        e *= s;
+    }
+    out.f = gR;          // F_i = +grad_r E since r = p_j - p_i
+    out.ti = -gWi;
+    out.tj = -gWj;
+    out.e = e;
+    return true;
+}
+
+}  // namespace surfel::model

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "params.h"
+
+#include <cmath>
+
+namespace surfel::model {
+
+const char* toString(SpacingKind k) {
+    return k == SpacingKind::Morse ? "morse" : "lennard_jones";
+}
+
+const char* toString(IntegratorKind k) {
+    switch (k) {
+    case IntegratorKind::ExplicitEuler: return "explicit_euler";
+    case IntegratorKind::SymplecticEuler: return "symplectic_euler";
+    case IntegratorKind::VelocityVerlet: return "velocity_verlet";
+    case IntegratorKind::RK4: return "rk4";
+    }
+    return "?";
+}
+
+bool parseSpacingKind(const std::string& s, SpacingKind& out) {
+    for (auto k : {SpacingKind::LennardJones, SpacingKind::Morse})
+        if (s == toString(k)) { out = k; return true; }
+    return false;
+}
+
+bool parseIntegratorKind(const std::string& s, IntegratorKind& out) {
+    for (auto k : {IntegratorKind::ExplicitEuler, IntegratorKind::SymplecticEuler,
+                   IntegratorKind::VelocityVerlet, IntegratorKind::RK4})
+        if (s == toString(k)) { out = k; return true; }
+    return false;
+}
+
+std::vector<std::string> Params::problems() const {
+    std::vector<std::string> out;
+    auto need = [&](bool ok, const char* why) { if (!ok) out.emplace_back(why); };
+    auto finite = [](double x) { return std::isfinite(x); };
+    need(finite(r0) && r0 > 0, "r0 must be a positive number");
+    need(finite(epsilon) && epsilon > 0, "epsilon must be positive");
+    need(ljM > 0 && ljN > ljM && ljN <= 32, "LJ exponents need 0 < m < n <= 32");
+    need(finite(morseAlpha) && morseAlpha > 0, "morse_alpha must be positive");
+    need(finite(ljCap) && ljCap > 0 && ljCap < 1, "lj_cap must lie in (0, 1) r0");
+    for (double w : {alphaLJ, alphaP, alphaN, alphaC})
+        need(finite(w) && w >= 0, "potential weights must be finite and non-negative");
+    need(finite(psiK) && psiK >= 0, "psi_k must be non-negative");
+    need(finite(psiA) && psiA > 0, "psi_a must be positive");
+    need(finite(psiB) && psiB > 0, "psi_b must be positive");
+    need(!anisotropic || psiB < psiA, "anisotropic psi needs b < a");
+    need(finite(cutoff) && cutoff > 1 && cutoff <= 6, "cutoff must lie in (1, 6] r0");
+    need(finite(cutoffStart) && cutoffStart > 0 && cutoffStart <= cutoff,
+         "cutoff_start must lie in (0, cutoff]");
+    need(finite(skin) && skin >= 0 && skin <= 2, "skin must lie in [0, 2] r0");
+    need(finite(dt) && dt > 0, "dt must be positive");
+    need(finite(dampingV) && dampingV >= 0, "damping_v must be non-negative");
+    need(finite(dampingW) && dampingW >= 0, "damping_w must be non-negative");
+    need(finite(mass) && mass > 0, "mass must be positive");
+    need(finite(inertia) && inertia > 0, "inertia must be positive");
+    need(gravity.allFinite(), "gravity must be finite");
+    need(finite(maxStep) && maxStep > 0, "max_step must be positive");
+    need(threads >= 0 && threads <= 256, "threads must lie in [0, 256]");
+    return out;
+}
+
+}  // namespace surfel::model

@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Parameters of an oriented-particle world: potentials (paper eq. 2-8), the
+/// cutoff, neighbour caching and the dynamics (paper eq. 9-11).
+/// Lengths marked "(r0)" are in units of the natural spacing r0, so a scene
+/// scales by changing r0 alone.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace surfel::model {
+
+enum class SpacingKind { LennardJones, Morse };
+enum class IntegratorKind { ExplicitEuler, SymplecticEuler, VelocityVerlet, RK4 };
+
+const char* toString(SpacingKind k);
+const char* toString(IntegratorKind k);
+bool parseSpacingKind(const std::string& s, SpacingKind& out);
+bool parseIntegratorKind(const std::string& s, IntegratorKind& out);
+
+struct Params {
+    // spacing potential (paper eq. 2, note 2.1)
+    SpacingKind spacing = SpacingKind::LennardJones;
+    double r0 = 1.0;           ///< natural spacing: minimum of the spacing potential
+    double epsilon = 1.0;      ///< well depth
+    int ljN = 12, ljM = 6;     ///< LJ exponents n > m
+    double morseAlpha = 6.0;   ///< Morse stiffness alpha * r0 (6 matches 12-6 curvature)
+    double ljCap = 0.8;        ///< (r0) LJ continued linearly below this distance
+
+    // weights of eq. 8
+    double alphaLJ = 1.0, alphaP = 1.0, alphaN = 1.0, alphaC = 0.0;
+
+    // weighting function psi (eq. 7)
+    double psiK = 1.0;
+    double psiA = 1.0;         ///< (r0) in-plane width a
+    double psiB = 0.5;         ///< (r0) normal width b < a
+    bool anisotropic = true;   ///< false: psi = K exp(-rho^2 / 2a^2)
+
+    // range: C1 taper S on [cutoffStart, cutoff] multiplies each pair energy
+    double cutoff = 2.5;       ///< (r0)
+    double cutoffStart = 2.0;  ///< (r0)
+    double skin = 0.3;         ///< (r0) Verlet skin; lists rebuilt after skin/2 motion
+
+    // dynamics
+    IntegratorKind integrator = IntegratorKind::SymplecticEuler;
+    double dt = 0.01;
+    double dampingV = 2.0;     ///< beta_v
+    double dampingW = 0.5;     ///< beta_omega
+    double mass = 1.0;         ///< default mass of new particles
+    double inertia = 0.1;      ///< default scalar inertia of new particles
+    Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+    double maxStep = 0.1;      ///< (r0) largest displacement in one step
+    int threads = 0;           ///< 0: all cores
+
+    /// Reasons the parameters are unusable; empty when valid.
+    std::vector<std::string> problems() const;
+
+    double cutoffAbs() const { return cutoff * r0; }
+    double listRadius() const { return (cutoff + skin) * r0; }
+};
+
+}  // namespace surfel::model

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Particle storage: structure of arrays with stable ids.
+///
+/// Indices change (removal swaps the last particle in, the solver reorders
+/// particles spatially for cache locality); ids never do, so undo, selection
+/// and export refer to particles by id.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace surfel::model {
+
+using Vec3 = Eigen::Vector3d;
+using Quat = Eigen::Quaterniond;
+using ParticleId = std::uint64_t;
+
+/// Per-particle flag bits.
+enum ParticleFlag : std::uint8_t {
+    Fixed = 1,        ///< pinned: position and frame do not move
+    Unoriented = 2,   ///< crease particle: spacing forces only
+    Asleep = 4,       ///< settled: may be skipped until woken
+};
+
+/// Everything needed to create one particle.
+struct ParticleInit {
+    Vec3 p = Vec3::Zero();
+    Quat q = Quat::Identity();     ///< local -> world; normal = third column
+    Vec3 v = Vec3::Zero();
+    Vec3 omega = Vec3::Zero();     ///< angular velocity, world frame
+    double mass = 1, inertia = 0.1;
+    std::uint8_t flags = 0;
+    double heat = 0;
+};
+
+class ParticleSet {
+public:
+    std::vector<ParticleId> id;
+    std::vector<Vec3> p, v, omega;
+    std::vector<Quat> q;
+    std::vector<double> mass, inertia, heat;
+    std::vector<std::uint8_t> flags;
+
+    int size() const { return int(id.size()); }
+    bool empty() const { return id.empty(); }
+
+    /// Adds a particle with a fresh id (or with `forcedId` when reloading a scene;
+    /// returns 0 if that id is taken).
+    ParticleId add(const ParticleInit& init, ParticleId forcedId = 0);
+    /// Removes by id; false when no such particle.
+    bool remove(ParticleId pid);
+    /// Index of a particle, or -1.
+    int indexOf(ParticleId pid) const;
+    ParticleInit get(int i) const;
+    void clear();
+
+    /// Applies a permutation: new index k holds old particle order[k].
+    void permute(const std::vector<int>& order);
+
+    ParticleId nextId() const { return m_nextId; }
+    void setNextId(ParticleId n) { m_nextId = n; }
+
+    Vec3 normal(int i) const { return q[i] * Vec3::UnitZ(); }
+    bool has(int i, ParticleFlag f) const { return flags[i] & f; }
+
+private:
+    void removeAt(int i);
+    std::unordered_map<ParticleId, int> m_index;
+    ParticleId m_nextId = 1;
+};
+
+/// Frame whose normal (third column) is n: shortest arc from e_z (note 1.1).
+Quat frameFromNormal(const Vec3& n);
+
+}  // namespace surfel::model

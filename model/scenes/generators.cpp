@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "generators.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace surfel::model::scenes {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+const double kRowHeight = std::sqrt(3.0) / 2;   // hexagonal row spacing / r0
+
+ParticleInit at(const Params& params, const Vec3& p, const Vec3& n) {
+    ParticleInit init;
+    init.p = p;
+    init.q = frameFromNormal(n);
+    init.mass = params.mass;
+    init.inertia = params.inertia;
+    return init;
+}
+
+}  // namespace
+
+Params sphereParams() {
+    Params p;
+    p.alphaP = 0;
+    p.alphaN = 0.1;   // a little co-normality damps normal noise (note 2.2)
+    p.alphaC = 1;
+    return p;
+}
+
+World hexSheet(int count, const Params& params) {
+    World w(params);
+    const double r0 = params.r0;
+    // a square sheet: cols * r0 ~ rows * 0.866 r0
+    const int cols = std::max(1, int(std::lround(std::sqrt(count * kRowHeight))));
+    const int rows = std::max(1, int(std::lround(double(count) / cols)));
+    const Vec3 centre(0.5 * (cols - 0.5) * r0, 0.5 * (rows - 1) * kRowHeight * r0, 0);
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) {
+            const Vec3 p((c + 0.5 * (r & 1)) * r0, r * kRowHeight * r0, 0);
+            w.particles().add(at(params, p - centre, Vec3::UnitZ()));
+        }
+    w.touch();
+    return w;
+}
+
+double sphereRadius(int count, double r0) {
+    // area per particle of a hexagonal lattice: (sqrt 3 / 2) r0^2
+    return r0 * std::sqrt(count * kRowHeight / (4 * kPi));
+}
+
+World sphere(int count, const Params& params) {
+    World w(params);
+    const double R = sphereRadius(count, params.r0);
+    const double golden = kPi * (3 - std::sqrt(5.0));
+    for (int k = 0; k < count; ++k) {
+        const double z = 1 - (2 * k + 1.0) / count;
+        const double rad = std::sqrt(std::max(0.0, 1 - z * z)), phi = golden * k;
+        const Vec3 n(rad * std::cos(phi), rad * std::sin(phi), z);
+        w.particles().add(at(params, R * n, n));
+    }
+    w.touch();
+    return w;
+}
+
+World cylinder(int count, const Params& params) {
+    World w(params);
+    const double r0 = params.r0;
+    // ring of k particles, rows with k * r0 ~ rows * 0.866 r0 (square when unrolled)
+    const int k = std::max(3, int(std::lround(std::sqrt(count * kRowHeight))));
+    const int rows = std::max(1, int(std::lround(double(count) / k)));
+    const double R = k * r0 / (2 * kPi);
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < k; ++c) {
+            const double a = 2 * kPi * (c + 0.5 * (r & 1)) / k;
+            const Vec3 n(std::cos(a), std::sin(a), 0);
+            const Vec3 p = R * n + Vec3(0, 0, (r - 0.5 * (rows - 1)) * kRowHeight * r0);
+            w.particles().add(at(params, p, n));
+        }
+    w.touch();
+    return w;
+}
+
+World torus(int count, const Params& params) {
+    World w(params);
+    const double r0 = params.r0, ratio = 2.5;
+    // minor rings of km particles (km r0 = 2 pi r), kM rings around the
+    // centre line (kM * 0.866 r0 = 2 pi R, R = ratio r), kM even for the stagger
+    const double km0 = std::sqrt(count * kRowHeight / ratio);
+    const int km = std::max(3, int(std::lround(km0)));
+    int kM = std::max(4, int(std::lround(double(count) / km)));
+    kM += kM & 1;
+    const double r = km * r0 / (2 * kPi), R = kM * kRowHeight * r0 / (2 * kPi);
+    for (int i = 0; i < kM; ++i) {
+        const double u = 2 * kPi * i / kM;
+        const Vec3 radial(std::cos(u), std::sin(u), 0);
+        for (int j = 0; j < km; ++j) {
+            const double v = 2 * kPi * (j + 0.5 * (i & 1)) / km;
+            const Vec3 n = std::cos(v) * radial + std::sin(v) * Vec3::UnitZ();
+            w.particles().add(at(params, R * radial + r * n, n));
+        }
+    }
+    w.touch();
+    return w;
+}
+
+bool byName(const std::string& name, int count, double r0, World& out) {
+    Params p = name == "sheet" ? Params() : sphereParams();
+    p.r0 = r0;
+    if (name == "sheet") out = hexSheet(count, p);
+    else if (name == "sphere") out = sphere(count, p);
+    else if (name == "cylinder") out = cylinder(count, p);
+    else if (name == "torus") out = torus(count, p);
+    else return false;
+    return true;
+}
+
+}  // namespace surfel::model::scenes

@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Builders of standard particle surfaces, shared by the CLI, tests and
+/// benchmarks. Each places about `count` particles at spacing r0 on a
+/// (locally) hexagonal lattice with outward normals.
+
+#include "../params.h"
+#include "../world.h"
+
+#include <string>
+
+namespace surfel::model::scenes {
+
+/// Parameters for closed curved surfaces: spacing and co-circularity
+/// (the paper's "uniform local curvature" term), bending terms off.
+Params sphereParams();
+
+/// Flat hexagonal sheet in the z = 0 plane, centred at the origin, normals +z.
+/// Rows x columns chosen close to a square with rows * cols ~ count.
+World hexSheet(int count, const Params& params = {});
+/// Sphere of radius chosen so that the hexagonal density matches r0
+/// (Fibonacci lattice), outward normals. Preset: co-circularity on.
+World sphere(int count, const Params& params = sphereParams());
+/// Open cylinder along z, as tall as its circumference. Preset: co-circularity.
+World cylinder(int count, const Params& params = sphereParams());
+/// Torus with major radius 2.5 x minor radius, around the z axis.
+World torus(int count, const Params& params = sphereParams());
+
+/// Builds by name ("sheet", "sphere", "cylinder", "torus"); false if unknown.
+bool byName(const std::string& name, int count, double r0, World& out);
+
+/// Radius of the sphere that `sphere(count)` produces.
+double sphereRadius(int count, double r0);
+
+}  // namespace surfel::model::scenes

@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "snapshot.h"
+
+#include "world.h"
+
+namespace surfel::model {
+
+std::shared_ptr<const Snapshot> Snapshot::of(const World& w, std::uint64_t revision) {
+    auto s = std::make_shared<Snapshot>();
+    const ParticleSet& ps = w.particles();
+    s->step = w.stepCount();
+    s->revision = revision;
+    s->id = ps.id;
+    s->p = ps.p;
+    s->q = ps.q;
+    s->flags = ps.flags;
+    s->heat.assign(ps.heat.begin(), ps.heat.end());
+    s->kinetic = w.kineticEnergy();
+    s->potential = w.lastStep().potential;
+    s->maxForce = w.lastStep().maxForce;
+    s->r0 = w.params().r0;
+    return s;
+}
+
+}  // namespace surfel::model

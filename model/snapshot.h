@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// An immutable copy of what readers (views, exporters, the CLI) need of a
+/// world, published by the solver thread after steps and edits.
+
+#include "particles.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace surfel::model {
+
+class World;
+
+struct Snapshot {
+    std::uint64_t step = 0;       ///< steps taken by the world
+    std::uint64_t revision = 0;   ///< increases with every publication
+    std::vector<ParticleId> id;
+    std::vector<Vec3> p;
+    std::vector<Quat> q;
+    std::vector<std::uint8_t> flags;
+    std::vector<float> heat;
+    double potential = 0, kinetic = 0, maxForce = 0;
+    double r0 = 1;
+
+    int size() const { return int(id.size()); }
+    static std::shared_ptr<const Snapshot> of(const World& w, std::uint64_t revision);
+};
+
+using SnapshotPtr = std::shared_ptr<const Snapshot>;
+
+}  // namespace surfel::model

@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "solver_host.h"
+
+#include <chrono>
+
+namespace surfel::model {
+
+SolverHost::SolverHost(World world, std::size_t maxPendingEdits)
+    : m_world(std::move(world)), m_maxPending(maxPendingEdits) {
+    publish();
+}
+
+SolverHost::~SolverHost() { shutdown(); }
+
+void SolverHost::start() {
+    if (m_thread.joinable()) return;
+    m_thread = std::thread([this] { loop(); });
+}
+
+void SolverHost::shutdown() {
+    {
+        std::lock_guard lock(m_mutex);
+        m_exit = true;
+    }
+    m_wake.notify_all();
+    if (m_thread.joinable()) m_thread.join();
+    m_done.notify_all();
+}
+
+void SolverHost::setRunning(bool run) {
+    m_running = run;
+    m_wake.notify_all();
+}
+
+void SolverHost::stepOnce(int n) {
+    {
+        std::lock_guard lock(m_mutex);
+        m_stepRequests += n;
+    }
+    m_wake.notify_all();
+}
+
+bool SolverHost::post(Edit e) {
+    {
+        std::lock_guard lock(m_mutex);
+        if (m_exit || m_edits.size() >= m_maxPending) return false;
+        m_edits.push_back(std::move(e));
+        ++m_posted;
+    }
+    m_wake.notify_all();
+    return true;
+}
+
+void SolverHost::sync() {
+    std::unique_lock lock(m_mutex);
+    const std::uint64_t target = m_posted;
+    if (!m_thread.joinable()) return;
+    m_done.wait(lock, [&] { return m_applied >= target || m_exit; });
+}
+
+SnapshotPtr SolverHost::snapshot() const {
+    std::lock_guard lock(m_snapMutex);
+    return m_snapshot;
+}
+
+std::string SolverHost::lastError() const {
+    std::lock_guard lock(m_mutex);
+    return m_error;
+}
+
+void SolverHost::publish() {
+    auto snap = Snapshot::of(m_world, ++m_revision);
+    std::lock_guard lock(m_snapMutex);
+    m_snapshot = std::move(snap);
+}
+
+void SolverHost::loop() {
+    using Clock = std::chrono::steady_clock;
+    auto lastPublish = Clock::now();
+    StepResult last;
+    for (;;) {
+        std::deque<Edit> edits;
+        bool doStep = false;
+        {
+            std::unique_lock lock(m_mutex);
+            m_wake.wait(lock, [&] {
+                return m_exit || !m_edits.empty() || m_stepRequests > 0 || m_running.load();
+            });
+            edits.swap(m_edits);
+            if (m_stepRequests > 0) {
+                --m_stepRequests;
+                doStep = true;
+            } else {
+                doStep = m_running.load() && !m_exit;
+            }
+            if (m_exit && edits.empty()) break;
+        }
+        for (Edit& e : edits) {
+            e(m_world);
+            m_world.touch();
+        }
+        bool mustPublish = !edits.empty();
+        if (doStep) {
+            last = m_world.step();
+            m_steps = m_world.stepCount();
+            if (!last.ok) {
+                m_running = false;
+                std::lock_guard lock(m_mutex);
+                m_error = last.error;
+                m_stepRequests = 0;
+            }
+            const double since = std::chrono::duration<double>(Clock::now() - lastPublish).count();
+            mustPublish = mustPublish || !m_running.load() || since >= m_publishInterval.load();
+        }
+        if (mustPublish) {
+            publish();
+            lastPublish = Clock::now();
+        }
+        if (!edits.empty()) {
+            std::lock_guard lock(m_mutex);
+            m_applied += edits.size();
+        }
+        m_done.notify_all();
+    }
+    publish();
+    std::lock_guard lock(m_mutex);
+    m_applied = m_posted;
+}
+
+}  // namespace surfel::model

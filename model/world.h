@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The particle world: particles, parameters, external forces and the step
+/// with its divergence guard. Not thread-safe: SolverHost owns a World on
+/// its thread and is the only one that touches it while it runs.
+
+#include "force_field.h"
+#include "integrators.h"
+#include "params.h"
+#include "particles.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace surfel::model {
+
+/// A user spring pulling one particle towards a fixed anchor point.
+struct Spring {
+    ParticleId id = 0;
+    Vec3 anchor = Vec3::Zero();
+    double stiffness = 1;
+};
+
+struct StepResult {
+    bool ok = true;
+    std::string error;        ///< why the step was rolled back
+    double potential = 0;     ///< potential energy at the start of the step
+    double kinetic = 0;       ///< kinetic energy after the step
+    double maxForce = 0;      ///< largest |f| on a free particle at the start
+    int clamped = 0;          ///< particles whose displacement hit maxStep
+};
+
+class World {
+public:
+    World();
+    explicit World(const Params& p);
+    World(const World& other);
+    World& operator=(const World& other);
+
+    const Params& params() const { return m_params; }
+    /// Applies new parameters; returns the problems (and keeps the old
+    /// parameters) if they are invalid.
+    std::vector<std::string> setParams(const Params& p);
+
+    ParticleSet& particles() { return m_particles; }
+    const ParticleSet& particles() const { return m_particles; }
+    /// Call after adding, removing or moving particles from outside step().
+    void touch();
+
+    ParticleId add(const ParticleInit& init) { touch(); return m_particles.add(init); }
+    bool remove(ParticleId pid) { touch(); return m_particles.remove(pid); }
+
+    std::vector<Spring>& springs() { return m_springs; }
+    const std::vector<Spring>& springs() const { return m_springs; }
+
+    /// One time step. A step that produces a non-finite state is undone and
+    /// reported (ok = false); the world is then exactly as before it.
+    StepResult step();
+    std::uint64_t stepCount() const { return m_steps; }
+    std::uint64_t rolledBack() const { return m_rolledBack; }
+    /// Result of the most recent step.
+    const StepResult& lastStep() const { return m_last; }
+
+    /// Internal + external potential energy of the current state.
+    double potentialEnergy();
+    double kineticEnergy() const;
+    double totalEnergy() { return potentialEnergy() + kineticEnergy(); }
+    /// Forces (internal + external, no damping) at the current state.
+    void forces(ForceResult& out);
+
+    ForceField& forceField() { return m_field; }
+    /// True when every state value is finite.
+    bool finite() const;
+
+private:
+    void externalForces(const ConfigView& c, ForceResult& out) const;
+    void evaluate(const ConfigView& c, ForceResult& out);
+    void reorderIfStale();
+
+    Params m_params;
+    ParticleSet m_particles;
+    std::vector<Spring> m_springs;
+    ForceField m_field;
+    std::unique_ptr<Integrator> m_integrator;
+    ForceResult m_start;
+    StepResult m_last;
+    std::uint64_t m_steps = 0, m_rolledBack = 0;
+};
+
+}  // namespace surfel::model
