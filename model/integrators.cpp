@@ -36,26 +36,30 @@ bool clampStep(Vec3& dp, double maxStep) {
     return true;
 }
 
-void freeze(ParticleSet& s, int i) {
-    s.v[i].setZero();
-    s.omega[i].setZero();
+void keep(const ParticleSet& s, Motion& next, int i) {
+    next.p[i] = s.p[i];
+    next.q[i] = s.q[i];
+    next.v[i].setZero();
+    next.omega[i].setZero();
 }
 
 /// The paper's method: forward Euler with explicit damping forces.
 class ExplicitEuler final : public Integrator {
 public:
-    int advance(ParticleSet& s, const ForceSource& forces, const StepSettings& st,
-                ForceResult& f) override {
+    int advance(const ParticleSet& s, Motion& next, const ForceSource& forces,
+                const StepSettings& st, ForceResult& f) override {
         forces(view(s), f);
+        next.resize(s.size());
         int clamped = 0;
+#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads)
         for (int i = 0; i < s.size(); ++i) {
-            if (pinned(s, i)) { freeze(s, i); continue; }
+            if (pinned(s, i)) { keep(s, next, i); continue; }
             Vec3 dp = st.dt * s.v[i];
             clamped += clampStep(dp, st.maxStep);
-            s.p[i] += dp;
-            s.q[i] = rotateBy(s.q[i], st.dt * s.omega[i]);
-            s.v[i] += st.dt * (f.f[i] - st.dampingV * s.v[i]) / s.mass[i];
-            s.omega[i] += st.dt * (f.t[i] - st.dampingW * s.omega[i]) / s.inertia[i];
+            next.p[i] = s.p[i] + dp;
+            next.q[i] = rotateBy(s.q[i], st.dt * s.omega[i]);
+            next.v[i] = s.v[i] + st.dt * (f.f[i] - st.dampingV * s.v[i]) / s.mass[i];
+            next.omega[i] = s.omega[i] + st.dt * (f.t[i] - st.dampingW * s.omega[i]) / s.inertia[i];
         }
         return clamped;
     }
@@ -64,22 +68,26 @@ public:
 /// Semi-implicit (symplectic) Euler with implicit damping (note 4.1).
 class SymplecticEuler final : public Integrator {
 public:
-    int advance(ParticleSet& s, const ForceSource& forces, const StepSettings& st,
-                ForceResult& f) override {
+    int advance(const ParticleSet& s, Motion& next, const ForceSource& forces,
+                const StepSettings& st, ForceResult& f) override {
         forces(view(s), f);
+        next.resize(s.size());
         int clamped = 0;
+#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads)
         for (int i = 0; i < s.size(); ++i) {
-            if (pinned(s, i)) { freeze(s, i); continue; }
+            if (pinned(s, i)) { keep(s, next, i); continue; }
             const double m = s.mass[i], I = s.inertia[i];
-            s.v[i] = (s.v[i] + st.dt * f.f[i] / m) / (1 + st.dt * st.dampingV / m);
-            s.omega[i] = (s.omega[i] + st.dt * f.t[i] / I) / (1 + st.dt * st.dampingW / I);
-            Vec3 dp = st.dt * s.v[i];
+            Vec3 v = (s.v[i] + st.dt * f.f[i] / m) / (1 + st.dt * st.dampingV / m);
+            const Vec3 w = (s.omega[i] + st.dt * f.t[i] / I) / (1 + st.dt * st.dampingW / I);
+            Vec3 dp = st.dt * v;
             if (clampStep(dp, st.maxStep)) {
                 ++clamped;
-                s.v[i] = dp / st.dt;
+                v = dp / st.dt;
             }
-            s.p[i] += dp;
-            s.q[i] = rotateBy(s.q[i], st.dt * s.omega[i]);
+            next.v[i] = v;
+            next.omega[i] = w;
+            next.p[i] = s.p[i] + dp;
+            next.q[i] = rotateBy(s.q[i], st.dt * w);
         }
         return clamped;
     }
@@ -89,30 +97,35 @@ public:
 /// implicitly. Forces at the end of a step are reused at the next start.
 class VelocityVerlet final : public Integrator {
 public:
-    int advance(ParticleSet& s, const ForceSource& forces, const StepSettings& st,
-                ForceResult& start) override {
+    int advance(const ParticleSet& s, Motion& next, const ForceSource& forces,
+                const StepSettings& st, ForceResult& start) override {
         if (!m_cached || m_f.f.size() != std::size_t(s.size())) forces(view(s), m_f);
         start = m_f;
+        next.resize(s.size());
         const double h = 0.5 * st.dt;
         int clamped = 0;
+#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads)
         for (int i = 0; i < s.size(); ++i) {
-            if (pinned(s, i)) { freeze(s, i); continue; }
-            s.v[i] += h * (m_f.f[i] - st.dampingV * s.v[i]) / s.mass[i];
-            s.omega[i] += h * (m_f.t[i] - st.dampingW * s.omega[i]) / s.inertia[i];
-            Vec3 dp = st.dt * s.v[i];
+            if (pinned(s, i)) { keep(s, next, i); continue; }
+            Vec3 v = s.v[i] + h * (m_f.f[i] - st.dampingV * s.v[i]) / s.mass[i];
+            const Vec3 w = s.omega[i] + h * (m_f.t[i] - st.dampingW * s.omega[i]) / s.inertia[i];
+            Vec3 dp = st.dt * v;
             if (clampStep(dp, st.maxStep)) {
                 ++clamped;
-                s.v[i] = dp / st.dt;
+                v = dp / st.dt;
             }
-            s.p[i] += dp;
-            s.q[i] = rotateBy(s.q[i], st.dt * s.omega[i]);
+            next.v[i] = v;
+            next.omega[i] = w;
+            next.p[i] = s.p[i] + dp;
+            next.q[i] = rotateBy(s.q[i], st.dt * w);
         }
-        forces(view(s), m_f);
+        forces(ConfigView{next.p, next.q, s.flags}, m_f);
+#pragma omp parallel for schedule(static) num_threads(st.threads)
         for (int i = 0; i < s.size(); ++i) {
             if (pinned(s, i)) continue;
             const double m = s.mass[i], I = s.inertia[i];
-            s.v[i] = (s.v[i] + h * m_f.f[i] / m) / (1 + h * st.dampingV / m);
-            s.omega[i] = (s.omega[i] + h * m_f.t[i] / I) / (1 + h * st.dampingW / I);
+            next.v[i] = (next.v[i] + h * m_f.f[i] / m) / (1 + h * st.dampingV / m);
+            next.omega[i] = (next.omega[i] + h * m_f.t[i] / I) / (1 + h * st.dampingW / I);
         }
         m_cached = true;
         return clamped;
@@ -124,72 +137,66 @@ private:
     bool m_cached = false;
 };
 
-/// Classical Runge-Kutta 4 on (p, v, omega); frames follow the stage
-/// rotation vectors from the start frame.
+/// Classical Runge-Kutta 4 on (p, v, omega); stage frames are the start
+/// frame turned by the stage's rotation vector.
 class RungeKutta4 final : public Integrator {
 public:
-    int advance(ParticleSet& s, const ForceSource& forces, const StepSettings& st,
-                ForceResult& start) override {
+    int advance(const ParticleSet& s, Motion& next, const ForceSource& forces,
+                const StepSettings& st, ForceResult& start) override {
         const int n = s.size();
         const double dt = st.dt;
-        m_p0 = s.p;
-        m_q0 = s.q;
-        m_v0 = s.v;
-        m_w0 = s.omega;
-        m_stageP = m_p0;
-        m_stageQ = m_q0;
+        static constexpr double c[4] = {0, 0.5, 0.5, 1};
+        static constexpr double wgt[4] = {1.0 / 6, 2.0 / 6, 2.0 / 6, 1.0 / 6};
+        m_stage.p = s.p;
+        m_stage.q = s.q;
+        m_stage.v = s.v;
+        m_stage.omega = s.omega;
         m_dp.assign(n, Vec3::Zero());
         m_dv.assign(n, Vec3::Zero());
         m_dw.assign(n, Vec3::Zero());
         m_rot.assign(n, Vec3::Zero());
-        static constexpr double c[4] = {0, 0.5, 0.5, 1};
-        static constexpr double wgt[4] = {1.0 / 6, 2.0 / 6, 2.0 / 6, 1.0 / 6};
-        Vec3 kp, kv, kw;
-        std::vector<Vec3> vStage(m_v0), wStage(m_w0);
         for (int stage = 0; stage < 4; ++stage) {
             ForceResult& f = stage == 0 ? start : m_f;
-            forces(ConfigView{m_stageP, m_stageQ, s.flags}, f);
-            std::vector<Vec3> vNext(n), wNext(n);
+            forces(ConfigView{m_stage.p, m_stage.q, s.flags}, f);
+#pragma omp parallel for schedule(static) num_threads(st.threads)
             for (int i = 0; i < n; ++i) {
                 if (pinned(s, i)) continue;
-                // derivatives at this stage
-                kp = vStage[i];
-                kv = (f.f[i] - st.dampingV * vStage[i]) / s.mass[i];
-                kw = (f.t[i] - st.dampingW * wStage[i]) / s.inertia[i];
+                const Vec3 kp = m_stage.v[i];
+                const Vec3 kw = m_stage.omega[i];
+                const Vec3 kv = (f.f[i] - st.dampingV * kp) / s.mass[i];
+                const Vec3 kwd = (f.t[i] - st.dampingW * kw) / s.inertia[i];
                 m_dp[i] += wgt[stage] * kp;
+                m_rot[i] += wgt[stage] * kw;
                 m_dv[i] += wgt[stage] * kv;
-                m_rot[i] += wgt[stage] * wStage[i];
-                m_dw[i] += wgt[stage] * kw;
+                m_dw[i] += wgt[stage] * kwd;
                 if (stage < 3) {   // state of the next stage
                     const double h = c[stage + 1] * dt;
-                    m_stageP[i] = m_p0[i] + h * kp;
-                    m_stageQ[i] = rotateBy(m_q0[i], h * wStage[i]);
-                    vNext[i] = m_v0[i] + h * kv;
-                    wNext[i] = m_w0[i] + h * kw;
+                    m_stage.p[i] = s.p[i] + h * kp;
+                    m_stage.q[i] = rotateBy(s.q[i], h * kw);
+                    m_stage.v[i] = s.v[i] + h * kv;
+                    m_stage.omega[i] = s.omega[i] + h * kwd;
                 }
             }
-            vStage.swap(vNext);
-            wStage.swap(wNext);
         }
+        next.resize(n);
         int clamped = 0;
+#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads)
         for (int i = 0; i < n; ++i) {
-            if (pinned(s, i)) { freeze(s, i); continue; }
+            if (pinned(s, i)) { keep(s, next, i); continue; }
             Vec3 dp = dt * m_dp[i];
             clamped += clampStep(dp, st.maxStep);
-            s.p[i] = m_p0[i] + dp;
-            s.q[i] = rotateBy(m_q0[i], dt * m_rot[i]);
-            s.v[i] = m_v0[i] + dt * m_dv[i];
-            s.omega[i] = m_w0[i] + dt * m_dw[i];
+            next.p[i] = s.p[i] + dp;
+            next.q[i] = rotateBy(s.q[i], dt * m_rot[i]);
+            next.v[i] = s.v[i] + dt * m_dv[i];
+            next.omega[i] = s.omega[i] + dt * m_dw[i];
         }
         return clamped;
     }
 
 private:
-    std::vector<Vec3> m_stageP;
-    std::vector<Quat> m_stageQ;
+    Motion m_stage;
     ForceResult m_f;
-    std::vector<Vec3> m_p0, m_v0, m_w0, m_dp, m_dv, m_dw, m_rot;
-    std::vector<Quat> m_q0;
+    std::vector<Vec3> m_dp, m_dv, m_dw, m_rot;
 };
 
 }  // namespace

@@ -2,9 +2,11 @@
 #pragma once
 /// Time integrators behind one interface (paper 4.1, note 4.1).
 ///
-/// All advance positions, velocities, frames (by the exponential map,
-/// q <- exp(dt omega) (x) q with world-frame omega, then renormalised) and
-/// angular velocities; pinned particles keep their state and zero velocity.
+/// An integrator reads the current state and writes the next one into a
+/// separate Motion, so the world can reject a diverged step without having
+/// copied anything. Frames advance by the exponential map,
+/// q <- exp(dt omega) (x) q with world-frame omega, renormalised; pinned
+/// particles keep position and frame with zero velocity.
 
 #include "force_field.h"
 #include "params.h"
@@ -23,17 +25,30 @@ struct StepSettings {
     double dt = 0.01;
     double dampingV = 0, dampingW = 0;
     double maxStep = 0.1;   ///< largest displacement per step (absolute)
+    int threads = 1;        ///< threads for the per-particle loops
+};
+
+/// The time-dependent part of the state.
+struct Motion {
+    std::vector<Vec3> p, v, omega;
+    std::vector<Quat> q;
+    void resize(int n) {
+        p.resize(n);
+        v.resize(n);
+        omega.resize(n);
+        q.resize(n);
+    }
 };
 
 class Integrator {
 public:
     virtual ~Integrator() = default;
-    /// Advances `s` by one step. `start` receives the forces at the state the
-    /// step started from (for reporting). Returns the number of particles
-    /// whose displacement was clamped to maxStep.
-    virtual int advance(ParticleSet& s, const ForceSource& forces, const StepSettings& st,
-                        ForceResult& start) = 0;
-    /// Drops cached forces (after edits or reordering).
+    /// Computes the state one step after `s` into `next`. `start` receives
+    /// the forces at `s`. Returns the number of particles whose displacement
+    /// was clamped to maxStep.
+    virtual int advance(const ParticleSet& s, Motion& next, const ForceSource& forces,
+                        const StepSettings& st, ForceResult& start) = 0;
+    /// Drops cached forces (after edits, reordering or a rejected step).
     virtual void reset() {}
 };
 

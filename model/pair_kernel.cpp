@@ -26,8 +26,11 @@ KernelConstants KernelConstants::from(const Params& p) {
     k.rc2 = k.rc * k.rc;
     // value and slope of the LJ curve at the cap, for the linear continuation
     k.capR = 0;
-    spacingPotential(k, p.ljCap * p.r0, k.capPhi, k.capDphi);
-    k.capR = p.ljCap * p.r0;
+    const double cap = p.ljCap * p.r0;
+    double dphiOverRho = 0;
+    spacingPotential(k, cap * cap, cap, k.capPhi, dphiOverRho);
+    k.capDphi = dphiOverRho * cap;
+    k.capR = cap;
     return k;
 }
 

@@ -78,24 +78,38 @@ inline double ipow(double x, int k) {
     return r;
 }
 
-/// Spacing potential phi(rho) and phi'(rho) (note 2.1): LJ n-m continued
-/// linearly below capR (so squeezed particles get a bounded push), or Morse.
-inline void spacingPotential(const KernelConstants& k, double rho, double& phi, double& dphi) {
+/// Spacing potential phi and phi'(rho) / rho at squared distance rho2
+/// (note 2.1): LJ n-m continued linearly below capR (so squeezed particles
+/// get a bounded push), or Morse. For even LJ exponents no square root is
+/// taken; the caller passes rho when it has one (rho < 0: not yet known).
+inline void spacingPotential(const KernelConstants& k, double rho2, double rho, double& phi,
+                             double& dphiOverRho) {
     if (k.spacing == SpacingKind::Morse) {
+        if (rho < 0) rho = std::sqrt(rho2);
         const double e1 = fastExp(-k.morseAlpha * (rho - k.r0));
         phi = k.eps * (e1 * e1 - 2 * e1);
-        dphi = 2 * k.morseAlpha * k.eps * (e1 - e1 * e1);
+        dphiOverRho = 2 * k.morseAlpha * k.eps * (e1 - e1 * e1) / rho;
         return;
     }
-    if (rho < k.capR) {
+    if (rho2 < k.capR * k.capR) {
+        if (rho < 0) rho = std::sqrt(rho2);
         phi = k.capPhi + k.capDphi * (rho - k.capR);
-        dphi = k.capDphi;
+        dphiOverRho = k.capDphi / rho;
         return;
     }
-    const double x = k.r0 / rho;
-    const double xm = ipow(x, k.m), xn = ipow(x, k.n);
+    double xm, xn;
+    if (!(k.m & 1) && !(k.n & 1)) {
+        const double x2 = k.r0 * k.r0 / rho2;
+        xm = ipow(x2, k.m / 2);
+        xn = k.m * 2 == k.n ? xm * xm : ipow(x2, k.n / 2);
+    } else {
+        if (rho < 0) rho = std::sqrt(rho2);
+        const double x = k.r0 / rho;
+        xm = ipow(x, k.m);
+        xn = ipow(x, k.n);
+    }
     phi = k.ljScale * (k.m * xn - k.n * xm);
-    dphi = k.ljScale * k.n * k.m / rho * (xm - xn);
+    dphiOverRho = k.ljScale * k.n * k.m / rho2 * (xm - xn);
 }
 
 /// Result of one unordered pair (i, j): force on i (the force on j is -f),
@@ -107,16 +121,17 @@ struct PairResult {
 
 /// r = p_j - p_i. Returns false (and leaves out untouched) when the pair is
 /// beyond the cutoff or coincident (no direction to push along).
-inline bool evaluatePair(const KernelConstants& k, const Vec3& r, const Vec3& ni, const Vec3& nj,
+[[gnu::always_inline]] inline bool evaluatePair(const KernelConstants& k, const Vec3& r, const Vec3& ni, const Vec3& nj,
                          bool bothOriented, PairResult& out) {
     const double rho2 = r.squaredNorm();
     if (rho2 >= k.rc2 || rho2 < 1e-24 * k.r0 * k.r0) return false;
-    const double rho = std::sqrt(rho2);
+    const bool tapered = rho2 > k.rs * k.rs;
+    const double rho = tapered ? std::sqrt(rho2) : -1.0;
 
-    double phi, dphi;
-    spacingPotential(k, rho, phi, dphi);
+    double phi, dphiOverRho;
+    spacingPotential(k, rho2, rho, phi, dphiOverRho);
     double e = k.aLJ * phi;
-    Vec3 gR = (k.aLJ * dphi / rho) * r;   // gradient of the pair energy w.r.t. r
+    Vec3 gR = (k.aLJ * dphiOverRho) * r;   // gradient of the pair energy w.r.t. r
     Vec3 gWi = Vec3::Zero(), gWj = Vec3::Zero();
 
     if (bothOriented && k.orientation) {
@@ -140,7 +155,7 @@ inline bool evaluatePair(const KernelConstants& k, const Vec3& r, const Vec3& ni
         gWj = (aJ + cS) * crossJ + cN * crossN;
     }
 
-    if (rho > k.rs) {   // C1 taper S = (1 - x^2)^2 on [rs, rc]
+    if (tapered) {   // C1 taper S = (1 - x^2)^2 on [rs, rc]
         const double w = k.rc - k.rs, x = (rho - k.rs) / w, s1 = 1 - x * x;
         const double s = s1 * s1, ds = -4 * x * s1 / w;
         gR = s * gR + (e * ds / rho) * r;

@@ -87,13 +87,15 @@ double World::kineticEnergy() const {
     return e;
 }
 
-bool World::finite() const {
-    const ParticleSet& s = m_particles;
-    for (int i = 0; i < s.size(); ++i)
-        if (!s.p[i].allFinite() || !s.v[i].allFinite() || !s.omega[i].allFinite() ||
-            !s.q[i].coeffs().allFinite())
-            return false;
-    return true;
+/// True when every value of a proposed next state is finite.
+static bool finite(const Motion& m, int threads) {
+    const int n = int(m.p.size());
+    int bad = 0;
+#pragma omp parallel for reduction(+ : bad) schedule(static) num_threads(threads)
+    for (int i = 0; i < n; ++i)
+        bad += !(m.p[i].allFinite() && m.v[i].allFinite() && m.omega[i].allFinite() &&
+                 m.q[i].coeffs().allFinite());
+    return bad == 0;
 }
 
 // Rebuild the neighbour list at the start of a step (not mid-step, where the
@@ -115,26 +117,17 @@ StepResult World::step() {
     StepResult res;
     reorderIfStale();
     ParticleSet& s = m_particles;
-    // backup for the divergence guard: state only, ids and flags do not change
-    const std::vector<Vec3> p0 = s.p, v0 = s.v, w0 = s.omega;
-    const std::vector<Quat> q0 = s.q;
-
+    const int threads = m_field.threadCount();
     const StepSettings st{m_params.dt, m_params.dampingV, m_params.dampingW,
-                          m_params.maxStep * m_params.r0};
+                          m_params.maxStep * m_params.r0, threads};
     auto source = [this](const ConfigView& c, ForceResult& out) { evaluate(c, out); };
-    res.clamped = m_integrator->advance(s, source, st, m_start);
+    res.clamped = m_integrator->advance(s, m_next, source, st, m_start);
     res.potential = m_start.energy;
-    for (int i = 0; i < s.size(); ++i)
-        if (!(s.flags[i] & ParticleFlag::Fixed))
-            res.maxForce = std::max(res.maxForce, m_start.f[i].norm());
-    res.kinetic = kineticEnergy();
 
-    if (!finite() || !std::isfinite(res.potential) || !std::isfinite(res.kinetic)) {
-        s.p = p0;
-        s.v = v0;
-        s.omega = w0;
-        s.q = q0;
-        touch();
+    // Divergence guard: the next state is only adopted when it is finite,
+    // so a rejected step leaves the world exactly as it was.
+    if (!finite(m_next, threads) || !std::isfinite(res.potential)) {
+        m_integrator->reset();
         ++m_rolledBack;
         res.ok = false;
         res.error = "step " + std::to_string(m_steps + 1) +
@@ -143,6 +136,14 @@ StepResult World::step() {
         m_last = res;
         return res;
     }
+    s.p.swap(m_next.p);
+    s.v.swap(m_next.v);
+    s.omega.swap(m_next.omega);
+    s.q.swap(m_next.q);
+    for (int i = 0; i < s.size(); ++i)
+        if (!(s.flags[i] & ParticleFlag::Fixed))
+            res.maxForce = std::max(res.maxForce, m_start.f[i].norm());
+    res.kinetic = kineticEnergy();
     ++m_steps;
     m_last = res;
     return res;

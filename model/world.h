@@ -70,8 +70,6 @@ public:
     void forces(ForceResult& out);
 
     ForceField& forceField() { return m_field; }
-    /// True when every state value is finite.
-    bool finite() const;
 
 private:
     void externalForces(const ConfigView& c, ForceResult& out) const;
@@ -84,6 +82,7 @@ private:
     ForceField m_field;
     std::unique_ptr<Integrator> m_integrator;
     ForceResult m_start;
+    Motion m_next;
     StepResult m_last;
     std::uint64_t m_steps = 0, m_rolledBack = 0;
 };
