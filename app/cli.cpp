@@ -88,8 +88,10 @@ int cmdNew(const QStringList& args) {
     QCommandLineParser p;
     p.addOption({"count", "Number of particles (about).", "N", "400"});
     p.addOption({"r0", "Natural spacing.", "R", "1"});
+    p.addOption({"noise", "Perturb positions by up to A r0 and frames by A rad.", "A"});
+    p.addOption({"seed", "Seed of the noise.", "S", "1"});
     p.addOption({{"o", "output"}, "Scene file to write.", "SCENE"});
-    const QString usage = "surfel new sheet|sphere|cylinder|torus [--count N] [--r0 R] -o SCENE";
+    const QString usage = "surfel new sheet|sphere|cylinder|torus [--count N] [--r0 R] [--noise A] -o SCENE";
     const QStringList pos = parse(p, args, usage, 1);
     if (!p.isSet("output")) throw UsageError{"missing -o SCENE; " + usage};
     const int count = positiveInt(p, "count", 400, 5'000'000);
@@ -97,6 +99,11 @@ int cmdNew(const QStringList& args) {
     World w;
     if (!scenes::byName(pos[0].toStdString(), count, r0, w))
         throw UsageError{QString("unknown shape '%1' (sheet, sphere, cylinder, torus)").arg(pos[0])};
+    if (p.isSet("noise")) {
+        const double amp = positiveNumber(p, "noise", 0);
+        if (amp > 1) throw UsageError{"--noise must be at most 1"};
+        scenes::perturb(w, amp, unsigned(positiveInt(p, "seed", 1, 1 << 30)));
+    }
     save(w, p.value("output"));
     out() << "wrote " << p.value("output") << ": " << w.particles().size() << " particles, r0 " << r0 << "\n";
     return 0;
@@ -223,7 +230,7 @@ int cmdInfo(const QStringList& args) {
 int runCli(const QStringList& args) {
     const QString usage =
         "usage: surfel <command> ...\n"
-        "  new sheet|sphere|cylinder|torus [--count N] [--r0 R] -o SCENE\n"
+        "  new sheet|sphere|cylinder|torus [--count N] [--r0 R] [--noise A] -o SCENE\n"
         "  relax SCENE --steps N [-o OUT] [--threads T]\n"
         "  info SCENE [--json]\n"
         "SCENE may be ':default', the scene embedded in surfel.\n";

@@ -30,6 +30,10 @@ KernelConstants KernelConstants::from(const Params& p) {
     double dphiOverRho = 0;
     spacingPotential(k, cap * cap, cap, k.capPhi, dphiOverRho);
     k.capDphi = dphiOverRho * cap;
+    // phi'' of the LJ curve at the cap: eps n m / (n - m) (n+1) x^n - (m+1) x^m) / r^2
+    const double x = p.r0 / cap;
+    k.capDdphi = k.ljScale * k.n * k.m / (cap * cap) *
+                 ((k.n + 1) * ipow(x, k.n) - (k.m + 1) * ipow(x, k.m));
     k.capR = cap;
     return k;
 }

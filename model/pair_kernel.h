@@ -3,7 +3,8 @@
 /// The interaction of one unordered particle pair: energy, force and torques
 /// of E = S(rho) * 1/2 (E_ij + E_ji), paper eq. 2-8 with the note's 1/2
 /// convention (2.4), the anisotropic weight psi evaluated in the frame of the
-/// first particle of each ordered pair (2.3) and a C1 cutoff taper S.
+/// first particle of each ordered pair (2.3) and a C2 cutoff taper S (the
+/// note suggests C1; C2 keeps finite differences and implicit solvers clean).
 ///
 /// Gradients follow note 3.2, summed over both orders so that shared factors
 /// (psi_i + psi_j, the spacing term) are computed once. Inline because it is
@@ -26,7 +27,7 @@ struct KernelConstants {
     double r0 = 1, eps = 1;
     int n = 12, m = 6;
     double ljScale = 0;            // eps / (n - m)
-    double capR = 0, capPhi = 0, capDphi = 0;
+    double capR = 0, capPhi = 0, capDphi = 0, capDdphi = 0;
     double morseAlpha = 6;         // absolute (1 / length)
     double aLJ = 1, aP = 0, aN = 0, aC = 0;
     bool orientation = false;      // any orientation weight non-zero
@@ -79,8 +80,8 @@ inline double ipow(double x, int k) {
 }
 
 /// Spacing potential phi and phi'(rho) / rho at squared distance rho2
-/// (note 2.1): LJ n-m continued linearly below capR (so squeezed particles
-/// get a bounded push), or Morse. For even LJ exponents no square root is
+/// (note 2.1): LJ n-m continued by its second-order Taylor polynomial below
+/// capR (so squeezed particles get a bounded push and the energy stays C2), or Morse. For even LJ exponents no square root is
 /// taken; the caller passes rho when it has one (rho < 0: not yet known).
 inline void spacingPotential(const KernelConstants& k, double rho2, double rho, double& phi,
                              double& dphiOverRho) {
@@ -91,10 +92,11 @@ inline void spacingPotential(const KernelConstants& k, double rho2, double rho, 
         dphiOverRho = 2 * k.morseAlpha * k.eps * (e1 - e1 * e1) / rho;
         return;
     }
-    if (rho2 < k.capR * k.capR) {
+    if (rho2 < k.capR * k.capR) {   // C2 quadratic continuation of the wall
         if (rho < 0) rho = std::sqrt(rho2);
-        phi = k.capPhi + k.capDphi * (rho - k.capR);
-        dphiOverRho = k.capDphi / rho;
+        const double d = rho - k.capR;
+        phi = k.capPhi + d * (k.capDphi + 0.5 * k.capDdphi * d);
+        dphiOverRho = (k.capDphi + k.capDdphi * d) / std::max(rho, 1e-12 * k.r0);
         return;
     }
     double xm, xn;
@@ -155,9 +157,10 @@ struct PairResult {
         gWj = (aJ + cS) * crossJ + cN * crossN;
     }
 
-    if (tapered) {   // C1 taper S = (1 - x^2)^2 on [rs, rc]
-        const double w = k.rc - k.rs, x = (rho - k.rs) / w, s1 = 1 - x * x;
-        const double s = s1 * s1, ds = -4 * x * s1 / w;
+    if (tapered) {   // C2 taper S = 1 - 10x^3 + 15x^4 - 6x^5 on [rs, rc]
+        const double w = k.rc - k.rs, x = (rho - k.rs) / w, x1 = 1 - x;
+        const double s = 1 - x * x * x * (10 - 15 * x + 6 * x * x);
+        const double ds = -30 * x * x * x1 * x1 / w;
         gR = s * gR + (e * ds / rho) * r;
         gWi *= s;
         gWj *= s;

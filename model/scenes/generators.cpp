@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "generators.h"
 
+#include "../integrators.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 namespace surfel::model::scenes {
 
@@ -25,21 +28,36 @@ ParticleInit at(const Params& params, const Vec3& p, const Vec3& n) {
 
 Params sphereParams() {
     Params p;
+    // Co-circularity alone does not resist creases (mirror-symmetric normals
+    // across a fold cost nothing), so a spherical hexagonal crystal facets at
+    // its 12 five-fold defects; co-normality supplies the bending stiffness
+    // that keeps it round. Measured on a 500-particle sphere (radius spread):
+    // (alpha_N, alpha_C) = (0.1, 1) 4.9%, (2, 1) 2.9%, (3, 5) 2.2%, (5, 5) 1.3% on
+    // some lattices but unstable on others: strong bending terms inflate the
+    // shell past the LJ inflection and it tears.
     p.alphaP = 0;
-    p.alphaN = 0.1;   // a little co-normality damps normal noise (note 2.2)
-    p.alphaC = 1;
+    p.alphaN = 3;
+    p.alphaC = 5;
     return p;
 }
 
 World hexSheet(int count, const Params& params) {
     World w(params);
     const double r0 = params.r0;
-    // a square sheet: cols * r0 ~ rows * 0.866 r0
-    const int cols = std::max(1, int(std::lround(std::sqrt(count * kRowHeight))));
-    const int rows = std::max(1, int(std::lround(double(count) / cols)));
+    // a square sheet (cols * r0 ~ rows * 0.866 r0) of exactly `count`
+    // particles: an exact rows x cols split near square if there is one,
+    // else full rows and a shorter last row
+    count = std::max(1, count);
+    const double ideal = std::sqrt(count * kRowHeight);
+    int cols = std::max(1, int(std::lround(ideal)));
+    for (int d = 0; d <= int(0.3 * ideal); ++d) {
+        if (count % (cols + d) == 0) { cols += d; break; }
+        if (cols - d > 0 && count % (cols - d) == 0) { cols -= d; break; }
+    }
+    const int rows = (count + cols - 1) / cols;
     const Vec3 centre(0.5 * (cols - 0.5) * r0, 0.5 * (rows - 1) * kRowHeight * r0, 0);
     for (int r = 0; r < rows; ++r)
-        for (int c = 0; c < cols; ++c) {
+        for (int c = 0; c < cols && r * cols + c < count; ++c) {
             const Vec3 p((c + 0.5 * (r & 1)) * r0, r * kRowHeight * r0, 0);
             w.particles().add(at(params, p - centre, Vec3::UnitZ()));
         }
@@ -53,7 +71,13 @@ double sphereRadius(int count, double r0) {
 }
 
 World sphere(int count, const Params& params) {
-    World w(params);
+    // A Fibonacci lattice has the right mean density but pairs as close as
+    // 0.8 r0; relax it under spacing forces while projecting onto the sphere,
+    // so the scene starts near equilibrium instead of with forces of ~100.
+    Params spacingOnly = params;
+    spacingOnly.alphaP = spacingOnly.alphaN = spacingOnly.alphaC = 0;
+    spacingOnly.dampingV = 5;
+    World w(spacingOnly);
     const double R = sphereRadius(count, params.r0);
     const double golden = kPi * (3 - std::sqrt(5.0));
     for (int k = 0; k < count; ++k) {
@@ -62,7 +86,20 @@ World sphere(int count, const Params& params) {
         const Vec3 n(rad * std::cos(phi), rad * std::sin(phi), z);
         w.particles().add(at(params, R * n, n));
     }
-    w.touch();
+    const int steps = std::clamp(int(6e6 / std::max(1, count)), 30, 300);
+    ParticleSet& s = w.particles();
+    for (int k = 0; k < steps && count > 1; ++k) {
+        w.step();
+        for (int i = 0; i < s.size(); ++i) {
+            const Vec3 n = s.p[i].normalized();
+            s.p[i] = R * n;
+            s.q[i] = frameFromNormal(n);
+            s.v[i].setZero();
+            s.omega[i].setZero();
+        }
+        w.touch();
+    }
+    w.setParams(params);
     return w;
 }
 
@@ -105,6 +142,18 @@ World torus(int count, const Params& params) {
     }
     w.touch();
     return w;
+}
+
+void perturb(World& w, double amplitude, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    ParticleSet& s = w.particles();
+    const double r0 = w.params().r0;
+    for (int i = 0; i < s.size(); ++i) {
+        s.p[i] += amplitude * r0 * Vec3(u(rng), u(rng), u(rng));
+        s.q[i] = rotateBy(s.q[i], amplitude / std::sqrt(3.0) * Vec3(u(rng), u(rng), u(rng)));
+    }
+    w.touch();
 }
 
 bool byName(const std::string& name, int count, double r0, World& out) {

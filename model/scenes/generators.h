@@ -26,6 +26,10 @@ World cylinder(int count, const Params& params = sphereParams());
 /// Torus with major radius 2.5 x minor radius, around the z axis.
 World torus(int count, const Params& params = sphereParams());
 
+/// Adds reproducible noise: positions by up to `amplitude` r0 per axis,
+/// frames turned by up to `amplitude` rad.
+void perturb(World& w, double amplitude, unsigned seed = 1);
+
 /// Builds by name ("sheet", "sphere", "cylinder", "torus"); false if unknown.
 bool byName(const std::string& name, int count, double r0, World& out);
 

@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The headless command line, run as a user would: exit codes, JSON, errors.
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+
+struct Run {
+    int code;
+    QString out, err;
+};
+
+Run surfel(const QStringList& args) {
+    QProcess p;
+    p.start(SURFEL_EXE, args);
+    if (!p.waitForFinished(120000)) qFatal("surfel did not finish");
+    return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
+            QString::fromUtf8(p.readAllStandardError())};
+}
+
+}  // namespace
+
+class TestCli : public QObject {
+    Q_OBJECT
+private slots:
+    void newInfoRelax();
+    void everyGenerator();
+    void defaultSceneIsEmbedded();
+    void badInputExitsTwoWithOneLine_data();
+    void badInputExitsTwoWithOneLine();
+
+private:
+    QTemporaryDir m_dir;
+};
+
+void TestCli::newInfoRelax() {
+    const QString scene = m_dir.filePath("sheet.surfel"), out = m_dir.filePath("relaxed.surfel");
+    Run r = surfel({"new", "sheet", "--count", "400", "--r0", "0.5", "-o", scene});
+    QCOMPARE(r.code, 0);
+    r = surfel({"info", scene, "--json"});
+    QCOMPARE(r.code, 0);
+    QJsonParseError err;
+    const QJsonObject info = QJsonDocument::fromJson(r.out.toUtf8(), &err).object();
+    QCOMPARE(err.error, QJsonParseError::NoError);
+    QCOMPARE(info["particles"].toInt(), 400);
+    QCOMPARE(info["r0"].toDouble(), 0.5);
+    QVERIFY(std::abs(info["mean_nearest_spacing"].toDouble() - 0.5) < 1e-9);
+    r = surfel({"relax", scene, "--steps", "200", "-o", out});
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.out.contains("steps/s"));
+    QVERIFY(r.out.contains("energy"));
+    QVERIFY(r.out.contains("max force"));
+    r = surfel({"info", out, "--json"});
+    const QJsonObject relaxed = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QVERIFY(relaxed["potential_energy"].toDouble() < info["potential_energy"].toDouble());
+    r = surfel({"info", out});
+    QVERIFY(r.out.contains("particles: 400"));
+}
+
+void TestCli::everyGenerator() {
+    for (const char* shape : {"sheet", "sphere", "cylinder", "torus"}) {
+        const QString f = m_dir.filePath(QString(shape) + ".surfel");
+        QCOMPARE(surfel({"new", shape, "--count", "600", "-o", f}).code, 0);
+        const QJsonObject o = QJsonDocument::fromJson(surfel({"info", f, "--json"}).out.toUtf8()).object();
+        QVERIFY2(std::abs(o["particles"].toInt() - 600) <= 60, shape);
+        QVERIFY2(std::abs(o["mean_nearest_spacing"].toDouble() - 1) < 0.15, shape);
+    }
+}
+
+void TestCli::defaultSceneIsEmbedded() {
+    const Run r = surfel({"info", ":default", "--json"});
+    QCOMPARE(r.code, 0);
+    QVERIFY(QJsonDocument::fromJson(r.out.toUtf8()).object()["particles"].toInt() > 100);
+}
+
+void TestCli::badInputExitsTwoWithOneLine_data() {
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QString>("mention");
+    const QString garbage = m_dir.filePath("garbage.surfel");
+    QFile f(garbage);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("not json at all");
+    f.close();
+    QTest::newRow("missing file") << QStringList{"info", "/no/such.surfel"} << "/no/such.surfel";
+    QTest::newRow("garbage file") << QStringList{"relax", garbage, "--steps", "3"} << "garbage.surfel";
+    QTest::newRow("unknown shape") << QStringList{"new", "cube", "-o", m_dir.filePath("x")} << "cube";
+    QTest::newRow("negative r0") << QStringList{"new", "sheet", "--r0", "-1", "-o", m_dir.filePath("x")} << "r0";
+    QTest::newRow("bad steps") << QStringList{"relax", garbage, "--steps", "ten"} << "steps";
+    QTest::newRow("no output") << QStringList{"new", "sheet"} << "-o";
+    QTest::newRow("unknown command") << QStringList{"frobnicate"} << "frobnicate";
+    QTest::newRow("unwritable output") << QStringList{"new", "sheet", "-o", "/no/such/dir/x.surfel"} << "x.surfel";
+}
+
+void TestCli::badInputExitsTwoWithOneLine() {
+    QFETCH(QStringList, args);
+    QFETCH(QString, mention);
+    const Run r = surfel(args);
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.startsWith("surfel: "), qPrintable(r.err));
+    QVERIFY2(r.err.contains(mention), qPrintable(r.err));
+    QCOMPARE(r.err.count('\n'), 1);
+}
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "test_cli.moc"

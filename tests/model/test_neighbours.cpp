@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The neighbour list and the parallel force pass: equal to the O(N^2)
+// evaluation, rebuilt exactly when needed, independent of the thread count.
+#include "test_util.h"
+
+#include "model/scenes/generators.h"
+
+#include <QtTest>
+
+using namespace surfel::model;
+using namespace surfel::test;
+
+namespace {
+
+/// A sheet with in-plane and out-of-plane noise and tilted frames.
+World noisySheet(int count, unsigned seed, double noise = 0.1) {
+    World w = scenes::hexSheet(count);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    ParticleSet& s = w.particles();
+    for (int i = 0; i < s.size(); ++i) {
+        s.p[i] += noise * Vec3(u(rng), u(rng), 2 * u(rng));
+        s.q[i] = rotateBy(s.q[i], 0.3 * Vec3(u(rng), u(rng), u(rng)));
+    }
+    w.touch();
+    return w;
+}
+
+double maxNorm(const std::vector<Vec3>& v) {
+    double m = 0;
+    for (const Vec3& x : v) m = std::max(m, x.norm());
+    return m;
+}
+
+}  // namespace
+
+class TestNeighbours : public QObject {
+    Q_OBJECT
+private slots:
+    void listEqualsBruteForce_data();
+    void listEqualsBruteForce();
+    void rebuildsOnlyPastHalfSkin();
+    void blocksTouchOnlyTheirNeighbour();
+    void resultsIndependentOfThreadCount();
+};
+
+void TestNeighbours::listEqualsBruteForce_data() {
+    QTest::addColumn<QString>("shape");
+    QTest::newRow("noisy sheet") << "sheet";
+    QTest::newRow("sphere") << "sphere";
+    QTest::newRow("torus") << "torus";
+    QTest::newRow("sheet with unoriented") << "crease";
+}
+
+void TestNeighbours::listEqualsBruteForce() {
+    QFETCH(QString, shape);
+    World w;
+    if (shape == "sheet" || shape == "crease") w = noisySheet(900, 3);
+    else scenes::byName(shape.toStdString(), 900, 1.0, w);
+    if (shape == "crease")
+        for (int i = 0; i < w.particles().size(); i += 3) w.particles().flags[i] |= ParticleFlag::Unoriented;
+    Params p = w.params();
+    p.alphaC = 0.5;   // every term on
+    p.alphaP = p.alphaN = 0.7;
+    w.setParams(p);
+    const ParticleSet& s = w.particles();
+    ForceResult list, brute;
+    w.forceField().evaluate({s.p, s.q, s.flags}, list);
+    w.forceField().evaluateBruteForce({s.p, s.q, s.flags}, brute);
+    const double scale = std::max(maxNorm(brute.f), maxNorm(brute.t));
+    double worst = 0;
+    for (int i = 0; i < s.size(); ++i)
+        worst = std::max({worst, (list.f[i] - brute.f[i]).norm(), (list.t[i] - brute.t[i]).norm()});
+    QVERIFY2(worst <= 1e-12 * scale, qPrintable(QString("difference %1 of %2").arg(worst).arg(scale)));
+    QVERIFY(std::abs(list.energy - brute.energy) <= 1e-12 * std::abs(brute.energy));
+}
+
+void TestNeighbours::rebuildsOnlyPastHalfSkin() {
+    World w = noisySheet(400, 5);
+    ForceField& ff = w.forceField();
+    ParticleSet& s = w.particles();
+    ForceResult r;
+    ff.evaluate({s.p, s.q, s.flags}, r);
+    const int builds = ff.list().builds();
+    const double halfSkin = 0.5 * w.params().skin * w.params().r0;
+    s.p[17].x() += 0.9 * halfSkin;
+    ff.evaluate({s.p, s.q, s.flags}, r);
+    QCOMPARE(ff.list().builds(), builds);
+    // still exact without a rebuild: the skin covers the motion
+    ForceResult brute;
+    ff.evaluateBruteForce({s.p, s.q, s.flags}, brute);
+    QVERIFY(normwiseError(r.f, brute.f) < 1e-12);
+    s.p[17].x() += 0.2 * halfSkin;
+    ff.evaluate({s.p, s.q, s.flags}, r);
+    QCOMPARE(ff.list().builds(), builds + 1);
+}
+
+// The lock-free parallel pass relies on this: pairs owned by block b only
+// write to blocks b and b + 1.
+void TestNeighbours::blocksTouchOnlyTheirNeighbour() {
+    World w = scenes::sphere(5000);
+    ForceField& ff = w.forceField();
+    ff.rebuild(w.particles().p);
+    const NeighbourList& l = ff.list();
+    QVERIFY(l.blockCount() > 8);
+    std::vector<int> blockOf(w.particles().size(), -1);
+    for (int b = 0; b < l.blockCount(); ++b)
+        for (int k = l.blockBegin()[b]; k < l.blockBegin()[b + 1]; ++k) blockOf[l.order()[k]] = b;
+    for (int b = 0; b < l.blockCount(); ++b)
+        for (int k = l.blockBegin()[b]; k < l.blockBegin()[b + 1]; ++k)
+            for (int e = l.offset()[k]; e < l.offset()[k + 1]; ++e) {
+                const int bj = blockOf[l.partner()[e]];
+                QVERIFY(bj == b || bj == b + 1);
+            }
+}
+
+void TestNeighbours::resultsIndependentOfThreadCount() {
+    World one = noisySheet(6000, 11), two = one;
+    Params p = one.params();
+    p.threads = 1;
+    one.setParams(p);
+    p.threads = 2;
+    two.setParams(p);
+    for (int step = 0; step < 60; ++step) {
+        QVERIFY(one.step().ok);
+        QVERIFY(two.step().ok);
+    }
+    const ParticleSet &a = one.particles(), &b = two.particles();
+    QCOMPARE(a.id, b.id);
+    for (int i = 0; i < a.size(); ++i) {
+        QVERIFY(a.p[i] == b.p[i]);   // bitwise
+        QVERIFY(a.q[i].coeffs() == b.q[i].coeffs());
+    }
+    QCOMPARE(one.lastStep().potential, two.lastStep().potential);
+}
+
+QTEST_GUILESS_MAIN(TestNeighbours)
+#include "test_neighbours.moc"

@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Scene files: exact round trips and clear errors for bad input.
+#include "test_util.h"
+
+#include "model/io/scene_file.h"
+#include "model/scenes/generators.h"
+
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace surfel::model;
+using namespace surfel::test;
+
+namespace {
+
+World richScene() {
+    World w = scenes::sphere(200);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    ParticleSet& s = w.particles();
+    for (int i = 0; i < s.size(); ++i) {
+        s.p[i] += 1e-3 * Vec3(u(rng), u(rng), u(rng));
+        s.v[i] = Vec3(u(rng), u(rng), u(rng)) / 3;
+        s.omega[i] = Vec3(u(rng), u(rng), u(rng)) / 7;
+        s.q[i] = randomRotation(rng);
+        s.heat[i] = 0.5 + 0.5 * u(rng);
+        s.flags[i] = std::uint8_t(i % 8);
+        s.mass[i] = 1 + 0.1 * u(rng);
+    }
+    w.remove(s.id[10]);   // ids with a gap
+    Params p = w.params();
+    p.spacing = SpacingKind::Morse;
+    p.integrator = IntegratorKind::VelocityVerlet;
+    p.gravity = Vec3(0, -9.81, 0.1);
+    p.psiB = 0.4321;
+    w.setParams(p);
+    w.springs().push_back({w.particles().id[3], Vec3(1, 2, 3), 4.5});
+    return w;
+}
+
+QByteArray mutated(const QByteArray& json, const QByteArray& from, const QByteArray& to) {
+    QByteArray s = json;
+    const int at = s.indexOf(from);
+    if (at < 0) qFatal("fixture text not found: %s", from.constData());
+    return s.replace(at, from.size(), to);
+}
+
+QByteArray tiny() {
+    return R"({"format":"surfel-scene","version":1,"params":{"r0":1},"particles":{"count":1,"id":[1],)"
+           R"("position":[0,0,0],"orientation":[1,0,0,0],"velocity":[0,0,0],"angular_velocity":[0,0,0],)"
+           R"("mass":[1],"inertia":[0.1],"heat":[0],"flags":[0]}})";
+}
+
+}  // namespace
+
+class TestSceneIo : public QObject {
+    Q_OBJECT
+private slots:
+    void roundTripIsExact();
+    void saveIsAtomicAndLoadable();
+    void badInputNamesFileAndProblem_data();
+    void badInputNamesFileAndProblem();
+    void missingFile();
+};
+
+void TestSceneIo::roundTripIsExact() {
+    const World w = richScene();
+    const QByteArray a = io::serializeScene(w);
+    const World back = io::parseScene(a, "memory");
+    QCOMPARE(io::serializeScene(back), a);
+    const ParticleSet &s = w.particles(), &t = back.particles();
+    QCOMPARE(t.id, s.id);
+    for (int i = 0; i < s.size(); ++i) {
+        QVERIFY(t.p[i] == s.p[i]);
+        QVERIFY(t.q[i].coeffs() == s.q[i].coeffs());
+        QVERIFY(t.v[i] == s.v[i] && t.omega[i] == s.omega[i]);
+        QCOMPARE(t.mass[i], s.mass[i]);
+        QCOMPARE(t.heat[i], s.heat[i]);
+        QCOMPARE(t.flags[i], s.flags[i]);
+    }
+    QCOMPARE(t.nextId(), s.nextId());
+    QCOMPARE(back.params().psiB, 0.4321);
+    QVERIFY(back.params().spacing == SpacingKind::Morse);
+    QVERIFY(back.params().integrator == IntegratorKind::VelocityVerlet);
+    QVERIFY(back.params().gravity == w.params().gravity);
+    QCOMPARE(back.springs().size(), std::size_t(1));
+    // the same dynamics afterwards
+    World x = w, y = back;
+    for (int k = 0; k < 5; ++k) { x.step(); y.step(); }
+    QCOMPARE(io::serializeScene(x), io::serializeScene(y));
+}
+
+void TestSceneIo::saveIsAtomicAndLoadable() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath("scene.surfel");
+    const World w = richScene();
+    io::saveScene(w, path);
+    QCOMPARE(io::serializeScene(io::loadScene(path)), io::serializeScene(w));
+    // a failed save (directory missing) throws and names the file
+    try {
+        io::saveScene(w, dir.filePath("no/such/dir/x.surfel"));
+        QFAIL("expected an error");
+    } catch (const io::SceneError& e) {
+        QVERIFY(QString(e.what()).contains("x.surfel"));
+    }
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{"scene.surfel"});   // no temp files left
+}
+
+void TestSceneIo::badInputNamesFileAndProblem_data() {
+    QTest::addColumn<QByteArray>("data");
+    QTest::addColumn<QString>("problem");
+    const QByteArray ok = tiny();
+    QVERIFY(io::parseScene(ok, "ok").particles().size() == 1);
+    QTest::newRow("empty") << QByteArray() << "empty";
+    QTest::newRow("garbage") << QByteArray("\x01\x02garbage{") << "not valid JSON";
+    QTest::newRow("truncated") << ok.left(ok.size() / 2) << "not valid JSON";
+    QTest::newRow("array") << QByteArray("[1,2]") << "not a JSON object";
+    QTest::newRow("wrong format") << mutated(ok, "surfel-scene", "other") << "not a Surfel scene";
+    QTest::newRow("newer version") << mutated(ok, "\"version\":1", "\"version\":99") << "unsupported scene version 99";
+    QTest::newRow("negative r0") << mutated(ok, "\"r0\":1", "\"r0\":-1") << "r0";
+    QTest::newRow("b > a") << mutated(ok, "\"r0\":1", "\"r0\":1,\"psi_b\":2") << "b < a";
+    QTest::newRow("dt zero") << mutated(ok, "\"r0\":1", "\"r0\":1,\"dt\":0") << "dt";
+    QTest::newRow("null coordinate") << mutated(ok, "\"position\":[0,0,0]", "\"position\":[0,null,0]") << "must be a number";
+    QTest::newRow("huge coordinate") << mutated(ok, "\"position\":[0,0,0]", "\"position\":[0,1e200,0]") << "too far";
+    QTest::newRow("short array") << mutated(ok, "\"position\":[0,0,0]", "\"position\":[0,0]") << "expected 3";
+    QTest::newRow("zero mass") << mutated(ok, "\"mass\":[1]", "\"mass\":[0]") << "mass";
+    QTest::newRow("zero quaternion") << mutated(ok, "[1,0,0,0]", "[0,0,0,0]") << "orientation";
+    QTest::newRow("bad flags") << mutated(ok, "\"flags\":[0]", "\"flags\":[99]") << "flags";
+    QTest::newRow("bad id") << mutated(ok, "\"id\":[1]", "\"id\":[-4]") << "id";
+    QTest::newRow("count mismatch") << mutated(ok, "\"count\":1", "\"count\":2") << "expected 2";
+    QTest::newRow("unknown integrator") << mutated(ok, "\"r0\":1", "\"r0\":1,\"integrator\":\"magic\"") << "integrator";
+}
+
+void TestSceneIo::badInputNamesFileAndProblem() {
+    QFETCH(QByteArray, data);
+    QFETCH(QString, problem);
+    try {
+        io::parseScene(data, "bad.surfel");
+        QFAIL("accepted bad input");
+    } catch (const io::SceneError& e) {
+        const QString msg = e.what();
+        QVERIFY2(msg.startsWith("bad.surfel: "), qPrintable(msg));
+        QVERIFY2(msg.contains(problem), qPrintable(msg));
+        QVERIFY(!msg.contains('\n'));
+    }
+}
+
+void TestSceneIo::missingFile() {
+    try {
+        io::loadScene("/nonexistent/scene.surfel");
+        QFAIL("expected an error");
+    } catch (const io::SceneError& e) {
+        QCOMPARE(QString(e.what()), QString("/nonexistent/scene.surfel: no such file"));
+    }
+}
+
+QTEST_GUILESS_MAIN(TestSceneIo)
+#include "test_scene_io.moc"
