@@ -28,10 +28,17 @@ const std::vector<int>& ForceField::rebuild(const std::vector<Vec3>& p) {
     return m_list.order();
 }
 
-void ForceField::computeNormals(const ConfigView& c) {
+void ForceField::prepare(const ConfigView& c, ForceResult& out) {
     const int n = int(c.p.size());
     m_normals.resize(n);
-    for (int i = 0; i < n; ++i) m_normals[i] = c.q[i] * Vec3::UnitZ();
+    out.f.resize(n);
+    out.t.resize(n);
+#pragma omp parallel for schedule(static) num_threads(threadCount())
+    for (int i = 0; i < n; ++i) {
+        m_normals[i] = c.q[i] * Vec3::UnitZ();
+        out.f[i].setZero();
+        out.t[i].setZero();
+    }
 }
 
 static bool oriented(std::uint8_t flags) {
@@ -66,11 +73,9 @@ double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) c
 }
 
 void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
-    const int n = int(c.p.size());
-    if (m_list.stale(c.p, 0.5 * m_params.skin * m_params.r0)) rebuild(c.p);
-    computeNormals(c);
-    out.f.assign(n, Vec3::Zero());
-    out.t.assign(n, Vec3::Zero());
+    if (m_bruteForce) return evaluateBruteForce(c, out);
+    if (m_list.stale(c.p, 0.5 * m_params.skin * m_params.r0, threadCount())) rebuild(c.p);
+    prepare(c, out);
     const int blocks = m_list.blockCount();
     m_blockEnergy.assign(blocks, 0.0);
     for (int phase = 0; phase < 2; ++phase) {

@@ -38,8 +38,10 @@ public:
     void setParams(const Params& p);
     const Params& params() const { return m_params; }
 
-    /// Neighbour-list evaluation; rebuilds the list if it is stale.
+    /// Neighbour-list evaluation; rebuilds the list if it is stale. In
+    /// brute-force mode (benchmarks) this evaluates all pairs instead.
     void evaluate(const ConfigView& c, ForceResult& out);
+    void setBruteForce(bool on) { m_bruteForce = on; }
     /// O(N^2) reference over all pairs (tests and benchmarks).
     void evaluateBruteForce(const ConfigView& c, ForceResult& out) const;
 
@@ -55,7 +57,8 @@ public:
     int threadCount() const;
 
 private:
-    void computeNormals(const ConfigView& c);
+    /// Normals of the configuration, zeroed outputs.
+    void prepare(const ConfigView& c, ForceResult& out);
     double evaluateBlock(int b, const ConfigView& c, ForceResult& out) const;
 
     Params m_params;
@@ -63,6 +66,7 @@ private:
     NeighbourList m_list;
     std::vector<Vec3> m_normals;
     std::vector<double> m_blockEnergy;
+    bool m_bruteForce = false;
 };
 
 }  // namespace surfel::model

@@ -115,12 +115,14 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& p, double radius, 
     }
 }
 
-bool NeighbourList::stale(const std::vector<Eigen::Vector3d>& p, double halfSkin) const {
+bool NeighbourList::stale(const std::vector<Eigen::Vector3d>& p, double halfSkin, int threads) const {
     if (!m_valid || p.size() != m_builtAt.size()) return true;
     const double h2 = halfSkin * halfSkin;
-    for (std::size_t i = 0; i < p.size(); ++i)
-        if ((p[i] - m_builtAt[i]).squaredNorm() > h2) return true;
-    return false;
+    const int n = int(p.size());
+    int moved = 0;
+#pragma omp parallel for reduction(+ : moved) schedule(static) num_threads(threads)
+    for (int i = 0; i < n; ++i) moved += (p[i] - m_builtAt[i]).squaredNorm() > h2;
+    return moved > 0;
 }
 
 void NeighbourList::relabel(const std::vector<int>& order) {

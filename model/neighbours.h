@@ -22,7 +22,7 @@ public:
 
     /// True when some particle has moved more than `halfSkin` since the build
     /// (or the particle count changed), so a pair may have entered the cutoff.
-    bool stale(const std::vector<Eigen::Vector3d>& p, double halfSkin) const;
+    bool stale(const std::vector<Eigen::Vector3d>& p, double halfSkin, int threads = 1) const;
 
     /// Traversal order of owners: particles sorted by cell, major axis first.
     const std::vector<int>& order() const { return m_order; }

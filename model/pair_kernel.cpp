@@ -3,6 +3,11 @@
 
 namespace surfel::model {
 
+Exp2Table::Exp2Table() {
+    for (int j = 0; j < 64; ++j) v[j] = std::exp2(j / 64.0);
+}
+const Exp2Table kExp2Table;
+
 KernelConstants KernelConstants::from(const Params& p) {
     KernelConstants k;
     k.spacing = p.spacing;

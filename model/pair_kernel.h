@@ -37,39 +37,35 @@ struct KernelConstants {
     static KernelConstants from(const Params& p);
 };
 
-/// exp(x) for |x| <= 700 (clamped beyond) to about 2 ulp. Our own because libm's exp is an out-of-line
-/// call that costs 5-30x more in this loop (it cannot be inlined or
-/// vectorised, and on AVX-512 machines its SSE entry stalls when a library
-/// left the upper vector state dirty; measured 37 ns per call in the CLI).
+/// 2^(j/64) for j = 0..63, the table of fastExp.
+struct Exp2Table {
+    double v[64];
+    Exp2Table();
+};
+extern const Exp2Table kExp2Table;
+
+/// exp(x) for |x| <= 700 (clamped beyond), relative error below 1e-15. Our
+/// own because libm's exp is an out-of-line call that costs several times
+/// more in this loop (not inlined; on AVX-512 machines its SSE entry stalls
+/// when a library left the upper vector state dirty: 37 ns a call measured).
+/// Table of 2^(j/64) plus a degree-5 polynomial in Estrin form, so the
+/// dependency chain is short (the loop is latency-bound).
 inline double fastExp(double x) {
     if (x < -700) return 0;
     if (x > 700) x = 700;
-    constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
-    constexpr double kInvLn2 = 1.44269504088896338700e+00;
+    constexpr double kInvLn2x64 = 92.332482616893656;               // 64 / ln 2
+    constexpr double kLn2Hi = 6.93147180369123816490e-01 / 64, kLn2Lo = 1.90821492927058770002e-10 / 64;
     constexpr double kRound = 6755399441055744.0;   // 1.5 * 2^52: adding it rounds to an integer
-    const double kf = (x * kInvLn2 + kRound) - kRound;
-    const double r = (x - kf * kLn2Hi) - kf * kLn2Lo;   // |r| <= ln2 / 2
-    // Taylor series to r^12: truncation below 2e-16 relative for |r| <= 0.347
-    double p = 1.0 / 479001600;
-    p = p * r + 1.0 / 39916800;
-    p = p * r + 1.0 / 3628800;
-    p = p * r + 1.0 / 362880;
-    p = p * r + 1.0 / 40320;
-    p = p * r + 1.0 / 5040;
-    p = p * r + 1.0 / 720;
-    p = p * r + 1.0 / 120;
-    p = p * r + 1.0 / 24;
-    p = p * r + 1.0 / 6;
-    p = p * r + 0.5;
-    p = p * r + 1.0;
-    p = p * r + 1.0;
-    // scale by 2^k; below 2^-1022 split the scaling to stay exact
+    const double kf = (x * kInvLn2x64 + kRound) - kRound;
+    const double r = (x - kf * kLn2Hi) - kf * kLn2Lo;   // |r| <= ln2 / 128
+    const double r2 = r * r;
+    const double p = (1 + r) + r2 * ((0.5 + r * (1.0 / 6)) + r2 * (1.0 / 24 + r * (1.0 / 120)));
     const int k = int(kf);
-    if (k < -1020) return std::ldexp(p, k);
-    const std::uint64_t bits = std::uint64_t(k + 1023) << 52;
+    const int j = k & 63, m = (k - j) / 64;   // k = 64 m + j
+    const std::uint64_t bits = std::uint64_t(m + 1023) << 52;   // m >= -700/ln2 > -1011
     double scale;
     std::memcpy(&scale, &bits, sizeof scale);
-    return p * scale;
+    return kExp2Table.v[j] * p * scale;
 }
 
 inline double ipow(double x, int k) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "world.h"
 
+#include "parallel.h"
+
 #include <cmath>
 
 namespace surfel::model {
@@ -81,10 +83,9 @@ double World::potentialEnergy() {
 
 double World::kineticEnergy() const {
     const ParticleSet& s = m_particles;
-    double e = 0;
-    for (int i = 0; i < s.size(); ++i)
-        e += 0.5 * (s.mass[i] * s.v[i].squaredNorm() + s.inertia[i] * s.omega[i].squaredNorm());
-    return e;
+    return deterministicSum(s.size(), m_field.threadCount(), [&](int i) {
+        return 0.5 * (s.mass[i] * s.v[i].squaredNorm() + s.inertia[i] * s.omega[i].squaredNorm());
+    });
 }
 
 /// True when every value of a proposed next state is finite.
@@ -103,7 +104,7 @@ static bool finite(const Motion& m, int threads) {
 // order, so neighbours are close in memory.
 void World::reorderIfStale() {
     const auto& p = m_particles.p;
-    if (!m_field.list().stale(p, 0.5 * m_params.skin * m_params.r0)) return;
+    if (!m_field.list().stale(p, 0.5 * m_params.skin * m_params.r0, m_field.threadCount())) return;
     const std::vector<int> order = m_field.rebuild(p);
     bool identity = true;
     for (std::size_t k = 0; k < order.size() && identity; ++k) identity = order[k] == int(k);
@@ -140,9 +141,11 @@ StepResult World::step() {
     s.v.swap(m_next.v);
     s.omega.swap(m_next.omega);
     s.q.swap(m_next.q);
+    double maxForce2 = 0;
+#pragma omp parallel for reduction(max : maxForce2) schedule(static) num_threads(threads)
     for (int i = 0; i < s.size(); ++i)
-        if (!(s.flags[i] & ParticleFlag::Fixed))
-            res.maxForce = std::max(res.maxForce, m_start.f[i].norm());
+        if (!(s.flags[i] & ParticleFlag::Fixed)) maxForce2 = std::max(maxForce2, m_start.f[i].squaredNorm());
+    res.maxForce = std::sqrt(maxForce2);
     res.kinetic = kineticEnergy();
     ++m_steps;
     m_last = res;

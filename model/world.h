@@ -37,6 +37,8 @@ public:
     explicit World(const Params& p);
     World(const World& other);
     World& operator=(const World& other);
+    World(World&&) = default;
+    World& operator=(World&&) = default;
 
     const Params& params() const { return m_params; }
     /// Applies new parameters; returns the problems (and keeps the old

@@ -1,0 +1,5 @@
+# Benchmarks: executables that print figures and write CSV and charts.
+# Not run by ctest (timings are not tests).
+find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts)
+add_executable(bench_solver bench_solver.cpp)
+target_link_libraries(bench_solver PRIVATE surfel_model Qt6::Widgets Qt6::Charts)
