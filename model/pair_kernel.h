@@ -96,7 +96,11 @@ inline void spacingPotential(const KernelConstants& k, double rho2, double rho, 
         return;
     }
     double xm, xn;
-    if (!(k.m & 1) && !(k.n & 1)) {
+    if (k.n == 12 && k.m == 6) {   // the default, without ipow's loop
+        const double x2 = k.r0 * k.r0 / rho2;
+        xm = x2 * x2 * x2;
+        xn = xm * xm;
+    } else if (!(k.m & 1) && !(k.n & 1)) {
         const double x2 = k.r0 * k.r0 / rho2;
         xm = ipow(x2, k.m / 2);
         xn = k.m * 2 == k.n ? xm * xm : ipow(x2, k.n / 2);
