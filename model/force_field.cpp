@@ -28,12 +28,17 @@ const std::vector<int>& ForceField::rebuild(const std::vector<Vec3>& p) {
     return m_list.order();
 }
 
+int ForceField::threadsFor(int n) const {
+    return n < kParallelMinParticles ? 1 : threadCount();
+}
+
 void ForceField::prepare(const ConfigView& c, ForceResult& out) {
     const int n = int(c.p.size());
+    const int threads = threadsFor(n);
     m_normals.resize(n);
     out.f.resize(n);
     out.t.resize(n);
-#pragma omp parallel for schedule(static) num_threads(threadCount())
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
     for (int i = 0; i < n; ++i) {
         m_normals[i] = c.q[i] * Vec3::UnitZ();
         out.f[i].setZero();
@@ -74,12 +79,13 @@ double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) c
 
 void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     if (m_bruteForce) return evaluateBruteForce(c, out);
-    if (m_list.stale(c.p, 0.5 * m_params.skin * m_params.r0, threadCount())) rebuild(c.p);
+    const int threads = threadsFor(int(c.p.size()));
+    if (m_list.stale(c.p, 0.5 * m_params.skin * m_params.r0, threads)) rebuild(c.p);
     prepare(c, out);
     const int blocks = m_list.blockCount();
     m_blockEnergy.assign(blocks, 0.0);
     for (int phase = 0; phase < 2; ++phase) {
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threadCount()) if (blocks > 2)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1 && blocks > 2)
         for (int b = phase; b < blocks; b += 2) m_blockEnergy[b] = evaluateBlock(b, c, out);
     }
     out.energy = 0;

@@ -53,8 +53,13 @@ public:
     void relabel(const std::vector<int>& order) { m_list.relabel(order); }
     const NeighbourList& list() const { return m_list; }
 
-    /// Threads used by the force pass (1 when built without OpenMP).
+    /// Threads the parameters ask for (1 when built without OpenMP).
     int threadCount() const;
+    /// Threads worth using for n particles: below kParallelMinParticles the
+    /// fork-join cost exceeds the work (and spinning workers oversubscribe
+    /// the cores when several processes run).
+    int threadsFor(int n) const;
+    static constexpr int kParallelMinParticles = 1000;
 
 private:
     /// Normals of the configuration, zeroed outputs.

@@ -51,7 +51,7 @@ public:
         forces(view(s), f);
         next.resize(s.size());
         int clamped = 0;
-#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads)
+#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads) if (st.threads > 1)
         for (int i = 0; i < s.size(); ++i) {
             if (pinned(s, i)) { keep(s, next, i); continue; }
             Vec3 dp = st.dt * s.v[i];
@@ -73,7 +73,7 @@ public:
         forces(view(s), f);
         next.resize(s.size());
         int clamped = 0;
-#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads)
+#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads) if (st.threads > 1)
         for (int i = 0; i < s.size(); ++i) {
             if (pinned(s, i)) { keep(s, next, i); continue; }
             const double m = s.mass[i], I = s.inertia[i];
@@ -104,7 +104,7 @@ public:
         next.resize(s.size());
         const double h = 0.5 * st.dt;
         int clamped = 0;
-#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads)
+#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads) if (st.threads > 1)
         for (int i = 0; i < s.size(); ++i) {
             if (pinned(s, i)) { keep(s, next, i); continue; }
             Vec3 v = s.v[i] + h * (m_f.f[i] - st.dampingV * s.v[i]) / s.mass[i];
@@ -120,7 +120,7 @@ public:
             next.q[i] = rotateBy(s.q[i], st.dt * w);
         }
         forces(ConfigView{next.p, next.q, s.flags}, m_f);
-#pragma omp parallel for schedule(static) num_threads(st.threads)
+#pragma omp parallel for schedule(static) num_threads(st.threads) if (st.threads > 1)
         for (int i = 0; i < s.size(); ++i) {
             if (pinned(s, i)) continue;
             const double m = s.mass[i], I = s.inertia[i];
@@ -158,7 +158,7 @@ public:
         for (int stage = 0; stage < 4; ++stage) {
             ForceResult& f = stage == 0 ? start : m_f;
             forces(ConfigView{m_stage.p, m_stage.q, s.flags}, f);
-#pragma omp parallel for schedule(static) num_threads(st.threads)
+#pragma omp parallel for schedule(static) num_threads(st.threads) if (st.threads > 1)
             for (int i = 0; i < n; ++i) {
                 if (pinned(s, i)) continue;
                 const Vec3 kp = m_stage.v[i];
@@ -180,7 +180,7 @@ public:
         }
         next.resize(n);
         int clamped = 0;
-#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads)
+#pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads) if (st.threads > 1)
         for (int i = 0; i < n; ++i) {
             if (pinned(s, i)) { keep(s, next, i); continue; }
             Vec3 dp = dt * m_dp[i];

@@ -120,7 +120,7 @@ bool NeighbourList::stale(const std::vector<Eigen::Vector3d>& p, double halfSkin
     const double h2 = halfSkin * halfSkin;
     const int n = int(p.size());
     int moved = 0;
-#pragma omp parallel for reduction(+ : moved) schedule(static) num_threads(threads)
+#pragma omp parallel for reduction(+ : moved) schedule(static) num_threads(threads) if (threads > 1)
     for (int i = 0; i < n; ++i) moved += (p[i] - m_builtAt[i]).squaredNorm() > h2;
     return moved > 0;
 }

@@ -13,7 +13,7 @@ double deterministicSum(int n, int threads, F f) {
     constexpr int kChunk = 4096;
     const int chunks = (n + kChunk - 1) / kChunk;
     std::vector<double> partial(chunks, 0.0);
-#pragma omp parallel for schedule(static) num_threads(threads) if (chunks > 1)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && chunks > 1)
     for (int c = 0; c < chunks; ++c) {
         double s = 0;
         const int end = (c + 1) * kChunk < n ? (c + 1) * kChunk : n;

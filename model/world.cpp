@@ -83,7 +83,7 @@ double World::potentialEnergy() {
 
 double World::kineticEnergy() const {
     const ParticleSet& s = m_particles;
-    return deterministicSum(s.size(), m_field.threadCount(), [&](int i) {
+    return deterministicSum(s.size(), m_field.threadsFor(s.size()), [&](int i) {
         return 0.5 * (s.mass[i] * s.v[i].squaredNorm() + s.inertia[i] * s.omega[i].squaredNorm());
     });
 }
@@ -92,7 +92,7 @@ double World::kineticEnergy() const {
 static bool finite(const Motion& m, int threads) {
     const int n = int(m.p.size());
     int bad = 0;
-#pragma omp parallel for reduction(+ : bad) schedule(static) num_threads(threads)
+#pragma omp parallel for reduction(+ : bad) schedule(static) num_threads(threads) if (threads > 1)
     for (int i = 0; i < n; ++i)
         bad += !(m.p[i].allFinite() && m.v[i].allFinite() && m.omega[i].allFinite() &&
                  m.q[i].coeffs().allFinite());
@@ -104,7 +104,7 @@ static bool finite(const Motion& m, int threads) {
 // order, so neighbours are close in memory.
 void World::reorderIfStale() {
     const auto& p = m_particles.p;
-    if (!m_field.list().stale(p, 0.5 * m_params.skin * m_params.r0, m_field.threadCount())) return;
+    if (!m_field.list().stale(p, 0.5 * m_params.skin * m_params.r0, m_field.threadsFor(int(p.size())))) return;
     const std::vector<int> order = m_field.rebuild(p);
     bool identity = true;
     for (std::size_t k = 0; k < order.size() && identity; ++k) identity = order[k] == int(k);
@@ -118,7 +118,7 @@ StepResult World::step() {
     StepResult res;
     reorderIfStale();
     ParticleSet& s = m_particles;
-    const int threads = m_field.threadCount();
+    const int threads = m_field.threadsFor(s.size());
     const StepSettings st{m_params.dt, m_params.dampingV, m_params.dampingW,
                           m_params.maxStep * m_params.r0, threads};
     auto source = [this](const ConfigView& c, ForceResult& out) { evaluate(c, out); };
@@ -142,7 +142,7 @@ StepResult World::step() {
     s.omega.swap(m_next.omega);
     s.q.swap(m_next.q);
     double maxForce2 = 0;
-#pragma omp parallel for reduction(max : maxForce2) schedule(static) num_threads(threads)
+#pragma omp parallel for reduction(max : maxForce2) schedule(static) num_threads(threads) if (threads > 1)
     for (int i = 0; i < s.size(); ++i)
         if (!(s.flags[i] & ParticleFlag::Fixed)) maxForce2 = std::max(maxForce2, m_start.f[i].squaredNorm());
     res.maxForce = std::sqrt(maxForce2);

@@ -58,7 +58,10 @@ void writeChart(const std::vector<Result>& results, const QString& path) {
     auto* chart = new QChart;
     chart->setTitle("Surfel solver: particle-steps per second (full model, sheets)");
     std::map<std::string, QLineSeries*> series;
+    double lo = 1e300, hi = 0;
     for (const Result& r : results) {
+        lo = std::min(lo, r.particles * r.steps / r.seconds);
+        hi = std::max(hi, r.particles * r.steps / r.seconds);
         auto*& s = series[r.variant.name];
         if (!s) {
             s = new QLineSeries;
@@ -73,6 +76,10 @@ void writeChart(const std::vector<Result>& results, const QString& path) {
     auto* y = new QLogValueAxis;
     y->setTitleText("particle-steps / s");
     y->setLabelFormat("%.0e");
+    x->setBase(10);
+    y->setBase(10);
+    x->setRange(500, 200000);
+    y->setRange(lo / 2, hi * 2);
     chart->addAxis(x, Qt::AlignBottom);
     chart->addAxis(y, Qt::AlignLeft);
     for (auto& [name, s] : series) {
@@ -135,20 +142,22 @@ int main(int argc, char** argv) {
     std::ofstream csv(csvPath.toStdString());
     csv << "particles,variant,threads,brute_force,steps,seconds,steps_per_s,particle_steps_per_s,ns_per_particle_step\n";
     std::printf("%9s  %-27s %10s %16s %14s\n", "particles", "variant", "steps/s", "particle-steps/s", "ns/particle");
-    double perParticle1k = 0, perParticle100k = 0;
+    std::map<int, double> perParticle1k, perParticle100k;   // by thread count
     for (const Result& r : results) {
         const double sps = r.steps / r.seconds, pps = sps * r.particles, ns = 1e9 / pps;
         std::printf("%9d  %-27s %10.1f %16.3e %14.1f\n", r.particles, r.variant.name, sps, pps, ns);
         csv << r.particles << ",\"" << r.variant.name << "\"," << r.variant.threads << ","
             << (r.variant.brute ? 1 : 0) << "," << r.steps << "," << r.seconds << "," << sps << ","
             << pps << "," << ns << "\n";
-        if (r.variant.threads == 2 && !r.variant.brute) {
-            if (r.particles < 5000) perParticle1k = ns;
-            if (r.particles > 50000) perParticle100k = ns;
+        if (!r.variant.brute) {
+            if (r.particles < 5000) perParticle1k[r.variant.threads] = ns;
+            if (r.particles > 50000) perParticle100k[r.variant.threads] = ns;
         }
     }
-    if (perParticle1k > 0 && perParticle100k > 0)
-        std::printf("cost per particle, 100k vs 1k (2 threads): %.2fx\n", perParticle100k / perParticle1k);
+    for (auto [threads, ns1k] : perParticle1k)
+        if (perParticle100k.count(threads))
+            std::printf("cost per particle, 100k vs 1k (%d thread%s): %.2fx\n", threads, threads > 1 ? "s" : "",
+                        perParticle100k[threads] / ns1k);
     writeChart(results, chartPath);
     std::printf("wrote %s and %s\n", qPrintable(csvPath), qPrintable(chartPath));
     return 0;
