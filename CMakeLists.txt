@@ -35,6 +35,7 @@ if(NOT SURFEL_SANITIZER MATCHES "thread")
   find_package(OpenMP REQUIRED)
 endif()
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
+find_package(assimp 5 REQUIRED)
 
 add_subdirectory(model)
 add_subdirectory(app)

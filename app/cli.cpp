@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli.h"
 
+#include "model/io/mesh_io.h"
 #include "model/io/scene_file.h"
+#include "model/triangulate.h"
 #include "model/scenes/generators.h"
 #include "model/world.h"
 
@@ -171,11 +173,60 @@ double meanNearestSpacing(World& w) {
     return n ? sum / n : 0;
 }
 
+void addTopology(QJsonObject& o, const Mesh& m) {
+    const TopologyReport t = analyze(m);
+    o["faces"] = t.faces;
+    o["vertices"] = t.vertices;
+    o["edges"] = t.edges;
+    o["components"] = t.components;
+    o["boundary_loops"] = t.boundaryLoops;
+    o["genus"] = t.genus;
+    o["euler_characteristic"] = t.eulerCharacteristic;
+    o["non_manifold_edges"] = t.nonManifoldEdges;
+    o["non_manifold_vertices"] = t.nonManifoldVertices;
+    o["flipped_faces"] = t.flippedFaces;
+    o["inconsistent_edges"] = t.inconsistentEdges;
+    o["area"] = t.area;
+}
+
+void print(const QJsonObject& o, bool json) {
+    if (json) {
+        out() << QJsonDocument(o).toJson(QJsonDocument::Compact) << "\n";
+        return;
+    }
+    for (auto it = o.begin(); it != o.end(); ++it) {
+        const QJsonValue v = it.value();
+        QString text = v.isArray() ? QString("[%1, %2, %3]").arg(v[0].toDouble()).arg(v[1].toDouble()).arg(v[2].toDouble())
+                                   : v.toVariant().toString();
+        out() << it.key() << ": " << text << "\n";
+    }
+}
+
+bool isScenePath(const QString& arg) {
+    return arg == ":default" || (!io::formatForPath(arg) && !arg.endsWith(".xyz", Qt::CaseInsensitive) &&
+                                    !arg.endsWith(".off", Qt::CaseInsensitive));
+}
+
+int infoMesh(const QString& path, bool json) {
+    Mesh m;
+    try {
+        m = io::importMesh(path);
+    } catch (const io::MeshError& e) {
+        throw UsageError{QString::fromStdString(e.what())};
+    }
+    QJsonObject o{{"file", path}, {"kind", "mesh"}};
+    addTopology(o, m);
+    o["vertices"] = int(m.vertices.size());
+    print(o, json);
+    return 0;
+}
+
 int cmdInfo(const QStringList& args) {
     QCommandLineParser p;
     p.addOption({"json", "Print one JSON object."});
-    const QString usage = "surfel info SCENE [--json]";
+    const QString usage = "surfel info SCENE|MESH [--json]";
     const QStringList pos = parse(p, args, usage, 1);
+    if (!isScenePath(pos[0])) return infoMesh(pos[0], p.isSet("json"));
     World w = load(pos[0]);
     const ParticleSet& s = w.particles();
     int fixed = 0, unoriented = 0, asleep = 0;
@@ -188,8 +239,9 @@ int cmdInfo(const QStringList& args) {
         hi = i ? hi.cwiseMax(s.p[i]) : s.p[i];
     }
     const Params& prm = w.params();
-    const QJsonObject o{
+    QJsonObject o{
         {"file", pos[0]},
+        {"kind", "scene"},
         {"particles", s.size()},
         {"fixed", fixed},
         {"unoriented", unoriented},
@@ -212,16 +264,29 @@ int cmdInfo(const QStringList& args) {
         {"potential_energy", w.potentialEnergy()},
         {"kinetic_energy", w.kineticEnergy()},
     };
-    if (p.isSet("json")) {
-        out() << QJsonDocument(o).toJson(QJsonDocument::Compact) << "\n";
-        return 0;
+    addTopology(o, triangulate(s, prm.r0));
+    print(o, p.isSet("json"));
+    return 0;
+}
+
+int cmdExport(const QStringList& args) {
+    QCommandLineParser p;
+    p.addOption({{"o", "output"}, "Mesh file to write; the extension picks the format.", "MESH"});
+    p.addOption({"format", "Force a format: obj, ply, plyb, stl, stlb, gltf2, glb2, collada, 3mf.", "F"});
+    const QString usage = "surfel export SCENE -o MESH [--format F]";
+    const QStringList pos = parse(p, args, usage, 1);
+    if (!p.isSet("output")) throw UsageError{"missing -o MESH; " + usage};
+    const World w = load(pos[0]);
+    const Mesh m = triangulate(w.particles(), w.params().r0);
+    try {
+        io::exportMesh(m, p.value("output"), p.value("format"));
+    } catch (const io::MeshError& e) {
+        throw UsageError{QString::fromStdString(e.what())};
     }
-    for (auto it = o.begin(); it != o.end(); ++it) {
-        const QJsonValue v = it.value();
-        QString text = v.isArray() ? QString("[%1, %2, %3]").arg(v[0].toDouble()).arg(v[1].toDouble()).arg(v[2].toDouble())
-                                   : v.toVariant().toString();
-        out() << it.key() << ": " << text << "\n";
-    }
+    const TopologyReport t = analyze(m);
+    out() << QString("wrote %1: %2 vertices, %3 faces, %4 components, genus %5, %6 boundary loops\n")
+                 .arg(p.value("output")).arg(t.vertices).arg(t.faces).arg(t.components).arg(t.genus)
+                 .arg(t.boundaryLoops);
     return 0;
 }
 
@@ -232,7 +297,8 @@ int runCli(const QStringList& args) {
         "usage: surfel <command> ...\n"
         "  new sheet|sphere|cylinder|torus [--count N] [--r0 R] [--noise A] -o SCENE\n"
         "  relax SCENE --steps N [-o OUT] [--threads T]\n"
-        "  info SCENE [--json]\n"
+        "  info SCENE|MESH [--json]\n"
+        "  export SCENE -o MESH [--format F]\n"
         "SCENE may be ':default', the scene embedded in surfel.\n";
     if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
         (args.size() < 2 ? std::fputs(qPrintable(usage), stderr) : std::fputs(qPrintable(usage), stdout));
@@ -243,6 +309,7 @@ int runCli(const QStringList& args) {
         if (cmd == "new") return cmdNew(args);
         if (cmd == "relax") return cmdRelax(args);
         if (cmd == "info") return cmdInfo(args);
+        if (cmd == "export") return cmdExport(args);
         throw UsageError{QString("unknown command '%1'; run 'surfel --help'").arg(cmd)};
     } catch (const UsageError& e) {
         std::fprintf(stderr, "surfel: %s\n", qPrintable(e.message));

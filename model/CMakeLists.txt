@@ -9,6 +9,8 @@ add_library(surfel_model STATIC
   world.cpp
   snapshot.cpp
   solver_host.cpp
+  spatial_index.cpp
+  triangulate.cpp
   scenes/generators.cpp
 )
 target_include_directories(surfel_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -22,5 +24,6 @@ target_compile_options(surfel_model PRIVATE -ffp-contract=off)
 # surfel_model_io: scene files (JSON through QtCore, atomic saves).
 add_library(surfel_model_io STATIC
   io/scene_file.cpp
+  io/mesh_io.cpp
 )
-target_link_libraries(surfel_model_io PUBLIC surfel_model Qt6::Core)
+target_link_libraries(surfel_model_io PUBLIC surfel_model Qt6::Core assimp::assimp)

@@ -29,6 +29,7 @@ private slots:
     void newInfoRelax();
     void everyGenerator();
     void defaultSceneIsEmbedded();
+    void exportAndTopology();
     void badInputExitsTwoWithOneLine_data();
     void badInputExitsTwoWithOneLine();
 
@@ -76,6 +77,25 @@ void TestCli::defaultSceneIsEmbedded() {
     QVERIFY(QJsonDocument::fromJson(r.out.toUtf8()).object()["particles"].toInt() > 100);
 }
 
+void TestCli::exportAndTopology() {
+    const QString torus = m_dir.filePath("torus.surfel"), mesh = m_dir.filePath("torus.glb");
+    QCOMPARE(surfel({"new", "torus", "--count", "1200", "-o", torus}).code, 0);
+    const QJsonObject scene = QJsonDocument::fromJson(surfel({"info", torus, "--json"}).out.toUtf8()).object();
+    for (const char* key : {"components", "boundary_loops", "genus", "euler_characteristic", "non_manifold_edges",
+                            "flipped_faces", "faces", "vertices"})
+        QVERIFY2(scene.contains(key), key);
+    QCOMPARE(scene["genus"].toInt(), 1);
+    QCOMPARE(scene["components"].toInt(), 1);
+    const Run r = surfel({"export", torus, "-o", mesh});
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.out.contains("genus 1"));
+    const QJsonObject back = QJsonDocument::fromJson(surfel({"info", mesh, "--json"}).out.toUtf8()).object();
+    QCOMPARE(back["kind"].toString(), QString("mesh"));
+    QCOMPARE(back["genus"].toInt(), 1);
+    QCOMPARE(back["faces"].toInt(), scene["faces"].toInt());
+    QCOMPARE(back["flipped_faces"].toInt(), 0);
+}
+
 void TestCli::badInputExitsTwoWithOneLine_data() {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("mention");
@@ -91,6 +111,8 @@ void TestCli::badInputExitsTwoWithOneLine_data() {
     QTest::newRow("bad steps") << QStringList{"relax", garbage, "--steps", "ten"} << "steps";
     QTest::newRow("no output") << QStringList{"new", "sheet"} << "-o";
     QTest::newRow("unknown command") << QStringList{"frobnicate"} << "frobnicate";
+    QTest::newRow("bad mesh extension") << QStringList{"export", ":default", "-o", m_dir.filePath("x.xyz1")} << "extension";
+    QTest::newRow("missing mesh") << QStringList{"info", "/no/such/mesh.obj"} << "/no/such/mesh.obj";
     QTest::newRow("unwritable output") << QStringList{"new", "sheet", "-o", "/no/such/dir/x.surfel"} << "x.surfel";
 }
 

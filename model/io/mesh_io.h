@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Meshes out and in through assimp: export of triangulated particle
+/// surfaces, import of meshes and point sets (their vertices).
+
+#include "../triangulate.h"
+
+#include <QString>
+#include <stdexcept>
+
+namespace surfel::model::io {
+
+/// A mesh file that cannot be read or written; what() names the file.
+class MeshError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// Formats we write, by assimp id, with their usual file extensions.
+struct MeshFormat {
+    const char* id;          ///< assimp exporter id: obj, ply, plyb, stl, stlb, gltf2, glb2, collada, 3mf
+    const char* extension;   ///< without the dot
+    const char* description;
+};
+const std::vector<MeshFormat>& meshFormats();
+/// The format for a path's extension (".ply" is ASCII PLY), or nullptr.
+const MeshFormat* formatForPath(const QString& path);
+
+/// Writes the mesh (unused vertices dropped, unit normals) in `formatId`, or in
+/// the format of the path's extension when formatId is empty. The file is
+/// written beside the target and renamed over it, so a failure leaves the
+/// old file.
+void exportMesh(const Mesh& m, const QString& path, const QString& formatId = {});
+
+/// Reads every mesh of a file into one (triangulated, identical vertices
+/// joined). Point clouds (no faces) give vertices only.
+Mesh importMesh(const QString& path);
+
+}  // namespace surfel::model::io

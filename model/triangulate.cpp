@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "triangulate.h"
+
+#include "particles.h"
+#include "spatial_index.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <numeric>
+#include <unordered_map>
+
+namespace surfel::model {
+
+namespace {
+
+std::uint64_t edgeKey(int a, int b) {
+    if (a > b) std::swap(a, b);
+    return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+}
+
+struct UnionFind {
+    std::vector<int> parent;
+    explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    int find(int x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    }
+    void join(int a, int b) { parent[find(a)] = find(b); }
+};
+
+/// Faces around each undirected edge.
+std::unordered_map<std::uint64_t, std::vector<int>> edgeFaces(const std::vector<Face>& faces) {
+    std::unordered_map<std::uint64_t, std::vector<int>> map;
+    map.reserve(faces.size() * 2);
+    for (int f = 0; f < int(faces.size()); ++f)
+        for (int e = 0; e < 3; ++e) map[edgeKey(faces[f][e], faces[f][(e + 1) % 3])].push_back(f);
+    return map;
+}
+
+/// +1 when face f runs the edge a -> b, -1 when b -> a.
+int direction(const Face& f, int a, int b) {
+    for (int e = 0; e < 3; ++e) {
+        if (f[e] == a && f[(e + 1) % 3] == b) return 1;
+        if (f[e] == b && f[(e + 1) % 3] == a) return -1;
+    }
+    return 0;
+}
+
+struct Candidate {
+    Face face;
+    double circumradius;
+    bool hasNormal;   // some corner is oriented
+};
+
+/// Gives faces without oriented corners the winding of their neighbours
+/// (breadth first from the faces that have one).
+void propagateWinding(std::vector<Candidate>& c) {
+    std::vector<Face> faces;
+    for (const Candidate& x : c) faces.push_back(x.face);
+    const auto adj = edgeFaces(faces);
+    std::vector<int> queue;
+    std::vector<char> done(c.size(), 0);
+    for (int f = 0; f < int(c.size()); ++f)
+        if (c[f].hasNormal) { queue.push_back(f); done[f] = 1; }
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+        const Face& f = c[queue[q]].face;
+        for (int e = 0; e < 3; ++e) {
+            const int a = f[e], b = f[(e + 1) % 3];
+            for (int g : adj.at(edgeKey(a, b))) {
+                if (done[g]) continue;
+                if (direction(c[g].face, a, b) == 1) std::swap(c[g].face[1], c[g].face[2]);
+                done[g] = 1;
+                queue.push_back(g);
+            }
+        }
+    }
+}
+
+}  // namespace
+
+Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const std::vector<bool>& oriented,
+                 double r0, const TriangulationOptions& opt) {
+    Mesh mesh;
+    mesh.vertices = p;
+    mesh.normals = n;
+    const int count = int(p.size());
+    if (count < 3) return mesh;
+    const SpatialIndex index(p);
+    const double reach = opt.candidateRadius * r0, reach2 = reach * reach, maxR = opt.maxCircumradius * r0;
+    auto isOriented = [&](int v) { return v < int(oriented.size()) && oriented[v] && v < int(n.size()); };
+
+    std::vector<Candidate> found;
+    std::vector<int> near;
+    for (int i = 0; i < count; ++i) {
+        index.within(p[i], reach, near);
+        near.erase(std::remove_if(near.begin(), near.end(), [i](int j) { return j <= i; }), near.end());
+        std::sort(near.begin(), near.end());
+        for (std::size_t a = 0; a < near.size(); ++a)
+            for (std::size_t b = a + 1; b < near.size(); ++b) {
+                const int j = near[a], k = near[b];
+                if ((p[j] - p[k]).squaredNorm() > reach2) continue;
+                const Vec3 u = p[j] - p[i], v = p[k] - p[i], uxv = u.cross(v);
+                const double uxv2 = uxv.squaredNorm();
+                if (uxv2 <= 1e-12 * u.squaredNorm() * v.squaredNorm()) continue;   // degenerate
+                const Vec3 centre = p[i] + (u.squaredNorm() * v - v.squaredNorm() * u).cross(uxv) / (2 * uxv2);
+                const double R = (centre - p[i]).norm();
+                if (R > maxR) continue;
+                const int corners[3] = {i, j, k};
+                if (index.anyWithin(centre, R * (1 - 1e-9), corners, 3)) continue;   // paper's rule
+                // wind along the oriented corners' normals, reject strong disagreement
+                Vec3 nAvg = Vec3::Zero();
+                for (int c : corners)
+                    if (isOriented(c)) nAvg += n[c];
+                Face face{i, j, k};
+                Vec3 normal = uxv / std::sqrt(uxv2);
+                const bool hasNormal = nAvg.squaredNorm() > 0;
+                if (hasNormal && normal.dot(nAvg) < 0) {
+                    std::swap(face[1], face[2]);
+                    normal = -normal;
+                }
+                bool agrees = true;
+                for (int c : corners)
+                    if (isOriented(c) && normal.dot(n[c]) < opt.minNormalCosine) agrees = false;
+                if (agrees) found.push_back({face, R, hasNormal});
+            }
+    }
+    propagateWinding(found);
+
+    // edge-manifold: where more than two triangles share an edge keep the two
+    // with the smallest circumradius (the best-shaped ones)
+    std::vector<Face> faces;
+    for (const Candidate& c : found) faces.push_back(c.face);
+    std::vector<char> keep(found.size(), 1);
+    for (auto& [key, list] : edgeFaces(faces)) {
+        if (list.size() <= 2) continue;
+        std::sort(list.begin(), list.end(), [&](int a, int b) { return found[a].circumradius < found[b].circumradius; });
+        for (std::size_t x = 2; x < list.size(); ++x) keep[list[x]] = 0;
+    }
+    for (std::size_t f = 0; f < found.size(); ++f)
+        if (keep[f]) mesh.faces.push_back(found[f].face);
+    return mesh;
+}
+
+Mesh triangulate(const ParticleSet& s, double r0, const TriangulationOptions& opt) {
+    std::vector<Vec3> normals(s.size());
+    std::vector<bool> oriented(s.size());
+    for (int i = 0; i < s.size(); ++i) {
+        normals[i] = s.normal(i);
+        oriented[i] = !s.has(i, ParticleFlag::Unoriented);
+    }
+    return triangulate(s.p, normals, oriented, r0, opt);
+}
+
+TopologyReport analyze(const Mesh& m) {
+    TopologyReport r;
+    const int nv = int(m.vertices.size());
+    r.faces = int(m.faces.size());
+    std::vector<char> used(nv, 0);
+    UnionFind parts(nv);
+    for (const Face& f : m.faces) {
+        for (int v : f) used[v] = 1;
+        parts.join(f[0], f[1]);
+        parts.join(f[1], f[2]);
+        const Vec3 cr = (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]);
+        r.area += 0.5 * cr.norm();
+        if (!m.normals.empty()) {
+            const Vec3 nAvg = m.normals[f[0]] + m.normals[f[1]] + m.normals[f[2]];
+            if (cr.dot(nAvg) < 0) ++r.flippedFaces;
+        }
+    }
+    r.vertices = int(std::count(used.begin(), used.end(), 1));
+
+    const auto adj = edgeFaces(m.faces);
+    r.edges = int(adj.size());
+    UnionFind loops(nv);
+    std::vector<char> onBoundary(nv, 0);
+    std::vector<std::vector<int>> vertexFaces(nv);
+    for (int f = 0; f < r.faces; ++f)
+        for (int v : m.faces[f]) vertexFaces[v].push_back(f);
+    for (const auto& [key, list] : adj) {
+        const int a = int(key >> 32), b = int(key & 0xffffffffu);
+        if (list.size() == 1) {
+            ++r.boundaryEdges;
+            loops.join(a, b);
+            onBoundary[a] = onBoundary[b] = 1;
+        } else if (list.size() > 2) {
+            ++r.nonManifoldEdges;
+        } else if (direction(m.faces[list[0]], a, b) == direction(m.faces[list[1]], a, b)) {
+            ++r.inconsistentEdges;
+        }
+    }
+    for (int v = 0; v < nv; ++v) {
+        if (used[v] && parts.find(v) == v) ++r.components;
+        if (onBoundary[v] && loops.find(v) == v) ++r.boundaryLoops;
+    }
+    // a manifold vertex's faces are connected through edges at that vertex
+    for (int v = 0; v < nv; ++v) {
+        const auto& fs = vertexFaces[v];
+        if (fs.size() < 2) continue;
+        std::unordered_map<int, int> local;
+        for (std::size_t k = 0; k < fs.size(); ++k) local[fs[k]] = int(k);
+        UnionFind fan(int(fs.size()));
+        for (std::size_t k = 0; k < fs.size(); ++k)
+            for (int w : m.faces[fs[k]]) {
+                if (w == v) continue;
+                for (int g : adj.at(edgeKey(v, w)))
+                    if (local.count(g)) fan.join(int(k), local[g]);
+            }
+        int roots = 0;
+        for (std::size_t k = 0; k < fs.size(); ++k) roots += fan.find(int(k)) == int(k);
+        if (roots > 1) ++r.nonManifoldVertices;
+    }
+    r.eulerCharacteristic = r.vertices - r.edges + r.faces;
+    r.genus = (2 * r.components - r.eulerCharacteristic - r.boundaryLoops) / 2;
+    return r;
+}
+
+}  // namespace surfel::model

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Triangulation by the empty-circumsphere rule and the topology report:
+// the genus, components and boundaries of generated surfaces.
+#include "test_util.h"
+
+#include "model/scenes/generators.h"
+#include "model/triangulate.h"
+
+#include <QtTest>
+#include <numbers>
+
+using namespace surfel::model;
+using namespace surfel::test;
+
+namespace {
+
+TopologyReport topologyOf(const World& w) { return analyze(triangulate(w.particles(), w.params().r0)); }
+
+void relax(World& w, int steps) {
+    for (int s = 0; s < steps; ++s) QVERIFY(w.step().ok);
+}
+
+void verifyClean(const TopologyReport& t) {
+    QCOMPARE(t.nonManifoldEdges, 0);
+    QCOMPARE(t.nonManifoldVertices, 0);
+    QCOMPARE(t.flippedFaces, 0);
+    QCOMPARE(t.inconsistentEdges, 0);
+}
+
+}  // namespace
+
+class TestTriangulate : public QObject {
+    Q_OBJECT
+private slots:
+    void sphereIsClosedGenusZero();
+    void torusHasGenusOne();
+    void sheetHasOneBoundaryLoop();
+    void cylinderHasTwoBoundaryLoops();
+    void separateSheetsAreSeparateComponents();
+    void creaseParticlesTakeTheirNeighboursWinding();
+    void reportCountsNonManifoldEdges();
+    void sphereAreaMatches();
+};
+
+void TestTriangulate::sphereIsClosedGenusZero() {
+    World w = scenes::sphere(500);
+    relax(w, 300);
+    const TopologyReport t = topologyOf(w);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 0);
+    QCOMPARE(t.eulerCharacteristic, 2);
+    QCOMPARE(t.genus, 0);
+    QCOMPARE(t.vertices, 500);
+    verifyClean(t);
+}
+
+void TestTriangulate::torusHasGenusOne() {
+    const World w = scenes::torus(1500);
+    const TopologyReport t = topologyOf(w);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 0);
+    QCOMPARE(t.eulerCharacteristic, 0);   // V - E + F = 0
+    QCOMPARE(t.genus, 1);
+    verifyClean(t);
+}
+
+void TestTriangulate::sheetHasOneBoundaryLoop() {
+    World w = scenes::hexSheet(400);
+    scenes::perturb(w, 0.05);
+    relax(w, 200);
+    const TopologyReport t = topologyOf(w);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 1);
+    QCOMPARE(t.genus, 0);
+    QCOMPARE(t.eulerCharacteristic, 1);
+    verifyClean(t);
+}
+
+void TestTriangulate::cylinderHasTwoBoundaryLoops() {
+    const TopologyReport t = topologyOf(scenes::cylinder(600));
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 2);
+    QCOMPARE(t.genus, 0);
+    verifyClean(t);
+}
+
+void TestTriangulate::separateSheetsAreSeparateComponents() {
+    World a = scenes::hexSheet(200), b = scenes::hexSheet(200);
+    for (int i = 0; i < b.particles().size(); ++i) {
+        ParticleInit init = b.particles().get(i);
+        init.p.z() += 5;   // far beyond the candidate radius
+        a.particles().add(init);
+    }
+    const TopologyReport t = topologyOf(a);
+    QCOMPARE(t.components, 2);
+    QCOMPARE(t.boundaryLoops, 2);
+    verifyClean(t);
+}
+
+void TestTriangulate::creaseParticlesTakeTheirNeighboursWinding() {
+    World w = scenes::hexSheet(400);
+    ParticleSet& s = w.particles();
+    for (int i = 0; i < s.size(); ++i)
+        if (std::abs(s.p[i].y()) < 0.5) {
+            s.flags[i] |= ParticleFlag::Unoriented;
+            s.q[i] = Quat(0, 1, 0, 0);   // an arbitrary (here flipped) frame must not matter
+        }
+    const Mesh m = triangulate(s, 1.0);
+    const TopologyReport t = analyze(m);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.inconsistentEdges, 0);
+    // every face still faces +z, like the oriented particles
+    for (const Face& f : m.faces) {
+        const Vec3 n = (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]);
+        QVERIFY(n.z() > 0);
+    }
+}
+
+void TestTriangulate::reportCountsNonManifoldEdges() {
+    // three triangles on one edge, and a flipped one
+    Mesh m;
+    m.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1, 0), Vec3(0.5, -1, 0), Vec3(0.5, 0, 1)};
+    m.faces = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+    TopologyReport t = analyze(m);
+    QCOMPARE(t.nonManifoldEdges, 1);
+    m.normals.assign(5, Vec3::UnitZ());
+    m.faces = {{0, 1, 2}, {0, 1, 3}};   // the second is wound against its normals
+    t = analyze(m);
+    QCOMPARE(t.flippedFaces, 1);
+    QCOMPARE(t.inconsistentEdges, 1);
+}
+
+void TestTriangulate::sphereAreaMatches() {
+    World w = scenes::sphere(2000);
+    relax(w, 200);
+    const auto& p = w.particles().p;
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& x : p) c += x;
+    c /= double(p.size());
+    double R = 0;
+    for (const Vec3& x : p) R += (x - c).norm();
+    R /= double(p.size());
+    const TopologyReport t = topologyOf(w);
+    const double exact = 4 * std::numbers::pi * R * R;
+    qInfo("triangulated area %.2f vs 4 pi r^2 = %.2f (%.2f%%)", t.area, exact, 100 * (t.area / exact - 1));
+    QVERIFY(std::abs(t.area / exact - 1) < 0.02);
+    QCOMPARE(t.genus, 0);
+    QCOMPARE(t.boundaryLoops, 0);
+}
+
+QTEST_GUILESS_MAIN(TestTriangulate)
+#include "test_triangulate.moc"
