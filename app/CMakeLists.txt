@@ -2,7 +2,7 @@
 add_library(surfel_cli STATIC
   cli.cpp
 )
-target_link_libraries(surfel_cli PUBLIC surfel_model surfel_model_io Qt6::Core)
+target_link_libraries(surfel_cli PUBLIC surfel_model surfel_model_io surfel_render_osmesa Qt6::Gui)
 
 qt_add_executable(surfel main.cpp)
 qt_add_resources(surfel "surfel_resources"

@@ -6,8 +6,12 @@
 #include "model/triangulate.h"
 #include "model/scenes/generators.h"
 #include "model/world.h"
+#include "views/render/osmesa_context.h"
+#include "views/render/renderer.h"
 
 #include <QCommandLineParser>
+#include <QImage>
+#include <QSaveFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -290,6 +294,87 @@ int cmdExport(const QStringList& args) {
     return 0;
 }
 
+/// Parses "WxH".
+void parseSize(const QString& text, int& w, int& h) {
+    const QStringList parts = text.toLower().split('x');
+    bool okW = false, okH = false;
+    if (parts.size() == 2) {
+        w = parts[0].toInt(&okW);
+        h = parts[1].toInt(&okH);
+    }
+    if (!okW || !okH || w < 1 || h < 1 || w > 8192 || h > 8192)
+        throw UsageError{QString("--size must be WxH with 1..8192 pixels, got '%1'").arg(text)};
+}
+
+/// Frames the particles, then applies "--camera yaw,pitch[,zoom]" (degrees,
+/// zoom multiplies the framing distance).
+views::Camera cameraFor(const ParticleSet& s, int w, int h, const QString& spec) {
+    views::Camera cam;
+    cam.width = w;
+    cam.height = h;
+    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+    for (int i = 0; i < s.size(); ++i) {
+        lo = i ? lo.cwiseMin(s.p[i]) : s.p[i];
+        hi = i ? hi.cwiseMax(s.p[i]) : s.p[i];
+    }
+    cam.frame(lo, hi);
+    if (spec.isEmpty()) return cam;
+    const QStringList parts = spec.split(',');
+    bool ok = parts.size() == 2 || parts.size() == 3;
+    double v[3] = {0, 0, 1};
+    for (int k = 0; ok && k < parts.size(); ++k) v[k] = parts[k].toDouble(&ok);
+    if (!ok || v[2] <= 0) throw UsageError{QString("--camera must be yaw,pitch[,zoom] in degrees, got '%1'").arg(spec)};
+    cam.yaw = v[0] * M_PI / 180;
+    cam.pitch = std::clamp(v[1], -89.0, 89.0) * M_PI / 180;
+    cam.zoom(v[2]);
+    return cam;
+}
+
+int cmdRender(const QStringList& args) {
+    QCommandLineParser p;
+    p.addOption({{"o", "output"}, "PNG file to write.", "PNG"});
+    p.addOption({"mode", "points, axes, discs, wireframe, flat or smooth.", "MODE", "smooth"});
+    p.addOption({"size", "Image size.", "WxH", "800x600"});
+    p.addOption({"steps", "Relax this many steps first.", "N"});
+    p.addOption({"camera", "Orbit angles in degrees and a zoom factor.", "YAW,PITCH[,ZOOM]"});
+    const QString usage = "surfel render SCENE -o out.png [--mode M] [--size WxH] [--steps N] [--camera YAW,PITCH[,ZOOM]]";
+    const QStringList pos = parse(p, args, usage, 1);
+    if (!p.isSet("output")) throw UsageError{"missing -o PNG; " + usage};
+    render::RenderMode mode;
+    if (!render::parseRenderMode(p.value("mode").toStdString(), mode))
+        throw UsageError{QString("unknown --mode '%1' (points, axes, discs, wireframe, flat, smooth)").arg(p.value("mode"))};
+    int w = 0, h = 0;
+    parseSize(p.value("size"), w, h);
+    World world = load(pos[0]);
+    const int steps = p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000) : 0;
+    for (int s = 0; s < steps; ++s)
+        if (!world.step().ok) break;
+    const ParticleSet& s = world.particles();
+    const views::Camera cam = cameraFor(s, w, h, p.value("camera"));
+    Mesh mesh;
+    if (render::needsMesh(mode)) mesh = triangulate(s, world.params().r0);
+    std::vector<float> heat(s.heat.begin(), s.heat.end());
+    render::RenderScene scene;
+    scene.positions = &s.p;
+    scene.frames = &s.q;
+    scene.flags = &s.flags;
+    scene.heat = &heat;
+    scene.mesh = &mesh;
+    scene.r0 = world.params().r0;
+    std::vector<std::uint8_t> rgba;
+    std::string error;
+    if (!render::renderOffscreen(scene, cam, mode, rgba, &error)) {
+        std::fprintf(stderr, "surfel: headless rendering failed: %s\n", error.c_str());
+        return 1;
+    }
+    const QImage image(rgba.data(), w, h, 4 * w, QImage::Format_RGBA8888);
+    QSaveFile file(p.value("output"));
+    if (!file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG") || !file.commit())
+        throw UsageError{p.value("output") + ": cannot write the image"};
+    out() << "wrote " << p.value("output") << " (" << w << "x" << h << ", " << render::toString(mode) << ")\n";
+    return 0;
+}
+
 }  // namespace
 
 int runCli(const QStringList& args) {
@@ -299,6 +384,8 @@ int runCli(const QStringList& args) {
         "  relax SCENE --steps N [-o OUT] [--threads T]\n"
         "  info SCENE|MESH [--json]\n"
         "  export SCENE -o MESH [--format F]\n"
+        "  render SCENE -o out.png [--mode points|axes|discs|wireframe|flat|smooth] [--size WxH]\n"
+        "         [--steps N] [--camera YAW,PITCH[,ZOOM]]\n"
         "SCENE may be ':default', the scene embedded in surfel.\n";
     if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
         (args.size() < 2 ? std::fputs(qPrintable(usage), stderr) : std::fputs(qPrintable(usage), stdout));
@@ -310,6 +397,7 @@ int runCli(const QStringList& args) {
         if (cmd == "relax") return cmdRelax(args);
         if (cmd == "info") return cmdInfo(args);
         if (cmd == "export") return cmdExport(args);
+        if (cmd == "render") return cmdRender(args);
         throw UsageError{QString("unknown command '%1'; run 'surfel --help'").arg(cmd)};
     } catch (const UsageError& e) {
         std::fprintf(stderr, "surfel: %s\n", qPrintable(e.message));

@@ -1,5 +1,5 @@
 # Tests: one Qt Test executable per area, driven by ctest.
-# Labels: unit (model), cli, stress (the thread-sanitizer job runs these).
+# Labels: unit (model), image (headless rendering), cli, stress (the thread-sanitizer job runs these).
 function(surfel_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -18,6 +18,8 @@ surfel_test(test_solver_host SOURCES model/test_solver_host.cpp LIBS surfel_mode
 surfel_test(test_triangulate SOURCES model/test_triangulate.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_mesh_io SOURCES model/test_mesh_io.cpp LIBS surfel_model_io LABELS unit)
 surfel_test(test_scene_io SOURCES model/test_scene_io.cpp LIBS surfel_model_io LABELS unit)
+surfel_test(test_render SOURCES image/test_render.cpp LIBS surfel_render_osmesa Qt6::Gui LABELS image)
+target_compile_definitions(test_render PRIVATE SURFEL_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/image/baselines")
 surfel_test(test_cli SOURCES app/test_cli.cpp LIBS Qt6::Core LABELS cli)
 target_compile_definitions(test_cli PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>")
 add_dependencies(test_cli surfel)
