@@ -153,6 +153,18 @@ int cmdRelax(const QStringList& args) {
     return 0;
 }
 
+/// Runs steps; a diverged step is reported and stops the run (the world
+/// stays at the last good state).
+void relaxFor(World& w, int steps, const QString& name) {
+    for (int s = 0; s < steps; ++s) {
+        const StepResult r = w.step();
+        if (!r.ok) {
+            std::fprintf(stderr, "surfel: %s: %s\n", qPrintable(name), r.error.c_str());
+            return;
+        }
+    }
+}
+
 /// Mean distance to the nearest neighbour, from the solver's neighbour list.
 double meanNearestSpacing(World& w) {
     ForceField& ff = w.forceField();
@@ -214,7 +226,7 @@ bool isScenePath(const QString& arg) {
 int infoMesh(const QString& path, bool json) {
     Mesh m;
     try {
-        m = io::importMesh(path);
+        m = path.endsWith(".xyz", Qt::CaseInsensitive) ? io::importPoints(path) : io::importMesh(path);
     } catch (const io::MeshError& e) {
         throw UsageError{QString::fromStdString(e.what())};
     }
@@ -276,12 +288,20 @@ int cmdInfo(const QStringList& args) {
 int cmdExport(const QStringList& args) {
     QCommandLineParser p;
     p.addOption({{"o", "output"}, "Mesh file to write; the extension picks the format.", "MESH"});
-    p.addOption({"format", "Force a format: obj, ply, plyb, stl, stlb, gltf2, glb2, collada, 3mf.", "F"});
-    const QString usage = "surfel export SCENE -o MESH [--format F]";
+    p.addOption({"format", "Force a format: objnomtl, ply, plyb, stl, stlb, gltf2, glb2, collada, 3mf.", "F"});
+    p.addOption({"steps", "Relax this many steps first.", "N"});
+    p.addOption({"heat-colours", "Colour vertices by heat (PLY, glTF, COLLADA)."});
+    const QString usage = "surfel export SCENE -o MESH [--format F] [--steps N] [--heat-colours]";
     const QStringList pos = parse(p, args, usage, 1);
     if (!p.isSet("output")) throw UsageError{"missing -o MESH; " + usage};
-    const World w = load(pos[0]);
-    const Mesh m = triangulate(w.particles(), w.params().r0);
+    World w = load(pos[0]);
+    relaxFor(w, p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000) : 0, pos[0]);
+    Mesh m = triangulate(w.particles(), w.params().r0);
+    if (p.isSet("heat-colours"))
+        for (double h : w.particles().heat) {
+            const float t = float(std::clamp(h, 0.0, 1.0));   // cold blue to hot red
+            m.colours.push_back((1 - t) * Eigen::Vector3f(0.45f, 0.65f, 0.9f) + t * Eigen::Vector3f(0.95f, 0.15f, 0.1f));
+        }
     try {
         io::exportMesh(m, p.value("output"), p.value("format"));
     } catch (const io::MeshError& e) {
@@ -346,9 +366,7 @@ int cmdRender(const QStringList& args) {
     int w = 0, h = 0;
     parseSize(p.value("size"), w, h);
     World world = load(pos[0]);
-    const int steps = p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000) : 0;
-    for (int s = 0; s < steps; ++s)
-        if (!world.step().ok) break;
+    relaxFor(world, p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000) : 0, pos[0]);
     const ParticleSet& s = world.particles();
     const views::Camera cam = cameraFor(s, w, h, p.value("camera"));
     Mesh mesh;
@@ -383,7 +401,7 @@ int runCli(const QStringList& args) {
         "  new sheet|sphere|cylinder|torus [--count N] [--r0 R] [--noise A] -o SCENE\n"
         "  relax SCENE --steps N [-o OUT] [--threads T]\n"
         "  info SCENE|MESH [--json]\n"
-        "  export SCENE -o MESH [--format F]\n"
+        "  export SCENE -o MESH [--format F] [--steps N] [--heat-colours]\n"
         "  render SCENE -o out.png [--mode points|axes|discs|wireframe|flat|smooth] [--size WxH]\n"
         "         [--steps N] [--camera YAW,PITCH[,ZOOM]]\n"
         "SCENE may be ':default', the scene embedded in surfel.\n";

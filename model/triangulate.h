@@ -26,6 +26,7 @@ struct Mesh {
     std::vector<Vec3> vertices;
     std::vector<Vec3> normals;   ///< per vertex (may be empty)
     std::vector<Face> faces;     ///< counter-clockwise seen from the normal side
+    std::vector<Eigen::Vector3f> colours;   ///< per vertex, 0..1 (optional)
 };
 
 struct TriangulationOptions {

@@ -17,6 +17,7 @@ surfel_test(test_relax SOURCES model/test_relax.cpp LIBS surfel_model LABELS uni
 surfel_test(test_solver_host SOURCES model/test_solver_host.cpp LIBS surfel_model LABELS "unit;stress")
 surfel_test(test_triangulate SOURCES model/test_triangulate.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_mesh_io SOURCES model/test_mesh_io.cpp LIBS surfel_model_io LABELS unit)
+target_compile_definitions(test_mesh_io PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 surfel_test(test_scene_io SOURCES model/test_scene_io.cpp LIBS surfel_model_io LABELS unit)
 surfel_test(test_render SOURCES image/test_render.cpp LIBS surfel_render_osmesa Qt6::Gui LABELS image)
 target_compile_definitions(test_render PRIVATE SURFEL_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/image/baselines")

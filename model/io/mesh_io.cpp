@@ -2,16 +2,19 @@
 #include "mesh_io.h"
 
 #include <Eigen/Geometry>
+#include <QDir>
+#include <QFile>
 #include <QFileInfo>
+#include <QTemporaryDir>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <unordered_map>
-#include <unistd.h>
 
 namespace surfel::model::io {
 
@@ -21,26 +24,86 @@ namespace {
     throw MeshError((path + ": " + what).toStdString());
 }
 
-/// An aiScene with one mesh, one material and a root node (the minimum
-/// assimp's exporters accept). Owns its arrays the way assimp frees them.
-std::unique_ptr<aiScene> buildScene(const Mesh& m, const QString& path) {
-    std::vector<int> remap(m.vertices.size(), -1);
-    std::vector<int> used;
-    for (const Face& f : m.faces)
-        for (int v : f)
-            if (remap[v] < 0) {
-                remap[v] = int(used.size());
-                used.push_back(v);
-            }
+/// The mesh as written: only vertices that faces use, unit normals (the
+/// particle normal when it agrees with the faces, else the area-weighted
+/// face normal, as for unoriented particles), checked to be finite.
+Mesh compact(const Mesh& m, const QString& path) {
     if (m.faces.empty()) fail(path, "nothing to export: the surface has no triangles");
-
-    // vertex normals: the particle normal when it agrees with the faces,
-    // else the area-weighted face normal (unoriented particles)
+    std::vector<int> remap(m.vertices.size(), -1);
     std::vector<Vec3> faceSum(m.vertices.size(), Vec3::Zero());
+    Mesh out;
     for (const Face& f : m.faces) {
         const Vec3 cr = (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]);
-        for (int v : f) faceSum[v] += cr;
+        Face g;
+        for (int c = 0; c < 3; ++c) {
+            const int v = f[c];
+            faceSum[v] += cr;
+            if (remap[v] < 0) {
+                remap[v] = int(out.vertices.size());
+                if (!m.vertices[v].allFinite()) fail(path, "the surface has a non-finite vertex");
+                out.vertices.push_back(m.vertices[v]);
+                if (v < int(m.colours.size())) out.colours.push_back(m.colours[v]);
+            }
+            g[c] = remap[v];
+        }
+        out.faces.push_back(g);
     }
+    out.normals.resize(out.vertices.size());
+    for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+        if (remap[v] < 0) continue;
+        Vec3 n = faceSum[v];
+        if (v < m.normals.size() && m.normals[v].dot(n) > 0) n = m.normals[v];
+        out.normals[remap[v]] = n.squaredNorm() > 0 && n.allFinite() ? n.normalized() : Vec3::UnitZ();
+    }
+    if (out.colours.size() != out.vertices.size()) out.colours.clear();
+    return out;
+}
+
+/// PLY written by us, ASCII or binary little-endian: assimp 5.2's binary PLY
+/// exporter declares colours as uchar but writes floats.
+void writePly(const Mesh& m, const QString& path, bool binary) {
+    std::FILE* f = std::fopen(path.toLocal8Bit().constData(), "wb");
+    if (!f) fail(path, "cannot write the file");
+    const bool colours = !m.colours.empty();
+    std::fprintf(f, "ply\nformat %s 1.0\ncomment written by Surfel\nelement vertex %zu\n",
+                 binary ? "binary_little_endian" : "ascii", m.vertices.size());
+    std::fputs("property float x\nproperty float y\nproperty float z\n"
+               "property float nx\nproperty float ny\nproperty float nz\n", f);
+    if (colours) std::fputs("property uchar red\nproperty uchar green\nproperty uchar blue\n", f);
+    std::fprintf(f, "element face %zu\nproperty list uchar int vertex_indices\nend_header\n", m.faces.size());
+    auto byte = [](float c) { return std::uint8_t(std::lround(std::clamp(c, 0.0f, 1.0f) * 255)); };
+    for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+        const float xyz[6] = {float(m.vertices[v].x()), float(m.vertices[v].y()), float(m.vertices[v].z()),
+                              float(m.normals[v].x()),  float(m.normals[v].y()),  float(m.normals[v].z())};
+        if (binary) {
+            std::fwrite(xyz, sizeof(float), 6, f);   // x86-64 and aarch64 are little-endian
+            if (colours) {
+                const std::uint8_t rgb[3] = {byte(m.colours[v].x()), byte(m.colours[v].y()), byte(m.colours[v].z())};
+                std::fwrite(rgb, 1, 3, f);
+            }
+        } else {
+            std::fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g", xyz[0], xyz[1], xyz[2], xyz[3], xyz[4], xyz[5]);
+            if (colours) std::fprintf(f, " %d %d %d", byte(m.colours[v].x()), byte(m.colours[v].y()), byte(m.colours[v].z()));
+            std::fputc('\n', f);
+        }
+    }
+    for (const Face& face : m.faces) {
+        if (binary) {
+            const std::uint8_t three = 3;
+            const std::int32_t idx[3] = {face[0], face[1], face[2]};
+            std::fwrite(&three, 1, 1, f);
+            std::fwrite(idx, sizeof(std::int32_t), 3, f);
+        } else {
+            std::fprintf(f, "3 %d %d %d\n", face[0], face[1], face[2]);
+        }
+    }
+    const bool ok = std::ferror(f) == 0;
+    if (std::fclose(f) != 0 || !ok) fail(path, "writing failed (disk full?)");
+}
+
+/// An aiScene with one mesh, one material and a root node (the minimum
+/// assimp's exporters accept). Owns its arrays the way assimp frees them.
+std::unique_ptr<aiScene> buildScene(const Mesh& m) {
 
     auto scene = std::make_unique<aiScene>();
     // root -> one child holding the mesh: 3MF's exporter only writes child nodes
@@ -61,24 +124,23 @@ std::unique_ptr<aiScene> buildScene(const Mesh& m, const QString& path) {
     mesh->mName = "surface";
     mesh->mMaterialIndex = 0;
     mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
-    mesh->mNumVertices = unsigned(used.size());
-    mesh->mVertices = new aiVector3D[used.size()];
-    mesh->mNormals = new aiVector3D[used.size()];
-    for (std::size_t k = 0; k < used.size(); ++k) {
-        const Vec3& p = m.vertices[used[k]];
-        if (!p.allFinite()) fail(path, "the surface has a non-finite vertex");
-        Vec3 n = faceSum[used[k]];
-        if (used[k] < int(m.normals.size()) && m.normals[used[k]].dot(n) > 0) n = m.normals[used[k]];
-        n = n.squaredNorm() > 0 ? n.normalized() : Vec3::UnitZ();
+    const std::size_t nv = m.vertices.size();
+    mesh->mNumVertices = unsigned(nv);
+    mesh->mVertices = new aiVector3D[nv];
+    mesh->mNormals = new aiVector3D[nv];
+    if (!m.colours.empty()) mesh->mColors[0] = new aiColor4D[nv];
+    for (std::size_t k = 0; k < nv; ++k) {
+        const Vec3 &p = m.vertices[k], &n = m.normals[k];
         mesh->mVertices[k] = aiVector3D(ai_real(p.x()), ai_real(p.y()), ai_real(p.z()));
         mesh->mNormals[k] = aiVector3D(ai_real(n.x()), ai_real(n.y()), ai_real(n.z()));
+        if (!m.colours.empty()) mesh->mColors[0][k] = aiColor4D(m.colours[k].x(), m.colours[k].y(), m.colours[k].z(), 1);
     }
     mesh->mNumFaces = unsigned(m.faces.size());
     mesh->mFaces = new aiFace[m.faces.size()];
     for (std::size_t f = 0; f < m.faces.size(); ++f) {
         mesh->mFaces[f].mNumIndices = 3;
         mesh->mFaces[f].mIndices = new unsigned[3];
-        for (int c = 0; c < 3; ++c) mesh->mFaces[f].mIndices[c] = unsigned(remap[m.faces[f][c]]);
+        for (int c = 0; c < 3; ++c) mesh->mFaces[f].mIndices[c] = unsigned(m.faces[f][c]);
     }
     return scene;
 }
@@ -103,6 +165,7 @@ Mesh weldVertices(const Mesh& in) {
         if (added) {
             out.vertices.push_back(p);
             if (!in.normals.empty()) out.normals.push_back(in.normals[v]);
+            if (!in.colours.empty()) out.colours.push_back(in.colours[v]);
         }
         remap[v] = it->second;
     }
@@ -117,7 +180,7 @@ Mesh weldVertices(const Mesh& in) {
 
 const std::vector<MeshFormat>& meshFormats() {
     static const std::vector<MeshFormat> formats = {
-        {"obj", "obj", "Wavefront OBJ"},   {"ply", "ply", "PLY (ASCII)"},
+        {"objnomtl", "obj", "Wavefront OBJ"},   {"ply", "ply", "PLY (ASCII)"},
         {"plyb", "ply", "PLY (binary)"},   {"stl", "stl", "STL (ASCII)"},
         {"stlb", "stl", "STL (binary)"},   {"gltf2", "gltf", "glTF 2"},
         {"glb2", "glb", "glTF 2 (binary)"}, {"collada", "dae", "COLLADA"},
@@ -143,18 +206,27 @@ void exportMesh(const Mesh& m, const QString& path, const QString& formatId) {
     bool known = false;
     for (const MeshFormat& f : meshFormats()) known = known || id == f.id;
     if (!known) fail(path, "unknown mesh format '" + id + "'");
-    const std::unique_ptr<aiScene> scene = buildScene(m, path);
+    const Mesh out = compact(m, path);
 
+    // Write into a fresh folder beside the target under the final name, then
+    // rename the file (and side files such as glTF's .bin) into place: a
+    // failure never leaves a half-written mesh where the old one was.
     const QFileInfo target(path);
-    const QString temp = target.absolutePath() + "/." + target.fileName() + ".part" + QString::number(getpid());
-    Assimp::Exporter exporter;
-    if (exporter.Export(scene.get(), id.toStdString(), temp.toStdString()) != AI_SUCCESS) {
-        std::remove(temp.toLocal8Bit().constData());
-        fail(path, QString("export failed: ") + exporter.GetErrorString());
+    QTemporaryDir staging(target.absolutePath() + "/.surfel-export-XXXXXX");
+    if (!staging.isValid()) fail(path, "cannot write in " + target.absolutePath());
+    const QString temp = staging.filePath(target.fileName());
+    if (id == "ply" || id == "plyb") {
+        writePly(out, temp, id == "plyb");
+    } else {
+        const std::unique_ptr<aiScene> scene = buildScene(out);
+        Assimp::Exporter exporter;
+        if (exporter.Export(scene.get(), id.toStdString(), temp.toStdString()) != AI_SUCCESS)
+            fail(path, QString("export failed: ") + exporter.GetErrorString());
     }
-    if (std::rename(temp.toLocal8Bit().constData(), path.toLocal8Bit().constData()) != 0) {
-        std::remove(temp.toLocal8Bit().constData());
-        fail(path, "cannot write the file");
+    for (const QFileInfo& f : QDir(staging.path()).entryInfoList(QDir::Files | QDir::Hidden)) {
+        const QString dest = target.absolutePath() + "/" + f.fileName();
+        if (std::rename(f.filePath().toLocal8Bit().constData(), dest.toLocal8Bit().constData()) != 0)
+            fail(path, "cannot write " + dest);
     }
 }
 
@@ -176,6 +248,8 @@ Mesh importMesh(const QString& path) {
             const Vec3 x(p.x, p.y, p.z);
             if (!x.allFinite()) fail(path, QString("vertex %1 is not finite").arg(base + int(v)));
             out.vertices.push_back(x);
+            if (mesh->HasVertexColors(0))
+                out.colours.push_back(Eigen::Vector3f(mesh->mColors[0][v].r, mesh->mColors[0][v].g, mesh->mColors[0][v].b));
             if (mesh->HasNormals()) out.normals.push_back(Vec3(mesh->mNormals[v].x, mesh->mNormals[v].y, mesh->mNormals[v].z));
         }
         for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
@@ -190,8 +264,58 @@ Mesh importMesh(const QString& path) {
         }
     }
     if (out.normals.size() != out.vertices.size()) out.normals.clear();
+    if (out.colours.size() != out.vertices.size()) out.colours.clear();
     if (out.vertices.empty()) fail(path, "the file holds no vertices");
     return weldVertices(out);
+}
+
+namespace {
+
+Mesh readXyz(const QString& path) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) fail(path, f.exists() ? "cannot open: " + f.errorString() : "no such file");
+    Mesh out;
+    int line = 0;
+    bool allNormals = true;
+    while (!f.atEnd()) {
+        ++line;
+        const QByteArray text = f.readLine().trimmed();
+        if (text.isEmpty() || text.startsWith('#')) continue;
+        const QList<QByteArray> parts = text.simplified().split(' ');
+        if (parts.size() != 3 && parts.size() != 6)
+            fail(path, QString("line %1: expected 3 or 6 numbers, found %2").arg(line).arg(parts.size()));
+        double v[6];
+        for (int k = 0; k < int(parts.size()); ++k) {
+            bool ok = false;
+            v[k] = parts[k].toDouble(&ok);
+            if (!ok || !std::isfinite(v[k])) fail(path, QString("line %1: '%2' is not a finite number").arg(line).arg(QString(parts[k])));
+        }
+        out.vertices.push_back(Vec3(v[0], v[1], v[2]));
+        if (parts.size() == 6) out.normals.push_back(Vec3(v[3], v[4], v[5]));
+        else allNormals = false;
+    }
+    if (!allNormals) out.normals.clear();
+    if (out.vertices.empty()) fail(path, "the file holds no points");
+    return out;
+}
+
+}  // namespace
+
+Mesh importPoints(const QString& path) {
+    if (path.endsWith(".xyz", Qt::CaseInsensitive) || path.endsWith(".txt", Qt::CaseInsensitive)) return readXyz(path);
+    Mesh m = importMesh(path);
+    m.faces.clear();
+    return m;
+}
+
+Mesh importSolid(const QString& path) {
+    Mesh m = importMesh(path);
+    if (m.faces.empty()) fail(path, "a solid needs faces; this file holds only points");
+    const TopologyReport t = analyze(m);
+    if (t.nonManifoldEdges) fail(path, QString("not a solid: %1 edges have more than two faces").arg(t.nonManifoldEdges));
+    if (t.boundaryEdges) fail(path, QString("not a closed solid: %1 boundary edges (holes)").arg(t.boundaryEdges));
+    if (t.inconsistentEdges) fail(path, QString("not a solid: faces are wound inconsistently at %1 edges").arg(t.inconsistentEdges));
+    return m;
 }
 
 }  // namespace surfel::model::io

@@ -18,7 +18,7 @@ public:
 
 /// Formats we write, by assimp id, with their usual file extensions.
 struct MeshFormat {
-    const char* id;          ///< assimp exporter id: obj, ply, plyb, stl, stlb, gltf2, glb2, collada, 3mf
+    const char* id;          ///< exporter id: objnomtl, ply, plyb, stl, stlb, gltf2, glb2, collada, 3mf
     const char* extension;   ///< without the dot
     const char* description;
 };
@@ -26,14 +26,23 @@ const std::vector<MeshFormat>& meshFormats();
 /// The format for a path's extension (".ply" is ASCII PLY), or nullptr.
 const MeshFormat* formatForPath(const QString& path);
 
-/// Writes the mesh (unused vertices dropped, unit normals) in `formatId`, or in
-/// the format of the path's extension when formatId is empty. The file is
-/// written beside the target and renamed over it, so a failure leaves the
-/// old file.
+/// Writes the mesh (unused vertices dropped, unit normals, colours when the
+/// mesh has them) in `formatId`, or in the format of the path's extension
+/// when formatId is empty. Files are staged beside the target and renamed
+/// over it, so a failure leaves the old file.
 void exportMesh(const Mesh& m, const QString& path, const QString& formatId = {});
 
 /// Reads every mesh of a file into one (triangulated, identical vertices
 /// joined). Point clouds (no faces) give vertices only.
 Mesh importMesh(const QString& path);
+
+/// A point set: the vertices of any mesh file assimp reads (PLY and OBJ point
+/// clouds included), or plain XYZ text (".xyz": "x y z [nx ny nz]" per line,
+/// '#' comments). Normals come along when every point has one.
+Mesh importPoints(const QString& path);
+
+/// A closed, edge-manifold, consistently wound mesh for the solid tools
+/// (polyhedron); anything else is an error naming the defect.
+Mesh importSolid(const QString& path);
 
 }  // namespace surfel::model::io

@@ -5,6 +5,7 @@
 
 #include "model/io/mesh_io.h"
 #include "model/scenes/generators.h"
+#include "model/spatial_index.h"
 
 #include <QTemporaryDir>
 #include <QtTest>
@@ -17,6 +18,11 @@ class TestMeshIo : public QObject {
 private slots:
     void everyFormatRoundTrips_data();
     void everyFormatRoundTrips();
+    void positionsAndColoursSurvive_data();
+    void positionsAndColoursSurvive();
+    void objOfAKnownSceneIsStable();
+    void pointSets();
+    void solidsMustBeClosed();
     void failedExportKeepsTheOldFile();
     void badFilesNameTheProblem();
 
@@ -51,6 +57,98 @@ void TestMeshIo::everyFormatRoundTrips() {
     if (!back.normals.empty()) QCOMPARE(after.flippedFaces, 0);
 }
 
+void TestMeshIo::positionsAndColoursSurvive_data() {
+    QTest::addColumn<QString>("format");
+    QTest::addColumn<bool>("colours");
+    for (const io::MeshFormat& f : io::meshFormats()) QTest::newRow(f.id) << QString(f.id) << false;
+    QTest::newRow("plyb with colours") << "plyb" << true;
+    QTest::newRow("ply with colours") << "ply" << true;
+    QTest::newRow("glb2 with colours") << "glb2" << true;
+}
+
+// Every vertex comes back where it was (to float precision), with its colour.
+void TestMeshIo::positionsAndColoursSurvive() {
+    QFETCH(QString, format);
+    QFETCH(bool, colours);
+    Mesh m = triangulate(scenes::sphere(300).particles(), 1.0);
+    if (colours)
+        for (std::size_t v = 0; v < m.vertices.size(); ++v) m.colours.push_back(Eigen::Vector3f(float(v % 7) / 6, 0.5f, 1.0f - float(v % 5) / 4));
+    const io::MeshFormat* f = nullptr;
+    for (const io::MeshFormat& x : io::meshFormats())
+        if (format == x.id) f = &x;
+    const QString path = m_dir.filePath("pos-" + format + (colours ? "-c." : ".") + f->extension);
+    io::exportMesh(m, path, format);
+    const Mesh back = io::importMesh(path);
+    const SpatialIndex index(back.vertices);
+    double worst = 0;
+    int colourErrors = 0;
+    for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+        double d = 0;
+        const int k = index.nearest(m.vertices[v], &d);
+        worst = std::max(worst, d);
+        if (colours && (back.colours.empty() || (back.colours[k] - m.colours[v]).cwiseAbs().maxCoeff() > 1.0f / 255 + 1e-6f))
+            ++colourErrors;
+    }
+    QVERIFY2(worst < 1e-5, qPrintable(QString("a vertex moved by %1").arg(worst)));
+    QCOMPARE(colourErrors, 0);
+}
+
+// A golden file: the OBJ of a fixed scene must not change unnoticed.
+void TestMeshIo::objOfAKnownSceneIsStable() {
+    const QString path = m_dir.filePath("golden.obj");
+    io::exportMesh(triangulate(scenes::hexSheet(12).particles(), 1.0), path);
+    QFile actual(path), golden(QString(SURFEL_TEST_DATA) + "/sheet12.obj");
+    QVERIFY(actual.open(QIODevice::ReadOnly));
+    if (qEnvironmentVariableIsSet("SURFEL_UPDATE_BASELINES")) {
+        QVERIFY(golden.open(QIODevice::WriteOnly));
+        golden.write(actual.readAll());
+        QSKIP("golden file written");
+    }
+    QVERIFY(golden.open(QIODevice::ReadOnly));
+    QCOMPARE(actual.readAll(), golden.readAll());
+}
+
+void TestMeshIo::pointSets() {
+    const QString xyz = m_dir.filePath("points.xyz");
+    QFile f(xyz);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("# three points with normals\n0 0 0 0 0 1\n1 0 0 0 0 1\n\n0 1 0 0 0 1\n");
+    f.close();
+    const Mesh pts = io::importPoints(xyz);
+    QCOMPARE(int(pts.vertices.size()), 3);
+    QCOMPARE(int(pts.normals.size()), 3);
+    QVERIFY(pts.vertices[1] == Vec3(1, 0, 0));
+    // the vertices of a mesh file are a point set too
+    const QString ply = m_dir.filePath("cloud.ply");
+    io::exportMesh(triangulate(scenes::sphere(200).particles(), 1.0), ply);
+    const Mesh cloud = io::importPoints(ply);
+    QCOMPARE(int(cloud.vertices.size()), 200);
+    QVERIFY(cloud.faces.empty());
+    QFile bad(m_dir.filePath("bad.xyz"));
+    QVERIFY(bad.open(QIODevice::WriteOnly));
+    bad.write("0 0 0\n1 nan 0\n");
+    bad.close();
+    try {
+        io::importPoints(bad.fileName());
+        QFAIL("accepted NaN");
+    } catch (const io::MeshError& e) {
+        QVERIFY2(QString(e.what()).contains("line 2"), e.what());
+    }
+}
+
+void TestMeshIo::solidsMustBeClosed() {
+    const QString closed = m_dir.filePath("solid.stl"), open = m_dir.filePath("open.stl");
+    io::exportMesh(triangulate(scenes::sphere(300).particles(), 1.0), closed, "stlb");
+    io::exportMesh(triangulate(scenes::hexSheet(100).particles(), 1.0), open, "stlb");
+    QCOMPARE(analyze(io::importSolid(closed)).genus, 0);
+    try {
+        io::importSolid(open);
+        QFAIL("accepted an open mesh as a solid");
+    } catch (const io::MeshError& e) {
+        QVERIFY2(QString(e.what()).contains("boundary edges"), e.what());
+    }
+}
+
 void TestMeshIo::failedExportKeepsTheOldFile() {
     const QString path = m_dir.filePath("keep.obj");
     QFile f(path);
@@ -65,7 +163,7 @@ void TestMeshIo::failedExportKeepsTheOldFile() {
     }
     QVERIFY(f.open(QIODevice::ReadOnly));
     QCOMPARE(f.readAll(), QByteArray("old"));
-    QCOMPARE(QDir(m_dir.path()).entryList({".keep*"}, QDir::Hidden | QDir::Files).size(), 0);
+    QCOMPARE(QDir(m_dir.path()).entryList({".surfel-export*"}, QDir::Hidden | QDir::AllEntries).size(), 0);
 }
 
 void TestMeshIo::badFilesNameTheProblem() {
