@@ -1,5 +1,6 @@
 # Tests: one Qt Test executable per area, driven by ctest.
-# Labels: unit (model), image (headless rendering), cli, stress (the thread-sanitizer job runs these).
+# Labels: unit (model), image (headless rendering), gui (widgets, offscreen), cli,
+# stress (the thread-sanitizer job runs these).
 function(surfel_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -21,6 +22,7 @@ target_compile_definitions(test_mesh_io PRIVATE SURFEL_TEST_DATA="${CMAKE_CURREN
 surfel_test(test_scene_io SOURCES model/test_scene_io.cpp LIBS surfel_model_io LABELS unit)
 surfel_test(test_render SOURCES image/test_render.cpp LIBS surfel_render_osmesa Qt6::Gui LABELS image)
 target_compile_definitions(test_render PRIVATE SURFEL_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/image/baselines")
+surfel_test(test_views SOURCES views/test_views.cpp LIBS surfel_views LABELS gui)
 surfel_test(test_cli SOURCES app/test_cli.cpp LIBS Qt6::Core LABELS cli)
 target_compile_definitions(test_cli PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>")
 add_dependencies(test_cli surfel)

@@ -3,3 +3,6 @@
 find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts)
 add_executable(bench_solver bench_solver.cpp)
 target_link_libraries(bench_solver PRIVATE surfel_model Qt6::Widgets Qt6::Charts)
+
+add_executable(bench_surface bench_surface.cpp)
+target_link_libraries(bench_surface PRIVATE surfel_render_osmesa)

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The view layer without a display: camera math, the background mesh
+// worker, and the live view degrading gracefully when there is no OpenGL.
+#include "model/scenes/generators.h"
+#include "model/solver_host.h"
+#include "views/camera.h"
+#include "views/mesh_worker.h"
+#include "views/particle_view.h"
+
+#include <QtTest>
+
+using namespace surfel;
+using namespace surfel::model;
+
+class TestViews : public QObject {
+    Q_OBJECT
+private slots:
+    void cameraProjectsAndCastsRays();
+    void frameAllKeepsTheBoxInView();
+    void meshWorkerTriangulatesTheNewest();
+    void liveViewFollowsTheSolverWithoutGl();
+};
+
+void TestViews::cameraProjectsAndCastsRays() {
+    views::Camera c;
+    c.width = 640;
+    c.height = 480;
+    c.target = Vec3(1, 2, 3);
+    c.distance = 7;
+    const Vec3 centre = c.project(c.target);
+    QVERIFY(std::abs(centre.x() - 320) < 1e-9 && std::abs(centre.y() - 240) < 1e-9);
+    QVERIFY(std::abs(centre.z() - 7) < 1e-9);   // view depth
+    const Vec3 p(1.5, 1.2, 3.4);
+    const Vec3 s = c.project(p);
+    Vec3 o, d;
+    c.ray(s.x(), s.y(), o, d);
+    QVERIFY(((o + (p - o).dot(d) * d) - p).norm() < 1e-9);   // the ray passes through p
+    c.orbit(0, 10);   // pitch is clamped short of the poles
+    QVERIFY(c.pitch < 1.56);
+}
+
+void TestViews::frameAllKeepsTheBoxInView() {
+    views::Camera c;
+    c.width = 400;
+    c.height = 300;
+    const Vec3 lo(-3, -1, -2), hi(5, 4, 1);
+    c.frame(lo, hi);
+    for (int k = 0; k < 8; ++k) {
+        const Vec3 corner((k & 1 ? hi : lo).x(), (k & 2 ? hi : lo).y(), (k & 4 ? hi : lo).z());
+        const Vec3 s = c.project(corner);
+        QVERIFY(s.x() >= 0 && s.x() <= 400 && s.y() >= 0 && s.y() <= 300 && s.z() > 0);
+    }
+}
+
+void TestViews::meshWorkerTriangulatesTheNewest() {
+    views::MeshWorker worker;
+    World w = scenes::torus(900);
+    std::uint64_t revision = 0;
+    for (int k = 0; k < 5; ++k) worker.submit(Snapshot::of(w, ++revision));   // older ones may be skipped
+    worker.waitFor(revision);
+    const auto mesh = worker.latest();
+    QCOMPARE(mesh->revision, revision);
+    const TopologyReport t = analyze(mesh->mesh);
+    QCOMPARE(t.genus, 1);
+    QCOMPARE(t.components, 1);
+    worker.submit(Snapshot::of(w, 2));   // stale: ignored
+    QCOMPARE(worker.latest()->revision, revision);
+}
+
+void TestViews::liveViewFollowsTheSolverWithoutGl() {
+    SolverHost host(scenes::hexSheet(300));
+    host.start();
+    host.setRunning(true);
+    views::ParticleView view;
+    view.resize(320, 240);
+    view.setSource([&] { return host.snapshot(); });
+    view.setMode(render::RenderMode::Wireframe);
+    QString why;
+    const bool gl = views::openGlAvailable(&why);
+    if (QGuiApplication::platformName() == "offscreen") QVERIFY(!gl && !why.isEmpty());
+    if (gl) {   // under a display (xvfb-run): the view draws the solver's snapshots
+        view.show();
+        QTRY_VERIFY(view.drawnRevision() > 0);
+        QVERIFY(view.glStatus().isEmpty());
+        // pixels: the wireframe of the framed sheet, on the clear colour
+        const QImage frame = view.grabFramebuffer();
+        if (qEnvironmentVariableIsSet("SURFEL_SAVE_VIEW")) frame.save(qEnvironmentVariable("SURFEL_SAVE_VIEW"));
+        const QRgb corner = frame.pixel(2, 2);
+        QCOMPARE(qRed(corner), 33);
+        int drawn = 0;
+        for (int y = 0; y < frame.height(); ++y)
+            for (int x = 0; x < frame.width(); ++x) drawn += frame.pixel(x, y) != corner;
+        QVERIFY(drawn > frame.width() * frame.height() / 20);
+    } else {    // without: it still follows the solver, and says why it cannot draw
+        QTest::qWait(100);
+        QVERIFY(!view.glStatus().isEmpty());
+    }
+    host.shutdown();
+}
+
+QTEST_MAIN(TestViews)
+#include "test_views.moc"

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "mesh_worker.h"
+
+namespace surfel::views {
+
+MeshWorker::MeshWorker() : m_thread([this] { loop(); }) {}
+
+MeshWorker::~MeshWorker() {
+    {
+        std::lock_guard lock(m_mutex);
+        m_exit = true;
+    }
+    m_wake.notify_all();
+    m_thread.join();
+}
+
+void MeshWorker::submit(model::SnapshotPtr snapshot) {
+    if (!snapshot) return;
+    {
+        std::lock_guard lock(m_mutex);
+        if (snapshot->revision <= m_submitted) return;
+        m_submitted = snapshot->revision;
+        m_pending = std::move(snapshot);
+    }
+    m_wake.notify_one();
+}
+
+std::shared_ptr<const SurfaceMesh> MeshWorker::latest() const {
+    std::lock_guard lock(m_mutex);
+    return m_latest;
+}
+
+void MeshWorker::waitFor(std::uint64_t revision) const {
+    std::unique_lock lock(m_mutex);
+    m_done.wait(lock, [&] { return m_exit || (m_latest && m_latest->revision >= revision); });
+}
+
+void MeshWorker::loop() {
+    for (;;) {
+        model::SnapshotPtr job;
+        {
+            std::unique_lock lock(m_mutex);
+            m_wake.wait(lock, [&] { return m_exit || m_pending; });
+            if (m_exit) return;
+            job = std::move(m_pending);
+            m_pending.reset();
+        }
+        auto result = std::make_shared<SurfaceMesh>();
+        std::vector<Eigen::Vector3d> normals(job->size());
+        std::vector<bool> oriented(job->size());
+        for (int i = 0; i < job->size(); ++i) {
+            normals[i] = job->q[i] * Eigen::Vector3d::UnitZ();
+            oriented[i] = !(job->flags[i] & model::ParticleFlag::Unoriented);
+        }
+        result->mesh = model::triangulate(job->p, normals, oriented, job->r0);
+        result->revision = job->revision;
+        result->flags = job->flags;
+        {
+            std::lock_guard lock(m_mutex);
+            m_latest = std::move(result);
+        }
+        m_done.notify_all();
+    }
+}
+
+}  // namespace surfel::views

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Triangulates the newest snapshot on a worker thread, so the shaded and
+/// wireframe views stay interactive while the solver runs. One pending slot:
+/// a newer snapshot replaces an older one that was not started yet, so the
+/// queue never grows. Readers take the latest finished mesh without waiting.
+
+#include "model/snapshot.h"
+#include "model/triangulate.h"
+
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+namespace surfel::views {
+
+struct SurfaceMesh {
+    model::Mesh mesh;
+    std::uint64_t revision = 0;   ///< of the snapshot it was built from
+    std::vector<std::uint8_t> flags;
+};
+
+class MeshWorker {
+public:
+    MeshWorker();
+    ~MeshWorker();
+    MeshWorker(const MeshWorker&) = delete;
+    MeshWorker& operator=(const MeshWorker&) = delete;
+
+    /// Asks for the mesh of this snapshot (ignored if not newer than the last).
+    void submit(model::SnapshotPtr snapshot);
+    std::shared_ptr<const SurfaceMesh> latest() const;
+    /// Blocks until the mesh of `revision` (or a newer one) is ready (tests).
+    void waitFor(std::uint64_t revision) const;
+
+private:
+    void loop();
+
+    mutable std::mutex m_mutex;
+    mutable std::condition_variable m_wake, m_done;
+    model::SnapshotPtr m_pending;
+    std::uint64_t m_submitted = 0;
+    std::shared_ptr<const SurfaceMesh> m_latest;
+    bool m_exit = false;
+    std::thread m_thread;
+};
+
+}  // namespace surfel::views

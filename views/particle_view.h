@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The live 3-D view: a QOpenGLWidget host for the shared renderer. It draws
+/// the newest snapshot of a SolverHost at display rate and never waits for
+/// the solver; shaded and wireframe modes use meshes triangulated on a
+/// worker thread. Without OpenGL (e.g. the offscreen platform) it stays
+/// blank and says why in glStatus().
+
+#include "views/camera.h"
+#include "views/mesh_worker.h"
+#include "views/render/renderer.h"
+
+#include <QOpenGLWidget>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <functional>
+
+namespace surfel::views {
+
+/// Whether this platform can give the view an OpenGL 3.3 core context. Ask
+/// before showing a ParticleView: Qt 6.4 crashes flushing a QOpenGLWidget on
+/// platforms without GL (offscreen), so callers show a fallback instead.
+bool openGlAvailable(QString* why = nullptr);
+/// The surface format the view asks for (OpenGL 3.3 core, depth buffer).
+QSurfaceFormat viewFormat();
+
+class ParticleView : public QOpenGLWidget {
+    Q_OBJECT
+public:
+    using SnapshotSource = std::function<model::SnapshotPtr()>;
+
+    explicit ParticleView(QWidget* parent = nullptr);
+    ~ParticleView() override;
+
+    void setSource(SnapshotSource source);
+    void setMode(render::RenderMode mode);
+    render::RenderMode mode() const { return m_mode; }
+    Camera& camera() { return m_camera; }
+    /// Frames all particles of the current snapshot.
+    void frameAll();
+    /// Empty while OpenGL works, else the reason it does not.
+    QString glStatus() const { return m_glStatus; }
+    /// Revision of the snapshot drawn last (0: none yet).
+    std::uint64_t drawnRevision() const { return m_drawnRevision; }
+
+protected:
+    void initializeGL() override;
+    void paintGL() override;
+    void resizeGL(int w, int h) override;
+    void wheelEvent(QWheelEvent* e) override;
+    void mousePressEvent(QMouseEvent* e) override;
+    void mouseMoveEvent(QMouseEvent* e) override;
+
+private:
+    void poll();
+    void releaseGl();
+
+    SnapshotSource m_source;
+    model::SnapshotPtr m_snapshot;
+    MeshWorker m_meshes;
+    render::Renderer m_renderer;
+    render::RenderMode m_mode = render::RenderMode::Smooth;
+    Camera m_camera;
+    QTimer m_timer;
+    QString m_glStatus = "OpenGL not initialised yet";
+    std::uint64_t m_drawnRevision = 0;
+    QPoint m_lastMouse;
+};
+
+}  // namespace surfel::views
