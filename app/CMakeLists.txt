@@ -1,14 +1,24 @@
-# surfel: the executable (headless subcommands now, the editor later).
+# surfel: the editor and the headless command line in one executable.
 add_library(surfel_cli STATIC
   cli.cpp
 )
 target_link_libraries(surfel_cli PUBLIC surfel_model surfel_model_io surfel_render_osmesa Qt6::Gui)
 
-qt_add_executable(surfel main.cpp)
-qt_add_resources(surfel "surfel_resources"
+add_library(surfel_editor STATIC
+  document.cpp
+  view_input.cpp
+  main_window.cpp
+)
+target_link_libraries(surfel_editor PUBLIC surfel_views surfel_tools surfel_model_io Qt6::Widgets Qt6::Concurrent)
+target_include_directories(surfel_editor PUBLIC ${PROJECT_SOURCE_DIR})
+
+# the embedded default scene, for the editor and the command line
+qt_add_resources(surfel_editor "surfel_resources"
   PREFIX "/"
   BASE ${PROJECT_SOURCE_DIR}/resources
   FILES ${PROJECT_SOURCE_DIR}/resources/scenes/default.surfel
 )
-target_link_libraries(surfel PRIVATE surfel_cli)
+
+qt_add_executable(surfel main.cpp)
+target_link_libraries(surfel PRIVATE surfel_cli surfel_editor)
 target_compile_definitions(surfel PRIVATE SURFEL_VERSION="${PROJECT_VERSION}")

@@ -1,11 +1,63 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+// surfel with a subcommand runs headless (see cli.h); without one it opens
+// the editor on the given scene or on the embedded default.
 #include "cli.h"
+#include "main_window.h"
 
+#include <QApplication>
 #include <QCoreApplication>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "views/particle_view.h"
+
+namespace {
+
+bool isSubcommand(const char* arg) {
+    for (const char* c : {"new", "relax", "info", "export", "render", "--help", "-h", "--version"})
+        if (!std::strcmp(arg, c)) return true;
+    return false;
+}
+
+bool haveDisplay() {
+    return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY") || std::getenv("QT_QPA_PLATFORM");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-    QCoreApplication app(argc, argv);
-    QCoreApplication::setApplicationName("surfel");
-    QCoreApplication::setApplicationVersion(SURFEL_VERSION);
-    return surfel::app::runCli(QCoreApplication::arguments());
+    if (argc > 1 && isSubcommand(argv[1])) {
+        QCoreApplication app(argc, argv);
+        QCoreApplication::setApplicationName("surfel");
+        QCoreApplication::setApplicationVersion(SURFEL_VERSION);
+        return surfel::app::runCli(QCoreApplication::arguments());
+    }
+    if (!haveDisplay()) {
+        std::fputs("surfel: no display to open the editor on. Run it under a virtual X server\n"
+                   "  (xvfb-run -a surfel [SCENE]), or offscreen (QT_QPA_PLATFORM=offscreen surfel [SCENE]),\n"
+                   "  or use the headless commands: surfel --help\n",
+                   stderr);
+        return 2;
+    }
+    QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);   // views survive reparenting
+    QSurfaceFormat::setDefaultFormat(surfel::views::viewFormat());
+    QApplication app(argc, argv);
+    QApplication::setApplicationName("surfel");
+    QApplication::setOrganizationName("Surfel");
+    QApplication::setApplicationVersion(SURFEL_VERSION);
+    surfel::app::MainWindow window(argc > 1 ? QString::fromLocal8Bit(argv[1]) : QString());
+    window.show();
+    // SURFEL_SCREENSHOT=file.png: grab the window after a few seconds of
+    // simulation and quit (how the README's screenshot is made)
+    if (const char* shot = std::getenv("SURFEL_SCREENSHOT")) {
+        const QString path = QString::fromLocal8Bit(shot);
+        QTimer::singleShot(3000, &window, [&window, path] {
+            window.grab().save(path);
+            QApplication::quit();
+        });
+    }
+    return app.exec();
 }

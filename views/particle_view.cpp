@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "particle_view.h"
 
-#include <QMouseEvent>
+#include "software_view.h"
+
 #include <QOpenGLContext>
-#include <QWheelEvent>
 
 namespace surfel::views {
 
@@ -40,6 +40,7 @@ bool openGlAvailable(QString* why) {
 
 ParticleView::ParticleView(QWidget* parent) : QOpenGLWidget(parent) {
     setFormat(viewFormat());
+    setFocusPolicy(Qt::StrongFocus);
     // poll for a newer snapshot at display rate; repaint only when there is one
     connect(&m_timer, &QTimer::timeout, this, &ParticleView::poll);
     m_timer.start(16);
@@ -48,36 +49,30 @@ ParticleView::ParticleView(QWidget* parent) : QOpenGLWidget(parent) {
 ParticleView::~ParticleView() { releaseGl(); }
 
 void ParticleView::setSource(SnapshotSource source) {
-    m_source = std::move(source);
+    m_state.source = std::move(source);
     poll();
 }
 
 void ParticleView::setMode(render::RenderMode mode) {
-    m_mode = mode;
-    if (m_snapshot && render::needsMesh(mode)) m_meshes.submit(m_snapshot);
+    m_state.mode = mode;
+    if (m_state.snapshot && render::needsMesh(mode)) m_meshes.submit(m_state.snapshot);
+    update();
+}
+
+void ParticleView::setSelection(const std::set<model::ParticleId>& ids) {
+    m_state.selectedIds = ids;
+    m_state.updateSelectionMask();
     update();
 }
 
 void ParticleView::frameAll() {
-    if (!m_snapshot || m_snapshot->p.empty()) return;
-    Vec3 lo = m_snapshot->p[0], hi = lo;
-    for (const Vec3& p : m_snapshot->p) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-    }
-    m_camera.frame(lo, hi);
+    m_state.frameAll();
     update();
 }
 
 void ParticleView::poll() {
-    if (!m_source) return;
-    model::SnapshotPtr s = m_source();
-    const bool newer = s && (!m_snapshot || s->revision != m_snapshot->revision);
-    if (!newer) return;
-    const bool first = !m_snapshot;
-    m_snapshot = std::move(s);
-    if (render::needsMesh(m_mode)) m_meshes.submit(m_snapshot);
-    if (first) frameAll();
+    if (!m_state.poll()) return;
+    if (render::needsMesh(m_state.mode)) m_meshes.submit(m_state.snapshot);
     update();
 }
 
@@ -104,43 +99,26 @@ void ParticleView::releaseGl() {
 }
 
 void ParticleView::resizeGL(int w, int h) {
-    m_camera.width = int(w * devicePixelRatioF());
-    m_camera.height = int(h * devicePixelRatioF());
+    m_state.camera.width = int(w * devicePixelRatioF());
+    m_state.camera.height = int(h * devicePixelRatioF());
 }
 
 void ParticleView::paintGL() {
-    if (!m_renderer.initialized() || !m_snapshot) return;
-    render::RenderScene scene;
-    scene.positions = &m_snapshot->p;
-    scene.frames = &m_snapshot->q;
-    scene.flags = &m_snapshot->flags;
-    scene.heat = &m_snapshot->heat;
-    scene.r0 = m_snapshot->r0;
+    if (!m_renderer.initialized() || !m_state.snapshot) return;
     const std::shared_ptr<const SurfaceMesh> mesh = m_meshes.latest();
-    if (mesh) scene.mesh = &mesh->mesh;
-    // a mesh of an older revision has other vertex counts: draw it only when
-    // it matches, else fall back to discs until the worker catches up
-    render::RenderMode mode = m_mode;
-    if (render::needsMesh(mode) && (!mesh || mesh->mesh.vertices.size() != m_snapshot->p.size()))
+    const render::RenderScene scene = m_state.scene(mesh ? &mesh->mesh : nullptr);
+    // a mesh of an older revision may have other vertex counts: draw it only
+    // when it matches, else fall back to discs until the worker catches up
+    render::RenderMode mode = m_state.mode;
+    if (render::needsMesh(mode) && (!mesh || mesh->mesh.vertices.size() != m_state.snapshot->p.size()))
         mode = render::RenderMode::Discs;
-    m_renderer.draw(scene, m_camera, mode);
-    m_drawnRevision = m_snapshot->revision;
+    m_renderer.draw(scene, m_state.camera, mode);
+    m_drawnRevision = m_state.snapshot->revision;
 }
 
-void ParticleView::wheelEvent(QWheelEvent* e) {
-    m_camera.zoom(std::pow(0.999, e->angleDelta().y()));
-    update();
-}
-
-void ParticleView::mousePressEvent(QMouseEvent* e) { m_lastMouse = e->position().toPoint(); }
-
-void ParticleView::mouseMoveEvent(QMouseEvent* e) {
-    const QPoint d = e->position().toPoint() - m_lastMouse;
-    m_lastMouse = e->position().toPoint();
-    if (e->buttons() & (Qt::MiddleButton | Qt::LeftButton)) {
-        m_camera.orbit(-0.01 * d.x(), 0.01 * d.y());
-        update();
-    }
+SceneView* createSceneView(QWidget* parent) {
+    if (openGlAvailable()) return new ParticleView(parent);
+    return new SoftwareView(parent);
 }
 
 }  // namespace surfel::views

@@ -9,11 +9,12 @@
 #include "views/camera.h"
 #include "views/mesh_worker.h"
 #include "views/render/renderer.h"
+#include "views/scene_view.h"
+#include "views/view_state.h"
 
 #include <QOpenGLWidget>
 #include <QSurfaceFormat>
 #include <QTimer>
-#include <functional>
 
 namespace surfel::views {
 
@@ -24,20 +25,22 @@ bool openGlAvailable(QString* why = nullptr);
 /// The surface format the view asks for (OpenGL 3.3 core, depth buffer).
 QSurfaceFormat viewFormat();
 
-class ParticleView : public QOpenGLWidget {
+class ParticleView : public QOpenGLWidget, public SceneView {
     Q_OBJECT
 public:
-    using SnapshotSource = std::function<model::SnapshotPtr()>;
-
     explicit ParticleView(QWidget* parent = nullptr);
     ~ParticleView() override;
 
-    void setSource(SnapshotSource source);
-    void setMode(render::RenderMode mode);
-    render::RenderMode mode() const { return m_mode; }
-    Camera& camera() { return m_camera; }
-    /// Frames all particles of the current snapshot.
-    void frameAll();
+    QWidget* widget() override { return this; }
+    void setSource(SnapshotSource source) override;
+    model::SnapshotPtr currentSnapshot() const override { return m_state.snapshot; }
+    Camera& camera() override { return m_state.camera; }
+    void setMode(render::RenderMode mode) override;
+    render::RenderMode mode() const override { return m_state.mode; }
+    void setSelection(const std::set<model::ParticleId>& ids) override;
+    void frameAll() override;
+    void refresh() override { update(); }
+
     /// Empty while OpenGL works, else the reason it does not.
     QString glStatus() const { return m_glStatus; }
     /// Revision of the snapshot drawn last (0: none yet).
@@ -47,24 +50,17 @@ protected:
     void initializeGL() override;
     void paintGL() override;
     void resizeGL(int w, int h) override;
-    void wheelEvent(QWheelEvent* e) override;
-    void mousePressEvent(QMouseEvent* e) override;
-    void mouseMoveEvent(QMouseEvent* e) override;
 
 private:
     void poll();
     void releaseGl();
 
-    SnapshotSource m_source;
-    model::SnapshotPtr m_snapshot;
+    ViewState m_state;
     MeshWorker m_meshes;
     render::Renderer m_renderer;
-    render::RenderMode m_mode = render::RenderMode::Smooth;
-    Camera m_camera;
     QTimer m_timer;
     QString m_glStatus = "OpenGL not initialised yet";
     std::uint64_t m_drawnRevision = 0;
-    QPoint m_lastMouse;
 };
 
 }  // namespace surfel::views

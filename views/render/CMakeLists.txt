@@ -20,13 +20,15 @@ endforeach()
 string(APPEND SHADER_SOURCE "}\n")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shaders.inc CONTENT "${SHADER_SOURCE}" @ONLY)
 
+add_library(surfel_camera STATIC ../camera.cpp ../picking.cpp)
+target_link_libraries(surfel_camera PUBLIC surfel_model)
+
 add_library(surfel_render STATIC
-  ../camera.cpp
   gl_functions.cpp
   renderer.cpp
 )
 target_include_directories(surfel_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(surfel_render PUBLIC surfel_model)
+target_link_libraries(surfel_render PUBLIC surfel_camera)
 
 # surfel_render_osmesa: the headless host.
 find_package(PkgConfig REQUIRED)

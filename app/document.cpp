@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "document.h"
+
+#include "model/io/scene_file.h"
+
+#include <QUndoCommand>
+
+namespace surfel::app {
+
+struct Document::WorldState {
+    model::ParticleSet particles;
+    std::vector<model::Spring> springs;
+    void capture(const model::World& w) {
+        particles = w.particles();
+        springs = w.springs();
+    }
+    void restore(model::World& w) const {
+        w.particles() = particles;
+        w.springs() = springs;
+        w.touch();
+    }
+    std::size_t bytes() const { return std::size_t(particles.size()) * 160 + springs.size() * 48; }
+};
+
+namespace {
+
+/// One stroke: the world before and after it. The first redo is skipped:
+/// the stroke was applied live while it happened.
+class StrokeCommand final : public QUndoCommand {
+public:
+    StrokeCommand(const QString& name, model::SolverHost& host, std::shared_ptr<const void> before,
+                  std::shared_ptr<const void> after, std::function<void(model::World&, const void*)> restore)
+        : QUndoCommand(name), m_host(host), m_before(std::move(before)), m_after(std::move(after)),
+          m_restore(std::move(restore)) {}
+    void undo() override { apply(m_before); }
+    void redo() override {
+        if (m_first) {
+            m_first = false;
+            return;
+        }
+        apply(m_after);
+    }
+
+private:
+    void apply(const std::shared_ptr<const void>& state) {
+        // the bounded queue refuses only when thousands of edits are pending
+        while (!m_host.post([state, restore = m_restore](model::World& w) { restore(w, state.get()); })) m_host.sync();
+    }
+    model::SolverHost& m_host;
+    std::shared_ptr<const void> m_before, m_after;
+    std::function<void(model::World&, const void*)> m_restore;
+    bool m_first = true;
+};
+
+}  // namespace
+
+Document::Document(model::World world, QString path, QObject* parent)
+    : QObject(parent), m_path(std::move(path)) {
+    const std::size_t perStep = 2 * (std::size_t(world.particles().size()) * 160 + 1024);
+    m_undo.setUndoLimit(int(std::clamp<std::size_t>(kUndoBudget / perStep, 8, 1000)));
+    m_host = std::make_unique<model::SolverHost>(std::move(world));
+    m_host->start();
+    connect(&m_undo, &QUndoStack::indexChanged, this, &Document::changed);
+    connect(&m_undo, &QUndoStack::cleanChanged, this, &Document::changed);
+}
+
+Document::~Document() { m_host->shutdown(); }
+
+void Document::beginStroke(const QString& name) {
+    m_strokeName = name;
+    auto before = std::make_shared<WorldState>();
+    m_strokeBefore = before;
+    edit([before](model::World& w) { before->capture(w); });
+}
+
+void Document::edit(model::Edit e) {
+    while (!m_host->post(e)) m_host->sync();
+}
+
+void Document::endStroke() {
+    if (!m_strokeBefore) return;
+    auto after = std::make_shared<WorldState>();
+    edit([after](model::World& w) { after->capture(w); });
+    auto restore = [](model::World& w, const void* s) { static_cast<const WorldState*>(s)->restore(w); };
+    m_undo.push(new StrokeCommand(m_strokeName, *m_host, std::static_pointer_cast<const void>(m_strokeBefore),
+                                  std::static_pointer_cast<const void>(after), restore));
+    m_strokeBefore.reset();
+}
+
+model::World Document::worldNow() {
+    auto copy = std::make_shared<model::World>();
+    edit([copy](model::World& w) { *copy = w; });
+    sync();
+    return *copy;
+}
+
+void Document::save(const QString& path) {
+    model::io::saveScene(worldNow(), path);
+    m_path = path;
+    m_undo.setClean();
+    emit changed();
+}
+
+}  // namespace surfel::app

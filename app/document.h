@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// An open scene in the editor: the solver thread running its world, the
+/// undo stack, the selection and the file it came from. Edits are posted to
+/// the solver as commands; undo steps hold the world as it was before and
+/// after each stroke, so undo restores it exactly (ids included).
+
+#include "model/solver_host.h"
+#include "tools/tool.h"
+
+#include <QObject>
+#include <QUndoStack>
+#include <memory>
+
+namespace surfel::app {
+
+class Document : public QObject {
+    Q_OBJECT
+public:
+    explicit Document(model::World world, QString path = {}, QObject* parent = nullptr);
+    ~Document() override;
+
+    model::SolverHost& host() { return *m_host; }
+    QUndoStack& undoStack() { return m_undo; }
+    QString path() const { return m_path; }
+    bool modified() const { return !m_undo.isClean(); }
+    std::set<model::ParticleId>& selection() { return m_selection; }
+
+    /// Saves atomically; throws model::io::SceneError.
+    void save(const QString& path);
+    /// The world as it is now (waits for pending edits).
+    model::World worldNow();
+
+    // strokes (see tools::ToolContext)
+    void beginStroke(const QString& name);
+    void edit(model::Edit e);
+    void endStroke();
+    /// A one-edit stroke.
+    void commit(const QString& name, model::Edit e) {
+        beginStroke(name);
+        edit(std::move(e));
+        endStroke();
+    }
+    /// Blocks until every posted edit is applied (tests, saving).
+    void sync() { m_host->sync(); }
+
+    /// Bytes the undo history may hold; the step limit follows from the scene size.
+    static constexpr std::size_t kUndoBudget = std::size_t(512) << 20;
+
+signals:
+    void changed();
+
+private:
+    struct WorldState;   // particles + springs
+    std::unique_ptr<model::SolverHost> m_host;
+    QUndoStack m_undo;
+    QString m_path;
+    std::set<model::ParticleId> m_selection;
+    std::shared_ptr<WorldState> m_strokeBefore;
+    QString m_strokeName;
+};
+
+}  // namespace surfel::app

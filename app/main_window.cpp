@@ -1,0 +1,430 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "main_window.h"
+
+#include "model/io/mesh_io.h"
+#include "model/io/scene_file.h"
+#include "model/triangulate.h"
+
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDateTime>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QFutureWatcher>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QProgressDialog>
+#include <QSettings>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QtConcurrent>
+
+namespace surfel::app {
+
+using namespace surfel::model;
+
+namespace {
+
+const QString kDefaultScene = ":/scenes/default.surfel";
+
+/// The numeric world properties in the dock: key, label, accessor, range.
+struct Field {
+    const char* key;
+    const char* label;
+    double Params::*member;
+    double lo, hi, step;
+};
+
+const std::vector<Field>& fields() {
+    static const std::vector<Field> f = {
+        {"r0", "r0 (spacing)", &Params::r0, 0.001, 1e6, 0.1},
+        {"psi_a", "psi a (r0)", &Params::psiA, 0.05, 5, 0.05},
+        {"psi_b", "psi b (r0)", &Params::psiB, 0.05, 5, 0.05},
+        {"alpha_lj", "alpha spacing", &Params::alphaLJ, 0, 100, 0.1},
+        {"alpha_p", "alpha co-planarity", &Params::alphaP, 0, 100, 0.1},
+        {"alpha_n", "alpha co-normality", &Params::alphaN, 0, 100, 0.1},
+        {"alpha_c", "alpha co-circularity", &Params::alphaC, 0, 100, 0.1},
+        {"damping_v", "damping (linear)", &Params::dampingV, 0, 1000, 0.1},
+        {"damping_w", "damping (angular)", &Params::dampingW, 0, 1000, 0.1},
+        {"dt", "time step", &Params::dt, 1e-5, 1, 0.001},
+    };
+    return f;
+}
+
+}  // namespace
+
+MainWindow::MainWindow(const QString& path, QWidget* parent) : QMainWindow(parent), m_tools(tools::makeTools()) {
+    m_view = views::createSceneView(this);
+    setCentralWidget(m_view->widget());
+    buildMenus();
+    buildPalette();
+    buildProperties();
+    m_countLabel = new QLabel(this);
+    m_rateLabel = new QLabel(this);
+    m_energyLabel = new QLabel(this);
+    statusBar()->addPermanentWidget(m_countLabel);
+    statusBar()->addPermanentWidget(m_rateLabel);
+    statusBar()->addPermanentWidget(m_energyLabel);
+    connect(&m_statusTimer, &QTimer::timeout, this, &MainWindow::updateStatus);
+    m_statusTimer.start(500);
+    resize(1200, 800);
+    if (path.isEmpty() || !openScene(path))
+        if (!openScene(kDefaultScene)) setDocument(std::make_unique<Document>(World()));   // never without a document
+    selectTool("select");
+}
+
+MainWindow::~MainWindow() {
+    m_input.reset();
+    m_view->setSource({});
+}
+
+QAction* MainWindow::action(const QString& name) const { return findChild<QAction*>(name); }
+
+void MainWindow::buildMenus() {
+    auto add = [this](QMenu* menu, const QString& name, const QString& text, QKeySequence key, auto slot) {
+        QAction* a = menu->addAction(text);
+        a->setObjectName(name);
+        if (!key.isEmpty()) a->setShortcut(key);
+        connect(a, &QAction::triggered, this, slot);
+        return a;
+    };
+    QMenu* file = menuBar()->addMenu("&File");
+    add(file, "file.new", "&New", QKeySequence::New, [this] {
+        if (maybeSave()) openScene(kDefaultScene);
+    });
+    add(file, "file.open", "&Open…", QKeySequence::Open, [this] {
+        if (!maybeSave()) return;
+        const QString p = QFileDialog::getOpenFileName(this, "Open scene", {}, "Surfel scenes (*.surfel *.json)");
+        if (!p.isEmpty()) openScene(p);
+    });
+    m_recentMenu = file->addMenu("Open &Recent");
+    add(file, "file.save", "&Save", QKeySequence::Save, [this] {
+        if (m_doc->path().isEmpty() || m_doc->path().startsWith(":")) action("file.saveAs")->trigger();
+        else saveTo(m_doc->path());
+    });
+    add(file, "file.saveAs", "Save &As…", QKeySequence::SaveAs, [this] {
+        const QString p = QFileDialog::getSaveFileName(this, "Save scene", {}, "Surfel scenes (*.surfel)");
+        if (!p.isEmpty()) saveTo(p);
+    });
+    file->addSeparator();
+    add(file, "file.importPoints", "Import &Points…", QKeySequence(), [this] { importPoints(); });
+    add(file, "file.exportMesh", "&Export Mesh…", QKeySequence("Ctrl+E"), [this] { exportMesh(); });
+    file->addSeparator();
+    add(file, "file.quit", "&Quit", QKeySequence::Quit, [this] { close(); });
+    rebuildRecentMenu();
+
+    QMenu* edit = menuBar()->addMenu("&Edit");
+    QAction* undo = edit->addAction("&Undo");
+    undo->setObjectName("edit.undo");
+    undo->setShortcut(QKeySequence::Undo);
+    connect(undo, &QAction::triggered, this, [this] { m_doc->undoStack().undo(); });
+    QAction* redo = edit->addAction("&Redo");
+    redo->setObjectName("edit.redo");
+    redo->setShortcut(QKeySequence::Redo);
+    connect(redo, &QAction::triggered, this, [this] { m_doc->undoStack().redo(); });
+    edit->addSeparator();
+    add(edit, "edit.selectAll", "Select &All", QKeySequence::SelectAll, [this] {
+        const SnapshotPtr s = m_view->currentSnapshot();
+        if (!s) return;
+        m_doc->selection() = std::set<ParticleId>(s->id.begin(), s->id.end());
+        m_view->setSelection(m_doc->selection());
+    });
+    add(edit, "edit.delete", "&Delete", QKeySequence::Delete, [this] { deleteSelection(); });
+
+    QMenu* view = menuBar()->addMenu("&View");
+    m_modeGroup = new QActionGroup(this);
+    const char* labels[] = {"&Points", "&Axes", "&Discs", "&Wireframe", "&Flat", "&Smooth"};
+    for (int m = 0; m < 6; ++m) {
+        QAction* a = view->addAction(labels[m]);
+        a->setObjectName(QString("view.") + render::toString(render::RenderMode(m)));
+        a->setCheckable(true);
+        a->setShortcut(QKeySequence(QString::number(m + 1)));
+        m_modeGroup->addAction(a);
+        connect(a, &QAction::triggered, this, [this, m] { m_view->setMode(render::RenderMode(m)); });
+    }
+    action("view.smooth")->setChecked(true);
+    view->addSeparator();
+    add(view, "view.frameAll", "Frame &All", QKeySequence(Qt::Key_Home), [this] { m_view->frameAll(); });
+    add(view, "view.frameSelected", "Frame Se&lected", QKeySequence(Qt::Key_F), [this] {
+        const SnapshotPtr s = m_view->currentSnapshot();
+        if (!s || m_doc->selection().empty()) return m_view->frameAll();
+        Vec3 lo = Vec3::Constant(INFINITY), hi = -lo;
+        for (int i = 0; i < s->size(); ++i)
+            if (m_doc->selection().count(s->id[i])) {
+                lo = lo.cwiseMin(s->p[i]);
+                hi = hi.cwiseMax(s->p[i]);
+            }
+        if (lo.allFinite()) m_view->camera().frame(lo - Vec3::Constant(s->r0), hi + Vec3::Constant(s->r0));
+        m_view->refresh();
+    });
+    auto preset = [this, view](const QString& name, const QString& text, QKeySequence key, double yaw, double pitch) {
+        QAction* a = view->addAction(text);
+        a->setObjectName(name);
+        a->setShortcut(key);
+        connect(a, &QAction::triggered, this, [this, yaw, pitch] {
+            m_view->camera().yaw = yaw;
+            m_view->camera().pitch = pitch;
+            m_view->refresh();
+        });
+    };
+    preset("view.front", "Front", QKeySequence("Ctrl+1"), -M_PI / 2, 0);
+    preset("view.side", "Side", QKeySequence("Ctrl+3"), 0, 0);
+    preset("view.top", "Top", QKeySequence("Ctrl+7"), -M_PI / 2, 1.55);
+
+    QMenu* sim = menuBar()->addMenu("&Simulation");
+    QAction* run = add(sim, "sim.run", "&Run", QKeySequence(Qt::Key_Space), [this](bool on) {
+        m_doc->host().setRunning(on);
+    });
+    run->setCheckable(true);
+    run->setChecked(true);   // the editor starts with the simulation running
+    add(sim, "sim.step", "S&tep", QKeySequence("Ctrl+T"), [this] { m_doc->host().stepOnce(); });
+    add(sim, "sim.reset", "Reset to &Last Saved", QKeySequence(), [this] {
+        const QString p = m_doc->path().isEmpty() ? kDefaultScene : m_doc->path();
+        openScene(p);
+    });
+}
+
+void MainWindow::buildPalette() {
+    QToolBar* bar = addToolBar("Tools");
+    bar->setObjectName("tools");
+    m_toolGroup = new QActionGroup(this);
+    for (const auto& t : m_tools) {
+        QAction* a = bar->addAction(t->label());
+        a->setObjectName("tool." + t->name());
+        a->setCheckable(true);
+        a->setToolTip(t->label() + " tool");
+        m_toolGroup->addAction(a);
+        connect(a, &QAction::triggered, this, [this, name = t->name()] { selectTool(name); });
+    }
+}
+
+bool MainWindow::selectTool(const QString& name) {
+    for (const auto& t : m_tools)
+        if (t->name() == name) {
+            if (m_input) m_input->setTool(t.get());
+            if (QAction* a = action("tool." + name)) a->setChecked(true);
+            return true;
+        }
+    return false;
+}
+
+tools::Tool* MainWindow::currentTool() const { return m_input ? m_input->tool() : nullptr; }
+
+void MainWindow::buildProperties() {
+    auto* dock = new QDockWidget("World", this);
+    dock->setObjectName("properties");
+    auto* panel = new QWidget(dock);
+    auto* form = new QFormLayout(panel);
+    for (const Field& f : fields()) {
+        auto* box = new QDoubleSpinBox(panel);
+        box->setObjectName(QString("param.") + f.key);
+        box->setRange(f.lo, f.hi);
+        box->setSingleStep(f.step);
+        box->setDecimals(4);
+        form->addRow(f.label, box);
+        m_fields[f.key] = box;
+        connect(box, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
+    }
+    m_integrator = new QComboBox(panel);
+    m_integrator->setObjectName("param.integrator");
+    for (auto k : {IntegratorKind::ExplicitEuler, IntegratorKind::SymplecticEuler, IntegratorKind::VelocityVerlet,
+                   IntegratorKind::RK4})
+        m_integrator->addItem(toString(k));
+    form->addRow("integrator", m_integrator);
+    connect(m_integrator, &QComboBox::currentIndexChanged, this, &MainWindow::applyProperties);
+    dock->setWidget(panel);
+    addDockWidget(Qt::RightDockWidgetArea, dock);
+}
+
+void MainWindow::loadPropertiesFromWorld() {
+    const Params p = m_doc->worldNow().params();
+    m_loadingProperties = true;
+    for (const Field& f : fields()) m_fields[f.key]->setValue(p.*(f.member));
+    m_integrator->setCurrentIndex(int(p.integrator));
+    m_loadingProperties = false;
+}
+
+void MainWindow::applyProperties() {
+    if (m_loadingProperties || !m_doc) return;
+    Params p = m_doc->worldNow().params();
+    for (const Field& f : fields()) p.*(f.member) = m_fields[f.key]->value();
+    p.integrator = IntegratorKind(m_integrator->currentIndex());
+    const auto problems = p.problems();
+    if (!problems.empty()) {   // rejected where it is set, with the reason
+        showError("Parameters not applied: " + QString::fromStdString(problems.front()));
+        loadPropertiesFromWorld();
+        return;
+    }
+    m_doc->commit("Change parameters", [p](World& w) { w.setParams(p); });
+}
+
+void MainWindow::setDocument(std::unique_ptr<Document> doc) {
+    m_input.reset();
+    m_view->setSource({});
+    m_doc = std::move(doc);
+    Document* d = m_doc.get();
+    m_view->setSource([d] { return d->host().snapshot(); });
+    m_view->setSelection({});
+    m_view->frameAll();
+    tools::Tool* tool = nullptr;
+    if (QAction* checked = m_toolGroup ? m_toolGroup->checkedAction() : nullptr)
+        for (const auto& t : m_tools)
+            if ("tool." + t->name() == checked->objectName()) tool = t.get();
+    m_input = std::make_unique<ViewInput>(*d, *m_view);
+    m_input->setTool(tool);
+    connect(d, &Document::changed, this, &MainWindow::updateTitle);
+    d->host().setRunning(action("sim.run")->isChecked());   // the run state carries over
+    loadPropertiesFromWorld();
+    updateTitle();
+}
+
+bool MainWindow::openScene(const QString& path) {
+    try {
+        World w = io::loadScene(path);
+        setDocument(std::make_unique<Document>(std::move(w), path.startsWith(":") ? QString() : path));
+        if (!path.startsWith(":")) rememberRecent(path);
+        return true;
+    } catch (const io::SceneError& e) {
+        showError(QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+bool MainWindow::saveTo(const QString& path) {
+    try {
+        m_doc->save(path);
+        rememberRecent(path);
+        statusBar()->showMessage("Saved " + path, 3000);
+        return true;
+    } catch (const io::SceneError& e) {
+        showError(QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+void MainWindow::showError(const QString& message) {
+    m_lastError = message;
+    statusBar()->showMessage(message, 8000);
+    if (isVisible() && m_askBeforeClosing) QMessageBox::warning(this, "Surfel", message);
+}
+
+void MainWindow::updateTitle() {
+    const QString name = m_doc->path().isEmpty() ? "untitled" : QFileInfo(m_doc->path()).fileName();
+    setWindowTitle(name + "[*] — Surfel");
+    setWindowModified(m_doc->modified());
+}
+
+void MainWindow::updateStatus() {
+    const SnapshotPtr s = m_view->currentSnapshot();
+    if (!s) return;
+    int asleep = 0;
+    for (std::uint8_t f : s->flags) asleep += (f & ParticleFlag::Asleep) != 0;
+    const qint64 now = QDateTime::currentMSecsSinceEpoch();
+    const std::uint64_t steps = m_doc->host().steps();
+    const double rate = m_lastStatusMs ? 1000.0 * double(steps - m_lastSteps) / std::max<qint64>(1, now - m_lastStatusMs) : 0;
+    m_lastSteps = steps;
+    m_lastStatusMs = now;
+    m_countLabel->setText(QString("%1 particles, %2 awake").arg(s->size()).arg(s->size() - asleep));
+    m_rateLabel->setText(QString("%1 steps/s").arg(rate, 0, 'f', 0));
+    m_energyLabel->setText(QString("energy %1").arg(s->potential + s->kinetic, 0, 'g', 6));
+    const std::string err = m_doc->host().lastError();
+    if (!err.empty()) statusBar()->showMessage(QString::fromStdString(err));
+}
+
+void MainWindow::deleteSelection() {
+    const std::set<ParticleId> ids = m_doc->selection();
+    if (ids.empty()) return;
+    m_doc->selection().clear();
+    m_view->setSelection({});
+    m_doc->commit(QString("Delete %1 particles").arg(ids.size()), [ids](World& w) {
+        for (ParticleId id : ids) w.remove(id);
+    });
+}
+
+void MainWindow::exportMesh() {
+    const QString path = QFileDialog::getSaveFileName(this, "Export mesh", {}, "Meshes (*.obj *.ply *.stl *.glb *.gltf *.dae *.3mf)");
+    if (path.isEmpty()) return;
+    // triangulating and writing a big scene takes seconds: off the GUI thread
+    const World w = m_doc->worldNow();
+    auto* watcher = new QFutureWatcher<QString>(this);
+    auto* progress = new QProgressDialog("Exporting " + QFileInfo(path).fileName() + "…", "Hide", 0, 0, this);
+    progress->setMinimumDuration(500);
+    connect(watcher, &QFutureWatcher<QString>::finished, this, [this, watcher, progress, path] {
+        progress->deleteLater();
+        const QString error = watcher->result();
+        watcher->deleteLater();
+        if (error.isEmpty()) statusBar()->showMessage("Exported " + path, 4000);
+        else showError(error);
+    });
+    watcher->setFuture(QtConcurrent::run([w, path]() -> QString {
+        try {
+            io::exportMesh(triangulate(w.particles(), w.params().r0), path);
+            return {};
+        } catch (const io::MeshError& e) {
+            return QString::fromStdString(e.what());
+        }
+    }));
+}
+
+void MainWindow::importPoints() {
+    const QString path = QFileDialog::getOpenFileName(this, "Import points", {}, "Point sets (*.xyz *.ply *.obj *.stl *.off)");
+    if (path.isEmpty()) return;
+    try {
+        const Mesh pts = io::importPoints(path);
+        m_doc->commit("Import points", [pts](World& w) {
+            for (std::size_t i = 0; i < pts.vertices.size(); ++i) {
+                ParticleInit init;
+                init.p = pts.vertices[i];
+                if (i < pts.normals.size()) init.q = frameFromNormal(pts.normals[i]);
+                init.mass = w.params().mass;
+                init.inertia = w.params().inertia;
+                w.add(init);
+            }
+        });
+    } catch (const io::MeshError& e) {
+        showError(QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::rememberRecent(const QString& path) {
+    QSettings settings;
+    QStringList recent = settings.value("recentFiles").toStringList();
+    recent.removeAll(QFileInfo(path).absoluteFilePath());
+    recent.prepend(QFileInfo(path).absoluteFilePath());
+    while (recent.size() > 10) recent.removeLast();
+    settings.setValue("recentFiles", recent);
+    rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+    if (!m_recentMenu) return;
+    m_recentMenu->clear();
+    for (const QString& p : QSettings().value("recentFiles").toStringList())
+        connect(m_recentMenu->addAction(p), &QAction::triggered, this, [this, p] {
+            if (maybeSave()) openScene(p);
+        });
+    m_recentMenu->setEnabled(!m_recentMenu->isEmpty());
+}
+
+bool MainWindow::maybeSave() {
+    if (!m_doc || !m_doc->modified() || !m_askBeforeClosing) return true;
+    const auto answer = QMessageBox::question(this, "Surfel", "The scene has unsaved changes. Save them?",
+                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    if (answer == QMessageBox::Cancel) return false;
+    if (answer == QMessageBox::Save) {
+        action("file.save")->trigger();
+        return !m_doc->modified();
+    }
+    return true;
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+    if (maybeSave()) e->accept();
+    else e->ignore();
+}
+
+}  // namespace surfel::app

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The editor window: the 3-D view in the centre, the tool palette, the
+/// world's properties, menus with the usual shortcuts and a status bar.
+
+#include "app/document.h"
+#include "app/view_input.h"
+#include "tools/tool.h"
+#include "views/scene_view.h"
+
+#include <QActionGroup>
+#include <QLabel>
+#include <QMainWindow>
+#include <QTimer>
+#include <map>
+#include <memory>
+
+class QDoubleSpinBox;
+class QComboBox;
+
+namespace surfel::app {
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    /// Opens `path`, or the embedded default scene when empty.
+    explicit MainWindow(const QString& path = {}, QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    Document& document() { return *m_doc; }
+    views::SceneView& view() { return *m_view; }
+    /// Finds an action by its object name (tests and scripts trigger menus by name).
+    QAction* action(const QString& name) const;
+    /// Chooses a tool of the palette by name ("select", "add", ...).
+    bool selectTool(const QString& name);
+    tools::Tool* currentTool() const;
+    /// Opens a scene, replacing the current one; false (with a message) on error.
+    bool openScene(const QString& path);
+    bool saveTo(const QString& path);
+    /// Tests answer the unsaved-changes question themselves.
+    void setAskBeforeClosing(bool ask) { m_askBeforeClosing = ask; }
+    QString lastError() const { return m_lastError; }
+
+protected:
+    void closeEvent(QCloseEvent* e) override;
+
+private:
+    void buildMenus();
+    void buildPalette();
+    void buildProperties();
+    void setDocument(std::unique_ptr<Document> doc);
+    void updateTitle();
+    void updateStatus();
+    void loadPropertiesFromWorld();
+    void applyProperties();
+    void showError(const QString& message);
+    void rememberRecent(const QString& path);
+    void rebuildRecentMenu();
+    bool maybeSave();
+    void deleteSelection();
+    void exportMesh();
+    void importPoints();
+
+    std::unique_ptr<Document> m_doc;
+    views::SceneView* m_view = nullptr;
+    std::unique_ptr<ViewInput> m_input;
+    std::vector<std::unique_ptr<tools::Tool>> m_tools;
+    QActionGroup* m_toolGroup = nullptr;
+    QActionGroup* m_modeGroup = nullptr;
+    QMenu* m_recentMenu = nullptr;
+    QTimer m_statusTimer;
+    QLabel *m_countLabel, *m_rateLabel, *m_energyLabel;
+    std::map<QString, QDoubleSpinBox*> m_fields;
+    QComboBox* m_integrator = nullptr;
+    std::uint64_t m_lastSteps = 0;
+    qint64 m_lastStatusMs = 0;
+    bool m_askBeforeClosing = true;
+    bool m_loadingProperties = false;
+    QString m_lastError;
+};
+
+}  // namespace surfel::app

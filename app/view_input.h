@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Turns the view's mouse and keyboard events into camera moves (Blender's
+/// defaults: middle drag orbits, Shift+middle pans, the wheel zooms towards
+/// the cursor; Alt+left orbits and Alt+Shift+left pans for trackpads) and
+/// into calls of the active tool, for which it is the ToolContext.
+
+#include "app/document.h"
+#include "tools/tool.h"
+#include "views/scene_view.h"
+
+#include <QObject>
+#include <QPointF>
+
+namespace surfel::app {
+
+class ViewInput : public QObject, public tools::ToolContext {
+    Q_OBJECT
+public:
+    ViewInput(Document& doc, views::SceneView& view, QObject* parent = nullptr);
+    void setTool(tools::Tool* tool) { m_tool = tool; }
+    tools::Tool* tool() const { return m_tool; }
+
+    // tools::ToolContext
+    const views::Camera& camera() const override { return m_view.camera(); }
+    model::SnapshotPtr snapshot() const override { return m_view.currentSnapshot(); }
+    std::set<model::ParticleId>& selection() override { return m_doc.selection(); }
+    void selectionChanged() override;
+    void beginStroke(const QString& name) override { m_doc.beginStroke(name); }
+    void edit(model::Edit e) override { m_doc.edit(std::move(e)); }
+    void endStroke() override { m_doc.endStroke(); }
+
+signals:
+    void selectionEdited();
+
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
+private:
+    enum class Drag { None, Orbit, Pan, Tool };
+    tools::Pointer pointer(const QPointF& at, Qt::KeyboardModifiers mods) const;
+    void pan(const QPointF& delta);
+    void zoomAt(const QPointF& at, double factor);
+
+    Document& m_doc;
+    views::SceneView& m_view;
+    tools::Tool* m_tool = nullptr;
+    Drag m_drag = Drag::None;
+    QPointF m_last;
+};
+
+}  // namespace surfel::app

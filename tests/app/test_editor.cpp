@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The editor driven as a person drives it, offscreen: mouse events on the
+// real view (the software view draws OSMesa images there), menus by name.
+#include "app/main_window.h"
+#include "model/io/scene_file.h"
+#include "views/picking.h"
+#include "views/software_view.h"
+
+#include <QDoubleSpinBox>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace surfel;
+using namespace surfel::model;
+
+namespace {
+
+void mouse(QWidget* w, QEvent::Type type, QPointF at, Qt::MouseButton button, Qt::MouseButtons held) {
+    QMouseEvent e(type, at, w->mapToGlobal(at), button, held, Qt::NoModifier);
+    QApplication::sendEvent(w, &e);
+}
+
+void click(QWidget* w, QPointF at) {
+    mouse(w, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton);
+    mouse(w, QEvent::MouseButtonRelease, at, Qt::LeftButton, Qt::NoButton);
+}
+
+void drag(QWidget* w, QPointF from, QPointF to) {
+    mouse(w, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
+    for (int k = 1; k <= 4; ++k)
+        mouse(w, QEvent::MouseMove, from + (to - from) * (k / 4.0), Qt::NoButton, Qt::LeftButton);
+    mouse(w, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
+}
+
+}  // namespace
+
+class TestEditor : public QObject {
+    Q_OBJECT
+private slots:
+    void init();
+    void cleanup();
+    void viewWorksWithoutGl();
+    void clickAddsAtTheInferredDepth();
+    void dragMovesTheSelection();
+    void deleteUndoRedoRestoreExactly();
+    void saveOpenRoundTrip();
+    void renderModesSwitch();
+    void badParametersAreRejected();
+
+private:
+    /// Applies pending edits and lets the view take the newest snapshot.
+    SnapshotPtr settle();
+    QPointF pixelOf(int index) const;
+    std::unique_ptr<app::MainWindow> m_window;
+    QTemporaryDir m_dir;
+};
+
+void TestEditor::init() {
+    m_window = std::make_unique<app::MainWindow>();
+    m_window->setAskBeforeClosing(false);
+    m_window->show();
+    QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+    m_window->action("sim.run")->trigger();   // pause: edits alone move particles
+    QVERIFY(!m_window->document().host().running());
+    settle();
+}
+
+void TestEditor::cleanup() { m_window.reset(); }
+
+SnapshotPtr TestEditor::settle() {
+    m_window->document().sync();
+    const std::uint64_t want = m_window->document().host().snapshot()->revision;
+    auto current = [&] { return m_window->view().currentSnapshot(); };
+    if (!QTest::qWaitFor([&] { return current() && current()->revision >= want; }, 5000))
+        qWarning("the view did not take the newest snapshot in time");
+    return current();
+}
+
+QPointF TestEditor::pixelOf(int index) const {
+    const Vec3 s = m_window->view().camera().project(m_window->view().currentSnapshot()->p[index]);
+    return QPointF(s.x(), s.y()) / m_window->view().widget()->devicePixelRatioF();
+}
+
+void TestEditor::viewWorksWithoutGl() {
+    auto* sw = dynamic_cast<views::SoftwareView*>(&m_window->view());
+    QVERIFY2(sw, "offscreen has no GL: the editor must use the software view");
+    QTRY_VERIFY(!sw->image().isNull());
+    QVERIFY(sw->status().isEmpty());
+    QCOMPARE(settle()->size(), 400);
+}
+
+void TestEditor::clickAddsAtTheInferredDepth() {
+    const SnapshotPtr before = settle();
+    QVERIFY(m_window->selectTool("add"));
+    const QPointF at = pixelOf(210) + QPointF(6, 4);   // between particles near the middle
+    click(m_window->view().widget(), at);
+    const SnapshotPtr after = settle();
+    QCOMPARE(after->size(), before->size() + 1);
+    const std::set<ParticleId> old(before->id.begin(), before->id.end());
+    int added = -1;
+    for (int i = 0; i < after->size(); ++i)
+        if (!old.count(after->id[i])) added = i;
+    QVERIFY(added >= 0);
+    // its depth agrees with its screen neighbours' (the nearest six)
+    const views::Camera& cam = m_window->view().camera();
+    std::vector<std::pair<double, double>> near;   // screen distance, depth
+    const Vec3 a = cam.project(after->p[added]);
+    for (int i = 0; i < before->size(); ++i) {
+        const Vec3 q = cam.project(before->p[i]);
+        near.push_back({std::hypot(q.x() - a.x(), q.y() - a.y()), q.z()});
+    }
+    std::sort(near.begin(), near.end());
+    double mean = 0;
+    for (int k = 0; k < 6; ++k) mean += near[k].second / 6;
+    const double dpr = m_window->view().widget()->devicePixelRatioF();
+    qInfo("added at depth %.4f, neighbours at %.4f; pixel %.2f %.2f vs click %.2f %.2f; inferred %.4f; cam %dx%d widget %dx%d",
+          a.z(), mean, a.x(), a.y(), at.x() * dpr, at.y() * dpr,
+          views::inferDepth(*before, cam, at.x() * dpr, at.y() * dpr), cam.width, cam.height,
+          m_window->view().widget()->width(), m_window->view().widget()->height());
+    QVERIFY(std::abs(a.z() - mean) < 0.1 * after->r0);
+    QVERIFY(m_window->isWindowModified());
+}
+
+void TestEditor::dragMovesTheSelection() {
+    const SnapshotPtr before = settle();
+    const int i = 150;
+    const ParticleId id = before->id[i];
+    QVERIFY(m_window->selectTool("select"));
+    click(m_window->view().widget(), pixelOf(i));
+    QCOMPARE(m_window->document().selection(), std::set<ParticleId>{id});
+    QVERIFY(m_window->selectTool("move"));
+    const QPointF from = pixelOf(i), to = from + QPointF(40, -15);
+    drag(m_window->view().widget(), from, to);
+    const SnapshotPtr after = settle();
+    const views::Camera& cam = m_window->view().camera();
+    const double depth = cam.project(before->p[i]).z(), dpr = m_window->view().widget()->devicePixelRatioF();
+    const Vec3 expected = views::pointAtDepth(cam, to.x() * dpr, to.y() * dpr, depth) -
+                          views::pointAtDepth(cam, from.x() * dpr, from.y() * dpr, depth);
+    int j = -1;
+    for (int k = 0; k < after->size(); ++k)
+        if (after->id[k] == id) j = k;
+    const Vec3 moved = after->p[j] - before->p[i];
+    qInfo("moved by %.4f %.4f %.4f, expected %.4f %.4f %.4f", moved.x(), moved.y(), moved.z(), expected.x(),
+          expected.y(), expected.z());
+    QVERIFY((moved - expected).norm() < 1e-9);
+    QVERIFY(!(after->flags[j] & ParticleFlag::Fixed));   // unpinned after the stroke
+    QCOMPARE(m_window->document().undoStack().count(), 1);   // one step per stroke
+}
+
+void TestEditor::deleteUndoRedoRestoreExactly() {
+    app::Document& doc = m_window->document();
+    const QByteArray start = io::serializeScene(doc.worldNow());
+    // add, move, delete
+    m_window->selectTool("add");
+    click(m_window->view().widget(), pixelOf(100) + QPointF(5, 5));
+    settle();
+    m_window->selectTool("move");
+    drag(m_window->view().widget(), pixelOf(20), pixelOf(20) + QPointF(30, 0));
+    settle();
+    doc.selection() = {settle()->id[60]};
+    m_window->action("edit.delete")->trigger();
+    const SnapshotPtr end = settle();
+    QCOMPARE(end->size(), 400);
+    const QByteArray finish = io::serializeScene(doc.worldNow());
+    QCOMPARE(doc.undoStack().count(), 3);
+    for (int k = 0; k < 3; ++k) m_window->action("edit.undo")->trigger();
+    QCOMPARE(io::serializeScene(doc.worldNow()), start);
+    for (int k = 0; k < 3; ++k) m_window->action("edit.redo")->trigger();
+    QCOMPARE(io::serializeScene(doc.worldNow()), finish);
+}
+
+void TestEditor::saveOpenRoundTrip() {
+    m_window->selectTool("add");
+    click(m_window->view().widget(), pixelOf(100) + QPointF(5, 5));
+    settle();
+    QVERIFY(m_window->isWindowModified());
+    const QString path = m_dir.filePath("edited.surfel");
+    QVERIFY(m_window->saveTo(path));
+    QVERIFY(!m_window->isWindowModified());
+    QVERIFY(m_window->windowTitle().startsWith("edited.surfel"));
+    const QByteArray saved = io::serializeScene(m_window->document().worldNow());
+    QVERIFY(m_window->openScene(path));
+    QCOMPARE(io::serializeScene(m_window->document().worldNow()), saved);
+    QCOMPARE(settle()->size(), 401);
+    QVERIFY(!m_window->openScene(m_dir.filePath("missing.surfel")));   // a clear error, the scene stays
+    QVERIFY(m_window->lastError().contains("missing.surfel"));
+    QCOMPARE(settle()->size(), 401);
+}
+
+void TestEditor::renderModesSwitch() {
+    auto* sw = dynamic_cast<views::SoftwareView*>(&m_window->view());
+    QVERIFY(sw);
+    QTRY_VERIFY(!sw->image().isNull());
+    const QImage smooth = sw->image();
+    m_window->action("view.wireframe")->trigger();
+    QCOMPARE(m_window->view().mode(), render::RenderMode::Wireframe);
+    QTRY_VERIFY(sw->image() != smooth);
+    const QImage wire = sw->image();
+    m_window->action("view.points")->trigger();
+    QCOMPARE(m_window->view().mode(), render::RenderMode::Points);
+    QTRY_VERIFY(sw->image() != wire);
+}
+
+void TestEditor::badParametersAreRejected() {
+    auto* b = m_window->findChild<QDoubleSpinBox*>("param.psi_b");
+    QVERIFY(b);
+    b->setValue(3);   // b > a: invalid for the anisotropic weight
+    emit b->editingFinished();
+    QVERIFY(m_window->lastError().contains("b < a"));
+    QCOMPARE(m_window->document().worldNow().params().psiB, 0.5);
+    QCOMPARE(b->value(), 0.5);   // the field shows the value in force
+}
+
+QTEST_MAIN(TestEditor)
+#include "test_editor.moc"
