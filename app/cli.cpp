@@ -397,7 +397,8 @@ int cmdRender(const QStringList& args) {
 
 int runCli(const QStringList& args) {
     const QString usage =
-        "usage: surfel <command> ...\n"
+        "usage: surfel [SCENE]          open the editor (on the embedded default scene without SCENE)\n"
+        "       surfel <command> ...    headless:\n"
         "  new sheet|sphere|cylinder|torus [--count N] [--r0 R] [--noise A] -o SCENE\n"
         "  relax SCENE --steps N [-o OUT] [--threads T]\n"
         "  info SCENE|MESH [--json]\n"
@@ -416,7 +417,7 @@ int runCli(const QStringList& args) {
         if (cmd == "info") return cmdInfo(args);
         if (cmd == "export") return cmdExport(args);
         if (cmd == "render") return cmdRender(args);
-        throw UsageError{QString("unknown command '%1'; run 'surfel --help'").arg(cmd)};
+        throw UsageError{QString("'%1' is neither a command nor a scene file; run 'surfel --help'").arg(cmd)};
     } catch (const UsageError& e) {
         std::fprintf(stderr, "surfel: %s\n", qPrintable(e.message));
         return kBadInput;

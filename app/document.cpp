@@ -4,6 +4,8 @@
 #include "model/io/scene_file.h"
 
 #include <QUndoCommand>
+#include <algorithm>
+#include <thread>
 
 namespace surfel::app {
 
@@ -58,6 +60,15 @@ Document::Document(model::World world, QString path, QObject* parent)
     : QObject(parent), m_path(std::move(path)) {
     const std::size_t perStep = 2 * (std::size_t(world.particles().size()) * 160 + 1024);
     m_undo.setUndoLimit(int(std::clamp<std::size_t>(kUndoBudget / perStep, 8, 1000)));
+    // Keep one core for the interface and the views: a parallel step whose
+    // second thread is preempted by rendering waits at every barrier
+    // (measured: 100 instead of 700 steps/s on two cores).
+    m_fileThreads = world.params().threads;
+    if (world.params().threads == 0) {
+        model::Params p = world.params();
+        p.threads = std::max(1, int(std::thread::hardware_concurrency()) - 1);
+        world.setParams(p);
+    }
     m_host = std::make_unique<model::SolverHost>(std::move(world));
     m_host->start();
     connect(&m_undo, &QUndoStack::indexChanged, this, &Document::changed);
@@ -95,7 +106,11 @@ model::World Document::worldNow() {
 }
 
 void Document::save(const QString& path) {
-    model::io::saveScene(worldNow(), path);
+    model::World w = worldNow();
+    model::Params p = w.params();
+    p.threads = m_fileThreads;   // the editor's own thread choice is not the scene's
+    w.setParams(p);
+    model::io::saveScene(w, path);
     m_path = path;
     m_undo.setClean();
     emit changed();

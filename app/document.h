@@ -41,8 +41,12 @@ public:
         edit(std::move(e));
         endStroke();
     }
-    /// Blocks until every posted edit is applied (tests, saving).
-    void sync() { m_host->sync(); }
+    /// Blocks until every posted edit is applied and the step in flight (if
+    /// any) has finished, so the next snapshot is the world as it is.
+    void sync() {
+        edit([](model::World&) {});
+        m_host->sync();
+    }
 
     /// Bytes the undo history may hold; the step limit follows from the scene size.
     static constexpr std::size_t kUndoBudget = std::size_t(512) << 20;
@@ -58,6 +62,7 @@ private:
     std::set<model::ParticleId> m_selection;
     std::shared_ptr<WorldState> m_strokeBefore;
     QString m_strokeName;
+    int m_fileThreads = 0;
 };
 
 }  // namespace surfel::app

@@ -6,6 +6,7 @@
 
 #include <QApplication>
 #include <QCoreApplication>
+#include <QFileInfo>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
@@ -29,7 +30,9 @@ bool haveDisplay() {
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc > 1 && isSubcommand(argv[1])) {
+    // a subcommand, an option, or a word that names no file: the command line
+    if (argc > 1 && (isSubcommand(argv[1]) || argv[1][0] == '-' ||
+                     (std::strcmp(argv[1], ":default") && !QFileInfo::exists(QString::fromLocal8Bit(argv[1]))))) {
         QCoreApplication app(argc, argv);
         QCoreApplication::setApplicationName("surfel");
         QCoreApplication::setApplicationVersion(SURFEL_VERSION);
@@ -56,6 +59,8 @@ int main(int argc, char** argv) {
         const QString path = QString::fromLocal8Bit(shot);
         QTimer::singleShot(3000, &window, [&window, path] {
             window.grab().save(path);
+            std::fprintf(stderr, "surfel: screenshot %s after %llu solver steps\n", qPrintable(path),
+                         (unsigned long long)window.document().host().steps());
             QApplication::quit();
         });
     }

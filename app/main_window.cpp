@@ -52,6 +52,7 @@ const std::vector<Field>& fields() {
         {"damping_w", "damping (angular)", &Params::dampingW, 0, 1000, 0.1},
         {"dt", "time step", &Params::dt, 1e-5, 1, 0.001},
     };
+    // gravity is a vector; the dock edits its z component (down is negative)
     return f;
 }
 
@@ -229,6 +230,12 @@ void MainWindow::buildProperties() {
         m_fields[f.key] = box;
         connect(box, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
     }
+    m_gravityZ = new QDoubleSpinBox(panel);
+    m_gravityZ->setObjectName("param.gravity_z");
+    m_gravityZ->setRange(-1000, 1000);
+    m_gravityZ->setDecimals(3);
+    form->addRow("gravity (z)", m_gravityZ);
+    connect(m_gravityZ, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
     m_integrator = new QComboBox(panel);
     m_integrator->setObjectName("param.integrator");
     for (auto k : {IntegratorKind::ExplicitEuler, IntegratorKind::SymplecticEuler, IntegratorKind::VelocityVerlet,
@@ -245,6 +252,7 @@ void MainWindow::loadPropertiesFromWorld() {
     m_loadingProperties = true;
     for (const Field& f : fields()) m_fields[f.key]->setValue(p.*(f.member));
     m_integrator->setCurrentIndex(int(p.integrator));
+    m_gravityZ->setValue(p.gravity.z());
     m_loadingProperties = false;
 }
 
@@ -253,6 +261,7 @@ void MainWindow::applyProperties() {
     Params p = m_doc->worldNow().params();
     for (const Field& f : fields()) p.*(f.member) = m_fields[f.key]->value();
     p.integrator = IntegratorKind(m_integrator->currentIndex());
+    p.gravity.z() = m_gravityZ->value();
     const auto problems = p.problems();
     if (!problems.empty()) {   // rejected where it is set, with the reason
         showError("Parameters not applied: " + QString::fromStdString(problems.front()));
@@ -329,7 +338,7 @@ void MainWindow::updateStatus() {
     m_lastSteps = steps;
     m_lastStatusMs = now;
     m_countLabel->setText(QString("%1 particles, %2 awake").arg(s->size()).arg(s->size() - asleep));
-    m_rateLabel->setText(QString("%1 steps/s").arg(rate, 0, 'f', 0));
+    m_rateLabel->setText(QString("%1 steps/s, frame %2 ms").arg(rate, 0, 'f', 0).arg(m_view->frameMs(), 0, 'f', 1));
     m_energyLabel->setText(QString("energy %1").arg(s->potential + s->kinetic, 0, 'g', 6));
     const std::string err = m_doc->host().lastError();
     if (!err.empty()) statusBar()->showMessage(QString::fromStdString(err));

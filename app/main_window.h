@@ -72,6 +72,7 @@ private:
     QLabel *m_countLabel, *m_rateLabel, *m_energyLabel;
     std::map<QString, QDoubleSpinBox*> m_fields;
     QComboBox* m_integrator = nullptr;
+    QDoubleSpinBox* m_gravityZ = nullptr;
     std::uint64_t m_lastSteps = 0;
     qint64 m_lastStatusMs = 0;
     bool m_askBeforeClosing = true;

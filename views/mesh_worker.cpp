@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "mesh_worker.h"
 
+#include <chrono>
+
 namespace surfel::views {
 
 MeshWorker::MeshWorker() : m_thread([this] { loop(); }) {}
@@ -36,15 +38,21 @@ void MeshWorker::waitFor(std::uint64_t revision) const {
 }
 
 void MeshWorker::loop() {
+    using Clock = std::chrono::steady_clock;
+    auto lastStart = Clock::now() - kMinInterval;
     for (;;) {
         model::SnapshotPtr job;
         {
             std::unique_lock lock(m_mutex);
             m_wake.wait(lock, [&] { return m_exit || m_pending; });
+            // at most ~20 meshes a second: the solver needs the cores more
+            // than the eye needs a new triangulation every frame
+            m_wake.wait_until(lock, lastStart + kMinInterval, [&] { return m_exit; });
             if (m_exit) return;
             job = std::move(m_pending);
             m_pending.reset();
         }
+        lastStart = Clock::now();
         auto result = std::make_shared<SurfaceMesh>();
         std::vector<Eigen::Vector3d> normals(job->size());
         std::vector<bool> oriented(job->size());

@@ -8,6 +8,7 @@
 #include "model/snapshot.h"
 #include "model/triangulate.h"
 
+#include <chrono>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -33,6 +34,8 @@ public:
     std::shared_ptr<const SurfaceMesh> latest() const;
     /// Blocks until the mesh of `revision` (or a newer one) is ready (tests).
     void waitFor(std::uint64_t revision) const;
+
+    static constexpr std::chrono::milliseconds kMinInterval{50};
 
 private:
     void loop();

@@ -3,6 +3,7 @@
 
 #include "software_view.h"
 
+#include <QElapsedTimer>
 #include <QOpenGLContext>
 
 namespace surfel::views {
@@ -105,6 +106,8 @@ void ParticleView::resizeGL(int w, int h) {
 
 void ParticleView::paintGL() {
     if (!m_renderer.initialized() || !m_state.snapshot) return;
+    QElapsedTimer clock;
+    clock.start();
     const std::shared_ptr<const SurfaceMesh> mesh = m_meshes.latest();
     const render::RenderScene scene = m_state.scene(mesh ? &mesh->mesh : nullptr);
     // a mesh of an older revision may have other vertex counts: draw it only
@@ -114,6 +117,7 @@ void ParticleView::paintGL() {
         mode = render::RenderMode::Discs;
     m_renderer.draw(scene, m_state.camera, mode);
     m_drawnRevision = m_state.snapshot->revision;
+    m_frameMs = clock.nsecsElapsed() * 1e-6;   // CPU side; the GPU finishes asynchronously
 }
 
 SceneView* createSceneView(QWidget* parent) {

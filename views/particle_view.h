@@ -39,6 +39,7 @@ public:
     render::RenderMode mode() const override { return m_state.mode; }
     void setSelection(const std::set<model::ParticleId>& ids) override;
     void frameAll() override;
+    double frameMs() const override { return m_frameMs; }
     void refresh() override { update(); }
 
     /// Empty while OpenGL works, else the reason it does not.
@@ -61,6 +62,7 @@ private:
     QTimer m_timer;
     QString m_glStatus = "OpenGL not initialised yet";
     std::uint64_t m_drawnRevision = 0;
+    double m_frameMs = 0;
 };
 
 }  // namespace surfel::views

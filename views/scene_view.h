@@ -27,6 +27,8 @@ public:
     virtual void setSelection(const std::set<model::ParticleId>& ids) = 0;
     virtual void frameAll() = 0;
     virtual void refresh() = 0;
+    /// Milliseconds the last frame took to draw.
+    virtual double frameMs() const = 0;
 };
 
 /// The best view this platform supports: ParticleView when OpenGL 3.3 is

@@ -3,6 +3,7 @@
 
 #include "views/render/osmesa_context.h"
 
+#include <QElapsedTimer>
 #include <QPainter>
 
 namespace surfel::views {
@@ -53,6 +54,8 @@ void SoftwareView::resizeEvent(QResizeEvent*) {
 void SoftwareView::paintEvent(QPaintEvent*) {
     QPainter painter(this);
     if (m_dirty && m_state.snapshot) {
+        QElapsedTimer clock;
+        clock.start();
         m_state.camera.width = std::max(1, width());
         m_state.camera.height = std::max(1, height());
         if (render::needsMesh(m_state.mode) && m_meshRevision != m_state.snapshot->revision) {
@@ -76,6 +79,7 @@ void SoftwareView::paintEvent(QPaintEvent*) {
             m_status = QString::fromStdString(error);
         }
         m_dirty = false;
+        m_frameMs = clock.nsecsElapsed() * 1e-6;
     }
     if (!m_image.isNull()) painter.drawImage(0, 0, m_image);
     else painter.fillRect(rect(), QColor(33, 36, 41));

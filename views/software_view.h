@@ -25,6 +25,7 @@ public:
     render::RenderMode mode() const override { return m_state.mode; }
     void setSelection(const std::set<model::ParticleId>& ids) override;
     void frameAll() override;
+    double frameMs() const override { return m_frameMs; }
     void refresh() override;
 
     /// The last image drawn (for tests and screenshots).
@@ -44,6 +45,7 @@ private:
     std::uint64_t m_meshRevision = 0;
     bool m_dirty = true;
     QString m_status;
+    double m_frameMs = 0;
 };
 
 }  // namespace surfel::views
