@@ -371,14 +371,8 @@ int cmdRender(const QStringList& args) {
     const views::Camera cam = cameraFor(s, w, h, p.value("camera"));
     Mesh mesh;
     if (render::needsMesh(mode)) mesh = triangulate(s, world.params().r0);
-    std::vector<float> heat(s.heat.begin(), s.heat.end());
-    render::RenderScene scene;
-    scene.positions = &s.p;
-    scene.frames = &s.q;
-    scene.flags = &s.flags;
-    scene.heat = &heat;
-    scene.mesh = &mesh;
-    scene.r0 = world.params().r0;
+    std::vector<float> heat;
+    const render::RenderScene scene = render::sceneOf(s, world.params().r0, &mesh, heat);
     std::vector<std::uint8_t> rgba;
     std::string error;
     if (!render::renderOffscreen(scene, cam, mode, rgba, &error)) {

@@ -5,6 +5,16 @@
 
 namespace surfel::views {
 
+model::Mesh triangulateSnapshot(const model::Snapshot& s) {
+    std::vector<Eigen::Vector3d> normals(s.size());
+    std::vector<bool> oriented(s.size());
+    for (int i = 0; i < s.size(); ++i) {
+        normals[i] = s.q[i] * Eigen::Vector3d::UnitZ();
+        oriented[i] = !(s.flags[i] & model::ParticleFlag::Unoriented);
+    }
+    return model::triangulate(s.p, normals, oriented, s.r0);
+}
+
 MeshWorker::MeshWorker() : m_thread([this] { loop(); }) {}
 
 MeshWorker::~MeshWorker() {
@@ -54,13 +64,7 @@ void MeshWorker::loop() {
         }
         lastStart = Clock::now();
         auto result = std::make_shared<SurfaceMesh>();
-        std::vector<Eigen::Vector3d> normals(job->size());
-        std::vector<bool> oriented(job->size());
-        for (int i = 0; i < job->size(); ++i) {
-            normals[i] = job->q[i] * Eigen::Vector3d::UnitZ();
-            oriented[i] = !(job->flags[i] & model::ParticleFlag::Unoriented);
-        }
-        result->mesh = model::triangulate(job->p, normals, oriented, job->r0);
+        result->mesh = triangulateSnapshot(*job);
         result->revision = job->revision;
         result->flags = job->flags;
         {

@@ -16,6 +16,10 @@
 
 namespace surfel::views {
 
+/// The triangulation of a snapshot's particles (normals from their frames,
+/// crease particles marked).
+model::Mesh triangulateSnapshot(const model::Snapshot& s);
+
 struct SurfaceMesh {
     model::Mesh mesh;
     std::uint64_t revision = 0;   ///< of the snapshot it was built from

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "software_view.h"
 
+#include "views/mesh_worker.h"
 #include "views/render/osmesa_context.h"
 
 #include <QElapsedTimer>
@@ -59,13 +60,7 @@ void SoftwareView::paintEvent(QPaintEvent*) {
         m_state.camera.width = std::max(1, width());
         m_state.camera.height = std::max(1, height());
         if (render::needsMesh(m_state.mode) && m_meshRevision != m_state.snapshot->revision) {
-            std::vector<Vec3> normals(m_state.snapshot->size());
-            std::vector<bool> oriented(m_state.snapshot->size());
-            for (int i = 0; i < m_state.snapshot->size(); ++i) {
-                normals[i] = m_state.snapshot->q[i] * Vec3::UnitZ();
-                oriented[i] = !(m_state.snapshot->flags[i] & model::ParticleFlag::Unoriented);
-            }
-            m_mesh = model::triangulate(m_state.snapshot->p, normals, oriented, m_state.snapshot->r0);
+            m_mesh = triangulateSnapshot(*m_state.snapshot);
             m_meshRevision = m_state.snapshot->revision;
         }
         std::vector<std::uint8_t> rgba;

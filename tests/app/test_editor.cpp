@@ -3,6 +3,7 @@
 // real view (the software view draws OSMesa images there), menus by name.
 #include "app/main_window.h"
 #include "model/io/scene_file.h"
+#include "model/scenes/generators.h"
 #include "views/picking.h"
 #include "views/software_view.h"
 
@@ -46,6 +47,7 @@ private slots:
     void saveOpenRoundTrip();
     void renderModesSwitch();
     void badParametersAreRejected();
+    void undoHistoryIsCapped();
 
 private:
     /// Applies pending edits and lets the view take the newest snapshot.
@@ -209,6 +211,21 @@ void TestEditor::badParametersAreRejected() {
     QVERIFY(m_window->lastError().contains("b < a"));
     QCOMPARE(m_window->document().worldNow().params().psiB, 0.5);
     QCOMPARE(b->value(), 0.5);   // the field shows the value in force
+}
+
+void TestEditor::undoHistoryIsCapped() {
+    // steps hold two copies of the world: the history fits its budget
+    for (int n : {400, 100000}) {
+        app::Document doc(scenes::hexSheet(n));
+        const std::size_t perStep = 2 * std::size_t(n) * 160;
+        const int limit = doc.undoStack().undoLimit();
+        qInfo("%d particles: %d undo steps", n, limit);
+        QVERIFY(limit >= 8);
+        QVERIFY(std::size_t(limit) * perStep <= app::Document::kUndoBudget || limit == 8);
+        for (int k = 0; k < limit + 5; ++k) doc.commit("nudge", [](World& w) { w.particles().p[0].x() += 1e-3; });
+        doc.sync();
+        QCOMPARE(doc.undoStack().count(), limit);   // the oldest steps were dropped
+    }
 }
 
 QTEST_MAIN(TestEditor)

@@ -73,14 +73,8 @@ views::Camera fixedCamera() {
 QImage renderImage(const World& w, const views::Camera& cam, render::RenderMode mode, bool withMesh = true) {
     const ParticleSet& s = w.particles();
     const Mesh mesh = withMesh ? triangulate(s, w.params().r0) : Mesh{};
-    const std::vector<float> heat(s.heat.begin(), s.heat.end());
-    render::RenderScene scene;
-    scene.positions = &s.p;
-    scene.frames = &s.q;
-    scene.flags = &s.flags;
-    scene.heat = &heat;
-    scene.mesh = &mesh;
-    scene.r0 = w.params().r0;
+    std::vector<float> heat;
+    const render::RenderScene scene = render::sceneOf(s, w.params().r0, &mesh, heat);
     std::vector<std::uint8_t> rgba;
     std::string error;
     if (!render::renderOffscreen(scene, cam, mode, rgba, &error)) qFatal("rendering failed: %s", error.c_str());

@@ -61,6 +61,18 @@ bool parseRenderMode(const std::string& s, RenderMode& out) {
 
 bool needsMesh(RenderMode m) { return m == RenderMode::Wireframe || m == RenderMode::Flat || m == RenderMode::Smooth; }
 
+RenderScene sceneOf(const model::ParticleSet& s, double r0, const model::Mesh* mesh, std::vector<float>& heat) {
+    heat.assign(s.heat.begin(), s.heat.end());
+    RenderScene scene;
+    scene.positions = &s.p;
+    scene.frames = &s.q;
+    scene.flags = &s.flags;
+    scene.heat = &heat;
+    scene.mesh = mesh;
+    scene.r0 = r0;
+    return scene;
+}
+
 Eigen::Vector3f particleColour(std::uint8_t flags, float heat, bool selected) {
     if (selected) return {1.0f, 0.85f, 0.1f};
     Eigen::Vector3f c(0.45f, 0.65f, 0.9f);                      // surface blue

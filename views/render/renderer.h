@@ -8,6 +8,7 @@
 /// Buffers are reused and updated in place from frame to frame.
 
 #include "gl_functions.h"
+#include "model/particles.h"
 #include "model/triangulate.h"
 #include "views/camera.h"
 
@@ -33,6 +34,10 @@ struct RenderScene {
     const model::Mesh* mesh = nullptr;                   ///< for the mesh modes
     double r0 = 1;
 };
+
+/// A scene of a world's particles; `heat` receives the heat as floats and
+/// must outlive the scene.
+RenderScene sceneOf(const model::ParticleSet& s, double r0, const model::Mesh* mesh, std::vector<float>& heat);
 
 /// Colour of a particle (linear RGB in 0..1) from its state.
 Eigen::Vector3f particleColour(std::uint8_t flags, float heat, bool selected);
