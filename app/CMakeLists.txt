@@ -16,7 +16,13 @@ target_include_directories(surfel_editor PUBLIC ${PROJECT_SOURCE_DIR})
 qt_add_resources(surfel_editor "surfel_resources"
   PREFIX "/"
   BASE ${PROJECT_SOURCE_DIR}/resources
-  FILES ${PROJECT_SOURCE_DIR}/resources/scenes/default.surfel
+  FILES
+    ${PROJECT_SOURCE_DIR}/resources/scenes/default.surfel
+    ${PROJECT_SOURCE_DIR}/resources/icons/select.png
+    ${PROJECT_SOURCE_DIR}/resources/icons/add.png
+    ${PROJECT_SOURCE_DIR}/resources/icons/move.png
+    ${PROJECT_SOURCE_DIR}/resources/icons/orient.png
+    ${PROJECT_SOURCE_DIR}/resources/icons/delete.png
 )
 
 qt_add_executable(surfel main.cpp)

@@ -192,9 +192,11 @@ void MainWindow::buildMenus() {
 void MainWindow::buildPalette() {
     QToolBar* bar = addToolBar("Tools");
     bar->setObjectName("tools");
+    bar->setToolButtonStyle(Qt::ToolButtonTextUnderIcon);
+    bar->setIconSize(QSize(32, 32));
     m_toolGroup = new QActionGroup(this);
     for (const auto& t : m_tools) {
-        QAction* a = bar->addAction(t->label());
+        QAction* a = bar->addAction(QIcon(":/icons/" + t->name() + ".png"), t->label());
         a->setObjectName("tool." + t->name());
         a->setCheckable(true);
         a->setToolTip(t->label() + " tool");
