@@ -11,6 +11,7 @@ add_library(surfel_model STATIC
   solver_host.cpp
   spatial_index.cpp
   triangulate.cpp
+  creation.cpp
   scenes/generators.cpp
 )
 target_include_directories(surfel_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "creation.h"
+
+#include "spatial_index.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace surfel::model {
+
+namespace {
+
+constexpr double kDeg = 180 / std::numbers::pi;
+
+/// Particles already there plus those added during a pass.
+class Occupancy {
+public:
+    explicit Occupancy(const std::vector<Vec3>& p) : m_index(p) {}
+    bool empty(const Vec3& at, double radius) const {
+        if (m_index.anyWithin(at, radius, nullptr, 0)) return false;
+        for (const Vec3& q : m_added)
+            if ((q - at).squaredNorm() < radius * radius) return false;
+        return true;
+    }
+    void add(const Vec3& at) { m_added.push_back(at); }
+
+private:
+    SpatialIndex m_index;
+    std::vector<Vec3> m_added;   // few per pass: a linear scan is enough
+};
+
+ParticleId addLike(World& w, int parent, const Vec3& at, const Quat& q, const Vec3& v) {
+    ParticleInit init = w.particles().get(parent);
+    init.p = at;
+    init.q = q;
+    init.v = v;
+    init.omega.setZero();
+    init.flags &= ~ParticleFlag::Fixed;
+    return w.particles().add(init);
+}
+
+}  // namespace
+
+std::vector<ParticleId> stretch(World& w, const StretchRule& rule) {
+    const double r0 = w.params().r0;
+    ParticleSet& s = w.particles();
+    const int n = s.size();
+    Occupancy occ(s.p);
+    const SpatialIndex index(s.p);
+    std::vector<ParticleId> created;
+    std::vector<int> near;
+    for (int i = 0; i < n; ++i) {
+        index.within(s.p[i], rule.dMax * r0, near);
+        std::sort(near.begin(), near.end());
+        for (int j : near) {
+            if (j <= i) continue;
+            const Vec3 r = s.p[j] - s.p[i];
+            const double d = r.norm();
+            if (d < rule.dMin * r0 || d > rule.dMax * r0) continue;
+            const Vec3 ni = s.normal(i), nj = s.normal(j), rh = r / d;
+            if (ni.dot(nj) < rule.minNormalCos || std::abs(ni.dot(rh)) > rule.maxChordCos) continue;
+            const Vec3 mid = 0.5 * (s.p[i] + s.p[j]);
+            if (!occ.empty(mid, rule.rEmpty * r0)) continue;
+            Quat qj = s.q[j];
+            if (s.q[i].dot(qj) < 0) qj.coeffs() = -qj.coeffs();   // the short way round
+            const Quat q = s.q[i].slerp(0.5, qj).normalized();
+            created.push_back(addLike(w, i, mid, q, 0.5 * (s.v[i] + s.v[j])));
+            occ.add(mid);
+        }
+    }
+    if (!created.empty()) w.touch();
+    return created;
+}
+
+std::vector<double> neighbourGaps(const World& w, int i, double immediate) {
+    const ParticleSet& s = w.particles();
+    const double r0 = w.params().r0;
+    const Vec3 t1 = s.q[i] * Vec3::UnitX(), t2 = s.q[i] * Vec3::UnitY();
+    std::vector<double> angles;
+    for (int j = 0; j < s.size(); ++j) {
+        if (j == i) continue;
+        const Vec3 r = s.p[j] - s.p[i];
+        if (r.squaredNorm() < immediate * immediate * r0 * r0) angles.push_back(std::atan2(r.dot(t2), r.dot(t1)) * kDeg);
+    }
+    std::sort(angles.begin(), angles.end());
+    std::vector<double> gaps;
+    for (std::size_t k = 0; k < angles.size(); ++k)
+        gaps.push_back(k + 1 < angles.size() ? angles[k + 1] - angles[k] : angles[0] + 360 - angles[k]);
+    return gaps;
+}
+
+std::vector<ParticleId> grow(World& w, const GrowRule& rule) {
+    const double r0 = w.params().r0;
+    ParticleSet& s = w.particles();
+    const int n = s.size();
+    Occupancy occ(s.p);
+    const SpatialIndex index(s.p);
+    std::vector<ParticleId> created;
+    std::vector<int> near;
+    for (int i = 0; i < n; ++i) {
+        if (s.has(i, ParticleFlag::Unoriented)) continue;   // no tangent plane to grow in
+        const Vec3 t1 = s.q[i] * Vec3::UnitX(), t2 = s.q[i] * Vec3::UnitY();
+        index.within(s.p[i], rule.immediate * r0, near);
+        std::vector<double> angles;
+        for (int j : near)
+            if (j != i) {
+                const Vec3 r = s.p[j] - s.p[i];
+                angles.push_back(std::atan2(r.dot(t2), r.dot(t1)) * kDeg);
+            }
+        const int count = int(angles.size());
+        if (count < rule.nMin || count >= rule.nMax) continue;
+        std::vector<double> candidates;   // angles (degrees) of new particles
+        if (count == 0) {
+            candidates.push_back(0);   // isolated: one along t1
+        } else {
+            std::sort(angles.begin(), angles.end());
+            for (int k = 0; k < count; ++k) {
+                const double from = angles[k], gap = k + 1 < count ? angles[k + 1] - from : angles[0] + 360 - from;
+                if (gap < rule.thetaMin || gap > rule.thetaMax) continue;
+                const int m = std::max(1, int(std::lround(gap / 60)) - 1);
+                for (int c = 1; c <= m; ++c) candidates.push_back(from + c * gap / (m + 1));
+            }
+        }
+        for (double deg : candidates) {
+            const double a = deg / kDeg;
+            const Vec3 at = s.p[i] + r0 * (std::cos(a) * t1 + std::sin(a) * t2);
+            if (!occ.empty(at, rule.rEmpty * r0)) continue;
+            created.push_back(addLike(w, i, at, s.q[i], s.v[i]));
+            occ.add(at);
+        }
+    }
+    if (!created.empty()) w.touch();
+    return created;
+}
+
+int removeCrowded(World& w, double fraction) {
+    ParticleSet& s = w.particles();
+    const SpatialIndex index(s.p);
+    const double r = fraction * w.params().r0;
+    std::vector<int> near;
+    std::vector<ParticleId> doomed;
+    std::vector<char> gone(s.size(), 0);
+    for (int i = 0; i < s.size(); ++i) {
+        if (gone[i]) continue;
+        index.within(s.p[i], r, near);
+        for (int j : near)
+            if (j != i && !gone[j]) {
+                // keep the older (smaller id), drop the younger
+                const int drop = s.id[j] > s.id[i] ? j : i;
+                gone[drop] = 1;
+                doomed.push_back(s.id[drop]);
+                if (drop == i) break;
+            }
+    }
+    for (ParticleId id : doomed) s.remove(id);
+    if (!doomed.empty()) w.touch();
+    return int(doomed.size());
+}
+
+}  // namespace surfel::model

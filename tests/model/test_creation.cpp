@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Particle creation (paper section 7): the stretching and growing rules on
+// sheets whose answers are known, and removal of crowded particles.
+#include "test_util.h"
+
+#include "model/creation.h"
+#include "model/scenes/generators.h"
+#include "model/spatial_index.h"
+
+#include <QtTest>
+
+using namespace surfel::model;
+using namespace surfel::test;
+
+namespace {
+
+/// Index of the particle nearest to a point.
+int nearestTo(const World& w, const Vec3& at) {
+    return SpatialIndex(w.particles().p).nearest(at);
+}
+
+double closestPair(const World& w) {
+    const auto& p = w.particles().p;
+    const SpatialIndex index(p);
+    double best = 1e300;
+    std::vector<int> near;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        index.within(p[i], 2 * w.params().r0, near);
+        for (int j : near)
+            if (j != int(i)) best = std::min(best, (p[i] - p[j]).norm());
+    }
+    return best;
+}
+
+}  // namespace
+
+class TestCreation : public QObject {
+    Q_OBJECT
+private slots:
+    void sheetAtRestHasTheGapsOfThePaper();
+    void restingSheetDoesNotGrowWithNarrowGaps();
+    void edgesGrowOutward();
+    void holeIsFilled();
+    void stretchIsIdleOnARestingSheet();
+    void stretchFillsAnOpenedSheet();
+    void crowdedParticlesAreRemoved();
+};
+
+void TestCreation::sheetAtRestHasTheGapsOfThePaper() {
+    const World w = scenes::hexSheet(400);
+    const std::vector<double> inner = neighbourGaps(w, nearestTo(w, Vec3::Zero()));
+    QCOMPARE(int(inner.size()), 6);
+    for (double g : inner) QVERIFY(std::abs(g - 60) < 1e-6);
+    // the middle of the bottom row: four neighbours, one gap of 180 degrees
+    const World& sheet = w;
+    double minY = 1e300;
+    for (const Vec3& p : sheet.particles().p) minY = std::min(minY, p.y());
+    const std::vector<double> edge = neighbourGaps(w, nearestTo(w, Vec3(0, minY, 0)));
+    QCOMPARE(int(edge.size()), 4);
+    QVERIFY(std::abs(*std::max_element(edge.begin(), edge.end()) - 180) < 1e-6);
+}
+
+// With theta_max < 180 the rule fills notches and holes but stops at straight
+// edges: on a resting sheet only the notches of the zig-zag sides fill.
+void TestCreation::restingSheetDoesNotGrowWithNarrowGaps() {
+    World w = scenes::hexSheet(400);
+    Vec3 lo = w.particles().p[0], hi = lo;
+    for (const Vec3& p : w.particles().p) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    GrowRule rule;
+    rule.thetaMax = 170;
+    // a side across the rows is a zig-zag: filling its notches makes new ones,
+    // so it advances a column per pass; the rows' own edges never grow
+    for (int pass = 0; pass < 3; ++pass) {
+        const auto created = grow(w, rule);
+        QVERIFY(!created.empty());
+        for (ParticleId id : created) {
+            const Vec3 p = w.particles().p[w.particles().indexOf(id)];
+            QVERIFY2(p.x() < lo.x() + 1e-6 || p.x() > hi.x() - 1e-6, "grew inside the sheet");
+            QVERIFY2(p.y() > lo.y() + 0.1 && p.y() < hi.y() - 0.1, "grew off a straight edge");
+        }
+    }
+}
+
+void TestCreation::edgesGrowOutward() {
+    World w = scenes::hexSheet(400);
+    Vec3 lo = w.particles().p[0], hi = lo;
+    for (const Vec3& p : w.particles().p) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    const auto created = grow(w, GrowRule{});
+    QVERIFY(created.size() > 40);
+    for (ParticleId id : created) {
+        const Vec3 p = w.particles().p[w.particles().indexOf(id)];
+        const bool outside = p.x() < lo.x() - 0.1 || p.x() > hi.x() + 0.1 || p.y() < lo.y() - 0.1 || p.y() > hi.y() + 0.1;
+        QVERIFY2(outside, "a particle grew inside the sheet");
+    }
+    QVERIFY(closestPair(w) >= 0.8 - 1e-9);
+}
+
+void TestCreation::holeIsFilled() {
+    World w = scenes::hexSheet(400);
+    const int centre = nearestTo(w, Vec3::Zero());
+    const Vec3 hole = w.particles().p[centre];
+    w.remove(w.particles().id[centre]);
+    GrowRule rule;
+    rule.thetaMax = 170;   // the hole's 120-degree gaps, not the edges' 180
+    int inside = 0;
+    for (ParticleId id : grow(w, rule)) {
+        const Vec3 p = w.particles().p[w.particles().indexOf(id)];
+        if (p.norm() > 5) continue;   // a notch of the zig-zag sides, far from the hole
+        ++inside;
+        QVERIFY((p - hole).norm() < 0.05);
+    }
+    QCOMPARE(inside, 1);   // one particle, where the missing one was
+}
+
+void TestCreation::stretchIsIdleOnARestingSheet() {
+    World w = scenes::hexSheet(400);
+    for (int s = 0; s < 200; ++s) w.step();
+    QCOMPARE(int(stretch(w).size()), 0);
+}
+
+void TestCreation::stretchFillsAnOpenedSheet() {
+    World w = scenes::hexSheet(100);
+    for (Vec3& p : w.particles().p) p *= 2.1;   // every bond opened to 2.1 r0
+    w.touch();
+    const int before = w.particles().size();
+    const auto created = stretch(w);
+    qInfo("%d particles opened to 2.1 r0: %d created at bond midpoints", before, int(created.size()));
+    QVERIFY(int(created.size()) > 2 * before);   // about three bonds per particle
+    // the rule's fixed point: applied again it finds nothing, nothing is crowded
+    QCOMPARE(int(stretch(w).size()), 0);
+    QVERIFY(closestPair(w) >= 1.0 - 1e-9);
+    // new particles face like their parents
+    for (ParticleId id : created) QVERIFY(w.particles().normal(w.particles().indexOf(id)).z() > 0.999);
+}
+
+void TestCreation::crowdedParticlesAreRemoved() {
+    World w = scenes::hexSheet(100);
+    ParticleInit twin = w.particles().get(10);
+    twin.p.x() += 0.1;
+    const ParticleId younger = w.particles().add(twin);
+    const ParticleId older = w.particles().id[10];
+    QCOMPARE(removeCrowded(w), 1);
+    QCOMPARE(w.particles().indexOf(younger), -1);
+    QVERIFY(w.particles().indexOf(older) >= 0);
+    QCOMPARE(removeCrowded(w), 0);
+}
+
+QTEST_GUILESS_MAIN(TestCreation)
+#include "test_creation.moc"
