@@ -28,7 +28,12 @@ void SolverHost::shutdown() {
 }
 
 void SolverHost::setRunning(bool run) {
-    m_running = run;
+    {
+        // under the mutex: the loop tests m_running and then waits, and a
+        // change between the two would be a lost wake-up
+        std::lock_guard lock(m_mutex);
+        m_running = run;
+    }
     m_wake.notify_all();
 }
 

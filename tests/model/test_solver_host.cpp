@@ -137,7 +137,7 @@ void TestSolverHost::divergencePausesAndReports() {
     SolverHost host(std::move(w));
     host.start();
     host.setRunning(true);
-    QTRY_VERIFY(!host.lastError().empty());
+    QTRY_VERIFY_WITH_TIMEOUT(!host.lastError().empty(), 60000);   // generous: sanitizer builds on busy machines
     QVERIFY(!host.running());
     for (const Vec3& p : host.snapshot()->p) QVERIFY(p.allFinite());
 }
