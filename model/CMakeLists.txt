@@ -12,7 +12,11 @@ add_library(surfel_model STATIC
   spatial_index.cpp
   triangulate.cpp
   creation.cpp
+  analysis.cpp
+  solids.cpp
+  timeline.cpp
   scenes/generators.cpp
+  scenes/figures.cpp
 )
 target_include_directories(surfel_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(surfel_model PUBLIC Eigen3::Eigen Threads::Threads)

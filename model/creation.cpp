@@ -42,7 +42,7 @@ ParticleId addLike(World& w, int parent, const Vec3& at, const Quat& q, const Ve
 
 }  // namespace
 
-std::vector<ParticleId> stretch(World& w, const StretchRule& rule) {
+std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHeat) {
     const double r0 = w.params().r0;
     ParticleSet& s = w.particles();
     const int n = s.size();
@@ -51,10 +51,11 @@ std::vector<ParticleId> stretch(World& w, const StretchRule& rule) {
     std::vector<ParticleId> created;
     std::vector<int> near;
     for (int i = 0; i < n; ++i) {
+        if (s.heat[i] < minHeat) continue;
         index.within(s.p[i], rule.dMax * r0, near);
         std::sort(near.begin(), near.end());
         for (int j : near) {
-            if (j <= i) continue;
+            if (j <= i || s.heat[j] < minHeat) continue;
             const Vec3 r = s.p[j] - s.p[i];
             const double d = r.norm();
             if (d < rule.dMin * r0 || d > rule.dMax * r0) continue;
@@ -90,7 +91,7 @@ std::vector<double> neighbourGaps(const World& w, int i, double immediate) {
     return gaps;
 }
 
-std::vector<ParticleId> grow(World& w, const GrowRule& rule) {
+std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat) {
     const double r0 = w.params().r0;
     ParticleSet& s = w.particles();
     const int n = s.size();
@@ -99,7 +100,7 @@ std::vector<ParticleId> grow(World& w, const GrowRule& rule) {
     std::vector<ParticleId> created;
     std::vector<int> near;
     for (int i = 0; i < n; ++i) {
-        if (s.has(i, ParticleFlag::Unoriented)) continue;   // no tangent plane to grow in
+        if (s.has(i, ParticleFlag::Unoriented) || s.heat[i] < minHeat) continue;   // no plane, or cold
         const Vec3 t1 = s.q[i] * Vec3::UnitX(), t2 = s.q[i] * Vec3::UnitY();
         index.within(s.p[i], rule.immediate * r0, near);
         std::vector<double> angles;

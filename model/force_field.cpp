@@ -3,6 +3,8 @@
 
 #include "particles.h"
 
+#include <algorithm>
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -50,6 +52,33 @@ static bool oriented(std::uint8_t flags) {
     return !(flags & ParticleFlag::Unoriented);
 }
 
+double ForceField::bondStrength(const ConfigView& c, int i, int j) const {
+    const double h = std::max((*c.heat)[i], (*c.heat)[j]);
+    if (h <= m_params.meltFrom) return 1;
+    if (h >= m_params.meltFull) return 0;
+    const double t = (h - m_params.meltFrom) / (m_params.meltFull - m_params.meltFrom);
+    return 1 - t * t * (3 - 2 * t);
+}
+
+// A molten pair keeps only the repulsive core of the spacing potential, the
+// WCA split of note 6.4's weakened bond: E = b E_pair + (1 - b) a_LJ (phi + eps)
+// below r0, so hot particles slide past each other without overlapping.
+void ForceField::melt(const ConfigView& c, int i, int j, PairResult& r) const {
+    const double b = bondStrength(c, i, j);
+    if (b >= 1) return;
+    r.f *= b;
+    r.ti *= b;
+    r.tj *= b;
+    r.e *= b;
+    const Vec3 d = c.p[j] - c.p[i];
+    const double rho2 = d.squaredNorm();
+    if (rho2 >= m_k.r0 * m_k.r0) return;
+    double phi, dphiOverRho;
+    spacingPotential(m_k, rho2, -1, phi, dphiOverRho);
+    r.e += (1 - b) * m_k.aLJ * (phi + m_k.eps);
+    r.f += (1 - b) * m_k.aLJ * dphiOverRho * d;
+}
+
 double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) const {
     const auto& order = m_list.order();
     const auto& offset = m_list.offset();
@@ -65,6 +94,7 @@ double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) c
             const int j = partner[e];
             if (!evaluatePair(m_k, c.p[j] - pi, ni, m_normals[j], oi && oriented(c.flags[j]), r))
                 continue;
+            if (c.heat) melt(c, i, j, r);
             fi += r.f;
             ti += r.ti;
             out.f[j] -= r.f;
@@ -105,6 +135,7 @@ void ForceField::evaluateBruteForce(const ConfigView& c, ForceResult& out) const
             if (!evaluatePair(m_k, c.p[j] - c.p[i], normals[i], normals[j],
                               oriented(c.flags[i]) && oriented(c.flags[j]), r))
                 continue;
+            if (c.heat) melt(c, i, j, r);
             out.f[i] += r.f;
             out.f[j] -= r.f;
             out.t[i] += r.ti;

@@ -26,6 +26,9 @@ struct ConfigView {
     const std::vector<Vec3>& p;
     const std::vector<Quat>& q;
     const std::vector<std::uint8_t>& flags;   // ParticleFlag bits
+    /// Per-particle heat; pairs whose hotter particle is above Params::meltFrom
+    /// are weakened (note 6.4). Null: no melting.
+    const std::vector<double>* heat = nullptr;
 };
 
 struct ForceResult {
@@ -65,6 +68,10 @@ private:
     /// Normals of the configuration, zeroed outputs.
     void prepare(const ConfigView& c, ForceResult& out);
     double evaluateBlock(int b, const ConfigView& c, ForceResult& out) const;
+    /// Strength of a bond between particles of these heats: 1 cold, 0 molten,
+    /// smooth in between. Depends on heat only, so forces stay conservative.
+    double bondStrength(const ConfigView& c, int i, int j) const;
+    void melt(const ConfigView& c, int i, int j, PairResult& r) const;
 
     Params m_params;
     KernelConstants m_k;

@@ -26,7 +26,7 @@ namespace {
 
 ConfigView view(const ParticleSet& s) { return {s.p, s.q, s.flags}; }
 
-bool pinned(const ParticleSet& s, int i) { return s.flags[i] & ParticleFlag::Fixed; }
+bool pinned(const ParticleSet& s, int i) { return s.flags[i] & (ParticleFlag::Fixed | ParticleFlag::Frozen); }
 
 /// Limits a displacement to maxStep; returns true when it had to.
 bool clampStep(Vec3& dp, double maxStep) {

@@ -29,6 +29,12 @@ KernelConstants KernelConstants::from(const Params& p) {
     k.rc = p.cutoff * p.r0;
     k.rs = p.cutoffStart * p.r0;
     k.rc2 = k.rc * k.rc;
+    if (p.orientCutoff > 0 && p.orientCutoff < p.cutoff) {
+        k.orientTaper = true;
+        k.orc = p.orientCutoff * p.r0;
+        k.ors = 0.8 * k.orc;
+        k.orc2 = k.orc * k.orc;
+    }
     // value and slope of the LJ curve at the cap, for the linear continuation
     k.capR = 0;
     const double cap = p.ljCap * p.r0;

@@ -33,6 +33,8 @@ struct KernelConstants {
     bool orientation = false;      // any orientation weight non-zero
     double K = 1, invA2 = 1, c = 0;
     double rc = 2.5, rs = 2.0, rc2 = 6.25;
+    bool orientTaper = false;      // orientation terms end before the cutoff
+    double ors = 0, orc = 0, orc2 = 0;
 
     static KernelConstants from(const Params& p);
 };
@@ -145,16 +147,35 @@ struct PairResult {
         const double psiJ = k.K * fastExp(base - 0.5 * k.c * sPj * sPj);
         const double gI = k.aP * sPi * sPi + k.aN * dd + k.aC * sC * sC;
         const double gJ = k.aP * sPj * sPj + k.aN * dd + k.aC * sC * sC;
-        e += 0.5 * (psiI * gI + psiJ * gJ);
         // coefficients shared by the force and the torques (derivation in README)
         const double aI = psiI * sPi * (k.aP - 0.5 * k.c * gI);
         const double aJ = psiJ * sPj * (k.aP - 0.5 * k.c * gJ);
         const double cS = k.aC * sC * (psiI + psiJ);
         const double cN = k.aN * (psiI + psiJ);
         const Vec3 crossI = ni.cross(r), crossJ = nj.cross(r), crossN = ni.cross(nj);
-        gR += (-0.5 * k.invA2 * (psiI * gI + psiJ * gJ)) * r + (aI + cS) * ni + (aJ + cS) * nj;
+        Vec3 gO = (-0.5 * k.invA2 * (psiI * gI + psiJ * gJ)) * r + (aI + cS) * ni + (aJ + cS) * nj;
         gWi = (aI + cS) * crossI - cN * crossN;
         gWj = (aJ + cS) * crossJ + cN * crossN;
+        double eO = 0.5 * (psiI * gI + psiJ * gJ);
+        if (k.orientTaper && rho2 > k.ors * k.ors) {
+            // the orientation terms' own C2 taper (creases: no bending across a row)
+            if (rho2 >= k.orc2) {
+                eO = 0;
+                gO.setZero();
+                gWi.setZero();
+                gWj.setZero();
+            } else {
+                const double rr = std::sqrt(rho2), w = k.orc - k.ors, x = (rr - k.ors) / w, x1 = 1 - x;
+                const double s = 1 - x * x * x * (10 - 15 * x + 6 * x * x);
+                const double ds = -30 * x * x * x1 * x1 / w;
+                gO = s * gO + (eO * ds / rr) * r;
+                gWi *= s;
+                gWj *= s;
+                eO *= s;
+            }
+        }
+        e += eO;
+        gR += gO;
     }
 
     if (tapered) {   // C2 taper S = 1 - 10x^3 + 15x^4 - 6x^5 on [rs, rc]

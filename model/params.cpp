@@ -50,6 +50,7 @@ std::vector<std::string> Params::problems() const {
     need(finite(cutoff) && cutoff > 1 && cutoff <= 6, "cutoff must lie in (1, 6] r0");
     need(finite(cutoffStart) && cutoffStart > 0 && cutoffStart <= cutoff,
          "cutoff_start must lie in (0, cutoff]");
+    need(finite(orientCutoff) && orientCutoff >= 0, "orient_cutoff must be non-negative");
     need(finite(skin) && skin >= 0 && skin <= 2, "skin must lie in [0, 2] r0");
     need(finite(dt) && dt > 0, "dt must be positive");
     need(finite(dampingV) && dampingV >= 0, "damping_v must be non-negative");
@@ -59,6 +60,18 @@ std::vector<std::string> Params::problems() const {
     need(gravity.allFinite(), "gravity must be finite");
     need(finite(maxStep) && maxStep > 0, "max_step must be positive");
     need(threads >= 0 && threads <= 256, "threads must lie in [0, 256]");
+    need(stretchEvery >= 0 && growEvery >= 0 && crowdEvery >= 0, "creation intervals must be >= 0 steps");
+    need(finite(crowdFraction) && crowdFraction >= 0 && crowdFraction < 1, "crowd_fraction must lie in [0, 1)");
+    need(finite(stretchRule.dMin) && stretchRule.dMin > 0 && stretchRule.dMax >= stretchRule.dMin &&
+             stretchRule.dMax <= cutoff + skin && finite(stretchRule.rEmpty) && stretchRule.rEmpty > 0,
+         "the stretch rule needs 0 < d_min <= d_max <= cutoff + skin and r_empty > 0");
+    need(growRule.nMin >= 0 && growRule.nMax > growRule.nMin && finite(growRule.thetaMin) &&
+             growRule.thetaMax >= growRule.thetaMin && growRule.immediate > 0 && growRule.rEmpty > 0,
+         "the grow rule needs 0 <= n_min < n_max, theta_min <= theta_max and positive radii");
+    need(finite(coldBelow) && coldBelow >= 0, "cold_below must be non-negative");
+    need(finite(heatDecay) && heatDecay >= 0, "heat_decay must be non-negative");
+    need(finite(meltFrom) && finite(meltFull) && meltFrom > 0 && meltFull > meltFrom,
+         "melting needs 0 < melt_from < melt_full");
     return out;
 }
 

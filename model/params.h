@@ -6,6 +6,7 @@
 /// scales by changing r0 alone.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,24 @@ const char* toString(SpacingKind k);
 const char* toString(IntegratorKind k);
 bool parseSpacingKind(const std::string& s, SpacingKind& out);
 bool parseIntegratorKind(const std::string& s, IntegratorKind& out);
+
+/// The stretching rule (note 7.1): fills openings between neighbours.
+struct StretchRule {
+    double dMin = 2.0;      ///< (r0) pairs at least this far apart ...
+    double dMax = 2.5;      ///< (r0) ... and at most this far get a midpoint candidate
+    double rEmpty = 1.0;    ///< (r0) kept when nothing lies this close to it
+    double minNormalCos = std::cos(0.785398);   ///< the pair's normals within 45 degrees
+    double maxChordCos = 0.5;                   ///< |n_i . r^| below this: one sheet
+};
+
+/// The growing rule (note 7.2): fills angular gaps in a particle's tangent plane.
+struct GrowRule {
+    int nMin = 0, nMax = 6;          ///< immediate-neighbour count in [nMin, nMax)
+    double thetaMin = 100;           ///< degrees; gaps of at least this ...
+    double thetaMax = 360;           ///< ... and at most this get particles
+    double immediate = 1.5;          ///< (r0) radius of the immediate neighbours
+    double rEmpty = 0.8;             ///< (r0)
+};
 
 struct Params {
     // spacing potential (paper eq. 2, note 2.1)
@@ -40,6 +59,7 @@ struct Params {
     // range: C1 taper S on [cutoffStart, cutoff] multiplies each pair energy
     double cutoff = 2.5;       ///< (r0)
     double cutoffStart = 2.0;  ///< (r0)
+    double orientCutoff = 0;   ///< (r0) orientation terms taper to 0 over [0.8, 1] of this; 0 = at the cutoff
     double skin = 0.3;         ///< (r0) Verlet skin; lists rebuilt after skin/2 motion
 
     // dynamics
@@ -52,6 +72,21 @@ struct Params {
     Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
     double maxStep = 0.1;      ///< (r0) largest displacement in one step
     int threads = 0;           ///< 0: all cores
+
+    // particle creation during the run (paper section 7): every N steps, 0 = off
+    int stretchEvery = 0;
+    int growEvery = 0;
+    int crowdEvery = 0;        ///< removal of particles closer than crowdFraction r0
+    double crowdFraction = 0.5;
+    StretchRule stretchRule;
+    GrowRule growRule;
+
+    // heat (note 6.4-6.5): per-particle temperature, raised by tools
+    bool heatGating = false;   ///< cold particles (heat < coldBelow) are frozen and do not spawn
+    double coldBelow = 0.05;
+    double heatDecay = 0;      ///< time constant of the decay towards 0; 0 = heat stays
+    double meltFrom = 1.0;     ///< bonds weaken above this heat ...
+    double meltFull = 1.5;     ///< ... and are gone at this heat
 
     /// Reasons the parameters are unusable; empty when valid.
     std::vector<std::string> problems() const;

@@ -23,6 +23,7 @@ enum ParticleFlag : std::uint8_t {
     Fixed = 1,        ///< pinned: position and frame do not move
     Unoriented = 2,   ///< crease particle: spacing forces only
     Asleep = 4,       ///< settled: may be skipped until woken
+    Frozen = 8,       ///< held this step (cold under heat gating, or carried by a mover); set by World
 };
 
 /// Everything needed to create one particle.

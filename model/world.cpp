@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "world.h"
 
+#include "creation.h"
 #include "parallel.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace surfel::model {
@@ -15,6 +17,8 @@ World::World(const Params& p) : m_params(p), m_integrator(makeIntegrator(p.integ
 
 World::World(const World& o)
     : m_params(o.m_params), m_particles(o.m_particles), m_springs(o.m_springs),
+      m_solids(o.m_solids), m_nextSolidId(o.m_nextSolidId), m_timeline(o.m_timeline),
+      m_clock(o.m_clock), m_playing(o.m_playing), m_created(o.m_created), m_deleted(o.m_deleted),
       m_integrator(makeIntegrator(o.m_params.integrator)), m_steps(o.m_steps),
       m_rolledBack(o.m_rolledBack) {
     m_field.setParams(m_params);
@@ -26,6 +30,13 @@ World& World::operator=(const World& o) {
         m_params = copy.m_params;
         m_particles = std::move(copy.m_particles);
         m_springs = std::move(copy.m_springs);
+        m_solids = std::move(copy.m_solids);
+        m_nextSolidId = copy.m_nextSolidId;
+        m_timeline = std::move(copy.m_timeline);
+        m_clock = copy.m_clock;
+        m_playing = copy.m_playing;
+        m_created = copy.m_created;
+        m_deleted = copy.m_deleted;
         m_field.setParams(m_params);
         m_integrator = makeIntegrator(m_params.integrator);
         m_steps = copy.m_steps;
@@ -64,10 +75,33 @@ void World::externalForces(const ConfigView& c, ForceResult& out) const {
         out.f[i] -= sp.stiffness * d;
         out.energy += 0.5 * sp.stiffness * d.squaredNorm();
     }
+    // Attractors: a spring to the closest surface point, E = k s^2 / 2, and
+    // the aligning torque of E = k_n (1 - |n . g|) (note 6.2). The torque
+    // treats g as constant, which is exact on planes and close elsewhere.
+    const double r0 = m_params.r0;
+    for (const Solid& so : m_solids) {
+        if (!so.active || so.role != SolidRole::Attractor) continue;
+        const double reach = so.reach * r0;
+        for (int i = 0; i < s.size(); ++i) {
+            if ((c.p[i] - so.position).norm() > so.extent() + reach) continue;
+            Vec3 g;
+            const double d = so.signedDistance(c.p[i], g);
+            if (std::abs(d) > reach) continue;
+            out.f[i] -= so.stiffness * s.mass[i] * d * g;
+            out.energy += 0.5 * so.stiffness * s.mass[i] * d * d;
+            if (s.flags[i] & ParticleFlag::Unoriented) continue;
+            const Vec3 n = c.q[i] * Vec3::UnitZ();
+            const double cosA = n.dot(g), sign = cosA < 0 ? -1 : 1;
+            out.t[i] += so.align * sign * n.cross(g);
+            out.energy += so.align * (1 - std::abs(cosA));
+        }
+    }
 }
 
 void World::evaluate(const ConfigView& c, ForceResult& out) {
-    m_field.evaluate(c, out);
+    const bool melting = std::any_of(m_particles.heat.begin(), m_particles.heat.end(),
+                                     [&](double h) { return h > m_params.meltFrom; });
+    m_field.evaluate({c.p, c.q, c.flags, melting ? &m_particles.heat : nullptr}, out);
     externalForces(c, out);
 }
 
@@ -114,8 +148,181 @@ void World::reorderIfStale() {
     m_integrator->reset();
 }
 
+// --- solids, heat, timeline and creation ------------------------------------
+
+std::uint32_t World::addSolid(Solid so) {
+    if (so.id == 0 || solid(so.id)) so.id = m_nextSolidId;
+    m_nextSolidId = std::max(m_nextSolidId, so.id + 1);
+    if (so.name.empty()) so.name = std::string(toString(so.shape)) + " " + std::to_string(so.id);
+    m_solids.push_back(std::move(so));
+    touch();
+    return m_solids.back().id;
+}
+
+bool World::removeSolid(std::uint32_t id) {
+    const auto it = std::find_if(m_solids.begin(), m_solids.end(), [&](const Solid& s) { return s.id == id; });
+    if (it == m_solids.end()) return false;
+    m_solids.erase(it);
+    touch();
+    return true;
+}
+
+Solid* World::solid(std::uint32_t id) {
+    for (Solid& s : m_solids)
+        if (s.id == id) return &s;
+    return nullptr;
+}
+
+const Solid* World::solid(std::uint32_t id) const {
+    return const_cast<World*>(this)->solid(id);
+}
+
+void World::placeSolid(std::uint32_t id, const Vec3& position, const Quat& frame) {
+    Solid* so = solid(id);
+    if (!so) return;
+    if (so->role == SolidRole::Mover && so->active) {
+        // the rigid motion from the old pose to the new one
+        const Quat turn = (frame * so->frame.conjugate()).normalized();
+        ParticleSet& s = m_particles;
+        for (int i = 0; i < s.size(); ++i) {
+            if (s.flags[i] & ParticleFlag::Fixed || so->signedDistance(s.p[i]) >= 0) continue;
+            s.p[i] = position + turn * (s.p[i] - so->position);
+            s.q[i] = (turn * s.q[i]).normalized();
+            s.v[i].setZero();
+            s.omega[i].setZero();
+        }
+    }
+    so->position = position;
+    so->frame = frame.normalized();
+    touch();
+}
+
+/// Indices of the particles inside a region (signed distance below `within`).
+static std::vector<int> inside(const ParticleSet& s, const Solid& region, double within) {
+    std::vector<int> out;
+    const double reach = region.extent() + within;
+    for (int i = 0; i < s.size(); ++i)
+        if ((s.p[i] - region.position).norm() <= reach && region.signedDistance(s.p[i]) < within) out.push_back(i);
+    return out;
+}
+
+int World::apply(const TimelineAction& a) {
+    ParticleSet& s = m_particles;
+    if (a.kind == ActionKind::Activate || a.kind == ActionKind::Deactivate) {
+        if (Solid* so = solid(a.solid)) so->active = a.kind == ActionKind::Activate;
+        touch();
+        return 0;
+    }
+    const std::vector<int> hit = inside(s, a.region, 0);
+    switch (a.kind) {
+    case ActionKind::Heat:
+        for (int i : hit) s.heat[i] = std::max(s.heat[i], a.amount);
+        break;
+    case ActionKind::Crease:
+    case ActionKind::Uncrease:
+        for (int i : hit)
+            s.flags[i] = a.kind == ActionKind::Crease ? s.flags[i] | ParticleFlag::Unoriented
+                                                      : s.flags[i] & ~ParticleFlag::Unoriented;
+        break;
+    case ActionKind::Pin:
+    case ActionKind::Unpin:
+        for (int i : hit)
+            s.flags[i] = a.kind == ActionKind::Pin ? s.flags[i] | ParticleFlag::Fixed : s.flags[i] & ~ParticleFlag::Fixed;
+        break;
+    case ActionKind::Erase: {
+        std::vector<ParticleId> doomed;
+        for (int i : hit) doomed.push_back(s.id[i]);
+        for (ParticleId id : doomed) s.remove(id);
+        m_deleted += doomed.size();
+        break;
+    }
+    default: break;
+    }
+    touch();
+    return int(hit.size());
+}
+
+void World::advanceTimeline() {
+    if (!m_playing || m_timeline.empty()) return;
+    if (timelineDone()) {
+        m_playing = false;
+        return;
+    }
+    for (Solid& so : m_solids) {
+        Vec3 at;
+        Quat frame;
+        if (m_timeline.poseAt(so.id, m_clock, at, frame) && (at != so.position || !frame.isApprox(so.frame, 0)))
+            placeSolid(so.id, at, frame);
+    }
+    for (const TimelineAction& a : m_timeline.actions)
+        if (a.step == m_clock) apply(a);
+    ++m_clock;
+}
+
+// Frozen is recomputed every step: cold particles under heat gating and
+// particles inside an active mover do not integrate.
+void World::markFrozen() {
+    ParticleSet& s = m_particles;
+    for (auto& f : s.flags) f &= ~ParticleFlag::Frozen;
+    if (m_params.heatGating)
+        for (int i = 0; i < s.size(); ++i)
+            if (s.heat[i] < m_params.coldBelow) s.flags[i] |= ParticleFlag::Frozen;
+    for (const Solid& so : m_solids)
+        if (so.active && so.role == SolidRole::Mover)
+            for (int i : inside(s, so, 0)) s.flags[i] |= ParticleFlag::Frozen;
+}
+
+// Shapers are hard constraints: a particle that ends a step closer than the
+// margin is projected back onto the offset surface and loses its inward
+// velocity (note 6.2). Erasers delete what lies inside; heaters heat.
+void World::applySolids(StepResult& res) {
+    ParticleSet& s = m_particles;
+    const double r0 = m_params.r0;
+    std::vector<ParticleId> doomed;
+    for (const Solid& so : m_solids) {
+        if (!so.active) continue;
+        if (so.heat > 0)
+            for (int i : inside(s, so, so.heatReach * r0)) s.heat[i] = std::max(s.heat[i], so.heat);
+        if (so.role == SolidRole::Shaper) {
+            const double margin = so.margin * r0;
+            for (int i : inside(s, so, margin)) {
+                if (s.flags[i] & ParticleFlag::Fixed) continue;
+                Vec3 g;
+                const double d = so.signedDistance(s.p[i], g);
+                s.p[i] -= (d - margin) * g;
+                const double vn = s.v[i].dot(g);
+                if (vn < 0) s.v[i] -= vn * g;
+            }
+        } else if (so.role == SolidRole::Eraser) {
+            for (int i : inside(s, so, 0)) doomed.push_back(s.id[i]);
+        }
+    }
+    std::sort(doomed.begin(), doomed.end());
+    doomed.erase(std::unique(doomed.begin(), doomed.end()), doomed.end());
+    for (ParticleId id : doomed) s.remove(id);
+    if (!doomed.empty()) touch();
+    res.deleted += int(doomed.size());
+}
+
+void World::applyHeat() {
+    if (m_params.heatDecay <= 0) return;
+    const double keep = std::exp(-m_params.dt / m_params.heatDecay);
+    for (double& h : m_particles.heat) h *= keep;
+}
+
+void World::applyCreation(StepResult& res) {
+    const Params& p = m_params;
+    const double minHeat = p.heatGating ? p.coldBelow : -1;
+    auto due = [&](int every) { return every > 0 && m_steps % std::uint64_t(every) == 0; };
+    if (due(p.stretchEvery)) res.created += int(stretch(*this, p.stretchRule, minHeat).size());
+    if (due(p.growEvery)) res.created += int(grow(*this, p.growRule, minHeat).size());
+    if (due(p.crowdEvery)) res.deleted += removeCrowded(*this, p.crowdFraction);
+}
+
 StepResult World::step() {
     StepResult res;
+    advanceTimeline();
+    markFrozen();
     reorderIfStale();
     ParticleSet& s = m_particles;
     const int threads = m_field.threadsFor(s.size());
@@ -144,10 +351,16 @@ StepResult World::step() {
     double maxForce2 = 0;
 #pragma omp parallel for reduction(max : maxForce2) schedule(static) num_threads(threads) if (threads > 1)
     for (int i = 0; i < s.size(); ++i)
-        if (!(s.flags[i] & ParticleFlag::Fixed)) maxForce2 = std::max(maxForce2, m_start.f[i].squaredNorm());
+        if (!(s.flags[i] & (ParticleFlag::Fixed | ParticleFlag::Frozen)))
+            maxForce2 = std::max(maxForce2, m_start.f[i].squaredNorm());
     res.maxForce = std::sqrt(maxForce2);
-    res.kinetic = kineticEnergy();
     ++m_steps;
+    applySolids(res);
+    applyHeat();
+    applyCreation(res);
+    m_created += res.created;
+    m_deleted += res.deleted;
+    res.kinetic = kineticEnergy();
     m_last = res;
     return res;
 }

@@ -8,6 +8,8 @@
 #include "integrators.h"
 #include "params.h"
 #include "particles.h"
+#include "solids.h"
+#include "timeline.h"
 
 #include <memory>
 #include <string>
@@ -29,6 +31,8 @@ struct StepResult {
     double kinetic = 0;       ///< kinetic energy after the step
     double maxForce = 0;      ///< largest |f| on a free particle at the start
     int clamped = 0;          ///< particles whose displacement hit maxStep
+    int created = 0;          ///< particles made by the creation rules after the step
+    int deleted = 0;          ///< particles removed by erasers, crowding or the timeline
 };
 
 class World {
@@ -56,6 +60,33 @@ public:
     std::vector<Spring>& springs() { return m_springs; }
     const std::vector<Spring>& springs() const { return m_springs; }
 
+    // solids (paper section 6.2)
+    const std::vector<Solid>& solids() const { return m_solids; }
+    /// Adds a solid (with a fresh id unless it has one that is free); returns its id.
+    std::uint32_t addSolid(Solid s);
+    bool removeSolid(std::uint32_t id);
+    /// The solid with this id, or nullptr.
+    Solid* solid(std::uint32_t id);
+    const Solid* solid(std::uint32_t id) const;
+    /// Moves a solid; a mover carries the particles inside it rigidly.
+    void placeSolid(std::uint32_t id, const Vec3& position, const Quat& frame);
+
+    // timeline
+    Timeline& timeline() { return m_timeline; }
+    const Timeline& timeline() const { return m_timeline; }
+    /// Timeline steps played so far; the timeline acts while playing.
+    std::uint64_t timelineClock() const { return m_clock; }
+    void setTimelineClock(std::uint64_t c) { m_clock = c; }
+    bool playing() const { return m_playing; }
+    void setPlaying(bool on) { m_playing = on; }
+    bool timelineDone() const { return m_clock > m_timeline.end(); }
+    /// Applies one timeline action now.
+    int apply(const TimelineAction& a);
+
+    /// Particles made and removed by the world's own rules since it was made.
+    std::uint64_t createdCount() const { return m_created; }
+    std::uint64_t deletedCount() const { return m_deleted; }
+
     /// One time step. A step that produces a non-finite state is undone and
     /// reported (ok = false); the world is then exactly as before it.
     StepResult step();
@@ -77,10 +108,21 @@ private:
     void externalForces(const ConfigView& c, ForceResult& out) const;
     void evaluate(const ConfigView& c, ForceResult& out);
     void reorderIfStale();
+    void advanceTimeline();
+    void markFrozen();
+    void applySolids(StepResult& res);
+    void applyHeat();
+    void applyCreation(StepResult& res);
 
     Params m_params;
     ParticleSet m_particles;
     std::vector<Spring> m_springs;
+    std::vector<Solid> m_solids;
+    std::uint32_t m_nextSolidId = 1;
+    Timeline m_timeline;
+    std::uint64_t m_clock = 0;
+    bool m_playing = false;
+    std::uint64_t m_created = 0, m_deleted = 0;
     ForceField m_field;
     std::unique_ptr<Integrator> m_integrator;
     ForceResult m_start;

@@ -40,12 +40,44 @@ const std::vector<NumberField>& numberFields() {
         {"cutoff", [](Params& p) -> double& { return p.cutoff; }},
         {"cutoff_start", [](Params& p) -> double& { return p.cutoffStart; }},
         {"skin", [](Params& p) -> double& { return p.skin; }},
+        {"orient_cutoff", [](Params& p) -> double& { return p.orientCutoff; }},
         {"dt", [](Params& p) -> double& { return p.dt; }},
         {"damping_v", [](Params& p) -> double& { return p.dampingV; }},
         {"damping_w", [](Params& p) -> double& { return p.dampingW; }},
         {"mass", [](Params& p) -> double& { return p.mass; }},
         {"inertia", [](Params& p) -> double& { return p.inertia; }},
         {"max_step", [](Params& p) -> double& { return p.maxStep; }},
+        {"crowd_fraction", [](Params& p) -> double& { return p.crowdFraction; }},
+        {"cold_below", [](Params& p) -> double& { return p.coldBelow; }},
+        {"heat_decay", [](Params& p) -> double& { return p.heatDecay; }},
+        {"melt_from", [](Params& p) -> double& { return p.meltFrom; }},
+        {"melt_full", [](Params& p) -> double& { return p.meltFull; }},
+        {"stretch_d_min", [](Params& p) -> double& { return p.stretchRule.dMin; }},
+        {"stretch_d_max", [](Params& p) -> double& { return p.stretchRule.dMax; }},
+        {"stretch_r_empty", [](Params& p) -> double& { return p.stretchRule.rEmpty; }},
+        {"grow_theta_min", [](Params& p) -> double& { return p.growRule.thetaMin; }},
+        {"grow_theta_max", [](Params& p) -> double& { return p.growRule.thetaMax; }},
+        {"grow_immediate", [](Params& p) -> double& { return p.growRule.immediate; }},
+        {"grow_r_empty", [](Params& p) -> double& { return p.growRule.rEmpty; }},
+    };
+    return fields;
+}
+
+struct IntField {
+    const char* key;
+    std::function<int&(Params&)> ref;
+};
+
+const std::vector<IntField>& intFields() {
+    static const std::vector<IntField> fields = {
+        {"lj_n", [](Params& p) -> int& { return p.ljN; }},
+        {"lj_m", [](Params& p) -> int& { return p.ljM; }},
+        {"threads", [](Params& p) -> int& { return p.threads; }},
+        {"stretch_every", [](Params& p) -> int& { return p.stretchEvery; }},
+        {"grow_every", [](Params& p) -> int& { return p.growEvery; }},
+        {"crowd_every", [](Params& p) -> int& { return p.crowdEvery; }},
+        {"grow_n_min", [](Params& p) -> int& { return p.growRule.nMin; }},
+        {"grow_n_max", [](Params& p) -> int& { return p.growRule.nMax; }},
     };
     return fields;
 }
@@ -56,12 +88,57 @@ QJsonObject paramsToJson(const Params& in) {
     for (const auto& f : numberFields()) o[f.key] = f.ref(p);
     o["spacing"] = toString(p.spacing);
     o["integrator"] = toString(p.integrator);
-    o["lj_n"] = p.ljN;
-    o["lj_m"] = p.ljM;
+    for (const auto& f : intFields()) o[f.key] = f.ref(p);
     o["anisotropic"] = p.anisotropic;
+    o["heat_gating"] = p.heatGating;
     o["gravity"] = vec(p.gravity);
-    o["threads"] = p.threads;
     return o;
+}
+
+QJsonArray quat(const Quat& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+
+/// A solid's shape and pose (also the region of a timeline action).
+QJsonObject shapeToJson(const Solid& so) {
+    QJsonObject o{{"shape", toString(so.shape)}, {"position", vec(so.position)},
+                  {"frame", quat(so.frame)}, {"size", vec(so.size)}};
+    if (so.mesh) {
+        QJsonArray v, t;
+        for (const Vec3& x : so.mesh->vertices())
+            for (int d = 0; d < 3; ++d) v.append(x[d]);
+        for (const auto& tri : so.mesh->triangles())
+            for (int d = 0; d < 3; ++d) t.append(tri[d]);
+        o["mesh"] = QJsonObject{{"vertices", v}, {"triangles", t}};
+    }
+    return o;
+}
+
+QJsonObject solidToJson(const Solid& so) {
+    QJsonObject o = shapeToJson(so);
+    o["id"] = double(so.id);
+    o["name"] = QString::fromStdString(so.name);
+    o["role"] = toString(so.role);
+    o["stiffness"] = so.stiffness;
+    o["align"] = so.align;
+    o["margin"] = so.margin;
+    o["reach"] = so.reach;
+    o["heat"] = so.heat;
+    o["heat_reach"] = so.heatReach;
+    o["active"] = so.active;
+    return o;
+}
+
+QJsonObject timelineToJson(const World& w) {
+    QJsonArray keys, actions;
+    for (const SolidKey& k : w.timeline().keys)
+        keys.append(QJsonObject{{"solid", double(k.solid)}, {"step", double(k.step)},
+                                {"position", vec(k.position)}, {"frame", quat(k.frame)}});
+    for (const TimelineAction& a : w.timeline().actions) {
+        QJsonObject o{{"step", double(a.step)}, {"kind", toString(a.kind)}, {"amount", a.amount}};
+        if (a.kind == ActionKind::Activate || a.kind == ActionKind::Deactivate) o["solid"] = double(a.solid);
+        else o["region"] = shapeToJson(a.region);
+        actions.append(o);
+    }
+    return {{"keys", keys}, {"actions", actions}, {"length", double(w.timeline().length)}, {"clock", double(w.timelineClock())}, {"playing", w.playing()}};
 }
 
 /// Reads and checks JSON, throwing SceneError("<name>: <problem>").
@@ -101,6 +178,111 @@ public:
         return v;
     }
 
+    bool boolean(const QJsonValue& v, const QString& what) const {
+        if (!v.isBool()) fail(what + " must be true or false");
+        return v.toBool();
+    }
+
+    Vec3 vec3(const QJsonValue& v, const QString& what) const {
+        const QJsonArray a = v.toArray();
+        if (!v.isArray() || a.size() != 3) fail(what + " must be [x, y, z]");
+        return vec3(a, 0, what);
+    }
+
+    Quat quat(const QJsonValue& v, const QString& what) const {
+        const QJsonArray a = v.toArray();
+        if (!v.isArray() || a.size() != 4) fail(what + " must be [w, x, y, z]");
+        const Quat q(number(a[0], what), number(a[1], what), number(a[2], what), number(a[3], what));
+        if (q.norm() < 1e-6) fail(what + " is not a rotation (zero quaternion)");
+        return q.normalized();
+    }
+
+    std::uint64_t step(const QJsonValue& v, const QString& what) const {
+        const double d = number(v, what);
+        if (d < 0 || d != std::floor(d) || d > kMaxExactInteger) fail(what + " must be a non-negative integer");
+        return std::uint64_t(d);
+    }
+
+    /// Shape and pose of a solid or region.
+    Solid shape(const QJsonObject& o, const QString& what) const {
+        Solid so;
+        if (!parseSolidShape(o["shape"].toString().toStdString(), so.shape))
+            fail(what + " shape must be plane, sphere, cylinder, box or mesh");
+        so.position = vec3(o["position"], what + " position");
+        if (o.contains("frame")) so.frame = quat(o["frame"], what + " frame");
+        if (o.contains("size")) so.size = vec3(o["size"], what + " size");
+        if (so.shape == SolidShape::Mesh) {
+            const QJsonObject m = o["mesh"].toObject();
+            const QJsonArray v = m["vertices"].toArray(), t = m["triangles"].toArray();
+            if (v.isEmpty() || v.size() % 3 || t.isEmpty() || t.size() % 3)
+                fail(what + " mesh needs vertices [x, y, z, ...] and triangles [a, b, c, ...]");
+            std::vector<Vec3> verts;
+            std::vector<Eigen::Vector3i> tris;
+            for (qsizetype i = 0; i < v.size() / 3; ++i) verts.push_back(vec3(v, i, what + " mesh vertex"));
+            for (qsizetype i = 0; i < t.size() / 3; ++i)
+                tris.emplace_back(integer(t[3 * i], what + " mesh triangle"), integer(t[3 * i + 1], what + " mesh triangle"),
+                                  integer(t[3 * i + 2], what + " mesh triangle"));
+            try {
+                so.mesh = std::make_shared<TriangleMesh>(std::move(verts), std::move(tris));
+            } catch (const std::invalid_argument& e) {
+                fail(what + ": " + e.what());
+            }
+        }
+        return so;
+    }
+
+    Solid solid(const QJsonObject& o, const QString& what) const {
+        Solid so = shape(o, what);
+        so.id = std::uint32_t(step(o["id"], what + " id"));
+        so.name = o["name"].toString().toStdString();
+        if (!parseSolidRole(o["role"].toString().toStdString(), so.role))
+            fail(what + " role must be shaper, attractor, mover or eraser");
+        auto opt = [&](const char* key, double& field) {
+            if (o.contains(key)) field = number(o[key], what + " " + key);
+        };
+        opt("stiffness", so.stiffness);
+        opt("align", so.align);
+        opt("margin", so.margin);
+        opt("reach", so.reach);
+        opt("heat", so.heat);
+        opt("heat_reach", so.heatReach);
+        if (o.contains("active")) so.active = boolean(o["active"], what + " active");
+        const auto problems = so.problems();
+        if (!problems.empty()) fail(QString::fromStdString(problems.front()));
+        return so;
+    }
+
+    void timeline(const QJsonObject& o, World& w) const {
+        for (const QJsonValue v : o["keys"].toArray()) {
+            const QJsonObject k = v.toObject();
+            SolidKey key;
+            key.solid = std::uint32_t(step(k["solid"], "timeline key solid"));
+            key.step = step(k["step"], "timeline key step");
+            key.position = vec3(k["position"], "timeline key position");
+            key.frame = k.contains("frame") ? quat(k["frame"], "timeline key frame") : Quat::Identity();
+            if (!w.solid(key.solid)) fail(QString("a timeline key names solid %1, which does not exist").arg(key.solid));
+            w.timeline().keys.push_back(key);
+        }
+        for (const QJsonValue v : o["actions"].toArray()) {
+            const QJsonObject a = v.toObject();
+            TimelineAction act;
+            act.step = step(a["step"], "timeline action step");
+            if (!parseActionKind(a["kind"].toString().toStdString(), act.kind))
+                fail("timeline action kind must be heat, crease, uncrease, pin, unpin, erase, activate or deactivate");
+            if (a.contains("amount")) act.amount = number(a["amount"], "timeline action amount");
+            if (act.kind == ActionKind::Activate || act.kind == ActionKind::Deactivate) {
+                act.solid = std::uint32_t(step(a["solid"], "timeline action solid"));
+                if (!w.solid(act.solid)) fail(QString("a timeline action names solid %1, which does not exist").arg(act.solid));
+            } else {
+                act.region = shape(a["region"].toObject(), "timeline action region");
+            }
+            w.timeline().actions.push_back(act);
+        }
+        if (o.contains("length")) w.timeline().length = step(o["length"], "timeline length");
+        if (o.contains("clock")) w.setTimelineClock(step(o["clock"], "timeline clock"));
+        if (o.contains("playing")) w.setPlaying(boolean(o["playing"], "timeline playing"));
+    }
+
     Params params(const QJsonObject& o) const {
         Params p;
         for (const auto& f : numberFields())
@@ -110,13 +292,10 @@ public:
         if (o.contains("integrator") &&
             !parseIntegratorKind(o["integrator"].toString().toStdString(), p.integrator))
             fail("params.integrator is unknown (explicit_euler, symplectic_euler, velocity_verlet, rk4)");
-        if (o.contains("lj_n")) p.ljN = integer(o["lj_n"], "params.lj_n");
-        if (o.contains("lj_m")) p.ljM = integer(o["lj_m"], "params.lj_m");
-        if (o.contains("threads")) p.threads = integer(o["threads"], "params.threads");
-        if (o.contains("anisotropic")) {
-            if (!o["anisotropic"].isBool()) fail("params.anisotropic must be true or false");
-            p.anisotropic = o["anisotropic"].toBool();
-        }
+        for (const auto& f : intFields())
+            if (o.contains(f.key)) f.ref(p) = integer(o[f.key], QString("params.") + f.key);
+        if (o.contains("anisotropic")) p.anisotropic = boolean(o["anisotropic"], "params.anisotropic");
+        if (o.contains("heat_gating")) p.heatGating = boolean(o["heat_gating"], "params.heat_gating");
         if (o.contains("gravity")) {
             const QJsonArray g = o["gravity"].toArray();
             if (g.size() != 3) fail("params.gravity must be [x, y, z]");
@@ -157,13 +336,16 @@ QByteArray serializeScene(const World& w) {
     for (const Spring& sp : w.springs())
         springs.append(QJsonObject{{"id", double(sp.id)}, {"anchor", vec(sp.anchor)},
                                    {"stiffness", sp.stiffness}});
+    QJsonArray solids;
+    for (const Solid& so : w.solids()) solids.append(solidToJson(so));
     QJsonObject root{{"format", "surfel-scene"},
                      {"version", kSceneVersion},
                      {"params", paramsToJson(w.params())},
                      {"next_id", double(s.nextId())},
                      {"particles", particles},
                      {"springs", springs},
-                     {"solids", QJsonArray()}};
+                     {"solids", solids},
+                     {"timeline", timelineToJson(w)}};
     return QJsonDocument(root).toJson(QJsonDocument::Compact);
 }
 
@@ -209,7 +391,7 @@ World parseScene(const QByteArray& data, const QString& name) {
         if (init.mass <= 0 || init.inertia <= 0) rd.fail(at + " mass and inertia must be positive");
         init.heat = rd.number(heat[i], at + " heat");
         const int f = rd.integer(flags[i], at + " flags");
-        if (f < 0 || f > 7) rd.fail(at + " flags must lie in 0..7");
+        if (f < 0 || f > 15) rd.fail(at + " flags must lie in 0..15");
         init.flags = std::uint8_t(f);
         const double pid = rd.number(id[i], at + " id");
         if (pid < 1 || pid != std::floor(pid) || pid > kMaxExactInteger) rd.fail(at + " id must be a positive integer");
@@ -231,6 +413,12 @@ World parseScene(const QByteArray& data, const QString& name) {
         if (s.indexOf(sp.id) < 0) rd.fail("a spring names a particle that does not exist");
         w.springs().push_back(sp);
     }
+    for (const QJsonValue v : root["solids"].toArray()) {
+        const Solid so = rd.solid(v.toObject(), "solid");
+        if (w.solid(so.id)) rd.fail(QString("solid id %1 is used twice").arg(so.id));
+        w.addSolid(so);
+    }
+    if (root.contains("timeline")) rd.timeline(root["timeline"].toObject(), w);
     w.touch();
     return w;
 }

@@ -21,6 +21,8 @@ struct Case {
     bool anisotropic;
     double unoriented;
     int terms;   // bit mask: 1 LJ, 2 P, 4 N, 8 C
+    double orientCutoff = 0;   // (r0) 0: orientation terms reach the cutoff
+    double hot = 0;            // share of particles in the melting range
 };
 
 Params randomParams(std::mt19937_64& rng, const Case& c) {
@@ -37,6 +39,7 @@ Params randomParams(std::mt19937_64& rng, const Case& c) {
     p.alphaP = c.terms & 2 ? 0.2 + 1.8 * u(rng) : 0;
     p.alphaN = c.terms & 4 ? 0.2 + 1.8 * u(rng) : 0;
     p.alphaC = c.terms & 8 ? 0.2 + 1.8 * u(rng) : 0;
+    p.orientCutoff = c.orientCutoff;
     return p;
 }
 
@@ -71,6 +74,9 @@ void TestPotentials::gradientsMatchFiniteDifferences_data() {
         {"co-normality only", SpacingKind::LennardJones, true, 0, 4},
         {"co-circularity only", SpacingKind::LennardJones, true, 0, 8},
         {"co-planarity only, isotropic", SpacingKind::LennardJones, false, 0, 2},
+        {"all terms, orientation cutoff 1.5 r0", SpacingKind::LennardJones, true, 0.2, 15, 1.5},
+        {"all terms, half the particles melting", SpacingKind::LennardJones, true, 0.2, 15, 0, 0.5},
+        {"Morse, melting, orientation cutoff", SpacingKind::Morse, true, 0, 15, 1.3, 0.5},
     };
     for (int i = 0; i < int(std::size(cases)); ++i) QTest::newRow(cases[i].name) << i;
     m_cases = cases;
@@ -86,9 +92,9 @@ void TestPotentials::gradientsMatchFiniteDifferences() {
         QVERIFY(p.problems().empty());
         ForceField ff;
         ff.setParams(p);
-        const ParticleSet s = randomCluster(rng, p.r0, c.unoriented);
+        const ParticleSet s = randomCluster(rng, p.r0, c.unoriented, c.hot);
         ForceResult an;
-        ff.evaluateBruteForce({s.p, s.q, s.flags}, an);
+        ff.evaluateBruteForce({s.p, s.q, s.flags, &s.heat}, an);
         std::vector<Vec3> fdF, fdT;
         finiteDifferences(ff, s, 2e-4 * p.r0, fdF, fdT);
         // round-off floor: energies of order 1 differenced at h ~ 1e-4

@@ -22,7 +22,7 @@ inline Quat randomRotation(std::mt19937_64& rng) {
 
 /// 2..8 particles in a ball of radius 1.6 r0, pairwise at least 0.75 r0
 /// apart, random frames (the note's verification setup).
-inline ParticleSet randomCluster(std::mt19937_64& rng, double r0, double unorientedShare = 0) {
+inline ParticleSet randomCluster(std::mt19937_64& rng, double r0, double unorientedShare = 0, double hotShare = 0) {
     std::uniform_int_distribution<int> count(2, 8);
     std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
     const int n = count(rng);
@@ -38,6 +38,7 @@ inline ParticleSet randomCluster(std::mt19937_64& rng, double r0, double unorien
         init.p = p;
         init.q = randomRotation(rng);
         if (unit(rng) < unorientedShare) init.flags = ParticleFlag::Unoriented;
+        if (unit(rng) < hotShare) init.heat = 0.9 + 0.7 * unit(rng);   // across the melting range
         s.add(init);
     }
     return s;
@@ -45,7 +46,7 @@ inline ParticleSet randomCluster(std::mt19937_64& rng, double r0, double unorien
 
 inline double energyOf(const ForceField& ff, const ParticleSet& s) {
     ForceResult r;
-    ff.evaluateBruteForce({s.p, s.q, s.flags}, r);
+    ff.evaluateBruteForce({s.p, s.q, s.flags, &s.heat}, r);
     return r.energy;
 }
 

@@ -1,0 +1,236 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "solids.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+namespace surfel::model {
+
+const char* toString(SolidShape s) {
+    switch (s) {
+    case SolidShape::Plane: return "plane";
+    case SolidShape::Sphere: return "sphere";
+    case SolidShape::Cylinder: return "cylinder";
+    case SolidShape::Box: return "box";
+    case SolidShape::Mesh: return "mesh";
+    }
+    return "?";
+}
+
+const char* toString(SolidRole r) {
+    switch (r) {
+    case SolidRole::Shaper: return "shaper";
+    case SolidRole::Attractor: return "attractor";
+    case SolidRole::Mover: return "mover";
+    case SolidRole::Eraser: return "eraser";
+    }
+    return "?";
+}
+
+bool parseSolidShape(const std::string& s, SolidShape& out) {
+    for (SolidShape k : {SolidShape::Plane, SolidShape::Sphere, SolidShape::Cylinder, SolidShape::Box, SolidShape::Mesh})
+        if (s == toString(k)) {
+            out = k;
+            return true;
+        }
+    return false;
+}
+
+bool parseSolidRole(const std::string& s, SolidRole& out) {
+    for (SolidRole k : {SolidRole::Shaper, SolidRole::Attractor, SolidRole::Mover, SolidRole::Eraser})
+        if (s == toString(k)) {
+            out = k;
+            return true;
+        }
+    return false;
+}
+
+// --- polyhedron -------------------------------------------------------------
+
+namespace {
+
+/// Which feature of a triangle holds the closest point: 0-2 vertex, 3-5 edge
+/// (3: v0v1, 4: v1v2, 5: v2v0), 6 face.
+struct Closest {
+    Vec3 point;
+    int feature = 6;
+};
+
+// Closest point on triangle abc by Voronoi regions (Ericson, Real-Time
+// Collision Detection, 5.1.5), keeping the region for the sign test.
+Closest closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) return {a, 0};
+    const Vec3 bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) return {b, 1};
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return {a + d1 / (d1 - d3) * ab, 3};
+    const Vec3 cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) return {c, 2};
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return {a + d2 / (d2 - d6) * ac, 5};
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+        return {b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b), 4};
+    const double den = 1 / (va + vb + vc);
+    return {a + ab * (vb * den) + ac * (vc * den), 6};
+}
+
+}  // namespace
+
+TriangleMesh::TriangleMesh(std::vector<Vec3> vertices, std::vector<Eigen::Vector3i> triangles)
+    : m_v(std::move(vertices)), m_t(std::move(triangles)) {
+    if (m_v.empty() || m_t.empty()) throw std::invalid_argument("the mesh has no triangles");
+    for (const Vec3& v : m_v) {
+        if (!v.allFinite()) throw std::invalid_argument("the mesh has a non-finite vertex");
+        m_radius = std::max(m_radius, v.norm());
+    }
+    const int nv = int(m_v.size());
+    for (const auto& t : m_t)
+        for (int k = 0; k < 3; ++k)
+            if (t[k] < 0 || t[k] >= nv) throw std::invalid_argument("the mesh has a vertex index out of range");
+    m_faceNormal.resize(m_t.size());
+    m_vertexNormal.assign(m_v.size(), Vec3::Zero());
+    std::map<std::pair<int, int>, Vec3> edgeSum;
+    for (std::size_t f = 0; f < m_t.size(); ++f) {
+        const auto& t = m_t[f];
+        const Vec3 n = (m_v[t[1]] - m_v[t[0]]).cross(m_v[t[2]] - m_v[t[0]]);
+        m_faceNormal[f] = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
+        for (int k = 0; k < 3; ++k) {
+            // angle-weighted vertex pseudo-normal (Baerentzen & Aanaes 2005)
+            const Vec3 e1 = (m_v[t[(k + 1) % 3]] - m_v[t[k]]).normalized();
+            const Vec3 e2 = (m_v[t[(k + 2) % 3]] - m_v[t[k]]).normalized();
+            m_vertexNormal[t[k]] += std::acos(std::clamp(e1.dot(e2), -1.0, 1.0)) * m_faceNormal[f];
+            const auto key = std::minmax(t[k], t[(k + 1) % 3]);
+            edgeSum[{key.first, key.second}] += m_faceNormal[f];
+        }
+    }
+    m_edgeNormal.resize(3 * m_t.size());
+    for (std::size_t f = 0; f < m_t.size(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            const auto key = std::minmax(m_t[f][k], m_t[f][(k + 1) % 3]);
+            m_edgeNormal[3 * f + k] = edgeSum[{key.first, key.second}];
+        }
+}
+
+double TriangleMesh::signedDistance(const Vec3& x, Vec3& grad) const {
+    // Brute force over the triangles: tool meshes are small (hundreds of
+    // faces) and only particles within the bounding sphere get here.
+    double best = std::numeric_limits<double>::infinity();
+    Vec3 bestPoint = Vec3::Zero(), bestNormal = Vec3::UnitZ();
+    for (std::size_t f = 0; f < m_t.size(); ++f) {
+        const auto& t = m_t[f];
+        const Closest c = closestOnTriangle(x, m_v[t[0]], m_v[t[1]], m_v[t[2]]);
+        const double d2 = (x - c.point).squaredNorm();
+        if (d2 >= best) continue;
+        best = d2;
+        bestPoint = c.point;
+        if (c.feature < 3) bestNormal = m_vertexNormal[t[c.feature]];
+        else if (c.feature < 6) bestNormal = m_edgeNormal[3 * f + (c.feature - 3)];
+        else bestNormal = m_faceNormal[f];
+    }
+    const double d = std::sqrt(best);
+    const Vec3 r = x - bestPoint;
+    const double sign = r.dot(bestNormal) < 0 ? -1 : 1;
+    grad = d > 1e-12 ? Vec3(sign * r / d) : Vec3(bestNormal.normalized());
+    return sign * d;
+}
+
+// --- solids ------------------------------------------------------------------
+
+namespace {
+
+double sphereDistance(const Vec3& x, double radius, Vec3& g) {
+    const double len = x.norm();
+    g = len > 1e-12 ? Vec3(x / len) : Vec3::UnitZ();
+    return len - radius;
+}
+
+/// Finite cylinder along local z, capped: exact distance outside and inside.
+double cylinderDistance(const Vec3& x, double radius, double half, Vec3& g) {
+    const double rho = std::hypot(x.x(), x.y());
+    const Vec3 radial = rho > 1e-12 ? Vec3(x.x() / rho, x.y() / rho, 0) : Vec3::UnitX();
+    const Vec3 axial(0, 0, x.z() >= 0 ? 1 : -1);
+    const double dr = rho - radius, dz = std::abs(x.z()) - half;
+    if (dr > 0 && dz > 0) {
+        const double len = std::hypot(dr, dz);
+        g = (dr * radial + dz * axial) / len;
+        return len;
+    }
+    if (dr > dz) {
+        g = radial;
+        return dr;
+    }
+    g = axial;
+    return dz;
+}
+
+double boxDistance(const Vec3& x, const Vec3& half, Vec3& g) {
+    const Vec3 q = x.cwiseAbs() - half;
+    const Vec3 sign(x.x() >= 0 ? 1 : -1, x.y() >= 0 ? 1 : -1, x.z() >= 0 ? 1 : -1);
+    const Vec3 outside = q.cwiseMax(0.0);
+    const double out = outside.norm();
+    if (out > 0) {
+        g = outside.cwiseProduct(sign) / out;
+        return out;
+    }
+    int axis = 0;   // inside: the nearest face
+    q.maxCoeff(&axis);
+    g = Vec3::Zero();
+    g[axis] = sign[axis];
+    return q[axis];
+}
+
+}  // namespace
+
+double Solid::signedDistance(const Vec3& x, Vec3& grad) const {
+    const Vec3 local = toLocal(x);
+    Vec3 g = Vec3::UnitZ();
+    double d = 0;
+    switch (shape) {
+    case SolidShape::Plane: d = local.z(); break;
+    case SolidShape::Sphere: d = sphereDistance(local, size.x(), g); break;
+    case SolidShape::Cylinder: d = cylinderDistance(local, size.x(), size.z(), g); break;
+    case SolidShape::Box: d = boxDistance(local, size, g); break;
+    case SolidShape::Mesh:
+        if (mesh) d = size.x() * mesh->signedDistance(local / size.x(), g);
+        else d = std::numeric_limits<double>::infinity();
+        break;
+    }
+    grad = frame * g;
+    return d;
+}
+
+double Solid::extent() const {
+    switch (shape) {
+    case SolidShape::Plane: return std::numeric_limits<double>::infinity();
+    case SolidShape::Sphere: return size.x();
+    case SolidShape::Cylinder: return std::hypot(size.x(), size.z());
+    case SolidShape::Box: return size.norm();
+    case SolidShape::Mesh: return mesh ? size.x() * mesh->boundingRadius() : 0;
+    }
+    return 0;
+}
+
+std::vector<std::string> Solid::problems() const {
+    std::vector<std::string> p;
+    if (!position.allFinite() || !frame.coeffs().allFinite() || std::abs(frame.norm() - 1) > 1e-6)
+        p.push_back("solid '" + name + "' has a non-finite position or a frame that is not a unit quaternion");
+    if (!(size.allFinite() && size.minCoeff() > 0) && shape != SolidShape::Plane)
+        p.push_back("solid '" + name + "' needs positive sizes");
+    if (shape == SolidShape::Mesh && !mesh) p.push_back("solid '" + name + "' is a mesh without a mesh");
+    for (double v : {stiffness, align, margin, reach, heat, heatReach})
+        if (!std::isfinite(v) || v < 0) {
+            p.push_back("solid '" + name + "' has a negative or non-finite strength, margin or reach");
+            break;
+        }
+    return p;
+}
+
+}  // namespace surfel::model
