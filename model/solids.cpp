@@ -108,7 +108,9 @@ TriangleMesh::TriangleMesh(std::vector<Vec3> vertices, std::vector<Eigen::Vector
             const Vec3 e2 = (m_v[t[(k + 2) % 3]] - m_v[t[k]]).normalized();
             m_vertexNormal[t[k]] += std::acos(std::clamp(e1.dot(e2), -1.0, 1.0)) * m_faceNormal[f];
             const auto key = std::minmax(t[k], t[(k + 1) % 3]);
-            edgeSum[{key.first, key.second}] += m_faceNormal[f];
+            // emplace, not operator[]: a default-constructed Eigen vector is uninitialised
+            auto [it, fresh] = edgeSum.try_emplace({key.first, key.second}, Vec3::Zero());
+            it->second += m_faceNormal[f];
         }
     }
     m_edgeNormal.resize(3 * m_t.size());

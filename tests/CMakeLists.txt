@@ -16,6 +16,8 @@ surfel_test(test_neighbours SOURCES model/test_neighbours.cpp LIBS surfel_model 
 surfel_test(test_integrators SOURCES model/test_integrators.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_relax SOURCES model/test_relax.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_solver_host SOURCES model/test_solver_host.cpp LIBS surfel_model LABELS "unit;stress")
+surfel_test(test_solids SOURCES model/test_solids.cpp LIBS surfel_model LABELS unit)
+surfel_test(test_figures SOURCES model/test_figures.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_creation SOURCES model/test_creation.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_triangulate SOURCES model/test_triangulate.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_mesh_io SOURCES model/test_mesh_io.cpp LIBS surfel_model_io LABELS unit)

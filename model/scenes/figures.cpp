@@ -1,0 +1,186 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "figures.h"
+
+#include "generators.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace surfel::model::scenes {
+
+namespace {
+
+const double kRow = std::sqrt(3.0) / 2;   // hexagonal row spacing / r0
+
+ParticleInit like(const World& w, const Vec3& p, const Quat& q) {
+    ParticleInit init;
+    init.p = p;
+    init.q = q;
+    init.mass = w.params().mass;
+    init.inertia = w.params().inertia;
+    return init;
+}
+
+Solid makeSolid(SolidShape shape, SolidRole role, const Vec3& at, const Vec3& size) {
+    Solid s;
+    s.shape = shape;
+    s.role = role;
+    s.position = at;
+    s.size = size;
+    return s;
+}
+
+void key(World& w, std::uint32_t solid, std::uint64_t step, const Vec3& at, const Quat& q = Quat::Identity()) {
+    w.timeline().keys.push_back({solid, step, at, q});
+}
+
+void action(World& w, std::uint64_t step, ActionKind kind, const Solid& region, double amount = 1) {
+    TimelineAction a;
+    a.step = step;
+    a.kind = kind;
+    a.region = region;
+    a.amount = amount;
+    w.timeline().actions.push_back(a);
+}
+
+void toggle(World& w, std::uint64_t step, ActionKind kind, std::uint32_t solid) {
+    TimelineAction a;
+    a.step = step;
+    a.kind = kind;
+    a.solid = solid;
+    w.timeline().actions.push_back(a);
+}
+
+}  // namespace
+
+std::vector<ParticleId> appendSheet(World& w, int rows, int cols, const Vec3& origin, const Quat& frame) {
+    std::vector<ParticleId> ids;
+    const double r0 = w.params().r0;
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) {
+            const Vec3 local((c + 0.5 * (r & 1)) * r0, r * kRow * r0, 0);
+            ids.push_back(w.add(like(w, origin + frame * local, frame)));
+        }
+    return ids;
+}
+
+World weldScene() {
+    World w;
+    w.setPlaying(true);
+    // the second sheet continues the first's lattice (10 rows on), 3 r0 away
+    const double pitch = 10 * kRow, gap = 3;
+    appendSheet(w, 10, 10, Vec3::Zero());
+    appendSheet(w, 10, 10, Vec3(0, pitch + gap, 0));
+    // a mover box holding the second sheet carries it to the seam, then lets go
+    const Vec3 start(4.75, pitch + gap + 4.5 * kRow, 0);
+    const std::uint32_t box =
+        w.addSolid(makeSolid(SolidShape::Box, SolidRole::Mover, start, Vec3(6, 4.5 * kRow + 0.4, 1)));
+    w.solid(box)->name = "carrier";
+    key(w, box, 0, start);
+    key(w, box, 200, start - Vec3(0, gap - 0.3, 0));
+    toggle(w, 201, ActionKind::Deactivate, box);
+    w.timeline().length = 1200;
+    return w;
+}
+
+World cutScene() {
+    Params p;
+    p.heatDecay = 0.5;
+    World w(p);
+    w.setPlaying(true);
+    appendSheet(w, 16, 14, Vec3::Zero());
+    const double xCut = 6.6, yEnd = 15 * kRow;
+    // a hot wire across the sheet: a thin rod normal to it, moved along y
+    Solid wire = makeSolid(SolidShape::Cylinder, SolidRole::Shaper, Vec3(xCut, -3, 0), Vec3(1.1, 1, 3));
+    wire.name = "hot wire";
+    wire.heat = 2;
+    wire.heatReach = 1;
+    wire.margin = 0.5;
+    const std::uint32_t id = w.addSolid(wire);
+    key(w, id, 0, wire.position);
+    key(w, id, 1200, Vec3(xCut, yEnd + 3, 0));
+    toggle(w, 1201, ActionKind::Deactivate, id);
+    w.timeline().length = 2000;
+    return w;
+}
+
+World creaseScene(bool crease) {
+    Params p;
+    // bending between nearest neighbours only: the oriented rows either side
+    // of the crease are sqrt(3) r0 apart and must not bend each other (note 6.5)
+    p.orientCutoff = 1.5;
+    World w(p);
+    w.setPlaying(true);
+    // a flat 15-row sheet, middle row (7) on the x axis
+    const int rows = 15, cols = 14, middle = 7;
+    appendSheet(w, rows, cols, Vec3(-6.75, -middle * kRow, 0));
+    if (crease)
+        action(w, 0, ActionKind::Crease, makeSolid(SolidShape::Box, SolidRole::Shaper, Vec3::Zero(), Vec3(8, 0.3, 0.3)));
+    // the near half is pinned; a mover folds the far half 60 degrees up about the row and holds it
+    action(w, 0, ActionKind::Pin,
+           makeSolid(SolidShape::Box, SolidRole::Shaper, Vec3(0, -4.5 * kRow, 0), Vec3(8, 2.6 * kRow, 0.5)));
+    const Vec3 centre(0, 4.5 * kRow, 0);
+    Solid hand = makeSolid(SolidShape::Box, SolidRole::Mover, centre, Vec3(8, 2.6 * kRow, 0.5));
+    hand.name = "folding hand";
+    const std::uint32_t id = w.addSolid(hand);
+    const int turnSteps = 300, keys = 6;
+    for (int k = 0; k <= keys; ++k) {
+        const Quat turn(Eigen::AngleAxisd(std::numbers::pi / 3 * k / keys, Vec3::UnitX()));
+        key(w, id, std::uint64_t(turnSteps * k / keys), turn * centre, turn);
+    }
+    w.timeline().length = 1500;   // the hand holds the fold while the sheet settles
+    return w;
+}
+
+World stretchScene() {
+    Params p;
+    p.stretchEvery = 2;
+    p.crowdEvery = 10;
+    p.stretchRule.dMin = 1.5;   // fill openings early, before the sheet tears (LJ inflection at 1.11 r0)
+    World w(p);
+    w.setPlaying(true);
+    const int rows = 24, cols = 21;
+    appendSheet(w, rows, cols, Vec3::Zero());
+    const Vec3 centre(10.25, 11.5 * kRow, 0);
+    // pin the rim
+    Solid rim = makeSolid(SolidShape::Box, SolidRole::Shaper, centre, Vec3(9.2, 10.5 * kRow, 1));
+    action(w, 0, ActionKind::Pin, makeSolid(SolidShape::Box, SolidRole::Shaper, centre, Vec3(20, 20, 1)));
+    action(w, 0, ActionKind::Unpin, rim);
+    Solid ball = makeSolid(SolidShape::Sphere, SolidRole::Shaper, centre - Vec3(0, 0, 4), Vec3(3, 3, 3));
+    ball.name = "ball";
+    const std::uint32_t id = w.addSolid(ball);
+    key(w, id, 0, ball.position);
+    key(w, id, 4000, centre + Vec3(0, 0, 6));
+    return w;
+}
+
+World drapeScene() {
+    Params p;
+    p.gravity = Vec3(0, 0, -0.5);
+    p.alphaP = 0.3;   // cloth: soft bending
+    p.alphaN = 0.3;
+    World w(p);
+    w.setPlaying(true);
+    appendSheet(w, 24, 21, Vec3(-10.25, -10 , 2));
+    Solid ball = makeSolid(SolidShape::Sphere, SolidRole::Shaper, Vec3(0, 0, -3), Vec3(5, 5, 5));
+    ball.name = "table ball";
+    ball.margin = 0.5;
+    const std::uint32_t id = w.addSolid(ball);
+    w.timeline().length = 2500;
+    return w;
+}
+
+std::vector<std::string> figureNames() { return {"weld", "cut", "crease", "stretch", "drape"}; }
+
+bool figureByName(const std::string& name, World& out) {
+    if (name == "weld") out = weldScene();
+    else if (name == "cut") out = cutScene();
+    else if (name == "crease") out = creaseScene(true);
+    else if (name == "crease-control") out = creaseScene(false);
+    else if (name == "stretch") out = stretchScene();
+    else if (name == "drape") out = drapeScene();
+    else return false;
+    return true;
+}
+
+}  // namespace surfel::model::scenes

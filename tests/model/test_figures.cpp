@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The paper's figure scenes (note section 9) played to their end, with the
+// outcome each figure shows asserted: a weld makes one surface, a cut two,
+// a crease keeps its fold sharp, a stretched sheet grows without tearing.
+#include "test_util.h"
+
+#include "model/analysis.h"
+#include "model/creation.h"
+#include "model/scenes/figures.h"
+#include "model/triangulate.h"
+
+#include <QtTest>
+
+using namespace surfel::model;
+using namespace surfel::test;
+
+namespace {
+
+/// Plays a scene's timeline to its end; every step must succeed.
+void play(World& w) {
+    QVERIFY(w.playing());
+    while (w.playing()) {
+        const StepResult r = w.step();
+        QVERIFY2(r.ok, r.error.c_str());
+    }
+}
+
+/// The angle (degrees) between the mean normals of two sets of particles.
+double angleBetween(const World& w, auto&& inFirst, auto&& inSecond) {
+    Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+    const ParticleSet& s = w.particles();
+    for (int i = 0; i < s.size(); ++i) {
+        if (inFirst(i)) a += s.normal(i);
+        if (inSecond(i)) b += s.normal(i);
+    }
+    return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / std::numbers::pi;
+}
+
+/// The widest angular opening (degrees) around any free particle among its
+/// neighbours within 2 r0: above ~150 degrees the particle borders a hole
+/// more than 2 r0 across.
+double widestOpening(const World& w) {
+    double worst = 0;
+    for (int i = 0; i < w.particles().size(); ++i) {
+        if (w.particles().has(i, ParticleFlag::Fixed)) continue;
+        const std::vector<double> gaps = neighbourGaps(w, i, 2.0);
+        worst = std::max(worst, gaps.empty() ? 360.0 : *std::max_element(gaps.begin(), gaps.end()));
+    }
+    return worst;
+}
+
+}  // namespace
+
+class TestFigures : public QObject {
+    Q_OBJECT
+private slots:
+    void weldMakesOneUniformSurface();
+    void cutMakesTwoSurfaces();
+    void creaseKeepsTheFoldSharp();
+    void stretchGrowsWithoutTearing();
+    void everyFigureSceneBuilds();
+};
+
+void TestFigures::weldMakesOneUniformSurface() {
+    World w = scenes::weldScene();
+    const double r0 = w.params().r0;
+    QCOMPARE(connectedComponents(w.particles().p, 1.5 * r0), 2);
+    play(w);
+    QCOMPARE(connectedComponents(w.particles().p, 1.5 * r0), 1);
+    const SpacingStats st = spacingStats(nearestDistances(w.particles().p));
+    qInfo("welded: %d particles, nearest-neighbour spacing %.4f +- %.4f r0, widest %.4f", w.particles().size(),
+          st.mean, st.stddev, st.max);
+    QVERIFY(st.max < 1.5 * r0);
+    QVERIFY(st.stddev < 0.1 * r0);
+    const TopologyReport t = analyze(triangulate(w.particles(), r0));
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 1);   // one rim, no seam left open
+    QCOMPARE(t.flippedFaces, 0);
+}
+
+void TestFigures::cutMakesTwoSurfaces() {
+    World w = scenes::cutScene();
+    const double r0 = w.params().r0, xCut = w.solids().front().position.x();
+    QCOMPARE(connectedComponents(w.particles().p, 1.5 * r0), 1);
+    const int before = w.particles().size();
+    play(w);
+    std::vector<int> label;
+    QCOMPARE(connectedComponents(w.particles().p, 1.5 * r0, &label), 2);
+    // each piece lies wholly on one side of the knife's path, and nothing straddles it
+    int side[2] = {0, 0};
+    double closest = 1e9;
+    for (int i = 0; i < w.particles().size(); ++i) {
+        const double x = w.particles().p[i].x() - xCut;
+        closest = std::min(closest, std::abs(x));
+        side[label[i]] |= x < 0 ? 1 : 2;
+    }
+    qInfo("cut: %d of %d particles kept, nearest to the path %.3f r0", w.particles().size(), before, closest);
+    QVERIFY(side[0] == 1 || side[0] == 2);
+    QVERIFY(side[1] == 1 || side[1] == 2);
+    QVERIFY(side[0] != side[1]);
+    QVERIFY(closest > 0.5 * r0);
+    // and the pieces stay apart: beyond the interaction range after settling
+    for (int k = 0; k < 500; ++k) w.step();
+    QCOMPARE(connectedComponents(w.particles().p, w.params().cutoffAbs()), 2);
+}
+
+void TestFigures::creaseKeepsTheFoldSharp() {
+    // rows 6 and 8 flank the creased row 7; the hand holds the far half at 60 degrees
+    auto row = [](const World& w, int i) { return int((w.particles().id[i] - 1) / 14); };
+    double across[2];
+    for (int creased = 0; creased < 2; ++creased) {
+        World w = scenes::creaseScene(creased);
+        play(w);
+        across[creased] = angleBetween(
+            w, [&](int i) { return row(w, i) == 6; }, [&](int i) { return row(w, i) == 8; });
+        const double fold = angleBetween(
+            w, [&](int i) { return row(w, i) <= 5; }, [&](int i) { return row(w, i) >= 9; });
+        QVERIFY(std::abs(fold - 60) < 3);   // both are folded by the same hand
+    }
+    qInfo("bend between the rows flanking the fold: creased %.1f deg, uncreased %.1f deg", across[1], across[0]);
+    QVERIFY(across[1] > 45);   // sharp: almost all of the 60 degrees at the crease
+    QVERIFY(across[0] < 30);   // smooth: spread over several rows
+}
+
+void TestFigures::stretchGrowsWithoutTearing() {
+    World w = scenes::stretchScene();
+    const Solid& ball = w.solids().front();
+    const int before = w.particles().size();
+    double worstWhilePushing = 0;
+    while (w.playing()) {
+        QVERIFY(w.step().ok);
+        // until the ball's lowest point has passed the rim's plane
+        if (w.stepCount() % 100 == 0 && ball.position.z() < ball.size.x())
+            worstWhilePushing = std::max(worstWhilePushing, widestOpening(w));
+    }
+    qInfo("stretch: %d -> %d particles (%llu created, %llu removed), widest opening while pushing %.0f deg",
+          before, w.particles().size(), (unsigned long long)w.createdCount(), (unsigned long long)w.deletedCount(),
+          worstWhilePushing);
+    QVERIFY(w.particles().size() > before + 30);
+    QVERIFY(worstWhilePushing < 150);
+    QCOMPARE(connectedComponents(w.particles().p, 1.5 * w.params().r0), 1);
+    // no two particles crowd each other
+    QVERIFY(spacingStats(nearestDistances(w.particles().p)).min > 0.8 * w.params().r0);
+}
+
+void TestFigures::everyFigureSceneBuilds() {
+    for (const std::string& name : scenes::figureNames()) {
+        World w;
+        QVERIFY2(scenes::figureByName(name, w), name.c_str());
+        QVERIFY(w.particles().size() > 0);
+        QVERIFY(!w.timeline().empty());
+        QVERIFY(w.playing());
+        for (const Solid& s : w.solids()) QVERIFY2(s.problems().empty(), name.c_str());
+    }
+    World w;
+    QVERIFY(!scenes::figureByName("no such figure", w));
+}
+
+QTEST_GUILESS_MAIN(TestFigures)
+#include "test_figures.moc"
