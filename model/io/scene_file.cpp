@@ -194,7 +194,8 @@ public:
         if (!v.isArray() || a.size() != 4) fail(what + " must be [w, x, y, z]");
         const Quat q(number(a[0], what), number(a[1], what), number(a[2], what), number(a[3], what));
         if (q.norm() < 1e-6) fail(what + " is not a rotation (zero quaternion)");
-        return q.normalized();
+        // kept bit for bit when it is a unit quaternion already, so files round-trip exactly
+        return std::abs(q.norm() - 1) < 1e-12 ? q : q.normalized();
     }
 
     std::uint64_t step(const QJsonValue& v, const QString& what) const {

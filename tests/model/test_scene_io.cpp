@@ -35,6 +35,50 @@ World richScene() {
     p.psiB = 0.4321;
     w.setParams(p);
     w.springs().push_back({w.particles().id[3], Vec3(1, 2, 3), 4.5});
+    p = w.params();
+    p.stretchEvery = 7;
+    p.crowdEvery = 3;
+    p.stretchRule.dMin = 1.7;
+    p.growRule.thetaMax = 170;
+    p.heatGating = true;
+    p.heatDecay = 0.25;
+    p.orientCutoff = 1.4;
+    w.setParams(p);
+    // one solid of every shape and role, a mesh among them
+    Solid box;
+    box.shape = SolidShape::Box;
+    box.role = SolidRole::Mover;
+    box.size = Vec3(1, 2, 3);
+    box.frame = randomRotation(rng);
+    box.name = "carrier";
+    const std::uint32_t boxId = w.addSolid(box);
+    Solid ball;
+    ball.role = SolidRole::Attractor;
+    ball.position = Vec3(0.5, 0.25, -3);
+    ball.heat = 2;
+    ball.active = false;
+    w.addSolid(ball);
+    Solid tet;
+    tet.shape = SolidShape::Mesh;
+    tet.role = SolidRole::Eraser;
+    tet.mesh = std::make_shared<TriangleMesh>(std::vector<Vec3>{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)},
+                                              std::vector<Eigen::Vector3i>{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
+    tet.position = Vec3(9, 9, 9);
+    w.addSolid(tet);
+    w.timeline().keys.push_back({boxId, 5, Vec3(1, 1, 1), randomRotation(rng)});
+    w.timeline().keys.push_back({boxId, 50, Vec3(2, 1, 1), Quat::Identity()});
+    TimelineAction heat;
+    heat.step = 9;
+    heat.amount = 0.75;
+    heat.region = ball;
+    w.timeline().actions.push_back(heat);
+    TimelineAction off;
+    off.kind = ActionKind::Deactivate;
+    off.solid = boxId;
+    off.step = 51;
+    w.timeline().actions.push_back(off);
+    w.timeline().length = 80;
+    w.setPlaying(true);
     return w;
 }
 
@@ -84,6 +128,18 @@ void TestSceneIo::roundTripIsExact() {
     QVERIFY(back.params().integrator == IntegratorKind::VelocityVerlet);
     QVERIFY(back.params().gravity == w.params().gravity);
     QCOMPARE(back.springs().size(), std::size_t(1));
+    QCOMPARE(back.solids().size(), std::size_t(3));
+    QCOMPARE(back.solids()[0].name, std::string("carrier"));
+    QVERIFY(back.solids()[0].frame.coeffs() == w.solids()[0].frame.coeffs());
+    QCOMPARE(back.solids()[2].mesh->triangles().size(), std::size_t(4));
+    QVERIFY(!back.solids()[1].active);
+    QCOMPARE(back.timeline().keys.size(), std::size_t(2));
+    QCOMPARE(back.timeline().actions.size(), std::size_t(2));
+    QCOMPARE(back.timeline().end(), std::uint64_t(80));
+    QVERIFY(back.playing());
+    QCOMPARE(back.params().stretchEvery, 7);
+    QCOMPARE(back.params().orientCutoff, 1.4);
+    QVERIFY(back.params().heatGating);
     // the same dynamics afterwards
     World x = w, y = back;
     for (int k = 0; k < 5; ++k) { x.step(); y.step(); }
@@ -128,6 +184,25 @@ void TestSceneIo::badInputNamesFileAndProblem_data() {
     QTest::newRow("bad flags") << mutated(ok, "\"flags\":[0]", "\"flags\":[99]") << "flags";
     QTest::newRow("bad id") << mutated(ok, "\"id\":[1]", "\"id\":[-4]") << "id";
     QTest::newRow("count mismatch") << mutated(ok, "\"count\":1", "\"count\":2") << "expected 2";
+    const QByteArray solid = mutated(ok, "\"flags\":[0]}", "\"flags\":[0]},\"solids\":[{\"id\":1,\"shape\":\"sphere\","
+                                     "\"role\":\"shaper\",\"position\":[0,0,0],\"size\":[1,1,1]}]");
+    QVERIFY(io::parseScene(solid, "ok").solids().size() == 1);
+    QTest::newRow("unknown shape") << mutated(solid, "\"sphere\"", "\"blob\"") << "shape must be";
+    QTest::newRow("unknown role") << mutated(solid, "\"shaper\"", "\"painter\"") << "role must be";
+    QTest::newRow("negative radius") << mutated(solid, "\"size\":[1,1,1]", "\"size\":[-1,1,1]") << "positive sizes";
+    QTest::newRow("mesh without triangles") << mutated(solid, "\"sphere\"", "\"mesh\"") << "mesh needs";
+    QTest::newRow("mesh index out of range")
+        << mutated(solid, "\"sphere\"", "\"mesh\",\"mesh\":{\"vertices\":[0,0,0,1,0,0,0,1,0],\"triangles\":[0,1,7]}")
+        << "out of range";
+    QTest::newRow("key names a missing solid")
+        << mutated(solid, "]}]", "]}],\"timeline\":{\"keys\":[{\"solid\":5,\"step\":0,\"position\":[0,0,0]}]}")
+        << "solid 5";
+    QTest::newRow("unknown action")
+        << mutated(solid, "]}]", "]}],\"timeline\":{\"actions\":[{\"step\":0,\"kind\":\"explode\"}]}")
+        << "action kind";
+    QTest::newRow("negative step")
+        << mutated(solid, "]}]", "]}],\"timeline\":{\"keys\":[{\"solid\":1,\"step\":-3,\"position\":[0,0,0]}]}")
+        << "non-negative integer";
     QTest::newRow("unknown integrator") << mutated(ok, "\"r0\":1", "\"r0\":1,\"integrator\":\"magic\"") << "integrator";
 }
 
