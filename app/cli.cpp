@@ -4,6 +4,8 @@
 #include "model/io/mesh_io.h"
 #include "model/io/scene_file.h"
 #include "model/triangulate.h"
+#include "model/analysis.h"
+#include "model/scenes/figures.h"
 #include "model/scenes/generators.h"
 #include "model/world.h"
 #include "views/render/osmesa_context.h"
@@ -90,6 +92,12 @@ int positiveInt(const QCommandLineParser& p, const QString& name, int fallback, 
     return int(v);
 }
 
+QString figureList(const QString& sep) {
+    QStringList names;
+    for (const std::string& n : scenes::figureNames()) names << QString::fromStdString(n);
+    return names.join(sep);
+}
+
 int cmdNew(const QStringList& args) {
     QCommandLineParser p;
     p.addOption({"count", "Number of particles (about).", "N", "400"});
@@ -97,22 +105,74 @@ int cmdNew(const QStringList& args) {
     p.addOption({"noise", "Perturb positions by up to A r0 and frames by A rad.", "A"});
     p.addOption({"seed", "Seed of the noise.", "S", "1"});
     p.addOption({{"o", "output"}, "Scene file to write.", "SCENE"});
-    const QString usage = "surfel new sheet|sphere|cylinder|torus [--count N] [--r0 R] [--noise A] -o SCENE";
+    const QString usage = "surfel new sheet|sphere|cylinder|torus|" + figureList("|") +
+                          " [--count N] [--r0 R] [--noise A] -o SCENE";
     const QStringList pos = parse(p, args, usage, 1);
     if (!p.isSet("output")) throw UsageError{"missing -o SCENE; " + usage};
     const int count = positiveInt(p, "count", 400, 5'000'000);
     const double r0 = positiveNumber(p, "r0", 1.0);
     World w;
-    if (!scenes::byName(pos[0].toStdString(), count, r0, w))
-        throw UsageError{QString("unknown shape '%1' (sheet, sphere, cylinder, torus)").arg(pos[0])};
+    const bool figure = scenes::figureByName(pos[0].toStdString(), w);
+    if (figure && (p.isSet("count") || p.isSet("r0")))
+        throw UsageError{QString("'%1' is a figure scene of fixed size; --count and --r0 do not apply").arg(pos[0])};
+    if (!figure && !scenes::byName(pos[0].toStdString(), count, r0, w))
+        throw UsageError{QString("unknown shape '%1' (sheet, sphere, cylinder, torus, or a figure: %2)")
+                             .arg(pos[0], figureList(", "))};
     if (p.isSet("noise")) {
         const double amp = positiveNumber(p, "noise", 0);
         if (amp > 1) throw UsageError{"--noise must be at most 1"};
         scenes::perturb(w, amp, unsigned(positiveInt(p, "seed", 1, 1 << 30)));
     }
     save(w, p.value("output"));
-    out() << "wrote " << p.value("output") << ": " << w.particles().size() << " particles, r0 " << r0 << "\n";
+    out() << "wrote " << p.value("output") << ": " << w.particles().size() << " particles, r0 " << w.params().r0;
+    if (!w.timeline().empty()) out() << ", " << w.solids().size() << " solids, a timeline of " << w.timeline().end() + 1 << " steps";
+    out() << "\n";
     return 0;
+}
+
+/// Plays a scene's timeline to its end (or for --steps) and saves the result.
+int cmdRun(const QStringList& args) {
+    QCommandLineParser p;
+    p.addOption({"steps", "Steps to run (default: to the end of the timeline).", "N"});
+    p.addOption({{"o", "output"}, "Scene file to write.", "OUT"});
+    p.addOption({"threads", "Threads for the force pass (default: all cores).", "T"});
+    const QString usage = "surfel run SCENE [--steps N] -o OUT";
+    const QStringList pos = parse(p, args, usage, 1);
+    if (!p.isSet("output")) throw UsageError{"missing -o OUT; " + usage};
+    World w = load(pos[0]);
+    if (p.isSet("threads")) {
+        Params prm = w.params();
+        prm.threads = positiveInt(p, "threads", 1, 256);
+        w.setParams(prm);
+    }
+    const bool hasTimeline = !w.timeline().empty();
+    if (!hasTimeline && !p.isSet("steps"))
+        throw UsageError{pos[0] + ": the scene has no timeline; give --steps N to run it anyway"};
+    if (hasTimeline && w.timelineDone() && !p.isSet("steps"))
+        throw UsageError{pos[0] + ": the timeline has already been played to its end; give --steps N to run on"};
+    if (hasTimeline) w.setPlaying(true);
+    const long long limit = p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000) : -1;
+    const int before = w.particles().size();
+    const auto t0 = std::chrono::steady_clock::now();
+    long long done = 0;
+    int status = 0;
+    while (limit < 0 ? w.playing() : done < limit) {
+        const StepResult r = w.step();
+        if (!r.ok) {
+            std::fprintf(stderr, "surfel: %s: %s\n", qPrintable(pos[0]), r.error.c_str());
+            status = 1;   // the world is at its last good state: saved below
+            break;
+        }
+        ++done;
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out() << QString("%1 steps in %2 s (%3 steps/s); particles %4 -> %5 (%6 created, %7 removed); %8 connected components\n")
+                 .arg(done).arg(secs, 0, 'f', 2).arg(done / std::max(secs, 1e-9), 0, 'f', 0).arg(before)
+                 .arg(w.particles().size()).arg(w.createdCount()).arg(w.deletedCount())
+                 .arg(connectedComponents(w.particles().p, 1.5 * w.params().r0));
+    save(w, p.value("output"));
+    out() << "wrote " << p.value("output") << "\n";
+    return status;
 }
 
 int cmdRelax(const QStringList& args) {
@@ -245,12 +305,13 @@ int cmdInfo(const QStringList& args) {
     if (!isScenePath(pos[0])) return infoMesh(pos[0], p.isSet("json"));
     World w = load(pos[0]);
     const ParticleSet& s = w.particles();
-    int fixed = 0, unoriented = 0, asleep = 0;
+    int fixed = 0, unoriented = 0, asleep = 0, hot = 0;
     Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
     for (int i = 0; i < s.size(); ++i) {
         fixed += s.has(i, Fixed);
         unoriented += s.has(i, Unoriented);
         asleep += s.has(i, Asleep);
+        hot += s.heat[i] > w.params().coldBelow;
         lo = i ? lo.cwiseMin(s.p[i]) : s.p[i];
         hi = i ? hi.cwiseMax(s.p[i]) : s.p[i];
     }
@@ -263,6 +324,11 @@ int cmdInfo(const QStringList& args) {
         {"unoriented", unoriented},
         {"asleep", asleep},
         {"springs", int(w.springs().size())},
+        {"solids", int(w.solids().size())},
+        {"timeline_steps", double(w.timeline().empty() ? 0 : w.timeline().end() + 1)},
+        {"timeline_clock", double(w.timelineClock())},
+        {"connected_components", connectedComponents(s.p, 1.5 * w.params().r0)},
+        {"hot", hot},
         {"r0", prm.r0},
         {"spacing", toString(prm.spacing)},
         {"integrator", toString(prm.integrator)},
@@ -357,7 +423,8 @@ int cmdRender(const QStringList& args) {
     p.addOption({"size", "Image size.", "WxH", "800x600"});
     p.addOption({"steps", "Relax this many steps first.", "N"});
     p.addOption({"camera", "Orbit angles in degrees and a zoom factor.", "YAW,PITCH[,ZOOM]"});
-    const QString usage = "surfel render SCENE -o out.png [--mode M] [--size WxH] [--steps N] [--camera YAW,PITCH[,ZOOM]]";
+    p.addOption({"no-solids", "Leave the solids (tools) out of the picture."});
+    const QString usage = "surfel render SCENE -o out.png [--mode M] [--size WxH] [--steps N] [--camera YAW,PITCH[,ZOOM]] [--no-solids]";
     const QStringList pos = parse(p, args, usage, 1);
     if (!p.isSet("output")) throw UsageError{"missing -o PNG; " + usage};
     render::RenderMode mode;
@@ -372,7 +439,9 @@ int cmdRender(const QStringList& args) {
     Mesh mesh;
     if (render::needsMesh(mode)) mesh = triangulate(s, world.params().r0);
     std::vector<float> heat;
-    const render::RenderScene scene = render::sceneOf(s, world.params().r0, &mesh, heat);
+    render::RenderScene scene = render::sceneOf(s, world.params().r0, &mesh, heat);
+    const std::vector<Mesh> solids = render::solidOutlines(world.solids(), world.params().r0);
+    if (!p.isSet("no-solids")) scene.solids = &solids;
     std::vector<std::uint8_t> rgba;
     std::string error;
     if (!render::renderOffscreen(scene, cam, mode, rgba, &error)) {
@@ -394,11 +463,13 @@ int runCli(const QStringList& args) {
         "usage: surfel [SCENE]          open the editor (on the embedded default scene without SCENE)\n"
         "       surfel <command> ...    headless:\n"
         "  new sheet|sphere|cylinder|torus [--count N] [--r0 R] [--noise A] -o SCENE\n"
+        "  new " + figureList("|") + " -o SCENE      (the paper's figure scenes)\n"
         "  relax SCENE --steps N [-o OUT] [--threads T]\n"
+        "  run SCENE [--steps N] -o OUT   play the scene's timeline to its end\n"
         "  info SCENE|MESH [--json]\n"
         "  export SCENE -o MESH [--format F] [--steps N] [--heat-colours]\n"
         "  render SCENE -o out.png [--mode points|axes|discs|wireframe|flat|smooth] [--size WxH]\n"
-        "         [--steps N] [--camera YAW,PITCH[,ZOOM]]\n"
+        "         [--steps N] [--camera YAW,PITCH[,ZOOM]] [--no-solids]\n"
         "SCENE may be ':default', the scene embedded in surfel.\n";
     if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
         (args.size() < 2 ? std::fputs(qPrintable(usage), stderr) : std::fputs(qPrintable(usage), stdout));
@@ -408,6 +479,7 @@ int runCli(const QStringList& args) {
         const QString cmd = args[1];
         if (cmd == "new") return cmdNew(args);
         if (cmd == "relax") return cmdRelax(args);
+        if (cmd == "run") return cmdRun(args);
         if (cmd == "info") return cmdInfo(args);
         if (cmd == "export") return cmdExport(args);
         if (cmd == "render") return cmdRender(args);

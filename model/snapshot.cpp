@@ -15,6 +15,10 @@ std::shared_ptr<const Snapshot> Snapshot::of(const World& w, std::uint64_t revis
     s->q = ps.q;
     s->flags = ps.flags;
     s->heat.assign(ps.heat.begin(), ps.heat.end());
+    s->solids = w.solids();
+    s->timelineClock = w.timelineClock();
+    s->timelineEnd = w.timeline().end();
+    s->playing = w.playing();
     s->kinetic = w.kineticEnergy();
     s->potential = w.lastStep().potential;
     s->maxForce = w.lastStep().maxForce;

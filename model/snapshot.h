@@ -4,6 +4,7 @@
 /// world, published by the solver thread after steps and edits.
 
 #include "particles.h"
+#include "solids.h"
 
 #include <cstdint>
 #include <memory>
@@ -21,6 +22,9 @@ struct Snapshot {
     std::vector<Quat> q;
     std::vector<std::uint8_t> flags;
     std::vector<float> heat;
+    std::vector<Solid> solids;          ///< the world's solids (meshes shared, not copied)
+    std::uint64_t timelineClock = 0, timelineEnd = 0;
+    bool playing = false;
     double potential = 0, kinetic = 0, maxForce = 0;
     double r0 = 1;
 

@@ -235,4 +235,68 @@ std::vector<std::string> Solid::problems() const {
     return p;
 }
 
+// --- display meshes -------------------------------------------------------------
+
+namespace {
+
+/// A latitude-longitude grid over (u, v) in [0, 1]^2 mapped by `at`; rows are
+/// joined into quads split in two.
+template <class F>
+void grid(Mesh& m, int nu, int nv, F&& at) {
+    const int base = int(m.vertices.size());
+    for (int j = 0; j <= nv; ++j)
+        for (int i = 0; i <= nu; ++i) m.vertices.push_back(at(double(i) / nu, double(j) / nv));
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            const int a = base + j * (nu + 1) + i, b = a + 1, c = a + nu + 1, d = c + 1;
+            m.faces.push_back({a, b, d});
+            m.faces.push_back({a, d, c});
+        }
+}
+
+}  // namespace
+
+Mesh solidMesh(const Solid& s, double planeHalf) {
+    constexpr double kTau = 6.283185307179586;
+    Mesh m;
+    switch (s.shape) {
+    case SolidShape::Plane:
+        grid(m, 4, 4, [&](double u, double v) { return Vec3((2 * u - 1) * planeHalf, (2 * v - 1) * planeHalf, 0); });
+        break;
+    case SolidShape::Sphere:
+        grid(m, 24, 12, [&](double u, double v) {
+            const double th = kTau * u, ph = 0.5 * kTau * v;
+            return Vec3(s.size.x() * std::sin(ph) * std::cos(th), s.size.x() * std::sin(ph) * std::sin(th),
+                        -s.size.x() * std::cos(ph));
+        });
+        break;
+    case SolidShape::Cylinder:
+        grid(m, 24, 1, [&](double u, double v) {
+            return Vec3(s.size.x() * std::cos(kTau * u), s.size.x() * std::sin(kTau * u), (2 * v - 1) * s.size.z());
+        });
+        break;
+    case SolidShape::Box:
+        for (int axis = 0; axis < 3; ++axis)
+            for (int sign = -1; sign <= 1; sign += 2) {
+                const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+                grid(m, 1, 1, [&](double u, double v) {
+                    Vec3 p;
+                    p[axis] = sign * s.size[axis];
+                    p[a] = (2 * u - 1) * s.size[a];
+                    p[b] = sign * (2 * v - 1) * s.size[b];
+                    return p;
+                });
+            }
+        break;
+    case SolidShape::Mesh:
+        if (s.mesh) {
+            for (const Vec3& v : s.mesh->vertices()) m.vertices.push_back(s.size.x() * v);
+            for (const auto& t : s.mesh->triangles()) m.faces.push_back({t[0], t[1], t[2]});
+        }
+        break;
+    }
+    for (Vec3& v : m.vertices) v = s.toWorld(v);
+    return m;
+}
+
 }  // namespace surfel::model

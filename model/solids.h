@@ -8,6 +8,7 @@
 /// moves all shapes the same way.
 
 #include "particles.h"
+#include "triangulate.h"
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -84,5 +85,9 @@ struct Solid {
     /// Reasons the solid is unusable; empty when valid.
     std::vector<std::string> problems() const;
 };
+
+/// A triangle mesh of a solid's surface for display (a plane as a square of
+/// half-width `planeHalf` about its position), wound outwards.
+Mesh solidMesh(const Solid& s, double planeHalf = 5);
 
 }  // namespace surfel::model

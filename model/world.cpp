@@ -257,6 +257,7 @@ void World::advanceTimeline() {
     for (const TimelineAction& a : m_timeline.actions)
         if (a.step == m_clock) apply(a);
     ++m_clock;
+    if (timelineDone()) m_playing = false;   // this step was the timeline's last
 }
 
 // Frozen is recomputed every step: cold particles under heat gating and

@@ -156,17 +156,20 @@ World stretchScene() {
 
 World drapeScene() {
     Params p;
-    p.gravity = Vec3(0, 0, -0.5);
-    p.alphaP = 0.3;   // cloth: soft bending
-    p.alphaN = 0.3;
+    p.gravity = Vec3(0, 0, -0.15);
+    p.dampingV = 1;   // light damping: the cloth falls and swings a little
+    // bending terms stay at 1: softer cloth (0.3) buckles into crumples under
+    // the next-neighbour compression of the spacing potential
     World w(p);
     w.setPlaying(true);
-    appendSheet(w, 24, 21, Vec3(-10.25, -10 , 2));
-    Solid ball = makeSolid(SolidShape::Sphere, SolidRole::Shaper, Vec3(0, 0, -3), Vec3(5, 5, 5));
-    ball.name = "table ball";
-    ball.margin = 0.5;
-    const std::uint32_t id = w.addSolid(ball);
-    w.timeline().length = 2500;
+    // a towel over a bar: a cylinder is developable, so the cloth can wrap it
+    // without in-plane strain (over a ball it would have to crumple)
+    appendSheet(w, 20, 16, Vec3(-7.75, -8.25, 0.6));
+    Solid bar = makeSolid(SolidShape::Cylinder, SolidRole::Shaper, Vec3(0, 0, -2), Vec3(2, 1, 9));
+    bar.frame = Quat(Eigen::AngleAxisd(std::numbers::pi / 2, Vec3::UnitY()));   // axis along x
+    bar.name = "bar";
+    w.addSolid(bar);
+    w.timeline().length = 4000;
     return w;
 }
 

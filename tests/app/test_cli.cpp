@@ -30,6 +30,7 @@ private slots:
     void everyGenerator();
     void defaultSceneIsEmbedded();
     void exportAndTopology();
+    void runPlaysAFigureToItsEnd();
     void badInputExitsTwoWithOneLine_data();
     void badInputExitsTwoWithOneLine();
 
@@ -96,6 +97,31 @@ void TestCli::exportAndTopology() {
     QCOMPARE(back["flipped_faces"].toInt(), 0);
 }
 
+void TestCli::runPlaysAFigureToItsEnd() {
+    const QString scene = m_dir.filePath("cut.surfel"), done = m_dir.filePath("cut-done.surfel");
+    Run r = surfel({"new", "cut", "-o", scene});
+    QCOMPARE(r.code, 0);
+    QJsonObject o = QJsonDocument::fromJson(surfel({"info", scene, "--json"}).out.toUtf8()).object();
+    QCOMPARE(o["connected_components"].toInt(), 1);
+    QCOMPARE(o["solids"].toInt(), 1);
+    const int length = o["timeline_steps"].toInt();
+    QVERIFY(length > 100);
+    r = surfel({"run", scene, "-o", done});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.out.startsWith(QString("%1 steps").arg(length)), qPrintable(r.out));
+    o = QJsonDocument::fromJson(surfel({"info", done, "--json"}).out.toUtf8()).object();
+    QCOMPARE(o["connected_components"].toInt(), 2);   // the knife went through
+    QCOMPARE(o["components"].toInt(), 2);             // and the triangulation agrees
+    QCOMPARE(o["timeline_clock"].toInt(), length);
+    // played out: running again needs --steps; with it, the result renders and exports
+    r = surfel({"run", done, "-o", done});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.contains("already been played"));
+    QCOMPARE(surfel({"run", done, "--steps", "10", "-o", done}).code, 0);
+    QCOMPARE(surfel({"render", done, "-o", m_dir.filePath("cut.png"), "--size", "64x48"}).code, 0);
+    QCOMPARE(surfel({"export", done, "-o", m_dir.filePath("cut.ply")}).code, 0);
+}
+
 void TestCli::badInputExitsTwoWithOneLine_data() {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("mention");
@@ -113,6 +139,8 @@ void TestCli::badInputExitsTwoWithOneLine_data() {
     QTest::newRow("unknown command") << QStringList{"frobnicate"} << "frobnicate";
     QTest::newRow("bad mesh extension") << QStringList{"export", ":default", "-o", m_dir.filePath("x.xyz1")} << "extension";
     QTest::newRow("missing mesh") << QStringList{"info", "/no/such/mesh.obj"} << "/no/such/mesh.obj";
+    QTest::newRow("run without timeline") << QStringList{"run", ":default", "-o", m_dir.filePath("x")} << "no timeline";
+    QTest::newRow("figure with count") << QStringList{"new", "weld", "--count", "9", "-o", m_dir.filePath("x")} << "fixed size";
     QTest::newRow("unwritable output") << QStringList{"new", "sheet", "-o", "/no/such/dir/x.surfel"} << "x.surfel";
 }
 

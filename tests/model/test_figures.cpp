@@ -58,8 +58,28 @@ private slots:
     void cutMakesTwoSurfaces();
     void creaseKeepsTheFoldSharp();
     void stretchGrowsWithoutTearing();
+    void clothDrapesOverTheBar();
     void everyFigureSceneBuilds();
 };
+
+void TestFigures::clothDrapesOverTheBar() {
+    World w = scenes::drapeScene();
+    const Solid bar = w.solids().front();
+    play(w);
+    double lowest = 1e9, closest = 1e9;
+    for (const Vec3& p : w.particles().p) {
+        lowest = std::min(lowest, p.z());
+        closest = std::min(closest, bar.signedDistance(p));
+    }
+    const TopologyReport t = analyze(triangulate(w.particles(), w.params().r0));
+    qInfo("drape: lowest point %.2f (bar axis at %.2f), closest to the bar %.3f, genus %d, %d loops", lowest,
+          bar.position.z(), closest, t.genus, t.boundaryLoops);
+    QVERIFY(lowest < bar.position.z() - bar.size.x());   // hangs below the bar on both sides
+    QVERIFY(closest >= bar.margin - 1e-9);                // and never through it
+    QCOMPARE(t.components, 1);                           // one cloth, not torn ...
+    QCOMPARE(t.genus, 0);                                // ... nor crumpled
+    QCOMPARE(t.boundaryLoops, 1);
+}
 
 void TestFigures::weldMakesOneUniformSurface() {
     World w = scenes::weldScene();

@@ -73,6 +73,24 @@ RenderScene sceneOf(const model::ParticleSet& s, double r0, const model::Mesh* m
     return scene;
 }
 
+std::vector<model::Mesh> solidOutlines(const std::vector<model::Solid>& solids, double r0) {
+    std::vector<model::Mesh> out;
+    for (const model::Solid& so : solids) {
+        model::Mesh m = model::solidMesh(so, 6 * r0);
+        Eigen::Vector3f c(0.6f, 0.6f, 0.6f);
+        if (so.active) switch (so.role) {
+            case model::SolidRole::Shaper: c = {0.3f, 0.85f, 0.4f}; break;      // green
+            case model::SolidRole::Attractor: c = {0.75f, 0.4f, 0.95f}; break;  // violet
+            case model::SolidRole::Mover: c = {0.2f, 0.8f, 0.9f}; break;        // cyan
+            case model::SolidRole::Eraser: c = {0.95f, 0.3f, 0.3f}; break;      // red
+            }
+        if (so.active && so.heat > 0) c = {1.0f, 0.5f, 0.1f};                   // hot tools: orange
+        m.colours.assign(m.vertices.size(), c);
+        out.push_back(std::move(m));
+    }
+    return out;
+}
+
 Eigen::Vector3f particleColour(std::uint8_t flags, float heat, bool selected) {
     if (selected) return {1.0f, 0.85f, 0.1f};
     Eigen::Vector3f c(0.45f, 0.65f, 0.9f);                      // surface blue
@@ -191,6 +209,7 @@ void Renderer::draw(const RenderScene& scene, const views::Camera& camera, Rende
     toFloats(camera.projection(), m_proj);
     if (needsMesh(mode)) drawMesh(scene, mode);
     else drawParticles(scene, mode);
+    drawSolids(scene);
     m_gl.BindVertexArray(0);
 }
 
@@ -277,6 +296,33 @@ void Renderer::drawMesh(const RenderScene& s, RenderMode mode) {
         m_gl.PolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     }
     m_gl.DrawElements(GL_TRIANGLES, GLsizei(m_indices.size()), GL_UNSIGNED_INT, nullptr);
+    m_gl.PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+}
+
+// Solids are tools, not the model: thin outlines that never hide the surface.
+void Renderer::drawSolids(const RenderScene& s) {
+    if (!s.solids || s.solids->empty()) return;
+    const unsigned prog = m_meshProgram;
+    m_gl.UseProgram(prog);
+    m_gl.UniformMatrix4fv(m_gl.GetUniformLocation(prog, "uView"), 1, GL_FALSE, m_view);
+    m_gl.UniformMatrix4fv(m_gl.GetUniformLocation(prog, "uProj"), 1, GL_FALSE, m_proj);
+    m_gl.Uniform1i(m_gl.GetUniformLocation(prog, "uMode"), 2);
+    m_gl.BindVertexArray(m_meshVao);
+    m_gl.PolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    for (const model::Mesh& m : *s.solids) {
+        if (m.faces.empty()) continue;
+        m_meshVertices.assign(m.vertices.size() * kMeshFloats, 0.0f);
+        for (std::size_t v = 0; v < m.vertices.size(); ++v)
+            for (int d = 0; d < 3; ++d) m_meshVertices[v * kMeshFloats + d] = float(m.vertices[v][d]);
+        m_indices.clear();
+        for (const model::Face& f : m.faces)
+            for (int c : f) m_indices.push_back(unsigned(c));
+        upload(m_meshVbo, m_meshCapacity, m_meshVertices.data(), m_meshVertices.size() * sizeof(float), GL_ARRAY_BUFFER);
+        upload(m_meshEbo, m_indexCapacity, m_indices.data(), m_indices.size() * sizeof(unsigned), GL_ELEMENT_ARRAY_BUFFER);
+        const Eigen::Vector3f c = m.colours.empty() ? Eigen::Vector3f(0.6f, 0.6f, 0.6f) : m.colours.front();
+        m_gl.Uniform3f(m_gl.GetUniformLocation(prog, "uWireColour"), c.x(), c.y(), c.z());
+        m_gl.DrawElements(GL_TRIANGLES, GLsizei(m_indices.size()), GL_UNSIGNED_INT, nullptr);
+    }
     m_gl.PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
 }
 

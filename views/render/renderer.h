@@ -9,6 +9,7 @@
 
 #include "gl_functions.h"
 #include "model/particles.h"
+#include "model/solids.h"
 #include "model/triangulate.h"
 #include "views/camera.h"
 
@@ -32,12 +33,17 @@ struct RenderScene {
     const std::vector<float>* heat = nullptr;            ///< optional, 0..1
     const std::vector<char>* selected = nullptr;         ///< optional
     const model::Mesh* mesh = nullptr;                   ///< for the mesh modes
+    /// Solids drawn as outlines over every mode, each in its colours[0].
+    const std::vector<model::Mesh>* solids = nullptr;
     double r0 = 1;
 };
 
 /// A scene of a world's particles; `heat` receives the heat as floats and
 /// must outlive the scene.
 RenderScene sceneOf(const model::ParticleSet& s, double r0, const model::Mesh* mesh, std::vector<float>& heat);
+
+/// Outline meshes of solids, coloured by role (inactive ones grey).
+std::vector<model::Mesh> solidOutlines(const std::vector<model::Solid>& solids, double r0);
 
 /// Colour of a particle (linear RGB in 0..1) from its state.
 Eigen::Vector3f particleColour(std::uint8_t flags, float heat, bool selected);
@@ -57,6 +63,7 @@ private:
     unsigned compile(const char* vertex, const char* fragment, std::string* error);
     void drawParticles(const RenderScene& s, RenderMode mode);
     void drawMesh(const RenderScene& s, RenderMode mode);
+    void drawSolids(const RenderScene& s);
     void upload(unsigned buffer, std::size_t& capacity, const void* data, std::size_t bytes, unsigned target);
 
     GlFunctions m_gl;
