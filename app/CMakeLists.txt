@@ -23,6 +23,12 @@ qt_add_resources(surfel_editor "surfel_resources"
     ${PROJECT_SOURCE_DIR}/resources/icons/move.png
     ${PROJECT_SOURCE_DIR}/resources/icons/orient.png
     ${PROJECT_SOURCE_DIR}/resources/icons/delete.png
+    ${PROJECT_SOURCE_DIR}/resources/icons/solid.png
+    ${PROJECT_SOURCE_DIR}/resources/icons/weld.png
+    ${PROJECT_SOURCE_DIR}/resources/icons/cut.png
+    ${PROJECT_SOURCE_DIR}/resources/icons/crease.png
+    ${PROJECT_SOURCE_DIR}/resources/icons/stretch.png
+    ${PROJECT_SOURCE_DIR}/resources/icons/heat.png
 )
 
 qt_add_executable(surfel main.cpp)

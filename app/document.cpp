@@ -12,13 +12,16 @@ namespace surfel::app {
 struct Document::WorldState {
     model::ParticleSet particles;
     std::vector<model::Spring> springs;
+    std::vector<model::Solid> solids;   // meshes shared, not copied
     void capture(const model::World& w) {
         particles = w.particles();
         springs = w.springs();
+        solids = w.solids();
     }
     void restore(model::World& w) const {
         w.particles() = particles;
         w.springs() = springs;
+        w.setSolids(solids);
         w.touch();
     }
     std::size_t bytes() const { return std::size_t(particles.size()) * 160 + springs.size() * 48; }

@@ -6,6 +6,7 @@
 #include "model/triangulate.h"
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDateTime>
@@ -19,6 +20,7 @@
 #include <QMessageBox>
 #include <QProgressDialog>
 #include <QSettings>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QtConcurrent>
@@ -51,6 +53,7 @@ const std::vector<Field>& fields() {
         {"damping_v", "damping (linear)", &Params::dampingV, 0, 1000, 0.1},
         {"damping_w", "damping (angular)", &Params::dampingW, 0, 1000, 0.1},
         {"dt", "time step", &Params::dt, 1e-5, 1, 0.001},
+        {"heat_decay", "heat decay time (0: none)", &Params::heatDecay, 0, 1e6, 0.5},
     };
     // gravity is a vector; the dock edits its z component (down is negative)
     return f;
@@ -64,9 +67,12 @@ MainWindow::MainWindow(const QString& path, QWidget* parent) : QMainWindow(paren
     buildMenus();
     buildPalette();
     buildProperties();
+    buildToolPanel();
     m_countLabel = new QLabel(this);
     m_rateLabel = new QLabel(this);
     m_energyLabel = new QLabel(this);
+    m_timelineLabel = new QLabel(this);
+    statusBar()->addPermanentWidget(m_timelineLabel);
     statusBar()->addPermanentWidget(m_countLabel);
     statusBar()->addPermanentWidget(m_rateLabel);
     statusBar()->addPermanentWidget(m_energyLabel);
@@ -113,6 +119,7 @@ void MainWindow::buildMenus() {
     });
     file->addSeparator();
     add(file, "file.importPoints", "Import &Points…", QKeySequence(), [this] { importPoints(); });
+    add(file, "file.importSolid", "Import &Solid…", QKeySequence(), [this] { importSolid(); });
     add(file, "file.exportMesh", "&Export Mesh…", QKeySequence("Ctrl+E"), [this] { exportMesh(); });
     file->addSeparator();
     add(file, "file.quit", "&Quit", QKeySequence::Quit, [this] { close(); });
@@ -183,6 +190,17 @@ void MainWindow::buildMenus() {
     run->setCheckable(true);
     run->setChecked(true);   // the editor starts with the simulation running
     add(sim, "sim.step", "S&tep", QKeySequence("Ctrl+T"), [this] { m_doc->host().stepOnce(); });
+    QAction* play = add(sim, "sim.playTimeline", "&Play Timeline", QKeySequence("Ctrl+P"), [this](bool on) {
+        m_doc->edit([on](World& w) {
+            if (on && w.timelineDone()) w.setTimelineClock(0);   // played out: from the start again
+            w.setPlaying(on && !w.timeline().empty());
+        });
+        if (on) {   // a timeline plays in simulated time: the solver must run
+            action("sim.run")->setChecked(true);
+            m_doc->host().setRunning(true);
+        }
+    });
+    play->setCheckable(true);
     add(sim, "sim.reset", "Reset to &Last Saved", QKeySequence(), [this] {
         const QString p = m_doc->path().isEmpty() ? kDefaultScene : m_doc->path();
         openScene(p);
@@ -210,9 +228,48 @@ bool MainWindow::selectTool(const QString& name) {
         if (t->name() == name) {
             if (m_input) m_input->setTool(t.get());
             if (QAction* a = action("tool." + name)) a->setChecked(true);
+            showToolParams(t.get());
             return true;
         }
     return false;
+}
+
+void MainWindow::buildToolPanel() {
+    auto* dock = new QDockWidget("Tool", this);
+    dock->setObjectName("toolProperties");
+    m_toolPanel = new QWidget(dock);
+    m_toolForm = new QFormLayout(m_toolPanel);
+    dock->setWidget(m_toolPanel);
+    addDockWidget(Qt::RightDockWidgetArea, dock);
+}
+
+// The current tool's settings, edited in place (the tool reads them at its
+// next stroke). Widgets are named tool.<tool>.<key> for tests and scripts.
+void MainWindow::showToolParams(tools::Tool* tool) {
+    if (!m_toolForm) return;
+    while (m_toolForm->rowCount() > 0) m_toolForm->removeRow(0);
+    if (!tool) return;
+    if (tool->params().empty()) m_toolForm->addRow(new QLabel(tool->label() + " has no settings.", m_toolPanel));
+    for (const tools::ToolParam& p : tool->params()) {
+        const QString name = "tool." + tool->name() + "." + p.key;
+        if (!p.choices.isEmpty()) {
+            auto* box = new QComboBox(m_toolPanel);
+            box->setObjectName(name);
+            box->addItems(p.choices);
+            box->setCurrentIndex(int(p.value));
+            connect(box, &QComboBox::currentIndexChanged, this, [tool, key = p.key](int i) { tool->setParam(key, i); });
+            m_toolForm->addRow(p.label, box);
+        } else {
+            auto* box = new QDoubleSpinBox(m_toolPanel);
+            box->setObjectName(name);
+            box->setRange(p.lo, p.hi);
+            box->setSingleStep(p.step);
+            box->setDecimals(3);
+            box->setValue(p.value);
+            connect(box, &QDoubleSpinBox::valueChanged, this, [tool, key = p.key](double v) { tool->setParam(key, v); });
+            m_toolForm->addRow(p.label, box);
+        }
+    }
 }
 
 tools::Tool* MainWindow::currentTool() const { return m_input ? m_input->tool() : nullptr; }
@@ -245,6 +302,21 @@ void MainWindow::buildProperties() {
         m_integrator->addItem(toString(k));
     form->addRow("integrator", m_integrator);
     connect(m_integrator, &QComboBox::currentIndexChanged, this, &MainWindow::applyProperties);
+    m_heatGating = new QCheckBox("only hot particles move", panel);
+    m_heatGating->setObjectName("param.heat_gating");
+    form->addRow("heat gating", m_heatGating);
+    connect(m_heatGating, &QCheckBox::toggled, this, &MainWindow::applyProperties);
+    auto steps = [&](const char* name, const char* label) {
+        auto* box = new QSpinBox(panel);
+        box->setObjectName(name);
+        box->setRange(0, 100000);
+        box->setSpecialValueText("off");
+        form->addRow(label, box);
+        connect(box, &QSpinBox::editingFinished, this, &MainWindow::applyProperties);
+        return box;
+    };
+    m_stretchEvery = steps("param.stretch_every", "stretch rule every (steps)");
+    m_crowdEvery = steps("param.crowd_every", "merge crowded every (steps)");
     dock->setWidget(panel);
     addDockWidget(Qt::RightDockWidgetArea, dock);
 }
@@ -255,6 +327,9 @@ void MainWindow::loadPropertiesFromWorld() {
     for (const Field& f : fields()) m_fields[f.key]->setValue(p.*(f.member));
     m_integrator->setCurrentIndex(int(p.integrator));
     m_gravityZ->setValue(p.gravity.z());
+    m_heatGating->setChecked(p.heatGating);
+    m_stretchEvery->setValue(p.stretchEvery);
+    m_crowdEvery->setValue(p.crowdEvery);
     m_loadingProperties = false;
 }
 
@@ -264,6 +339,9 @@ void MainWindow::applyProperties() {
     for (const Field& f : fields()) p.*(f.member) = m_fields[f.key]->value();
     p.integrator = IntegratorKind(m_integrator->currentIndex());
     p.gravity.z() = m_gravityZ->value();
+    p.heatGating = m_heatGating->isChecked();
+    p.stretchEvery = m_stretchEvery->value();
+    p.crowdEvery = m_crowdEvery->value();
     const auto problems = p.problems();
     if (!problems.empty()) {   // rejected where it is set, with the reason
         showError("Parameters not applied: " + QString::fromStdString(problems.front()));
@@ -342,6 +420,10 @@ void MainWindow::updateStatus() {
     m_countLabel->setText(QString("%1 particles, %2 awake").arg(s->size()).arg(s->size() - asleep));
     m_rateLabel->setText(QString("%1 steps/s, frame %2 ms").arg(rate, 0, 'f', 0).arg(m_view->frameMs(), 0, 'f', 1));
     m_energyLabel->setText(QString("energy %1").arg(s->potential + s->kinetic, 0, 'g', 6));
+    m_timelineLabel->setText(s->timelineEnd > 0 ? QString("timeline %1 / %2%3").arg(std::min(s->timelineClock, s->timelineEnd + 1))
+                                                       .arg(s->timelineEnd + 1).arg(s->playing ? " playing" : "")
+                                                 : QString());
+    if (QAction* play = action("sim.playTimeline"); play && play->isChecked() != s->playing) play->setChecked(s->playing);
     const std::string err = m_doc->host().lastError();
     if (!err.empty()) statusBar()->showMessage(QString::fromStdString(err));
 }
@@ -398,6 +480,32 @@ void MainWindow::importPoints() {
         });
     } catch (const io::MeshError& e) {
         showError(QString::fromStdString(e.what()));
+    }
+}
+
+void MainWindow::importSolid() {
+    const QString path = QFileDialog::getOpenFileName(this, "Import solid", {}, "Closed meshes (*.obj *.ply *.stl *.off *.glb *.gltf)");
+    if (path.isEmpty()) return;
+    try {
+        const Mesh m = io::importSolid(path);
+        Vec3 centre = Vec3::Zero();
+        for (const Vec3& v : m.vertices) centre += v / double(m.vertices.size());
+        std::vector<Vec3> local;
+        for (const Vec3& v : m.vertices) local.push_back(v - centre);   // the solid's frame at its centroid
+        std::vector<Eigen::Vector3i> tris;
+        for (const Face& f : m.faces) tris.emplace_back(f[0], f[1], f[2]);
+        Solid so;
+        so.shape = SolidShape::Mesh;
+        so.mesh = std::make_shared<TriangleMesh>(std::move(local), std::move(tris));
+        so.position = centre;
+        so.size = Vec3::Ones();
+        so.name = QFileInfo(path).completeBaseName().toStdString();
+        m_doc->commit("Import solid", [so](World& w) { w.addSolid(so); });
+        statusBar()->showMessage(QString("Imported %1 (%2 triangles) as a shaper").arg(path).arg(m.faces.size()), 4000);
+    } catch (const io::MeshError& e) {
+        showError(QString::fromStdString(e.what()));
+    } catch (const std::invalid_argument& e) {
+        showError(path + ": " + e.what());
     }
 }
 

@@ -15,8 +15,11 @@
 #include <map>
 #include <memory>
 
-class QDoubleSpinBox;
+class QCheckBox;
 class QComboBox;
+class QDoubleSpinBox;
+class QFormLayout;
+class QSpinBox;
 
 namespace surfel::app {
 
@@ -48,6 +51,9 @@ private:
     void buildMenus();
     void buildPalette();
     void buildProperties();
+    void buildToolPanel();
+    void showToolParams(tools::Tool* tool);
+    void importSolid();
     void setDocument(std::unique_ptr<Document> doc);
     void updateTitle();
     void updateStatus();
@@ -69,10 +75,14 @@ private:
     QActionGroup* m_modeGroup = nullptr;
     QMenu* m_recentMenu = nullptr;
     QTimer m_statusTimer;
-    QLabel *m_countLabel, *m_rateLabel, *m_energyLabel;
+    QLabel *m_countLabel, *m_rateLabel, *m_energyLabel, *m_timelineLabel;
     std::map<QString, QDoubleSpinBox*> m_fields;
     QComboBox* m_integrator = nullptr;
     QDoubleSpinBox* m_gravityZ = nullptr;
+    QCheckBox* m_heatGating = nullptr;
+    QSpinBox *m_stretchEvery = nullptr, *m_crowdEvery = nullptr;
+    QWidget* m_toolPanel = nullptr;
+    QFormLayout* m_toolForm = nullptr;
     std::uint64_t m_lastSteps = 0;
     qint64 m_lastStatusMs = 0;
     bool m_askBeforeClosing = true;

@@ -13,6 +13,7 @@ add_library(surfel_model STATIC
   triangulate.cpp
   creation.cpp
   analysis.cpp
+  sculpt.cpp
   solids.cpp
   timeline.cpp
   scenes/generators.cpp

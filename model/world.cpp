@@ -167,6 +167,12 @@ bool World::removeSolid(std::uint32_t id) {
     return true;
 }
 
+void World::setSolids(std::vector<Solid> solids) {
+    m_solids = std::move(solids);
+    for (const Solid& so : m_solids) m_nextSolidId = std::max(m_nextSolidId, so.id + 1);
+    touch();
+}
+
 Solid* World::solid(std::uint32_t id) {
     for (Solid& s : m_solids)
         if (s.id == id) return &s;

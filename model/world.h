@@ -65,6 +65,8 @@ public:
     /// Adds a solid (with a fresh id unless it has one that is free); returns its id.
     std::uint32_t addSolid(Solid s);
     bool removeSolid(std::uint32_t id);
+    /// Replaces every solid (undo); fresh ids continue past the largest.
+    void setSolids(std::vector<Solid> solids);
     /// The solid with this id, or nullptr.
     Solid* solid(std::uint32_t id);
     const Solid* solid(std::uint32_t id) const;

@@ -225,6 +225,7 @@ std::vector<std::unique_ptr<Tool>> makeTools() {
     t.push_back(std::make_unique<MoveTool>());
     t.push_back(std::make_unique<OrientTool>());
     t.push_back(std::make_unique<DeleteTool>());
+    addShapingTools(t);
     return t;
 }
 

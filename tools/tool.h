@@ -9,6 +9,8 @@
 #include "views/camera.h"
 
 #include <QString>
+#include <QStringList>
+#include <algorithm>
 #include <memory>
 #include <set>
 
@@ -43,9 +45,33 @@ public:
     }
 };
 
+/// A setting of a tool shown in the properties dock: a number in [lo, hi],
+/// or, with choices, the index of one of them.
+struct ToolParam {
+    QString key, label;
+    double value = 0, lo = 0, hi = 1, step = 0.1;
+    QStringList choices;
+};
+
 class Tool {
 public:
     virtual ~Tool() = default;
+    /// The tool's settings (empty when it has none); the dock edits them in place.
+    std::vector<ToolParam>& params() { return m_params; }
+    /// Value of a setting by key (0 when unknown).
+    double param(const QString& key) const {
+        for (const ToolParam& p : m_params)
+            if (p.key == key) return p.value;
+        return 0;
+    }
+    bool setParam(const QString& key, double value) {
+        for (ToolParam& p : m_params)
+            if (p.key == key) {
+                p.value = std::clamp(value, p.lo, p.hi);
+                return true;
+            }
+        return false;
+    }
     virtual QString name() const = 0;     ///< also the name tests and scripts trigger it by
     virtual QString label() const = 0;
     virtual void press(ToolContext&, const Pointer&) {}
@@ -53,9 +79,14 @@ public:
     virtual void release(ToolContext&, const Pointer&) {}
     /// True while a drag is in progress (the view then sends moves).
     virtual bool dragging() const { return false; }
+
+protected:
+    std::vector<ToolParam> m_params;
 };
 
 /// Every tool of the palette, in palette order.
 std::vector<std::unique_ptr<Tool>> makeTools();
+/// The shaping tools (solids, weld, cut, crease, stretch, heat), appended by makeTools.
+void addShapingTools(std::vector<std::unique_ptr<Tool>>& out);
 
 }  // namespace surfel::tools

@@ -10,6 +10,7 @@ bool ViewState::poll() {
     const bool first = !snapshot;
     snapshot = std::move(s);
     updateSelectionMask();
+    solidOutlines = render::solidOutlines(snapshot->solids, snapshot->r0);
     if (first) frameAll();
     return true;
 }
@@ -40,6 +41,7 @@ render::RenderScene ViewState::scene(const model::Mesh* mesh) const {
     sc.heat = &snapshot->heat;
     sc.selected = &selected;
     sc.mesh = mesh;
+    sc.solids = &solidOutlines;
     sc.r0 = snapshot->r0;
     return sc;
 }

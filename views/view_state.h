@@ -14,6 +14,7 @@ struct ViewState {
     render::RenderMode mode = render::RenderMode::Smooth;
     std::set<model::ParticleId> selectedIds;
     std::vector<char> selected;   ///< per index of `snapshot`
+    std::vector<model::Mesh> solidOutlines;   ///< of `snapshot`'s solids
 
     /// Takes a newer snapshot from the source; true when there was one.
     bool poll();

@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "sculpt.h"
+
+#include "analysis.h"
+#include "creation.h"
+#include "spatial_index.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+namespace surfel::model {
+
+namespace {
+
+double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+    const Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (p - (a + t * ab)).norm();
+}
+
+}  // namespace
+
+int heatRegion(World& w, const Vec3& centre, double radius, double amount) {
+    ParticleSet& s = w.particles();
+    int n = 0;
+    for (int i = 0; i < s.size(); ++i)
+        if ((s.p[i] - centre).squaredNorm() <= radius * radius && s.heat[i] < amount) {
+            s.heat[i] = amount;
+            ++n;
+        }
+    if (n) w.touch();
+    return n;
+}
+
+int creaseAlong(World& w, const Vec3& a, const Vec3& b, double radius, bool crease) {
+    ParticleSet& s = w.particles();
+    int n = 0;
+    for (int i = 0; i < s.size(); ++i) {
+        if (distanceToSegment(s.p[i], a, b) > radius) continue;
+        const std::uint8_t f = crease ? s.flags[i] | ParticleFlag::Unoriented : s.flags[i] & ~ParticleFlag::Unoriented;
+        n += f != s.flags[i];
+        s.flags[i] = f;
+    }
+    if (n) w.touch();
+    return n;
+}
+
+int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double halfWidth, double depth,
+             double heat) {
+    const Vec3 along = b - a;
+    const double len = along.norm();
+    const Vec3 d = viewDir.normalized();
+    Vec3 m = along.cross(d);
+    if (len < 1e-12 || m.norm() < 1e-9 * len) return 0;   // no blade: a click, or a stroke along the view
+    m.normalize();
+    const Vec3 t = along / len, u = m.cross(t);   // u: the view direction made orthogonal to the stroke
+    ParticleSet& s = w.particles();
+    int moved = 0;
+    for (int i = 0; i < s.size(); ++i) {
+        if (s.has(i, ParticleFlag::Fixed)) continue;
+        const Vec3 r = s.p[i] - a;
+        const double across = r.dot(m), at = r.dot(t);
+        if (std::abs(across) >= halfWidth || at < 0 || at > len || std::abs(r.dot(u)) > depth) continue;
+        s.p[i] += ((across < 0 ? -halfWidth : halfWidth) - across) * m;
+        s.v[i].setZero();
+        s.heat[i] = std::max(s.heat[i], heat);
+        ++moved;
+    }
+    if (moved) {
+        w.touch();
+        removeCrowded(w, 0.5);
+    }
+    return moved;
+}
+
+std::vector<ParticleId> pieceOf(const World& w, ParticleId seed) {
+    const ParticleSet& s = w.particles();
+    const int at = s.indexOf(seed);
+    if (at < 0) return {};
+    std::vector<int> label;
+    connectedComponents(s.p, 1.5 * w.params().r0, &label);
+    std::vector<ParticleId> out;
+    for (int i = 0; i < s.size(); ++i)
+        if (label[i] == label[at]) out.push_back(s.id[i]);
+    return out;
+}
+
+void translate(World& w, const std::vector<ParticleId>& ids, const Vec3& delta) {
+    ParticleSet& s = w.particles();
+    for (ParticleId id : ids) {
+        const int k = s.indexOf(id);
+        if (k < 0) continue;
+        s.p[k] += delta;
+        s.v[k].setZero();
+    }
+    w.touch();
+}
+
+int weldSeam(World& w, const std::vector<ParticleId>& piece) {
+    ParticleSet& s = w.particles();
+    const std::unordered_set<ParticleId> mine(piece.begin(), piece.end());
+    const SpatialIndex index(s.p);
+    const double reach = 1.5 * w.params().r0;
+    std::vector<int> near;
+    int agree = 0, disagree = 0;
+    for (ParticleId id : piece) {
+        const int i = s.indexOf(id);
+        if (i < 0) continue;
+        index.within(s.p[i], reach, near);
+        for (int j : near) {
+            if (mine.count(s.id[j])) continue;
+            (s.normal(i).dot(s.normal(j)) < 0 ? disagree : agree) += 1;
+        }
+    }
+    int flipped = 0;
+    if (disagree > agree) {
+        // a half turn about the frame's x axis: normal reversed, tangent plane kept
+        const Quat half(0, 1, 0, 0);
+        for (ParticleId id : piece) {
+            const int i = s.indexOf(id);
+            if (i < 0) continue;
+            s.q[i] = (s.q[i] * half).normalized();
+            ++flipped;
+        }
+    }
+    removeCrowded(w, 0.5);
+    w.touch();
+    return flipped;
+}
+
+int pull(World& w, ParticleId centre, const Vec3& delta, double radius) {
+    ParticleSet& s = w.particles();
+    const int c = s.indexOf(centre);
+    if (c < 0) return 0;
+    const Vec3 at = s.p[c];
+    int n = 0;
+    for (int i = 0; i < s.size(); ++i) {
+        const double dist = (s.p[i] - at).norm();
+        if (dist >= radius || s.has(i, ParticleFlag::Fixed)) continue;
+        const double fall = (1 - dist / radius) * (1 - dist / radius);
+        s.p[i] += fall * delta;
+        s.v[i].setZero();
+        ++n;
+    }
+    w.touch();
+    return n;
+}
+
+}  // namespace surfel::model

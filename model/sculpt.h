@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The model side of the shaping tools (paper sections 6.3-7): heating,
+/// creasing, cutting with a hot knife, welding and pulling with a soft
+/// falloff. Each is one edit of a World, so the editor's tools, timelines
+/// and tests share them; none knows about views or pointers.
+
+#include "world.h"
+
+#include <vector>
+
+namespace surfel::model {
+
+/// Raises particles within `radius` of `centre` to at least `amount`; returns how many.
+int heatRegion(World& w, const Vec3& centre, double radius, double amount);
+
+/// Marks particles within `radius` of the segment ab unoriented (crease)
+/// or oriented again (crease = false); returns how many changed.
+int creaseAlong(World& w, const Vec3& a, const Vec3& b, double radius, bool crease = true);
+
+/// A hot knife drawn from a to b, its blade containing the segment and the
+/// view direction: particles within `halfWidth` of the blade (and within
+/// `depth` of the segment along the view) are pushed out to its faces and
+/// heated to `heat`; particles crowded by the push are merged. With
+/// 2 halfWidth beyond the cutoff the two sides no longer interact (note 6.4).
+/// Returns how many particles were moved.
+int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double halfWidth, double depth,
+             double heat);
+
+/// The particles connected to `seed` by neighbours closer than 1.5 r0.
+std::vector<ParticleId> pieceOf(const World& w, ParticleId seed);
+
+/// Moves particles rigidly by `delta` (velocities cleared).
+void translate(World& w, const std::vector<ParticleId>& ids, const Vec3& delta);
+
+/// Prepares a weld of `piece` to whatever it now touches (note 6.3): when
+/// most cross-seam neighbours face the other way the piece's frames are
+/// flipped, and particles closer than half r0 across the seam are merged.
+/// Returns the number of particles flipped.
+int weldSeam(World& w, const std::vector<ParticleId>& piece);
+
+/// Moves particle `centre` by `delta` and its neighbours within `radius`
+/// by delta (1 - d/radius)^2: a soft pull of the surface.
+int pull(World& w, ParticleId centre, const Vec3& delta, double radius);
+
+}  // namespace surfel::model

@@ -1,0 +1,329 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The shaping tools of paper sections 6.2-7: solids placed and moved by
+// direct manipulation, and the weld, cut, crease, stretch and heat strokes.
+// Each turns pointer input into edits of the model (model/sculpt.h); a
+// stroke is one undo step.
+#include "tool.h"
+
+#include "model/analysis.h"
+#include "model/creation.h"
+#include "model/sculpt.h"
+#include "views/picking.h"
+
+#include <cmath>
+
+namespace surfel::tools {
+
+namespace {
+
+using model::Quat;
+using model::Solid;
+using model::SolidRole;
+using model::SolidShape;
+using model::Vec3;
+using model::World;
+
+ToolParam number(const QString& key, const QString& label, double value, double lo, double hi, double step) {
+    return {key, label, value, lo, hi, step, {}};
+}
+
+ToolParam choice(const QString& key, const QString& label, const QStringList& choices, int value = 0) {
+    return {key, label, double(value), 0, double(choices.size() - 1), 1, choices};
+}
+
+/// The point under the pointer on the surface (depth from nearby particles).
+Vec3 surfacePoint(const ToolContext& c, const Pointer& p) {
+    const model::SnapshotPtr s = c.snapshot();
+    const double depth = s ? views::inferDepth(*s, c.camera(), p.x, p.y) : c.camera().distance;
+    return views::pointAtDepth(c.camera(), p.x, p.y, depth);
+}
+
+double r0Of(const ToolContext& c) {
+    const model::SnapshotPtr s = c.snapshot();
+    return s ? s->r0 : 1.0;
+}
+
+/// The nearest solid the pick ray enters (sphere tracing its signed
+/// distance), or 0. A plane counts only over its displayed square.
+std::uint32_t pickSolid(const ToolContext& c, const Pointer& p) {
+    const model::SnapshotPtr s = c.snapshot();
+    if (!s) return 0;
+    Vec3 o, d;
+    c.camera().ray(p.x, p.y, o, d);
+    const double far = c.camera().farPlane(), eps = 0.01 * s->r0;
+    std::uint32_t best = 0;
+    double bestT = far;
+    for (const Solid& so : s->solids) {
+        double t = c.camera().nearPlane();
+        for (int k = 0; k < 256 && t < bestT; ++k) {
+            const Vec3 x = o + t * d;
+            const double dist = so.signedDistance(x);
+            if (dist < eps) {
+                const bool onPlane = so.shape != SolidShape::Plane || (so.toLocal(x).head<2>().cwiseAbs().maxCoeff() < 6 * s->r0);
+                if (onPlane) {
+                    bestT = t;
+                    best = so.id;
+                }
+                break;
+            }
+            t += std::max(dist, eps);
+        }
+    }
+    return best;
+}
+
+/// Places solids with a click and moves them by dragging; Ctrl+click removes one.
+class SolidTool final : public Tool {
+public:
+    SolidTool() {
+        m_params = {choice("shape", "shape", {"plane", "sphere", "cylinder", "box"}, 1),
+                    choice("role", "role", {"shaper", "attractor", "mover", "eraser"}),
+                    number("size", "size (r0)", 2, 0.1, 100, 0.5), number("heat", "heat", 0, 0, 3, 0.1)};
+    }
+    QString name() const override { return "solid"; }
+    QString label() const override { return "Solid"; }
+    void press(ToolContext& c, const Pointer& p) override {
+        const std::uint32_t hit = pickSolid(c, p);
+        if (hit && p.ctrl) {
+            c.commit("Remove solid", [hit](World& w) { w.removeSolid(hit); });
+            return;
+        }
+        if (hit) {
+            const model::SnapshotPtr s = c.snapshot();
+            for (const Solid& so : s->solids)
+                if (so.id == hit) {
+                    m_at = so.position;
+                    m_frame = so.frame;
+                }
+            m_id = hit;
+            m_depth = c.camera().project(m_at).z();
+            m_grab = views::pointAtDepth(c.camera(), p.x, p.y, m_depth) - m_at;
+            c.beginStroke("Move solid");
+            return;
+        }
+        Solid so;
+        so.shape = SolidShape(int(param("shape")));
+        so.role = SolidRole(int(param("role")));
+        const double r0 = r0Of(c), size = param("size") * r0;
+        so.size = so.shape == SolidShape::Box ? Vec3(size, size, size) : Vec3(size, size, so.shape == SolidShape::Cylinder ? 2 * size : size);
+        so.heat = param("heat");
+        so.position = surfacePoint(c, p);
+        so.frame = model::frameFromNormal(-c.camera().forward());
+        c.commit("Add solid", [so](World& w) { w.addSolid(so); });
+    }
+    void move(ToolContext& c, const Pointer& p) override {
+        if (!m_id) return;
+        m_at = views::pointAtDepth(c.camera(), p.x, p.y, m_depth) - m_grab;
+        c.edit([id = m_id, at = m_at, frame = m_frame](World& w) { w.placeSolid(id, at, frame); });
+    }
+    void release(ToolContext& c, const Pointer& p) override {
+        if (!m_id) return;
+        move(c, p);
+        c.endStroke();
+        m_id = 0;
+    }
+    bool dragging() const override { return m_id != 0; }
+
+private:
+    std::uint32_t m_id = 0;
+    double m_depth = 0;
+    Vec3 m_at = Vec3::Zero(), m_grab = Vec3::Zero();
+    Quat m_frame = Quat::Identity();
+};
+
+/// Base of the brush strokes: press, moves and release become one undo step
+/// of segments from the previous pointer position to the current one.
+class StrokeTool : public Tool {
+public:
+    void press(ToolContext& c, const Pointer& p) override {
+        m_last = surfacePoint(c, p);
+        m_active = true;
+        c.beginStroke(label());
+        segment(c, m_last, m_last, p);
+    }
+    void move(ToolContext& c, const Pointer& p) override {
+        if (!m_active) return;
+        const Vec3 now = surfacePoint(c, p);
+        segment(c, m_last, now, p);
+        m_last = now;
+    }
+    void release(ToolContext& c, const Pointer& p) override {
+        if (!m_active) return;
+        move(c, p);
+        c.endStroke();
+        m_active = false;
+    }
+    bool dragging() const override { return m_active; }
+
+protected:
+    virtual void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer& p) = 0;
+
+private:
+    Vec3 m_last = Vec3::Zero();
+    bool m_active = false;
+};
+
+/// Paints heat: the region becomes deformable (and, under heat gating, the
+/// only part that moves and grows).
+class HeatTool final : public StrokeTool {
+public:
+    HeatTool() { m_params = {number("radius", "radius (r0)", 2, 0.2, 50, 0.5), number("amount", "heat", 1, 0, 3, 0.1)}; }
+    QString name() const override { return "heat"; }
+    QString label() const override { return "Heat"; }
+
+protected:
+    void segment(ToolContext& c, const Vec3&, const Vec3& to, const Pointer&) override {
+        c.edit([to, r = param("radius") * r0Of(c), h = param("amount")](World& w) { model::heatRegion(w, to, r, h); });
+    }
+};
+
+/// Marks the particles along the stroke unoriented (Shift: oriented again).
+class CreaseTool final : public StrokeTool {
+public:
+    CreaseTool() { m_params = {number("width", "half width (r0)", 0.6, 0.1, 10, 0.1)}; }
+    QString name() const override { return "crease"; }
+    QString label() const override { return "Crease"; }
+
+protected:
+    void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer& p) override {
+        c.edit([from, to, r = param("width") * r0Of(c), on = !p.shift](World& w) { model::creaseAlong(w, from, to, r, on); });
+    }
+};
+
+/// A hot knife: the stroke's blade pushes the surface apart and warms it.
+class CutTool final : public StrokeTool {
+public:
+    CutTool() {
+        m_params = {number("width", "half width (r0)", 1.4, 0.3, 10, 0.1), number("heat", "heat", 1, 0, 3, 0.1),
+                    number("depth", "depth (r0)", 3, 0.5, 50, 0.5)};
+    }
+    QString name() const override { return "cut"; }
+    QString label() const override { return "Cut"; }
+
+protected:
+    void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer&) override {
+        if ((to - from).norm() < 1e-9) return;
+        const double r0 = r0Of(c);
+        c.edit([from, to, view = c.camera().forward(), w = param("width") * r0, d = param("depth") * r0,
+                h = param("heat")](World& world) { model::knifeCut(world, from, to, view, w, d, h); });
+    }
+};
+
+/// Drags a whole piece of surface (everything connected to the grabbed
+/// particle) against another; on release the seam is prepared and the
+/// inter-particle forces weld the two (paper Figure 5).
+class WeldTool final : public Tool {
+public:
+    QString name() const override { return "weld"; }
+    QString label() const override { return "Weld"; }
+    void press(ToolContext& c, const Pointer& p) override {
+        const model::SnapshotPtr s = c.snapshot();
+        const int i = s ? views::pickParticle(*s, c.camera(), p.x, p.y) : -1;
+        if (i < 0) return;
+        std::vector<int> label;
+        model::connectedComponents(s->p, 1.5 * s->r0, &label);
+        m_piece.clear();
+        for (int k = 0; k < s->size(); ++k)
+            if (label[k] == label[i]) m_piece.push_back(s->id[k]);
+        m_depth = c.camera().project(s->p[i]).z();
+        m_last = views::pointAtDepth(c.camera(), p.x, p.y, m_depth);
+        m_active = true;
+        c.beginStroke("Weld");
+        c.edit([piece = m_piece, held = m_held](World& w) {   // held still while it is carried
+            held->clear();
+            for (model::ParticleId id : piece) {
+                const int k = w.particles().indexOf(id);
+                if (k < 0) continue;
+                if (w.particles().flags[k] & model::ParticleFlag::Fixed) held->push_back(id);
+                w.particles().flags[k] |= model::ParticleFlag::Fixed;
+            }
+        });
+    }
+    void move(ToolContext& c, const Pointer& p) override {
+        if (!m_active) return;
+        const Vec3 now = views::pointAtDepth(c.camera(), p.x, p.y, m_depth), delta = now - m_last;
+        m_last = now;
+        c.edit([piece = m_piece, delta](World& w) { model::translate(w, piece, delta); });
+    }
+    void release(ToolContext& c, const Pointer& p) override {
+        if (!m_active) return;
+        move(c, p);
+        c.edit([piece = m_piece, held = m_held](World& w) {
+            for (model::ParticleId id : piece) {
+                const int k = w.particles().indexOf(id);
+                if (k >= 0 && std::find(held->begin(), held->end(), id) == held->end())
+                    w.particles().flags[k] &= ~model::ParticleFlag::Fixed;
+            }
+            model::weldSeam(w, piece);
+        });
+        c.endStroke();
+        m_active = false;
+    }
+    bool dragging() const override { return m_active; }
+
+private:
+    bool m_active = false;
+    double m_depth = 0;
+    Vec3 m_last = Vec3::Zero();
+    std::vector<model::ParticleId> m_piece;
+    // written on the solver thread inside the stroke only, read there too
+    std::shared_ptr<std::vector<model::ParticleId>> m_held = std::make_shared<std::vector<model::ParticleId>>();
+};
+
+/// Pulls (or pushes) the surface with a soft falloff; the stretching rule
+/// fills the openings as they appear (paper Figure 8).
+class StretchTool final : public Tool {
+public:
+    StretchTool() { m_params = {number("radius", "radius (r0)", 3, 0.5, 50, 0.5)}; }
+    QString name() const override { return "stretch"; }
+    QString label() const override { return "Stretch"; }
+    void press(ToolContext& c, const Pointer& p) override {
+        const model::SnapshotPtr s = c.snapshot();
+        const int i = s ? views::pickParticle(*s, c.camera(), p.x, p.y) : -1;
+        if (i < 0) return;
+        m_id = s->id[i];
+        m_depth = c.camera().project(s->p[i]).z();
+        m_last = views::pointAtDepth(c.camera(), p.x, p.y, m_depth);
+        c.beginStroke("Stretch");
+    }
+    void move(ToolContext& c, const Pointer& p) override {
+        if (!m_id) return;
+        const Vec3 now = views::pointAtDepth(c.camera(), p.x, p.y, m_depth), delta = now - m_last;
+        m_last = now;
+        // large pointer jumps are taken in steps of a third of r0, so the rule
+        // sees each opening before it is wider than it can fill
+        const double r0 = r0Of(c);
+        const int pieces = std::max(1, int(std::ceil(delta.norm() / (r0 / 3))));
+        c.edit([id = m_id, step = Vec3(delta / pieces), pieces, r = param("radius") * r0](World& w) {
+            for (int k = 0; k < pieces; ++k) {
+                model::pull(w, id, step, r);
+                model::stretch(w, w.params().stretchRule);
+            }
+        });
+    }
+    void release(ToolContext& c, const Pointer& p) override {
+        if (!m_id) return;
+        move(c, p);
+        c.endStroke();
+        m_id = 0;
+    }
+    bool dragging() const override { return m_id != 0; }
+
+private:
+    model::ParticleId m_id = 0;
+    double m_depth = 0;
+    Vec3 m_last = Vec3::Zero();
+};
+
+}  // namespace
+
+void addShapingTools(std::vector<std::unique_ptr<Tool>>& t) {
+    t.push_back(std::make_unique<SolidTool>());
+    t.push_back(std::make_unique<WeldTool>());
+    t.push_back(std::make_unique<CutTool>());
+    t.push_back(std::make_unique<CreaseTool>());
+    t.push_back(std::make_unique<StretchTool>());
+    t.push_back(std::make_unique<HeatTool>());
+}
+
+}  // namespace surfel::tools
