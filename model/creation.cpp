@@ -59,8 +59,12 @@ std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHea
             const Vec3 r = s.p[j] - s.p[i];
             const double d = r.norm();
             if (d < rule.dMin * r0 || d > rule.dMax * r0) continue;
+            // one sheet: normals agree and the chord lies in i's tangent plane
+            // (the mean normal instead let through pairs that tear the Figure 8 tent)
             const Vec3 ni = s.normal(i), nj = s.normal(j), rh = r / d;
             if (ni.dot(nj) < rule.minNormalCos || std::abs(ni.dot(rh)) > rule.maxChordCos) continue;
+            // the parents count too: a pair closer than 2 rEmpty never qualifies,
+            // which keeps a child at least rEmpty from everyone (no runaway)
             const Vec3 mid = 0.5 * (s.p[i] + s.p[j]);
             if (!occ.empty(mid, rule.rEmpty * r0)) continue;
             Quat qj = s.q[j];

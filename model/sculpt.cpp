@@ -136,10 +136,27 @@ int pull(World& w, ParticleId centre, const Vec3& delta, double radius) {
     if (c < 0) return 0;
     const Vec3 at = s.p[c];
     int n = 0;
+    // distance across the pull, not along it: as the grabbed particle rises
+    // its neighbours keep their weights, so the pull makes a smooth bump
+    const Vec3 dir = delta.norm() > 0 ? Vec3(delta.normalized()) : Vec3::Zero();
     for (int i = 0; i < s.size(); ++i) {
-        const double dist = (s.p[i] - at).norm();
-        if (dist >= radius || s.has(i, ParticleFlag::Fixed)) continue;
-        const double fall = (1 - dist / radius) * (1 - dist / radius);
+        Vec3 r = s.p[i] - at;
+        r -= r.dot(dir) * dir;
+        const double dist = r.norm();
+        if (dist >= radius || (i != c && s.has(i, ParticleFlag::Fixed))) continue;   // the grabbed one may be held
+        // f = (1 - (d/R)^2)^2: flat at the grabbed particle, so the bump has
+        // no cone tip, and zero with zero slope at the rim
+        const double u = dist / radius, x = 1 - u * u, fall = x * x;
+        // the frame tilts with the surface: the slope of the normal part of
+        // the displacement, (delta . n) f'(d), along the radial direction
+        const Vec3 normal = s.normal(i);
+        Vec3 radial = s.p[i] - at;
+        radial -= radial.dot(normal) * normal;
+        if (radial.norm() > 1e-9 * radius) {
+            const double slope = delta.dot(normal) * (-4 * u * x / radius);
+            const Vec3 tilted = (normal - slope * radial.normalized()).normalized();
+            s.q[i] = (Quat::FromTwoVectors(normal, tilted) * s.q[i]).normalized();
+        }
         s.p[i] += fall * delta;
         s.v[i].setZero();
         ++n;

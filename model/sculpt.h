@@ -40,7 +40,9 @@ void translate(World& w, const std::vector<ParticleId>& ids, const Vec3& delta);
 int weldSeam(World& w, const std::vector<ParticleId>& piece);
 
 /// Moves particle `centre` by `delta` and its neighbours within `radius`
-/// by delta (1 - d/radius)^2: a soft pull of the surface.
+/// by delta (1 - (d/radius)^2)^2, d measured across the pull: a soft pull of the
+/// surface. Their frames tilt
+/// with the slope the pull gives the surface.
 int pull(World& w, ParticleId centre, const Vec3& delta, double radius);
 
 }  // namespace surfel::model

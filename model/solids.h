@@ -70,6 +70,9 @@ struct Solid {
     double heat = 0;           ///< particles within heatReach are raised to this heat
     double heatReach = 1;      ///< (r0)
     bool active = true;
+    /// Mover: the particles it holds, grabbed (those inside) when it first
+    /// moves and let go when it is deactivated or released.
+    std::vector<ParticleId> held;
 
     /// Signed distance of a world point and its world gradient (unit where defined).
     double signedDistance(const Vec3& x, Vec3& grad) const;

@@ -186,12 +186,16 @@ const Solid* World::solid(std::uint32_t id) const {
 void World::placeSolid(std::uint32_t id, const Vec3& position, const Quat& frame) {
     Solid* so = solid(id);
     if (!so) return;
+    ParticleSet& s = m_particles;
     if (so->role == SolidRole::Mover && so->active) {
+        if (so->held.empty())
+            for (int i = 0; i < s.size(); ++i)
+                if (!(s.flags[i] & ParticleFlag::Fixed) && so->signedDistance(s.p[i]) < 0) so->held.push_back(s.id[i]);
         // the rigid motion from the old pose to the new one
         const Quat turn = (frame * so->frame.conjugate()).normalized();
-        ParticleSet& s = m_particles;
-        for (int i = 0; i < s.size(); ++i) {
-            if (s.flags[i] & ParticleFlag::Fixed || so->signedDistance(s.p[i]) >= 0) continue;
+        for (ParticleId pid : so->held) {
+            const int i = s.indexOf(pid);
+            if (i < 0 || s.flags[i] & ParticleFlag::Fixed) continue;
             s.p[i] = position + turn * (s.p[i] - so->position);
             s.q[i] = (turn * s.q[i]).normalized();
             s.v[i].setZero();
@@ -201,6 +205,10 @@ void World::placeSolid(std::uint32_t id, const Vec3& position, const Quat& frame
     so->position = position;
     so->frame = frame.normalized();
     touch();
+}
+
+void World::releaseSolid(std::uint32_t id) {
+    if (Solid* so = solid(id)) so->held.clear();
 }
 
 /// Indices of the particles inside a region (signed distance below `within`).
@@ -215,7 +223,10 @@ static std::vector<int> inside(const ParticleSet& s, const Solid& region, double
 int World::apply(const TimelineAction& a) {
     ParticleSet& s = m_particles;
     if (a.kind == ActionKind::Activate || a.kind == ActionKind::Deactivate) {
-        if (Solid* so = solid(a.solid)) so->active = a.kind == ActionKind::Activate;
+        if (Solid* so = solid(a.solid)) {
+            so->active = a.kind == ActionKind::Activate;
+            so->held.clear();
+        }
         touch();
         return 0;
     }
@@ -276,7 +287,8 @@ void World::markFrozen() {
             if (s.heat[i] < m_params.coldBelow) s.flags[i] |= ParticleFlag::Frozen;
     for (const Solid& so : m_solids)
         if (so.active && so.role == SolidRole::Mover)
-            for (int i : inside(s, so, 0)) s.flags[i] |= ParticleFlag::Frozen;
+            for (ParticleId pid : so.held)
+                if (const int i = s.indexOf(pid); i >= 0) s.flags[i] |= ParticleFlag::Frozen;
 }
 
 // Shapers are hard constraints: a particle that ends a step closer than the

@@ -70,8 +70,11 @@ public:
     /// The solid with this id, or nullptr.
     Solid* solid(std::uint32_t id);
     const Solid* solid(std::uint32_t id) const;
-    /// Moves a solid; a mover carries the particles inside it rigidly.
+    /// Moves a solid; a mover carries the particles it holds rigidly (on its
+    /// first move it grabs those inside it).
     void placeSolid(std::uint32_t id, const Vec3& position, const Quat& frame);
+    /// A mover lets go of what it holds.
+    void releaseSolid(std::uint32_t id);
 
     // timeline
     Timeline& timeline() { return m_timeline; }

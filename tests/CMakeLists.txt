@@ -27,6 +27,7 @@ surfel_test(test_render SOURCES image/test_render.cpp LIBS surfel_render_osmesa 
 target_compile_definitions(test_render PRIVATE SURFEL_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/image/baselines")
 surfel_test(test_views SOURCES views/test_views.cpp LIBS surfel_views LABELS gui)
 surfel_test(test_editor SOURCES app/test_editor.cpp LIBS surfel_editor LABELS gui)
+surfel_test(test_tools SOURCES app/test_tools.cpp LIBS surfel_editor LABELS gui)
 surfel_test(test_cli SOURCES app/test_cli.cpp LIBS Qt6::Core LABELS cli)
 target_compile_definitions(test_cli PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>")
 add_dependencies(test_cli surfel)

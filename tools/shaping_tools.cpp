@@ -119,6 +119,7 @@ public:
     void release(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
         move(c, p);
+        c.edit([id = m_id](World& w) { w.releaseSolid(id); });   // a mover lets go with the mouse
         c.endStroke();
         m_id = 0;
     }
@@ -274,7 +275,10 @@ private:
 /// fills the openings as they appear (paper Figure 8).
 class StretchTool final : public Tool {
 public:
-    StretchTool() { m_params = {number("radius", "radius (r0)", 3, 0.5, 50, 0.5)}; }
+    StretchTool() {
+        m_params = {number("radius", "radius (r0)", 3, 0.5, 50, 0.5),
+                    number("fill", "fill openings from (r0)", 1.5, 1.2, 2.5, 0.1)};
+    }
     QString name() const override { return "stretch"; }
     QString label() const override { return "Stretch"; }
     void press(ToolContext& c, const Pointer& p) override {
@@ -285,6 +289,13 @@ public:
         m_depth = c.camera().project(s->p[i]).z();
         m_last = views::pointAtDepth(c.camera(), p.x, p.y, m_depth);
         c.beginStroke("Stretch");
+        // held under the pointer while the simulation runs, as the Move tool does
+        c.edit([id = m_id, was = m_wasFixed](World& w) {
+            const int k = w.particles().indexOf(id);
+            if (k < 0) return;
+            *was = w.particles().flags[k] & model::ParticleFlag::Fixed;
+            w.particles().flags[k] |= model::ParticleFlag::Fixed;
+        });
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
@@ -294,16 +305,26 @@ public:
         // sees each opening before it is wider than it can fill
         const double r0 = r0Of(c);
         const int pieces = std::max(1, int(std::ceil(delta.norm() / (r0 / 3))));
-        c.edit([id = m_id, step = Vec3(delta / pieces), pieces, r = param("radius") * r0](World& w) {
+        // the world's stretching rule, opening threshold from the tool: a pull
+        // stretches smoothly, so openings are filled before they reach 2 r0
+        c.edit([id = m_id, step = Vec3(delta / pieces), pieces, r = param("radius") * r0, fill = param("fill")](World& w) {
+            model::StretchRule rule = w.params().stretchRule;
+            rule.dMin = fill;
+            rule.rEmpty = fill / 2;   // a child lands at least fill/2 from everyone, parents included
+            rule.dMax = std::max(rule.dMax, fill);
             for (int k = 0; k < pieces; ++k) {
                 model::pull(w, id, step, r);
-                model::stretch(w, w.params().stretchRule);
+                model::stretch(w, rule);
             }
         });
     }
     void release(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
         move(c, p);
+        c.edit([id = m_id, was = m_wasFixed](World& w) {
+            const int k = w.particles().indexOf(id);
+            if (k >= 0 && !*was) w.particles().flags[k] &= ~model::ParticleFlag::Fixed;
+        });
         c.endStroke();
         m_id = 0;
     }
@@ -313,6 +334,7 @@ private:
     model::ParticleId m_id = 0;
     double m_depth = 0;
     Vec3 m_last = Vec3::Zero();
+    std::shared_ptr<bool> m_wasFixed = std::make_shared<bool>(false);   // solver thread only
 };
 
 }  // namespace

@@ -124,6 +124,11 @@ QJsonObject solidToJson(const Solid& so) {
     o["heat"] = so.heat;
     o["heat_reach"] = so.heatReach;
     o["active"] = so.active;
+    if (!so.held.empty()) {
+        QJsonArray held;
+        for (ParticleId pid : so.held) held.append(double(pid));
+        o["held"] = held;
+    }
     return o;
 }
 
@@ -248,6 +253,7 @@ public:
         opt("heat", so.heat);
         opt("heat_reach", so.heatReach);
         if (o.contains("active")) so.active = boolean(o["active"], what + " active");
+        for (const QJsonValue v : o["held"].toArray()) so.held.push_back(ParticleId(step(v, what + " held id")));
         const auto problems = so.problems();
         if (!problems.empty()) fail(QString::fromStdString(problems.front()));
         return so;
@@ -417,6 +423,8 @@ World parseScene(const QByteArray& data, const QString& name) {
     for (const QJsonValue v : root["solids"].toArray()) {
         const Solid so = rd.solid(v.toObject(), "solid");
         if (w.solid(so.id)) rd.fail(QString("solid id %1 is used twice").arg(so.id));
+        for (ParticleId pid : so.held)
+            if (s.indexOf(pid) < 0) rd.fail(QString("solid %1 holds particle %2, which does not exist").arg(so.id).arg(pid));
         w.addSolid(so);
     }
     if (root.contains("timeline")) rd.timeline(root["timeline"].toObject(), w);

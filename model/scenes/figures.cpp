@@ -136,7 +136,7 @@ World stretchScene() {
     Params p;
     p.stretchEvery = 2;
     p.crowdEvery = 10;
-    p.stretchRule.dMin = 1.5;   // fill openings early, before the sheet tears (LJ inflection at 1.11 r0)
+    p.stretchRule.dMin = 1.5;   // candidates from 1.5 r0, kept once their midpoint is r_empty = 1 r0 clear
     World w(p);
     w.setPlaying(true);
     const int rows = 24, cols = 21;
