@@ -227,6 +227,7 @@ std::vector<std::string> Solid::problems() const {
     if (!(size.allFinite() && size.minCoeff() > 0) && shape != SolidShape::Plane)
         p.push_back("solid '" + name + "' needs positive sizes");
     if (shape == SolidShape::Mesh && !mesh) p.push_back("solid '" + name + "' is a mesh without a mesh");
+    if (!(friction >= 0 && friction <= 1)) p.push_back("solid '" + name + "' needs friction in [0, 1]");
     for (double v : {stiffness, align, margin, reach, heat, heatReach})
         if (!std::isfinite(v) || v < 0) {
             p.push_back("solid '" + name + "' has a negative or non-finite strength, margin or reach");

@@ -67,12 +67,14 @@ struct Solid {
     double align = 1;          ///< attractor normal-alignment strength k_n
     double margin = 0.5;       ///< (r0) shaper keeps particle centres this far outside
     double reach = 2;          ///< (r0) attractor range
+    double friction = 0;       ///< shaper: share of its own motion it gives the particles it touches (0..1)
     double heat = 0;           ///< particles within heatReach are raised to this heat
     double heatReach = 1;      ///< (r0)
     bool active = true;
     /// Mover: the particles it holds, grabbed (those inside) when it first
     /// moves and let go when it is deactivated or released.
     std::vector<ParticleId> held;
+    Vec3 lastMove = Vec3::Zero();   ///< displacement of its latest placement (for friction)
 
     /// Signed distance of a world point and its world gradient (unit where defined).
     double signedDistance(const Vec3& x, Vec3& grad) const;

@@ -202,6 +202,7 @@ void World::placeSolid(std::uint32_t id, const Vec3& position, const Quat& frame
             s.omega[i].setZero();
         }
     }
+    so->lastMove = position - so->position;
     so->position = position;
     so->frame = frame.normalized();
     touch();
@@ -266,6 +267,7 @@ void World::advanceTimeline() {
         return;
     }
     for (Solid& so : m_solids) {
+        so.lastMove.setZero();   // set again below if it moves this step
         Vec3 at;
         Quat frame;
         if (m_timeline.poseAt(so.id, m_clock, at, frame) && (at != so.position || !frame.isApprox(so.frame, 0)))
@@ -306,6 +308,8 @@ void World::applySolids(StepResult& res) {
             const double margin = so.margin * r0;
             for (int i : inside(s, so, margin)) {
                 if (s.flags[i] & ParticleFlag::Fixed) continue;
+                // friction: what it touches moves with it (a share of its last move)
+                if (so.friction > 0) s.p[i] += so.friction * so.lastMove;
                 Vec3 g;
                 const double d = so.signedDistance(s.p[i], g);
                 s.p[i] -= (d - margin) * g;
@@ -315,6 +319,13 @@ void World::applySolids(StepResult& res) {
         } else if (so.role == SolidRole::Eraser) {
             for (int i : inside(s, so, 0)) doomed.push_back(s.id[i]);
         }
+    }
+    // trapped: pushed out of one shaper into another (two tools closing on
+    // it, paper Figure 12), a particle has nowhere to go and is deleted
+    for (const Solid& so : m_solids) {
+        if (!so.active || so.role != SolidRole::Shaper) continue;
+        for (int i : inside(s, so, 0.5 * so.margin * r0))
+            if (!(s.flags[i] & ParticleFlag::Fixed)) doomed.push_back(s.id[i]);
     }
     std::sort(doomed.begin(), doomed.end());
     doomed.erase(std::unique(doomed.begin(), doomed.end()), doomed.end());

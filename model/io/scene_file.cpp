@@ -121,6 +121,7 @@ QJsonObject solidToJson(const Solid& so) {
     o["align"] = so.align;
     o["margin"] = so.margin;
     o["reach"] = so.reach;
+    o["friction"] = so.friction;
     o["heat"] = so.heat;
     o["heat_reach"] = so.heatReach;
     o["active"] = so.active;
@@ -250,6 +251,7 @@ public:
         opt("align", so.align);
         opt("margin", so.margin);
         opt("reach", so.reach);
+        opt("friction", so.friction);
         opt("heat", so.heat);
         opt("heat_reach", so.heatReach);
         if (o.contains("active")) so.active = boolean(o["active"], what + " active");

@@ -173,7 +173,30 @@ World drapeScene() {
     return w;
 }
 
-std::vector<std::string> figureNames() { return {"weld", "cut", "crease", "stretch", "drape"}; }
+World torusScene() {
+    Params p = sphereParams();
+    // softer bending than the sphere preset, so the poles can dimple in
+    // rather than the shell tearing at the ridge around each tool
+    p.alphaN = 0.5;
+    p.alphaC = 2;
+    p.stretchEvery = 5;   // the inner ring may need new particles as it forms
+    p.crowdEvery = 5;
+    World w = sphere(800, p);
+    w.setPlaying(true);
+    const double R = sphereRadius(800, p.r0), tool = 0.45 * R, start = R + tool + 1, end = tool + 0.2;
+    for (int side = -1; side <= 1; side += 2) {
+        Solid s = makeSolid(SolidShape::Sphere, SolidRole::Shaper, Vec3(0, 0, side * start), Vec3(tool, tool, tool));
+        s.name = side < 0 ? "lower tool" : "upper tool";
+        s.friction = 1;   // the pole is pushed in, not slid off the tool
+        const std::uint32_t id = w.addSolid(s);
+        key(w, id, 0, s.position);
+        key(w, id, 4000, Vec3(0, 0, side * end));
+    }
+    w.timeline().length = 5500;
+    return w;
+}
+
+std::vector<std::string> figureNames() { return {"weld", "cut", "crease", "stretch", "sphere-to-torus", "drape"}; }
 
 bool figureByName(const std::string& name, World& out) {
     if (name == "weld") out = weldScene();
@@ -182,6 +205,7 @@ bool figureByName(const std::string& name, World& out) {
     else if (name == "crease-control") out = creaseScene(false);
     else if (name == "stretch") out = stretchScene();
     else if (name == "drape") out = drapeScene();
+    else if (name == "sphere-to-torus") out = torusScene();
     else return false;
     return true;
 }

@@ -29,6 +29,9 @@ World creaseScene(bool crease = true);
 /// Figure 8: a ball pushed up through a sheet pinned at its rim; the
 /// stretching rule fills the openings.
 World stretchScene();
+/// Figure 12: two spherical shapers squeeze a sphere from its poles into a
+/// torus; particles trapped between them are deleted, stretching adds more.
+World torusScene();
 /// Section 8: a cloth sheet under gravity draped over a sphere.
 World drapeScene();
 

@@ -59,8 +59,26 @@ private slots:
     void creaseKeepsTheFoldSharp();
     void stretchGrowsWithoutTearing();
     void clothDrapesOverTheBar();
+    void sphereBecomesATorus();
     void everyFigureSceneBuilds();
 };
+
+void TestFigures::sphereBecomesATorus() {
+    World w = scenes::torusScene();
+    TopologyReport t = analyze(triangulate(w.particles(), w.params().r0));
+    QCOMPARE(t.genus, 0);
+    QCOMPARE(t.boundaryLoops, 0);
+    play(w);
+    t = analyze(triangulate(w.particles(), w.params().r0));
+    qInfo("sphere -> torus: %d particles (%llu created, %llu deleted), %d components, genus %d, %d boundary loops, "
+          "chi %d", w.particles().size(), (unsigned long long)w.createdCount(), (unsigned long long)w.deletedCount(),
+          t.components, t.genus, t.boundaryLoops, t.eulerCharacteristic);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 0);   // closed
+    QCOMPARE(t.genus, 1);           // with one handle: a torus
+    QCOMPARE(t.eulerCharacteristic, 0);
+    QCOMPARE(t.nonManifoldEdges, 0);
+}
 
 void TestFigures::clothDrapesOverTheBar() {
     World w = scenes::drapeScene();
