@@ -18,6 +18,12 @@ qt_add_resources(surfel_editor "surfel_resources"
   BASE ${PROJECT_SOURCE_DIR}/resources
   FILES
     ${PROJECT_SOURCE_DIR}/resources/scenes/default.surfel
+    ${PROJECT_SOURCE_DIR}/resources/scenes/weld.surfel
+    ${PROJECT_SOURCE_DIR}/resources/scenes/cut.surfel
+    ${PROJECT_SOURCE_DIR}/resources/scenes/crease.surfel
+    ${PROJECT_SOURCE_DIR}/resources/scenes/stretch.surfel
+    ${PROJECT_SOURCE_DIR}/resources/scenes/sphere-to-torus.surfel
+    ${PROJECT_SOURCE_DIR}/resources/scenes/drape.surfel
     ${PROJECT_SOURCE_DIR}/resources/icons/select.png
     ${PROJECT_SOURCE_DIR}/resources/icons/add.png
     ${PROJECT_SOURCE_DIR}/resources/icons/move.png

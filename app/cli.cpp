@@ -29,7 +29,6 @@ using namespace surfel::model;
 namespace {
 
 constexpr int kBadInput = 2;
-const QString kDefaultScene = ":/scenes/default.surfel";
 
 /// Thrown for bad input; main turns it into one stderr line and exit 2.
 struct UsageError {
@@ -41,8 +40,11 @@ QTextStream& out() {
     return s;
 }
 
-/// `:default` names the scene embedded in the executable.
-QString scenePath(const QString& arg) { return arg == ":default" ? kDefaultScene : arg; }
+/// `:default` and `:weld`, `:cut`, ... name the scenes embedded in the executable.
+QString scenePath(const QString& arg) {
+    if (arg.startsWith(':') && !arg.startsWith(":/")) return ":/scenes/" + arg.mid(1) + ".surfel";
+    return arg;
+}
 
 World load(const QString& arg) {
     try {
@@ -279,7 +281,7 @@ void print(const QJsonObject& o, bool json) {
 }
 
 bool isScenePath(const QString& arg) {
-    return arg == ":default" || (!io::formatForPath(arg) && !arg.endsWith(".xyz", Qt::CaseInsensitive) &&
+    return (arg.startsWith(':') && !arg.startsWith(":/")) || (!io::formatForPath(arg) && !arg.endsWith(".xyz", Qt::CaseInsensitive) &&
                                     !arg.endsWith(".off", Qt::CaseInsensitive));
 }
 
@@ -470,7 +472,7 @@ int runCli(const QStringList& args) {
         "  export SCENE -o MESH [--format F] [--steps N] [--heat-colours]\n"
         "  render SCENE -o out.png [--mode points|axes|discs|wireframe|flat|smooth] [--size WxH]\n"
         "         [--steps N] [--camera YAW,PITCH[,ZOOM]] [--no-solids]\n"
-        "SCENE may be ':default', the scene embedded in surfel.\n";
+        "SCENE may be ':default' or a figure scene embedded in surfel: ':" + figureList("', ':") + "'.\n";
     if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
         (args.size() < 2 ? std::fputs(qPrintable(usage), stderr) : std::fputs(qPrintable(usage), stdout));
         return args.size() < 2 ? kBadInput : 0;

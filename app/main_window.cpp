@@ -109,6 +109,12 @@ void MainWindow::buildMenus() {
         if (!p.isEmpty()) openScene(p);
     });
     m_recentMenu = file->addMenu("Open &Recent");
+    // the paper's figures, each with a timeline (Simulation > Play Timeline)
+    QMenu* examples = file->addMenu("Open E&xample");
+    for (const char* name : {"weld", "cut", "crease", "stretch", "sphere-to-torus", "drape"})
+        add(examples, QString("file.example.") + name, name, QKeySequence(), [this, name] {
+            if (maybeSave()) openScene(QString(":/scenes/%1.surfel").arg(name));
+        });
     add(file, "file.save", "&Save", QKeySequence::Save, [this] {
         if (m_doc->path().isEmpty() || m_doc->path().startsWith(":")) action("file.saveAs")->trigger();
         else saveTo(m_doc->path());
