@@ -95,6 +95,12 @@ TriangleMesh::TriangleMesh(std::vector<Vec3> vertices, std::vector<Eigen::Vector
     for (const auto& t : m_t)
         for (int k = 0; k < 3; ++k)
             if (t[k] < 0 || t[k] >= nv) throw std::invalid_argument("the mesh has a vertex index out of range");
+    // wound inside out (negative enclosed volume): turn it the right way, so
+    // "inside" means inside whichever way the file winds its faces
+    double volume = 0;
+    for (const auto& t : m_t) volume += m_v[t[0]].dot(m_v[t[1]].cross(m_v[t[2]]));
+    if (volume < 0)
+        for (auto& t : m_t) std::swap(t[1], t[2]);
     m_faceNormal.resize(m_t.size());
     m_vertexNormal.assign(m_v.size(), Vec3::Zero());
     std::map<std::pair<int, int>, Vec3> edgeSum;

@@ -35,7 +35,7 @@ bool parseSolidRole(const std::string& s, SolidRole& out);
 class TriangleMesh {
 public:
     /// Throws std::invalid_argument when the mesh is empty, has bad indices or
-    /// non-finite vertices.
+    /// non-finite vertices. A mesh wound inside out is turned outwards.
     TriangleMesh(std::vector<Vec3> vertices, std::vector<Eigen::Vector3i> triangles);
     const std::vector<Vec3>& vertices() const { return m_v; }
     const std::vector<Eigen::Vector3i>& triangles() const { return m_t; }

@@ -99,8 +99,14 @@ void TestSolids::meshDistanceMatchesTheBox() {
     mesh.mesh = cubeMesh();
     std::mt19937_64 rng(8);
     std::uniform_real_distribution<double> u(-5, 5);
+    // the same cube wound inside out measures the same
+    std::vector<Eigen::Vector3i> flipped = cubeMesh()->triangles();
+    for (auto& t : flipped) std::swap(t[0], t[1]);
+    Solid inverted = mesh;
+    inverted.mesh = std::make_shared<TriangleMesh>(cubeMesh()->vertices(), flipped);
     for (int trial = 0; trial < 2000; ++trial) {
         const Vec3 x = box.position + Vec3(u(rng), u(rng), u(rng));
+        QCOMPARE(inverted.signedDistance(x), mesh.signedDistance(x));
         QVERIFY2(std::abs(box.signedDistance(x) - mesh.signedDistance(x)) < 1e-9,
                  qPrintable(QString("box %1 mesh %2 at %3 %4 %5").arg(box.signedDistance(x)).arg(mesh.signedDistance(x)).arg(x.x()).arg(x.y()).arg(x.z())));
     }
