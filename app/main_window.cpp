@@ -24,6 +24,7 @@
 #include <QStatusBar>
 #include <QToolBar>
 #include <QtConcurrent>
+#include <atomic>
 
 namespace surfel::app {
 
@@ -446,22 +447,36 @@ void MainWindow::deleteSelection() {
 
 void MainWindow::exportMesh() {
     const QString path = QFileDialog::getSaveFileName(this, "Export mesh", {}, "Meshes (*.obj *.ply *.stl *.glb *.gltf *.dae *.3mf)");
-    if (path.isEmpty()) return;
-    // triangulating and writing a big scene takes seconds: off the GUI thread
+    if (!path.isEmpty()) exportMeshTo(path);
+}
+
+void MainWindow::exportMeshTo(const QString& path) {
+    // triangulating and writing a big scene takes seconds: off the GUI thread.
+    // Cancel is honoured between the stages: once writing has begun it runs to
+    // the end, and the staged write keeps any old file whole either way.
     const World w = m_doc->worldNow();
+    auto cancelled = std::make_shared<std::atomic<bool>>(false);
     auto* watcher = new QFutureWatcher<QString>(this);
-    auto* progress = new QProgressDialog("Exporting " + QFileInfo(path).fileName() + "…", "Hide", 0, 0, this);
+    auto* progress = new QProgressDialog("Exporting " + QFileInfo(path).fileName() + "…", "Cancel", 0, 0, this);
+    progress->setObjectName("exportProgress");
     progress->setMinimumDuration(500);
+    connect(progress, &QProgressDialog::canceled, this, [cancelled] { *cancelled = true; });
     connect(watcher, &QFutureWatcher<QString>::finished, this, [this, watcher, progress, path] {
         progress->deleteLater();
         const QString error = watcher->result();
         watcher->deleteLater();
         if (error.isEmpty()) statusBar()->showMessage("Exported " + path, 4000);
+        else if (error == "cancelled") statusBar()->showMessage("Export of " + path + " cancelled", 4000);
         else showError(error);
+        emit exportFinished(error);
     });
-    watcher->setFuture(QtConcurrent::run([w, path]() -> QString {
+    m_cancelExport = cancelled;
+    watcher->setFuture(QtConcurrent::run([w, path, cancelled]() -> QString {
         try {
-            io::exportMesh(triangulate(w.particles(), w.params().r0), path);
+            if (*cancelled) return "cancelled";
+            const Mesh m = triangulate(w.particles(), w.params().r0);
+            if (*cancelled) return "cancelled";
+            io::exportMesh(m, path);
             return {};
         } catch (const io::MeshError& e) {
             return QString::fromStdString(e.what());

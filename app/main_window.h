@@ -12,6 +12,7 @@
 #include <QLabel>
 #include <QMainWindow>
 #include <QTimer>
+#include <atomic>
 #include <map>
 #include <memory>
 
@@ -43,6 +44,16 @@ public:
     /// Tests answer the unsaved-changes question themselves.
     void setAskBeforeClosing(bool ask) { m_askBeforeClosing = ask; }
     QString lastError() const { return m_lastError; }
+    /// Exports the current scene in the background (File > Export Mesh without the dialog).
+    void exportMeshTo(const QString& path);
+    /// Cancels a running export before its write begins.
+    void cancelExport() {
+        if (m_cancelExport) *m_cancelExport = true;
+    }
+
+signals:
+    /// After a background export: empty on success, "cancelled", or the error.
+    void exportFinished(const QString& error);
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -88,6 +99,7 @@ private:
     bool m_askBeforeClosing = true;
     bool m_loadingProperties = false;
     QString m_lastError;
+    std::shared_ptr<std::atomic<bool>> m_cancelExport;
 };
 
 }  // namespace surfel::app

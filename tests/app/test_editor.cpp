@@ -48,6 +48,7 @@ private slots:
     void renderModesSwitch();
     void badParametersAreRejected();
     void undoHistoryIsCapped();
+    void exportRunsInTheBackgroundAndCancels();
 
 private:
     /// Applies pending edits and lets the view take the newest snapshot.
@@ -226,6 +227,26 @@ void TestEditor::undoHistoryIsCapped() {
         doc.sync();
         QCOMPARE(doc.undoStack().count(), limit);   // the oldest steps were dropped
     }
+}
+
+void TestEditor::exportRunsInTheBackgroundAndCancels() {
+    const QString path = m_dir.filePath("sheet.ply");
+    QSignalSpy done(m_window.get(), &app::MainWindow::exportFinished);
+    m_window->exportMeshTo(path);
+    QVERIFY(done.wait(30000));
+    QCOMPARE(done.takeFirst().at(0).toString(), QString());
+    QVERIFY(QFileInfo(path).size() > 1000);
+    // cancelled before it could write: the old file stays as it was
+    const QByteArray before = [&] { QFile f(path); f.open(QIODevice::ReadOnly); return f.readAll(); }();
+    m_window->document().commit("nudge", [](World& w) { w.particles().p[0].z() += 0.5; });
+    m_window->exportMeshTo(path);
+    m_window->cancelExport();
+    QVERIFY(done.wait(30000));
+    const QString result = done.takeFirst().at(0).toString();
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    if (result == "cancelled") QCOMPARE(f.readAll(), before);
+    else QCOMPARE(result, QString());   // it had finished before the cancel arrived
 }
 
 QTEST_MAIN(TestEditor)
