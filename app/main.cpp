@@ -6,6 +6,7 @@
 
 #include <QApplication>
 #include <QCoreApplication>
+#include <QFile>
 #include <QFileInfo>
 #include <QSurfaceFormat>
 #include <QTimer>
@@ -18,7 +19,7 @@
 namespace {
 
 bool isSubcommand(const char* arg) {
-    for (const char* c : {"new", "relax", "info", "export", "render", "--help", "-h", "--version"})
+    for (const char* c : {"new", "relax", "run", "info", "export", "render", "--help", "-h", "--version"})
         if (!std::strcmp(arg, c)) return true;
     return false;
 }
@@ -27,12 +28,17 @@ bool haveDisplay() {
     return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY") || std::getenv("QT_QPA_PLATFORM");
 }
 
+/// `:default`, `:weld`, ...: a scene embedded in the executable.
+bool isEmbeddedScene(const char* arg) {
+    return arg[0] == ':' && QFile::exists(QString(":/scenes/%1.surfel").arg(QString::fromLocal8Bit(arg + 1)));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     // a subcommand, an option, or a word that names no file: the command line
     if (argc > 1 && (isSubcommand(argv[1]) || argv[1][0] == '-' ||
-                     (std::strcmp(argv[1], ":default") && !QFileInfo::exists(QString::fromLocal8Bit(argv[1]))))) {
+                     (!isEmbeddedScene(argv[1]) && !QFileInfo::exists(QString::fromLocal8Bit(argv[1]))))) {
         QCoreApplication app(argc, argv);
         QCoreApplication::setApplicationName("surfel");
         QCoreApplication::setApplicationVersion(SURFEL_VERSION);

@@ -378,7 +378,9 @@ void MainWindow::setDocument(std::unique_ptr<Document> doc) {
     updateTitle();
 }
 
-bool MainWindow::openScene(const QString& path) {
+bool MainWindow::openScene(const QString& name) {
+    // ":weld" is short for the embedded ":/scenes/weld.surfel"
+    const QString path = name.startsWith(':') && !name.startsWith(":/") ? ":/scenes/" + name.mid(1) + ".surfel" : name;
     try {
         World w = io::loadScene(path);
         setDocument(std::make_unique<Document>(std::move(w), path.startsWith(":") ? QString() : path));
