@@ -123,6 +123,20 @@ struct PairResult {
     double e;
 };
 
+/// Multiplies an energy and its gradients by the C2 taper
+/// S = 1 - 10x^3 + 15x^4 - 6x^5, x = (rho - from) / (to - from), adding the
+/// taper's own gradient e S'(rho) r / rho to the position gradient.
+[[gnu::always_inline]] inline void applyTaper(double rho, double from, double to, const Vec3& r, double& e,
+                                              Vec3& gR, Vec3& gWi, Vec3& gWj) {
+    const double w = to - from, x = (rho - from) / w, x1 = 1 - x;
+    const double s = 1 - x * x * x * (10 - 15 * x + 6 * x * x);
+    const double ds = -30 * x * x * x1 * x1 / w;
+    gR = s * gR + (e * ds / rho) * r;
+    gWi *= s;
+    gWj *= s;
+    e *= s;
+}
+
 /// r = p_j - p_i. Returns false (and leaves out untouched) when the pair is
 /// beyond the cutoff or coincident (no direction to push along).
 [[gnu::always_inline]] inline bool evaluatePair(const KernelConstants& k, const Vec3& r, const Vec3& ni, const Vec3& nj,
@@ -165,28 +179,14 @@ struct PairResult {
                 gWi.setZero();
                 gWj.setZero();
             } else {
-                const double rr = std::sqrt(rho2), w = k.orc - k.ors, x = (rr - k.ors) / w, x1 = 1 - x;
-                const double s = 1 - x * x * x * (10 - 15 * x + 6 * x * x);
-                const double ds = -30 * x * x * x1 * x1 / w;
-                gO = s * gO + (eO * ds / rr) * r;
-                gWi *= s;
-                gWj *= s;
-                eO *= s;
+                applyTaper(std::sqrt(rho2), k.ors, k.orc, r, eO, gO, gWi, gWj);
             }
         }
         e += eO;
         gR += gO;
     }
 
-    if (tapered) {   // C2 taper S = 1 - 10x^3 + 15x^4 - 6x^5 on [rs, rc]
-        const double w = k.rc - k.rs, x = (rho - k.rs) / w, x1 = 1 - x;
-        const double s = 1 - x * x * x * (10 - 15 * x + 6 * x * x);
-        const double ds = -30 * x * x * x1 * x1 / w;
-        gR = s * gR + (e * ds / rho) * r;
-        gWi *= s;
-        gWj *= s;
-        e *= s;
-    }
+    if (tapered) applyTaper(rho, k.rs, k.rc, r, e, gR, gWi, gWj);
     out.f = gR;          // F_i = +grad_r E since r = p_j - p_i
     out.ti = -gWi;
     out.tj = -gWj;

@@ -2,6 +2,7 @@
 // The particle tools of paper section 6.1: select, add, move, orient, delete.
 #include "tool.h"
 
+#include "hold.h"
 #include "views/picking.h"
 
 #include <cmath>
@@ -106,15 +107,7 @@ public:
         m_ids = c.selection();
         m_active = true;
         c.beginStroke("Move");
-        c.edit([ids = m_ids, pinned = &m_wasPinned](World& w) {
-            pinned->clear();
-            for (ParticleId id : ids) {
-                const int k = w.particles().indexOf(id);
-                if (k < 0) continue;
-                if (w.particles().flags[k] & model::ParticleFlag::Fixed) pinned->insert(id);
-                w.particles().flags[k] |= model::ParticleFlag::Fixed;
-            }
-        });
+        c.edit(m_hold.pin(m_ids));
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_active) return;
@@ -133,12 +126,7 @@ public:
     void release(ToolContext& c, const Pointer& p) override {
         if (!m_active) return;
         move(c, p);
-        c.edit([ids = m_ids, pinned = &m_wasPinned](World& w) {
-            for (ParticleId id : ids) {
-                const int k = w.particles().indexOf(id);
-                if (k >= 0 && !pinned->count(id)) w.particles().flags[k] &= ~model::ParticleFlag::Fixed;
-            }
-        });
+        c.edit(m_hold.release(m_ids));
         c.endStroke();
         m_active = false;
     }
@@ -149,7 +137,7 @@ private:
     double m_depth = 0;
     Vec3 m_last = Vec3::Zero();
     std::set<ParticleId> m_ids;
-    std::set<ParticleId> m_wasPinned;   // written on the solver thread inside the stroke only
+    Hold m_hold;
 };
 
 /// Turns the selection's frames: horizontal drags about the view's up axis,

@@ -5,6 +5,7 @@
 // stroke is one undo step.
 #include "tool.h"
 
+#include "hold.h"
 #include "model/analysis.h"
 #include "model/creation.h"
 #include "model/sculpt.h"
@@ -230,15 +231,7 @@ public:
         m_last = views::pointAtDepth(c.camera(), p.x, p.y, m_depth);
         m_active = true;
         c.beginStroke("Weld");
-        c.edit([piece = m_piece, held = m_held](World& w) {   // held still while it is carried
-            held->clear();
-            for (model::ParticleId id : piece) {
-                const int k = w.particles().indexOf(id);
-                if (k < 0) continue;
-                if (w.particles().flags[k] & model::ParticleFlag::Fixed) held->push_back(id);
-                w.particles().flags[k] |= model::ParticleFlag::Fixed;
-            }
-        });
+        c.edit(m_hold.pin(m_piece));   // held still while it is carried
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_active) return;
@@ -249,14 +242,8 @@ public:
     void release(ToolContext& c, const Pointer& p) override {
         if (!m_active) return;
         move(c, p);
-        c.edit([piece = m_piece, held = m_held](World& w) {
-            for (model::ParticleId id : piece) {
-                const int k = w.particles().indexOf(id);
-                if (k >= 0 && std::find(held->begin(), held->end(), id) == held->end())
-                    w.particles().flags[k] &= ~model::ParticleFlag::Fixed;
-            }
-            model::weldSeam(w, piece);
-        });
+        c.edit(m_hold.release(m_piece));
+        c.edit([piece = m_piece](World& w) { model::weldSeam(w, piece); });
         c.endStroke();
         m_active = false;
     }
@@ -267,8 +254,7 @@ private:
     double m_depth = 0;
     Vec3 m_last = Vec3::Zero();
     std::vector<model::ParticleId> m_piece;
-    // written on the solver thread inside the stroke only, read there too
-    std::shared_ptr<std::vector<model::ParticleId>> m_held = std::make_shared<std::vector<model::ParticleId>>();
+    Hold m_hold;
 };
 
 /// Pulls (or pushes) the surface with a soft falloff; the stretching rule
@@ -289,13 +275,7 @@ public:
         m_depth = c.camera().project(s->p[i]).z();
         m_last = views::pointAtDepth(c.camera(), p.x, p.y, m_depth);
         c.beginStroke("Stretch");
-        // held under the pointer while the simulation runs, as the Move tool does
-        c.edit([id = m_id, was = m_wasFixed](World& w) {
-            const int k = w.particles().indexOf(id);
-            if (k < 0) return;
-            *was = w.particles().flags[k] & model::ParticleFlag::Fixed;
-            w.particles().flags[k] |= model::ParticleFlag::Fixed;
-        });
+        c.edit(m_hold.pin(std::vector{m_id}));   // held under the pointer while the simulation runs
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
@@ -321,10 +301,7 @@ public:
     void release(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
         move(c, p);
-        c.edit([id = m_id, was = m_wasFixed](World& w) {
-            const int k = w.particles().indexOf(id);
-            if (k >= 0 && !*was) w.particles().flags[k] &= ~model::ParticleFlag::Fixed;
-        });
+        c.edit(m_hold.release(std::vector{m_id}));
         c.endStroke();
         m_id = 0;
     }
@@ -334,7 +311,7 @@ private:
     model::ParticleId m_id = 0;
     double m_depth = 0;
     Vec3 m_last = Vec3::Zero();
-    std::shared_ptr<bool> m_wasFixed = std::make_shared<bool>(false);   // solver thread only
+    Hold m_hold;
 };
 
 }  // namespace
