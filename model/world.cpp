@@ -201,11 +201,12 @@ void World::placeSolid(std::uint32_t id, const Vec3& position, const Quat& frame
             s.v[i].setZero();
             s.omega[i].setZero();
         }
+        if (!so->held.empty()) touch();   // particles jumped: lists and integrator state are stale
     }
+    // a solid alone is not in the neighbour list: moving it invalidates nothing
     so->lastMove = position - so->position;
     so->position = position;
     so->frame = frame.normalized();
-    touch();
 }
 
 void World::releaseSolid(std::uint32_t id) {
