@@ -79,6 +79,9 @@ void ForceField::melt(const ConfigView& c, int i, int j, PairResult& r) const {
     r.f += (1 - b) * m_k.aLJ * dphiOverRho * d;
 }
 
+// Templated on the two rarely used features so the inner loop of a plain
+// scene carries neither test (measured: 7-10% per particle-step otherwise).
+template <bool Melting, bool OrientTaper>
 double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) const {
     const auto& order = m_list.order();
     const auto& offset = m_list.offset();
@@ -92,9 +95,9 @@ double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) c
         Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
         for (int e = offset[k]; e < offset[k + 1]; ++e) {
             const int j = partner[e];
-            if (!evaluatePair(m_k, c.p[j] - pi, ni, m_normals[j], oi && oriented(c.flags[j]), r))
+            if (!evaluatePair<OrientTaper>(m_k, c.p[j] - pi, ni, m_normals[j], oi && oriented(c.flags[j]), r))
                 continue;
-            if (c.heat) melt(c, i, j, r);
+            if constexpr (Melting) melt(c, i, j, r);
             fi += r.f;
             ti += r.ti;
             out.f[j] -= r.f;
@@ -113,10 +116,13 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     if (m_list.stale(c.p, 0.5 * m_params.skin * m_params.r0, threads)) rebuild(c.p);
     prepare(c, out);
     const int blocks = m_list.blockCount();
+    using Block = double (ForceField::*)(int, const ConfigView&, ForceResult&) const;
+    const Block block = c.heat ? (m_k.orientTaper ? &ForceField::evaluateBlock<true, true> : &ForceField::evaluateBlock<true, false>)
+                               : (m_k.orientTaper ? &ForceField::evaluateBlock<false, true> : &ForceField::evaluateBlock<false, false>);
     m_blockEnergy.assign(blocks, 0.0);
     for (int phase = 0; phase < 2; ++phase) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1 && blocks > 2)
-        for (int b = phase; b < blocks; b += 2) m_blockEnergy[b] = evaluateBlock(b, c, out);
+        for (int b = phase; b < blocks; b += 2) m_blockEnergy[b] = (this->*block)(b, c, out);
     }
     out.energy = 0;
     for (double e : m_blockEnergy) out.energy += e;   // fixed order: deterministic

@@ -67,6 +67,7 @@ public:
 private:
     /// Normals of the configuration, zeroed outputs.
     void prepare(const ConfigView& c, ForceResult& out);
+    template <bool Melting, bool OrientTaper>
     double evaluateBlock(int b, const ConfigView& c, ForceResult& out) const;
     /// Strength of a bond between particles of these heats: 1 cold, 0 molten,
     /// smooth in between. Depends on heat only, so forces stay conservative.

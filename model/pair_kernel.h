@@ -139,6 +139,9 @@ struct PairResult {
 
 /// r = p_j - p_i. Returns false (and leaves out untouched) when the pair is
 /// beyond the cutoff or coincident (no direction to push along).
+/// OrientTaper: whether k.orientTaper may be set; the force loop picks the
+/// instantiation once per pass, so the common case pays nothing for creases.
+template <bool OrientTaper = true>
 [[gnu::always_inline]] inline bool evaluatePair(const KernelConstants& k, const Vec3& r, const Vec3& ni, const Vec3& nj,
                          bool bothOriented, PairResult& out) {
     const double rho2 = r.squaredNorm();
@@ -171,7 +174,7 @@ struct PairResult {
         gWi = (aI + cS) * crossI - cN * crossN;
         gWj = (aJ + cS) * crossJ + cN * crossN;
         double eO = 0.5 * (psiI * gI + psiJ * gJ);
-        if (k.orientTaper && rho2 > k.ors * k.ors) {
+        if (OrientTaper && k.orientTaper && rho2 > k.ors * k.ors) {
             // the orientation terms' own C2 taper (creases: no bending across a row)
             if (rho2 >= k.orc2) {
                 eO = 0;
