@@ -2,6 +2,7 @@
 // The editor driven as a person drives it, offscreen: mouse events on the
 // real view (the software view draws OSMesa images there), menus by name.
 #include "app/main_window.h"
+#include "editor_harness.h"
 #include "model/io/scene_file.h"
 #include "model/scenes/generators.h"
 #include "views/picking.h"
@@ -14,26 +15,7 @@
 using namespace surfel;
 using namespace surfel::model;
 
-namespace {
-
-void mouse(QWidget* w, QEvent::Type type, QPointF at, Qt::MouseButton button, Qt::MouseButtons held) {
-    QMouseEvent e(type, at, w->mapToGlobal(at), button, held, Qt::NoModifier);
-    QApplication::sendEvent(w, &e);
-}
-
-void click(QWidget* w, QPointF at) {
-    mouse(w, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton);
-    mouse(w, QEvent::MouseButtonRelease, at, Qt::LeftButton, Qt::NoButton);
-}
-
-void drag(QWidget* w, QPointF from, QPointF to) {
-    mouse(w, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
-    for (int k = 1; k <= 4; ++k)
-        mouse(w, QEvent::MouseMove, from + (to - from) * (k / 4.0), Qt::NoButton, Qt::LeftButton);
-    mouse(w, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
-}
-
-}  // namespace
+using namespace surfel::test;
 
 class TestEditor : public QObject {
     Q_OBJECT
@@ -70,14 +52,7 @@ void TestEditor::init() {
 
 void TestEditor::cleanup() { m_window.reset(); }
 
-SnapshotPtr TestEditor::settle() {
-    m_window->document().sync();
-    const std::uint64_t want = m_window->document().host().snapshot()->revision;
-    auto current = [&] { return m_window->view().currentSnapshot(); };
-    if (!QTest::qWaitFor([&] { return current() && current()->revision >= want; }, 5000))
-        qWarning("the view did not take the newest snapshot in time");
-    return current();
-}
+SnapshotPtr TestEditor::settle() { return surfel::test::settle(*m_window); }
 
 QPointF TestEditor::pixelOf(int index) const {
     const Vec3 s = m_window->view().camera().project(m_window->view().currentSnapshot()->p[index]);

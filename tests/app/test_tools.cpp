@@ -3,6 +3,7 @@
 // offscreen editor: the outcome each tool promises, and undo restoring the
 // world exactly (ids, flags, heat and solids included).
 #include "app/main_window.h"
+#include "editor_harness.h"
 #include "model/analysis.h"
 #include "model/io/scene_file.h"
 #include "model/scenes/figures.h"
@@ -17,27 +18,7 @@
 using namespace surfel;
 using namespace surfel::model;
 
-namespace {
-
-void mouse(QWidget* w, QEvent::Type type, QPointF at, Qt::MouseButton button, Qt::MouseButtons held,
-           Qt::KeyboardModifiers mods = Qt::NoModifier) {
-    QMouseEvent e(type, at, w->mapToGlobal(at), button, held, mods);
-    QApplication::sendEvent(w, &e);
-}
-
-void click(QWidget* w, QPointF at, Qt::KeyboardModifiers mods = Qt::NoModifier) {
-    mouse(w, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton, mods);
-    mouse(w, QEvent::MouseButtonRelease, at, Qt::LeftButton, Qt::NoButton, mods);
-}
-
-void drag(QWidget* w, QPointF from, QPointF to, int moves = 12, Qt::KeyboardModifiers mods = Qt::NoModifier) {
-    mouse(w, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton, mods);
-    for (int k = 1; k <= moves; ++k)
-        mouse(w, QEvent::MouseMove, from + (to - from) * (double(k) / moves), Qt::NoButton, Qt::LeftButton, mods);
-    mouse(w, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton, mods);
-}
-
-}  // namespace
+using namespace surfel::test;
 
 class TestTools : public QObject {
     Q_OBJECT
@@ -97,14 +78,7 @@ void TestTools::open(const World& w, bool fromAbove) {
     settle();
 }
 
-SnapshotPtr TestTools::settle() {
-    m_window->document().sync();
-    const std::uint64_t want = m_window->document().host().snapshot()->revision;
-    auto current = [&] { return m_window->view().currentSnapshot(); };
-    if (!QTest::qWaitFor([&] { return current() && current()->revision >= want; }, 5000))
-        qWarning("the view did not take the newest snapshot in time");
-    return current();
-}
+SnapshotPtr TestTools::settle() { return surfel::test::settle(*m_window); }
 
 void TestTools::run(int n) {
     model::SolverHost& host = m_window->document().host();
@@ -160,7 +134,7 @@ void TestTools::solidToolPlacesMovesAndRemoves() {
     QCOMPARE(placed.size.x(), 1.5);
     // drag it: it follows the pointer in the view plane through its centre
     const QPointF from = pixelOf(placed.position), to = from + QPointF(60, 0);
-    drag(view(), from, to);
+    drag(view(), from, to, 12);
     s = settle();
     const views::Camera& cam = m_window->view().camera();
     const double dpr = view()->devicePixelRatioF(), depth = cam.project(placed.position).z();
@@ -191,7 +165,7 @@ void TestTools::moverSolidCarriesParticles() {
     for (int i = 0; i < before->size(); ++i)
         if (box.signedDistance(before->p[i]) < 0) inside.insert(before->id[i]);
     QVERIFY(inside.size() > 5);
-    drag(view(), pixelOf(box.position), pixelOf(box.position) + QPointF(80, 0));
+    drag(view(), pixelOf(box.position), pixelOf(box.position) + QPointF(80, 0), 12);
     const SnapshotPtr after = settle();
     const Vec3 shift = after->solids.front().position - box.position;
     QVERIFY(shift.norm() > 2);
@@ -212,7 +186,7 @@ void TestTools::weldJoinsTwoSheets() {
     QCOMPARE(connectedComponents(settle()->p, 1.5), 2);
     m_window->selectTool("weld");
     const Vec3 grab = settle()->p[100];   // a particle of the second sheet
-    drag(view(), pixelOf(grab), pixelOf(grab - Vec3(0, 2.7, 0)));
+    drag(view(), pixelOf(grab), pixelOf(grab - Vec3(0, 2.7, 0)), 12);
     QCOMPARE(m_window->document().undoStack().count(), 1);
     run(600);
     const SnapshotPtr s = settle();
