@@ -183,10 +183,18 @@ void TestSolids::moverCarriesWhatIsInside() {
         }
     }
     QVERIFY(carried > 10 && carried < before.size());
-    // what it holds does not move by itself
-    const Vec3 held = w.particles().p[w.particles().indexOf(before.id[0])];
+    // it holds exactly what was inside, and what it holds does not move by itself
+    QCOMPARE(int(w.solid(id)->held.size()), carried);
+    const ParticleId heldId = w.solid(id)->held.front();
+    const Vec3 held = w.particles().p[w.particles().indexOf(heldId)];
     for (int k = 0; k < 50; ++k) w.step();
-    if (box.signedDistance(before.p[0]) < 0) QCOMPARE(w.particles().p[w.particles().indexOf(before.id[0])], held);
+    QCOMPARE(w.particles().p[w.particles().indexOf(heldId)], held);
+    // released, it is free again
+    w.releaseSolid(id);
+    w.particles().p[w.particles().indexOf(heldId)].z() += 0.3;   // out of equilibrium
+    w.touch();
+    for (int k = 0; k < 50; ++k) w.step();
+    QVERIFY(w.particles().p[w.particles().indexOf(heldId)].z() < held.z() + 0.3 - 1e-3);
 }
 
 void TestSolids::eraserDeletesWhatIsInside() {
