@@ -12,6 +12,7 @@ add_library(surfel_model STATIC
   spatial_index.cpp
   triangulate.cpp
   creation.cpp
+  fit.cpp
   analysis.cpp
   sculpt.cpp
   solids.cpp

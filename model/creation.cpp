@@ -16,18 +16,15 @@ constexpr double kDeg = 180 / std::numbers::pi;
 /// Particles already there plus those added during a pass.
 class Occupancy {
 public:
-    explicit Occupancy(const std::vector<Vec3>& p) : m_index(p) {}
+    Occupancy(const std::vector<Vec3>& p, double radius) : m_index(p), m_added(radius) {}
     bool empty(const Vec3& at, double radius) const {
-        if (m_index.anyWithin(at, radius, nullptr, 0)) return false;
-        for (const Vec3& q : m_added)
-            if ((q - at).squaredNorm() < radius * radius) return false;
-        return true;
+        return !m_index.anyWithin(at, radius, nullptr, 0) && !m_added.anyWithin(at, radius);
     }
-    void add(const Vec3& at) { m_added.push_back(at); }
+    void add(const Vec3& at) { m_added.add(at); }
 
 private:
     SpatialIndex m_index;
-    std::vector<Vec3> m_added;   // few per pass: a linear scan is enough
+    PointGrid m_added;
 };
 
 ParticleId addLike(World& w, int parent, const Vec3& at, const Quat& q, const Vec3& v) {
@@ -42,11 +39,11 @@ ParticleId addLike(World& w, int parent, const Vec3& at, const Quat& q, const Ve
 
 }  // namespace
 
-std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHeat) {
+std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHeat, const PlacementFilter& accept) {
     const double r0 = w.params().r0;
     ParticleSet& s = w.particles();
     const int n = s.size();
-    Occupancy occ(s.p);
+    Occupancy occ(s.p, rule.rEmpty * r0);
     const SpatialIndex index(s.p);
     std::vector<ParticleId> created;
     std::vector<int> near;
@@ -65,11 +62,18 @@ std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHea
             if (ni.dot(nj) < rule.minNormalCos || std::abs(ni.dot(rh)) > rule.maxChordCos) continue;
             // the parents count too: a pair closer than 2 rEmpty never qualifies,
             // which keeps a child at least rEmpty from everyone (no runaway)
-            const Vec3 mid = 0.5 * (s.p[i] + s.p[j]);
+            Vec3 mid = 0.5 * (s.p[i] + s.p[j]);
             if (!occ.empty(mid, rule.rEmpty * r0)) continue;
             Quat qj = s.q[j];
             if (s.q[i].dot(qj) < 0) qj.coeffs() = -qj.coeffs();   // the short way round
-            const Quat q = s.q[i].slerp(0.5, qj).normalized();
+            Quat q = s.q[i].slerp(0.5, qj).normalized();
+            if (accept) {
+                Vec3 n = q * Vec3::UnitZ();
+                const Vec3 before = n;
+                if (!accept(mid, n)) continue;
+                q = (Quat::FromTwoVectors(before, n) * q).normalized();
+                if (!occ.empty(mid, rule.rEmpty * r0)) continue;
+            }
             created.push_back(addLike(w, i, mid, q, 0.5 * (s.v[i] + s.v[j])));
             occ.add(mid);
         }
@@ -95,11 +99,11 @@ std::vector<double> neighbourGaps(const World& w, int i, double immediate) {
     return gaps;
 }
 
-std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat) {
+std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat, const PlacementFilter& accept) {
     const double r0 = w.params().r0;
     ParticleSet& s = w.particles();
     const int n = s.size();
-    Occupancy occ(s.p);
+    Occupancy occ(s.p, rule.rEmpty * r0);
     const SpatialIndex index(s.p);
     std::vector<ParticleId> created;
     std::vector<int> near;
@@ -129,9 +133,15 @@ std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat) {
         }
         for (double deg : candidates) {
             const double a = deg / kDeg;
-            const Vec3 at = s.p[i] + r0 * (std::cos(a) * t1 + std::sin(a) * t2);
+            Vec3 at = s.p[i] + r0 * (std::cos(a) * t1 + std::sin(a) * t2);
+            Quat q = s.q[i];
+            if (accept) {
+                Vec3 n = s.normal(i);
+                if (!accept(at, n)) continue;
+                q = (Quat::FromTwoVectors(s.normal(i), n) * q).normalized();
+            }
             if (!occ.empty(at, rule.rEmpty * r0)) continue;
-            created.push_back(addLike(w, i, at, s.q[i], s.v[i]));
+            created.push_back(addLike(w, i, at, q, s.v[i]));
             occ.add(at);
         }
     }

@@ -8,14 +8,24 @@
 
 #include "world.h"
 
+#include <functional>
+
 namespace surfel::model {
+
+/// Decides whether a particle may be created at a point with a normal, and
+/// may move the point and turn the normal (fitting puts candidates on the
+/// sampled surface, and keeps open surfaces inside their samples).
+using PlacementFilter = std::function<bool(Vec3& at, Vec3& normal)>;
 
 /// Applies the stretching rule once over all neighbour pairs; returns the
 /// ids of the particles created. Only particles with heat >= minHeat are
-/// parents (the heat gate of note 6.5).
-std::vector<ParticleId> stretch(World& w, const StretchRule& rule = {}, double minHeat = -1);
+/// parents (the heat gate of note 6.5); `accept` as for grow().
+std::vector<ParticleId> stretch(World& w, const StretchRule& rule = {}, double minHeat = -1,
+                                const PlacementFilter& accept = {});
 /// Applies the growing rule once over all particles; returns the new ids.
-std::vector<ParticleId> grow(World& w, const GrowRule& rule = {}, double minHeat = -1);
+/// Candidates that `accept` (when given) turns down are not created.
+std::vector<ParticleId> grow(World& w, const GrowRule& rule = {}, double minHeat = -1,
+                             const PlacementFilter& accept = {});
 /// Removes particles closer than `fraction` r0 to another (the younger of
 /// each pair); returns how many.
 int removeCrowded(World& w, double fraction = 0.5);

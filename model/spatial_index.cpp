@@ -3,6 +3,9 @@
 
 #include <nanoflann.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 namespace surfel::model {
 
 namespace {
@@ -82,6 +85,24 @@ bool SpatialIndex::anyWithin(const Eigen::Vector3d& c, double radius, const int*
     return rs.found;
 }
 
+void SpatialIndex::nearestK(const Eigen::Vector3d& q, int k, std::vector<int>& out,
+                            std::vector<double>* distances) const {
+    k = std::min<int>(k, int(m_points.size()));
+    out.resize(std::max(0, k));
+    std::vector<double> d2(out.size());
+    if (k > 0) {
+        nanoflann::KNNResultSet<double, int> rs{std::size_t(k)};
+        rs.init(out.data(), d2.data());
+        m_tree->tree.findNeighbors(rs, q.data(), nanoflann::SearchParams());
+        out.resize(rs.size());
+        d2.resize(rs.size());
+    }
+    if (distances) {
+        distances->resize(d2.size());
+        for (std::size_t i = 0; i < d2.size(); ++i) (*distances)[i] = std::sqrt(d2[i]);
+    }
+}
+
 int SpatialIndex::nearest(const Eigen::Vector3d& q, double* distance) const {
     if (m_points.empty()) return -1;
     int index = -1;
@@ -91,6 +112,32 @@ int SpatialIndex::nearest(const Eigen::Vector3d& q, double* distance) const {
     m_tree->tree.findNeighbors(rs, q.data(), nanoflann::SearchParams());
     if (distance) *distance = std::sqrt(d2);
     return index;
+}
+
+std::int64_t PointGrid::cell(double x) const { return std::int64_t(std::floor(x / m_cell)); }
+
+std::uint64_t PointGrid::key(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    // 21 bits a coordinate: distinct keys over two million cells in every direction
+    return (std::uint64_t(x & 0x1FFFFF) << 42) | (std::uint64_t(y & 0x1FFFFF) << 21) | std::uint64_t(z & 0x1FFFFF);
+}
+
+void PointGrid::add(const Eigen::Vector3d& p) {
+    m_cells[key(cell(p.x()), cell(p.y()), cell(p.z()))].push_back(p);
+    ++m_count;
+}
+
+bool PointGrid::anyWithin(const Eigen::Vector3d& at, double radius) const {
+    if (m_count == 0) return false;
+    const std::int64_t cx = cell(at.x()), cy = cell(at.y()), cz = cell(at.z());
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+            for (std::int64_t dz = -1; dz <= 1; ++dz) {
+                const auto it = m_cells.find(key(cx + dx, cy + dy, cz + dz));
+                if (it == m_cells.end()) continue;
+                for (const Eigen::Vector3d& q : it->second)
+                    if ((q - at).squaredNorm() < radius * radius) return true;
+            }
+    return false;
 }
 
 }  // namespace surfel::model

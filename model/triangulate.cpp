@@ -46,6 +46,11 @@ int direction(const Face& f, int a, int b) {
     return 0;
 }
 
+/// Where the manifold rule dropped a triangle whose three edges each still
+/// have one face, a three-vertex hole is left: fill it, wound against its
+/// neighbours. (A lone triangle's edges all share one face and are skipped.)
+void closeTriangularHoles(Mesh& mesh);
+
 struct Candidate {
     Face face;
     double circumradius;
@@ -138,6 +143,7 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
     }
     for (std::size_t f = 0; f < found.size(); ++f)
         if (keep[f]) mesh.faces.push_back(found[f].face);
+    closeTriangularHoles(mesh);
     return mesh;
 }
 
@@ -150,6 +156,52 @@ Mesh triangulate(const ParticleSet& s, double r0, const TriangulationOptions& op
     }
     return triangulate(s.p, normals, oriented, r0, opt);
 }
+
+std::vector<std::vector<int>> boundaryLoops(const Mesh& m) {
+    const int nv = int(m.vertices.size());
+    UnionFind loops(nv);
+    std::vector<char> onBoundary(nv, 0);
+    for (const auto& [key, list] : edgeFaces(m.faces))
+        if (list.size() == 1) {
+            const int a = int(key >> 32), b = int(key & 0xffffffffu);
+            loops.join(a, b);
+            onBoundary[a] = onBoundary[b] = 1;
+        }
+    std::unordered_map<int, int> loopOfRoot;
+    std::vector<std::vector<int>> out;
+    for (int v = 0; v < nv; ++v) {
+        if (!onBoundary[v]) continue;
+        const auto [it, fresh] = loopOfRoot.try_emplace(loops.find(v), int(out.size()));
+        if (fresh) out.emplace_back();
+        out[it->second].push_back(v);
+    }
+    return out;
+}
+
+namespace {
+
+void closeTriangularHoles(Mesh& mesh) {
+    const auto adj = edgeFaces(mesh.faces);
+    std::vector<Face> extra;
+    for (const std::vector<int>& loop : boundaryLoops(mesh)) {
+        if (loop.size() != 3) continue;
+        const int a = loop[0], b = loop[1], c = loop[2];
+        const std::uint64_t keys[3] = {edgeKey(a, b), edgeKey(b, c), edgeKey(c, a)};
+        int faces[3];
+        bool ok = true;
+        for (int e = 0; e < 3 && ok; ++e) {
+            const auto it = adj.find(keys[e]);
+            ok = it != adj.end() && it->second.size() == 1;
+            if (ok) faces[e] = it->second[0];
+        }
+        if (!ok || faces[0] == faces[1] || faces[1] == faces[2] || faces[0] == faces[2]) continue;
+        // the neighbour across a-b runs it one way; the new face runs it the other
+        extra.push_back(direction(mesh.faces[faces[0]], a, b) > 0 ? Face{b, a, c} : Face{a, b, c});
+    }
+    mesh.faces.insert(mesh.faces.end(), extra.begin(), extra.end());
+}
+
+}  // namespace
 
 TopologyReport analyze(const Mesh& m) {
     TopologyReport r;

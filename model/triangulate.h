@@ -55,6 +55,10 @@ struct TopologyReport {
 
 TopologyReport analyze(const Mesh& m);
 
+/// The vertices of each boundary loop (those on edges with one face), in no
+/// particular order within a loop.
+std::vector<std::vector<int>> boundaryLoops(const Mesh& m);
+
 class ParticleSet;
 /// Triangulates particles as stored in a world.
 Mesh triangulate(const ParticleSet& s, double r0, const TriangulationOptions& opt = {});

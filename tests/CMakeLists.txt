@@ -19,6 +19,7 @@ surfel_test(test_solver_host SOURCES model/test_solver_host.cpp LIBS surfel_mode
 surfel_test(test_solids SOURCES model/test_solids.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_figures SOURCES model/test_figures.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_creation SOURCES model/test_creation.cpp LIBS surfel_model LABELS unit)
+surfel_test(test_fit SOURCES model/test_fit.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_triangulate SOURCES model/test_triangulate.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_mesh_io SOURCES model/test_mesh_io.cpp LIBS surfel_model_io LABELS unit)
 target_compile_definitions(test_mesh_io PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

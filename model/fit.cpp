@@ -1,0 +1,507 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "fit.h"
+
+#include "analysis.h"
+#include "creation.h"
+#include "scenes/generators.h"
+#include "spatial_index.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <queue>
+#include <cstdio>
+#include <cstdlib>
+
+#ifdef _OPENMP
+#include <omp.h>
+#else
+static int omp_get_max_threads() { return 1; }
+#endif
+
+namespace surfel::model {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kSpacingNeighbours = 10;
+constexpr int kNormalNeighbours = 12;
+constexpr int kBoundaryNeighbours = 16;
+constexpr int kSurfaceNeighbours = 40;
+/// Boundary loops of at most this many vertices are holes of the fit, not of the data.
+constexpr std::size_t kSmallHole = 12;
+/// A surface needing more particles than this is a mistaken spacing, not a fit.
+constexpr double kMaxParticles = 4e6;
+
+/// Unit normal of the best plane through the points (smallest-eigenvalue
+/// direction of their covariance); `flatness` gets lambda_min / lambda_mid.
+Vec3 planeNormal(const std::vector<Vec3>& p, const std::vector<int>& idx, double* flatness = nullptr) {
+    Vec3 mean = Vec3::Zero();
+    for (int j : idx) mean += p[j];
+    mean /= double(idx.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int j : idx) {
+        const Vec3 d = p[j] - mean;
+        cov += d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(cov);
+    if (flatness) *flatness = eig.eigenvalues()[0] / std::max(eig.eigenvalues()[1], 1e-300);
+    return eig.eigenvectors().col(0).normalized();
+}
+
+void validate(const std::vector<Vec3>& p) {
+    if (p.size() < 4) throw FitError("needs at least 4 points, got " + std::to_string(p.size()));
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (!p[i].allFinite()) throw FitError("point " + std::to_string(i + 1) + " has a coordinate that is not a finite number");
+    Eigen::AlignedBox3d box;
+    for (const Vec3& x : p) box.extend(x);
+    const double diag = box.diagonal().norm();
+    if (!(diag > 0)) throw FitError("all points are identical");
+    if (!std::isfinite(diag) || diag > 1e150) throw FitError("the coordinates are too large to work with");
+    // collinear: every point within a hair of the principal line
+    std::vector<int> all(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) all[i] = int(i);
+    Vec3 mean = Vec3::Zero();
+    for (const Vec3& x : p) mean += x;
+    mean /= double(p.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const Vec3& x : p) cov += (x - mean) * (x - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(cov);
+    if (eig.eigenvalues()[1] <= 1e-12 * eig.eigenvalues()[2]) throw FitError("the points are collinear: they span no surface");
+}
+
+/// Greedy thinning in input order: keeps a point unless a kept one lies
+/// within `radius`. Returns the kept indices.
+std::vector<int> thin(const std::vector<Vec3>& p, double radius) {
+    PointGrid grid(radius);
+    std::vector<int> kept;
+    for (int i = 0; i < int(p.size()); ++i) {
+        if (grid.anyWithin(p[i], radius)) continue;
+        grid.add(p[i]);
+        kept.push_back(i);
+    }
+    return kept;
+}
+
+template <class T>
+std::vector<T> pick(const std::vector<T>& v, const std::vector<int>& idx) {
+    std::vector<T> out;
+    out.reserve(idx.size());
+    for (int i : idx) out.push_back(v[i]);
+    return out;
+}
+
+/// Largest angle (degrees) between successive directions from `at` to the
+/// points, seen in the plane normal to n; 360 when there are none.
+double largestAngularGap(const Vec3& at, const Vec3& n, const std::vector<Vec3>& p, const std::vector<int>& idx) {
+    const Quat q = frameFromNormal(n);
+    const Vec3 t1 = q * Vec3::UnitX(), t2 = q * Vec3::UnitY();
+    std::vector<double> angles;
+    for (int j : idx) {
+        const Vec3 r = p[j] - at;
+        const double x = r.dot(t1), y = r.dot(t2);
+        if (x * x + y * y > 0) angles.push_back(std::atan2(y, x));
+    }
+    if (angles.empty()) return 360;
+    std::sort(angles.begin(), angles.end());
+    double widest = angles.front() + 2 * kPi - angles.back();
+    for (std::size_t k = 1; k < angles.size(); ++k) widest = std::max(widest, angles[k] - angles[k - 1]);
+    return widest * 180 / kPi;
+}
+
+/// Reports progress; false when the caller cancels.
+bool report(const FitOptions& o, const std::string& stage, double fraction) {
+    return !o.progress || o.progress(stage, fraction);
+}
+
+Params fitParams(double r0, int threads) {
+    Params p = scenes::sphereParams();   // spacing, co-normality and co-circularity
+    p.r0 = r0;
+    p.dampingV = 4;    // settle, do not oscillate: the fit wants the equilibrium
+    p.threads = threads;
+    return p;
+}
+
+/// The surface the samples describe, for holding particles to it: a
+/// moving-least-squares projection onto the quadratic height field that
+/// best fits the Gaussian-weighted k nearest samples over their plane, done
+/// twice. Averaging over k samples smooths the noise; the quadratic term
+/// removes the inward bias a plane fit has on curved surfaces. Normals are
+/// oriented like the samples' normals.
+class SampleSurface {
+public:
+    SampleSurface(const std::vector<Vec3>& p, const std::vector<Vec3>& n, int k) : m_p(p), m_n(n), m_index(p), m_k(k) {}
+
+    /// Moves x onto the surface and returns the unit normal there.
+    Vec3 project(Vec3& x) const {
+        Vec3 normal = Vec3::UnitZ();
+        std::vector<int> near;
+        std::vector<double> dist, w;
+        for (int pass = 0; pass < 2; ++pass) {
+            m_index.nearestK(x, m_k, near, &dist);
+            const double h2 = std::max(dist.back() * dist.back(), 1e-300) / 2;
+            Vec3 centroid = Vec3::Zero(), orient = Vec3::Zero();
+            double total = 0;
+            w.resize(near.size());
+            for (std::size_t a = 0; a < near.size(); ++a) {
+                w[a] = std::exp(-dist[a] * dist[a] / h2);
+                centroid += w[a] * m_p[near[a]];
+                orient += w[a] * m_n[near[a]];
+                total += w[a];
+            }
+            centroid /= total;
+            Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+            for (std::size_t a = 0; a < near.size(); ++a) {
+                const Vec3 d = m_p[near[a]] - centroid;
+                cov += w[a] * d * d.transpose();
+            }
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+            eig.computeDirect(cov);
+            normal = eig.eigenvectors().col(0).normalized();
+            if (normal.dot(orient) < 0) normal = -normal;
+            const Vec3 t1 = eig.eigenvectors().col(2).normalized(), t2 = normal.cross(t1);
+            // height h(u, v) = c0 + c1 u + c2 v + c3 u^2 + c4 uv + c5 v^2, scaled by s
+            const double scale = std::sqrt(2 * h2);
+            Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+            Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+            for (std::size_t a = 0; a < near.size(); ++a) {
+                const Vec3 d = (m_p[near[a]] - centroid) / scale;
+                const double u = d.dot(t1), v = d.dot(t2);
+                Eigen::Matrix<double, 6, 1> row;
+                row << 1, u, v, u * u, u * v, v * v;
+                ata += w[a] * row * row.transpose();
+                atb += w[a] * d.dot(normal) * row;
+            }
+            const Vec3 d = (x - centroid) / scale;
+            const double u = d.dot(t1), v = d.dot(t2);
+            const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> solve(ata);
+            const Eigen::Matrix<double, 6, 1> c = solve.solve(atb);
+            if (solve.info() != Eigen::Success || !c.allFinite() || solve.rcond() < 1e-10) {
+                x -= (x - centroid).dot(normal) * normal;   // too few or too flat a spread: the plane
+                continue;
+            }
+            const double h = c[0] + c[1] * u + c[2] * v + c[3] * u * u + c[4] * u * v + c[5] * v * v;
+            const double hu = c[1] + 2 * c[3] * u + c[4] * v, hv = c[2] + c[4] * u + 2 * c[5] * v;
+            x = centroid + scale * (u * t1 + v * t2 + h * normal);
+            normal = (normal - hu * t1 - hv * t2).normalized();
+        }
+        return normal;
+    }
+
+private:
+    const std::vector<Vec3>& m_p;
+    const std::vector<Vec3>& m_n;
+    SpatialIndex m_index;
+    int m_k;
+};
+
+/// Puts every particle on the sample surface, turning its frame the short way
+/// to the surface normal; velocities are dropped (the projection is the
+/// constraint, the spacing forces only slide particles along it).
+void holdToSurface(ParticleSet& s, const SampleSurface& surface, int threads) {
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+    for (int i = 0; i < s.size(); ++i) {
+        const Vec3 n = surface.project(s.p[i]);
+        s.q[i] = (Quat::FromTwoVectors(s.normal(i), n) * s.q[i]).normalized();
+        s.v[i].setZero();
+        s.omega[i].setZero();
+    }
+}
+
+/// Runs steps holding the particles to the surface, reporting every 20;
+/// false when cancelled.
+bool relaxOnSurface(World& w, const SampleSurface& surface, int steps, int threads, const FitOptions& o,
+                    const std::string& stage) {
+    for (int k = 0; k < steps; ++k) {
+        w.step();
+        holdToSurface(w.particles(), surface, threads);
+        w.touch();
+        if (k % 20 == 0 && !report(o, stage, double(k) / steps)) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+double estimateSpacing(const std::vector<Vec3>& points) {
+    const SpatialIndex index(points);
+    const int k = std::min<int>(kSpacingNeighbours, int(points.size()) - 1);
+    if (k < 1) return 0;
+    std::vector<int> near;
+    std::vector<double> dist;
+    std::vector<double> spacing;
+    spacing.reserve(points.size());
+    for (const Vec3& x : points) {
+        index.nearestK(x, k + 1, near, &dist);   // the point itself comes first
+        const double rho = dist.back();
+        if (!(rho > 0)) continue;
+        const double density = k / (kPi * rho * rho);
+        spacing.push_back(std::sqrt(2 / (std::sqrt(3.0) * density)));
+    }
+    if (spacing.empty()) return 0;
+    std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+    return spacing[spacing.size() / 2];
+}
+
+std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points) {
+    const int n = int(points.size());
+    const SpatialIndex index(points);
+    const int k = std::min(kNormalNeighbours, n);
+    std::vector<std::vector<int>> graph(n);
+    std::vector<Vec3> normal(n);
+    std::vector<int> near;
+    for (int i = 0; i < n; ++i) {
+        index.nearestK(points[i], k, near);
+        normal[i] = planeNormal(points, near);
+        for (int j : near)
+            if (j != i) {
+                graph[i].push_back(j);
+                graph[j].push_back(i);
+            }
+    }
+    // Orientation: Prim's tree on weights 1 - |n_i . n_j| propagates the sign
+    // through the flattest paths first, where it is least ambiguous.
+    std::vector<char> done(n, 0);
+    std::vector<int> component;
+    using Item = std::pair<double, std::pair<int, int>>;   // weight, (from, to)
+    for (int start = 0; start < n; ++start) {
+        if (done[start]) continue;
+        component.clear();
+        std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+        queue.push({0.0, {start, start}});
+        while (!queue.empty()) {
+            const auto [wgt, edge] = queue.top();
+            queue.pop();
+            const int to = edge.second;
+            if (done[to]) continue;
+            done[to] = 1;
+            component.push_back(to);
+            if (normal[edge.first].dot(normal[to]) < 0) normal[to] = -normal[to];
+            for (int j : graph[to])
+                if (!done[j]) queue.push({1 - std::abs(normal[to].dot(normal[j])), {to, j}});
+        }
+        // outwards on balance: the normals point away from the centroid
+        Vec3 centroid = Vec3::Zero();
+        for (int i : component) centroid += points[i];
+        centroid /= double(component.size());
+        double outward = 0;
+        for (int i : component) outward += (points[i] - centroid).dot(normal[i]);
+        if (outward < 0)
+            for (int i : component) normal[i] = -normal[i];
+    }
+    return normal;
+}
+
+std::vector<bool> boundarySamples(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, double gapDegrees) {
+    const SpatialIndex index(points);
+    std::vector<bool> out(points.size(), false);
+    std::vector<int> near;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        index.nearestK(points[i], kBoundaryNeighbours + 1, near);
+        out[i] = largestAngularGap(points[i], normals[i], points, near) > gapDegrees;
+    }
+    return out;
+}
+
+FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
+    validate(input);
+    FitResult res;
+    FitStats& st = res.stats;
+    st.samples = int(input.size());
+    if (!report(o, "analysing the points", 0)) return res.cancelled = true, res;
+
+    // duplicates carry no information and would fake a higher density
+    Eigen::AlignedBox3d box;
+    for (const Vec3& x : input) box.extend(x);
+    const double diag = box.diagonal().norm();
+    const std::vector<Vec3> pts = pick(input, thin(input, 1e-9 * diag));
+    st.distinctSamples = int(pts.size());
+    if (pts.size() < 4) throw FitError("needs at least 4 distinct points, got " + std::to_string(pts.size()));
+
+    const double sampleSpacing = estimateSpacing(pts);
+    const double r0 = o.spacing > 0 ? o.spacing : sampleSpacing;
+    if (!(r0 > 0) || !std::isfinite(r0)) throw FitError("cannot find a spacing in these points");
+    const double particlesNeeded = double(pts.size()) * (sampleSpacing / r0) * (sampleSpacing / r0);
+    if (particlesNeeded > kMaxParticles)
+        throw FitError("a spacing of " + std::to_string(r0) + " would need about " + std::to_string(std::llround(particlesNeeded)) +
+                       " particles; choose a larger spacing");
+    st.r0 = r0;
+    st.maxGap = o.maxGap > 0 ? o.maxGap : 3 * r0;
+
+    const std::vector<Vec3> normals = estimateNormals(pts);
+    const std::vector<bool> onBoundary = boundarySamples(pts, normals);
+    std::vector<Vec3> rim;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        if (onBoundary[i]) rim.push_back(pts[i]);
+    st.boundarySamples = int(rim.size());
+    {
+        // a boundary is a run of boundary samples, not a few strays of noise
+        std::vector<int> label;
+        const int runs = connectedComponents(rim, 2.5 * sampleSpacing, &label);
+        std::vector<int> size(runs, 0);
+        for (int l : label) ++size[l];
+        st.boundaryChains = int(std::count_if(size.begin(), size.end(), [](int s) { return s >= 8; }));
+    }
+    st.closed = o.topology == FitTopology::Closed || (o.topology == FitTopology::Auto && st.boundaryChains == 0);
+    if (!report(o, "placing particles", 0)) return res.cancelled = true, res;
+
+    // The paper's start: a fixed particle at each sample of a thinning (no
+    // two closer than 0.8 r0), oriented by its neighbourhood. Relaxation runs
+    // on spacing forces alone: the surface supplies the orientation.
+    World& w = res.world;
+    Params relaxing = fitParams(r0, o.threads);
+    relaxing.alphaP = relaxing.alphaN = relaxing.alphaC = 0;
+    w = World(relaxing);
+    const int threads = std::max(1, relaxing.threads > 0 ? relaxing.threads : omp_get_max_threads());
+    const SampleSurface surface(pts, normals, kSurfaceNeighbours);
+    for (int i : thin(pts, 0.8 * r0)) {
+        ParticleInit init;
+        init.p = pts[i];
+        init.q = frameFromNormal(surface.project(init.p));
+        init.flags = ParticleFlag::Fixed;
+        w.add(init);
+    }
+    st.seeds = w.particles().size();
+
+    // Growth until the gaps close, each candidate first put on the surface;
+    // an open surface grows only where samples surround the new particle.
+    const SpatialIndex sampleIndex(pts);
+    std::vector<int> near;
+    const bool closed = st.closed;
+    const PlacementFilter accept = [&](Vec3& at, Vec3& n) {
+        n = surface.project(at);
+        if (closed) return true;
+        sampleIndex.within(at, st.maxGap, near);
+        return largestAngularGap(at, n, pts, near) < 170;
+    };
+    // The stretching rule with a lower threshold than in editing closes the
+    // tears that open where LJ bonds pass their inflection.
+    StretchRule tear;
+    tear.dMin = 1.5;
+    tear.rEmpty = 0.75;
+    const auto create = [&] {
+        const int made = int(grow(w, GrowRule{}, -1, accept).size() + stretch(w, tear, -1, accept).size());
+        st.grown += made;
+        return made - removeCrowded(w, 0.5);
+    };
+    for (st.rounds = 0; st.rounds < o.maxRounds; ++st.rounds) {
+        if (create() == 0) break;
+        if (!relaxOnSurface(w, surface, o.settleSteps, threads, o, "growing")) return res.cancelled = true, res;
+    }
+
+    // Release: the samples' particles move too, held to the surface, so the
+    // spacing evens out across the whole fit; creation goes on in the first
+    // half, where the evening out opens gaps.
+    ParticleSet& s = w.particles();
+    for (int i = 0; i < s.size(); ++i) s.flags[i] &= ~ParticleFlag::Fixed;
+    w.touch();
+    const int chunk = std::max(1, o.releaseSteps / 10);
+    for (int done = 0; done < o.releaseSteps; done += chunk) {
+        if (!relaxOnSurface(w, surface, chunk, threads, o, "smoothing")) return res.cancelled = true, res;
+        if (done < o.releaseSteps / 2) create();
+    }
+    w.setParams(fitParams(r0, o.threads));   // the editable surface keeps its shape with bending terms
+
+    // Holes the rules left (a missing particle, a defect line): a particle at
+    // the middle of each small boundary loop the surface should not have.
+    for (int pass = 0;; ++pass) {
+        if (!report(o, "triangulating", 0)) return res.cancelled = true, res;
+        res.mesh = triangulate(s, r0);
+        if (pass == 3) break;
+        int filled = 0;
+        for (const std::vector<int>& loop : boundaryLoops(res.mesh)) {
+            if (std::getenv("SURFEL_FIT_DEBUG")) {
+                Vec3 c = Vec3::Zero();
+                for (int v : loop) c += res.mesh.vertices[v];
+                c /= double(loop.size());
+                double d; SpatialIndex(s.p).nearest(c, &d);
+                std::fprintf(stderr, "loop %zu vertices, nearest %.3f r0\n", loop.size(), d / r0);
+            }
+            if (loop.size() > kSmallHole) continue;
+            Vec3 at = Vec3::Zero();
+            for (int v : loop) at += res.mesh.vertices[v];
+            at /= double(loop.size());
+            Vec3 n;
+            if (!accept(at, n)) continue;
+            // a particle there that the triangles missed sits badly: replace it
+            double gap = 0;
+            const int there = SpatialIndex(s.p).nearest(at, &gap);
+            if (gap < 0.5 * r0) s.remove(s.id[there]);
+            ParticleInit init;
+            init.p = at;
+            init.q = frameFromNormal(n);
+            w.add(init);
+            ++filled;
+        }
+        if (filled == 0) break;
+        st.grown += filled;
+        w.setParams(relaxing);
+        if (!relaxOnSurface(w, surface, o.settleSteps, threads, o, "closing holes")) return res.cancelled = true, res;
+        w.setParams(fitParams(r0, o.threads));
+    }
+    st.particles = s.size();
+    res.topology = analyze(res.mesh);
+    report(o, "done", 1);
+    return res;
+}
+
+namespace {
+
+/// Distance from q to triangle abc (closest point by region, after Ericson,
+/// Real-Time Collision Detection 5.1.5).
+double pointTriangleDistance(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, ac = c - a, ap = q - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) return ap.norm();
+    const Vec3 bp = q - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) return bp.norm();
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return (q - (a + d1 / (d1 - d3) * ab)).norm();
+    const Vec3 cp = q - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) return cp.norm();
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return (q - (a + d2 / (d2 - d6) * ac)).norm();
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+        return (q - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+    const double denom = 1 / (va + vb + vc);
+    return (q - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+}
+
+}  // namespace
+
+MeshDistance distanceToMesh(const std::vector<Vec3>& points, const Mesh& m) {
+    MeshDistance out;
+    if (points.empty() || m.faces.empty()) {
+        out.mean = out.max = std::numeric_limits<double>::infinity();
+        return out;
+    }
+    std::vector<std::vector<int>> facesAt(m.vertices.size());
+    for (int f = 0; f < int(m.faces.size()); ++f)
+        for (int v : m.faces[f]) facesAt[v].push_back(f);
+    const SpatialIndex index(m.vertices);
+    std::vector<int> near;
+    double sum = 0;
+    for (const Vec3& q : points) {
+        index.nearestK(q, 6, near);
+        double best = std::numeric_limits<double>::infinity();
+        for (int v : near) {
+            if (facesAt[v].empty()) best = std::min(best, (q - m.vertices[v]).norm());
+            for (int f : facesAt[v]) {
+                const Face& t = m.faces[f];
+                best = std::min(best, pointTriangleDistance(q, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]));
+            }
+        }
+        sum += best;
+        out.max = std::max(out.max, best);
+    }
+    out.mean = sum / double(points.size());
+    return out;
+}
+
+}  // namespace surfel::model

@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Fitting a particle surface to scattered 3-D points (paper section 7, note
+/// 7.3-7.4), with the analysis of the samples it needs: spacing, oriented
+/// normals and boundaries.
+///
+/// The method: a fixed particle at (a thinned subset of) the samples, oriented
+/// by the local point neighbourhood; growth by the growing rule until the gaps
+/// close, relaxing the new particles between the fixed ones; then the samples
+/// are released, each tied to its sample by a point-to-plane spring, so the
+/// surface's own energies smooth the noise. An open surface grows only where
+/// samples surround the new particle within the largest gap to bridge, so its
+/// boundaries, and holes wider than that gap, stay open.
+
+#include "triangulate.h"
+#include "world.h"
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace surfel::model {
+
+/// Points that no surface can be fitted to; what() says why.
+class FitError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+enum class FitTopology { Auto, Open, Closed };
+
+struct FitOptions {
+    FitTopology topology = FitTopology::Auto;   ///< Auto: open where the samples have a boundary
+    double spacing = 0;        ///< particle spacing r0; 0: that of a hexagonal lattice as dense as the samples
+    double maxGap = 0;         ///< (absolute) largest gap an open surface bridges; 0: 3 r0
+    int settleSteps = 40;      ///< steps relaxing grown particles after each growth round
+    int maxRounds = 60;        ///< growth rounds at most
+    int releaseSteps = 250;    ///< steps after the samples are released
+    int threads = 0;           ///< solver threads, 0: all cores
+    /// Called between stages and during relaxation with what it is doing and
+    /// the fraction done; returning false cancels the fit.
+    std::function<bool(const std::string& stage, double fraction)> progress;
+};
+
+struct FitStats {
+    int samples = 0;           ///< input points
+    int distinctSamples = 0;   ///< after joining duplicates
+    int seeds = 0;             ///< samples that became particles
+    int grown = 0;             ///< particles made by growth
+    int rounds = 0;            ///< growth rounds run
+    int particles = 0;         ///< in the result
+    int boundarySamples = 0;   ///< samples on a boundary of the point set
+    int boundaryChains = 0;    ///< boundaries found in the samples (connected runs of boundary samples)
+    bool closed = false;       ///< the topology fitted
+    double r0 = 0, maxGap = 0;
+};
+
+struct FitResult {
+    World world;               ///< the particle surface, free to edit (no springs, nothing fixed)
+    Mesh mesh;                 ///< its triangulation
+    TopologyReport topology;
+    FitStats stats;
+    bool cancelled = false;
+};
+
+/// Spacing of the hexagonal lattice with the samples' density, the median
+/// over samples of a 10-nearest-neighbour estimate. Scale invariant, and the
+/// same for grid-like and random sampling of one density.
+double estimateSpacing(const std::vector<Vec3>& points);
+
+/// Unit normals from the plane of each point's 12 nearest neighbours, oriented
+/// consistently by propagation along a minimum spanning tree of the
+/// neighbour graph (Hoppe et al. 1992), each connected part outwards from its
+/// centroid on balance.
+std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points);
+
+/// Samples on a boundary of the point set: an angular gap of more than
+/// `gapDegrees` among their nearest neighbours in the tangent plane.
+std::vector<bool> boundarySamples(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                                  double gapDegrees = 135);
+
+/// Fits a surface; throws FitError for point sets with no surface (too few,
+/// non-finite, identical or collinear points, or a spacing that would need
+/// an absurd number of particles).
+FitResult fit(const std::vector<Vec3>& points, const FitOptions& options = {});
+
+struct MeshDistance {
+    double mean = 0, max = 0;   ///< absolute
+};
+/// Distance from each point to the nearest face of the mesh (faces at the
+/// point's few nearest vertices: exact for meshes as fine as the points).
+MeshDistance distanceToMesh(const std::vector<Vec3>& points, const Mesh& mesh);
+
+}  // namespace surfel::model
