@@ -29,6 +29,8 @@ constexpr int kSpacingNeighbours = 10;
 constexpr int kNormalNeighbours = 12;
 constexpr int kBoundaryNeighbours = 16;
 constexpr int kSurfaceNeighbours = 40;
+/// A boundary of the samples is a run of at least this many boundary samples, as many spacings long.
+constexpr int kBoundaryRun = 8;
 /// Boundary loops of at most this many vertices are holes of the fit, not of the data.
 constexpr std::size_t kSmallHole = 12;
 /// A surface needing more particles than this is a mistaken spacing, not a fit.
@@ -110,6 +112,24 @@ double largestAngularGap(const Vec3& at, const Vec3& n, const std::vector<Vec3>&
     double widest = angles.front() + 2 * kPi - angles.back();
     for (std::size_t k = 1; k < angles.size(); ++k) widest = std::max(widest, angles[k] - angles[k - 1]);
     return widest * 180 / kPi;
+}
+
+/// True when the point lies within `reach` of a segment joining two samples
+/// at most `gap` apart: inside the samples, or in a gap they bridge. Beyond
+/// a boundary, or deeper into a hole than the chords of length `gap` reach,
+/// no such segment passes.
+bool bridged(const Vec3& at, const std::vector<Vec3>& p, const SpatialIndex& index, double gap, double reach,
+             std::vector<int>& near) {
+    index.within(at, gap, near);
+    for (std::size_t a = 0; a < near.size(); ++a)
+        for (std::size_t b = a + 1; b < near.size(); ++b) {
+            const Vec3 ab = p[near[b]] - p[near[a]];
+            const double len2 = ab.squaredNorm();
+            if (len2 > gap * gap || len2 == 0) continue;
+            const double t = std::clamp((at - p[near[a]]).dot(ab) / len2, 0.0, 1.0);
+            if ((p[near[a]] + t * ab - at).squaredNorm() <= reach * reach) return true;
+        }
+    return false;
 }
 
 /// Reports progress; false when the caller cancels.
@@ -339,11 +359,17 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     st.boundarySamples = int(rim.size());
     {
         // a boundary is a run of boundary samples, not a few strays of noise
+        // (noise makes compact clusters; a boundary runs along the surface)
         std::vector<int> label;
         const int runs = connectedComponents(rim, 2.5 * sampleSpacing, &label);
+        std::vector<Eigen::AlignedBox3d> extent(runs);
         std::vector<int> size(runs, 0);
-        for (int l : label) ++size[l];
-        st.boundaryChains = int(std::count_if(size.begin(), size.end(), [](int s) { return s >= 8; }));
+        for (std::size_t i = 0; i < rim.size(); ++i) {
+            ++size[label[i]];
+            extent[label[i]].extend(rim[i]);
+        }
+        for (int r = 0; r < runs; ++r)
+            if (size[r] >= kBoundaryRun && extent[r].diagonal().norm() >= kBoundaryRun * sampleSpacing) ++st.boundaryChains;
     }
     st.closed = o.topology == FitTopology::Closed || (o.topology == FitTopology::Auto && st.boundaryChains == 0);
     if (!report(o, "placing particles", 0)) return res.cancelled = true, res;
@@ -373,9 +399,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     const bool closed = st.closed;
     const PlacementFilter accept = [&](Vec3& at, Vec3& n) {
         n = surface.project(at);
-        if (closed) return true;
-        sampleIndex.within(at, st.maxGap, near);
-        return largestAngularGap(at, n, pts, near) < 170;
+        return closed || bridged(at, pts, sampleIndex, st.maxGap, 0.5 * r0, near);
     };
     // The stretching rule with a lower threshold than in editing closes the
     // tears that open where LJ bonds pass their inflection.
@@ -413,19 +437,17 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
         if (pass == 3) break;
         int filled = 0;
         for (const std::vector<int>& loop : boundaryLoops(res.mesh)) {
-            if (std::getenv("SURFEL_FIT_DEBUG")) {
-                Vec3 c = Vec3::Zero();
-                for (int v : loop) c += res.mesh.vertices[v];
-                c /= double(loop.size());
-                double d; SpatialIndex(s.p).nearest(c, &d);
-                std::fprintf(stderr, "loop %zu vertices, nearest %.3f r0\n", loop.size(), d / r0);
-            }
             if (loop.size() > kSmallHole) continue;
             Vec3 at = Vec3::Zero();
-            for (int v : loop) at += res.mesh.vertices[v];
+            Eigen::AlignedBox3d extent;
+            for (int v : loop) {
+                at += res.mesh.vertices[v];
+                extent.extend(res.mesh.vertices[v]);
+            }
             at /= double(loop.size());
-            Vec3 n;
-            if (!accept(at, n)) continue;
+            // an open surface keeps holes wider than the gap it may bridge
+            if (!st.closed && extent.diagonal().norm() > st.maxGap) continue;
+            const Vec3 n = surface.project(at);
             // a particle there that the triangles missed sits badly: replace it
             double gap = 0;
             const int there = SpatialIndex(s.p).nearest(at, &gap);

@@ -6,6 +6,9 @@
 #include "samplers.h"
 
 #include <QTest>
+#include <cmath>
+
+Q_DECLARE_METATYPE(std::vector<Eigen::Vector3d>)
 
 using namespace surfel::model;
 using namespace surfel::testing;
@@ -45,6 +48,14 @@ class TestFit : public QObject {
 private slots:
     void closedShapes_data();
     void closedShapes();
+    void openHemisphere();
+    void holeAgainstMaxGap_data();
+    void holeAgainstMaxGap();
+    void spacingIsScaleInvariant();
+    void distanceToMeshIsExact();
+    void pointSetsWithNoSurface_data();
+    void pointSetsWithNoSurface();
+    void cancels();
 };
 
 void TestFit::closedShapes_data() {
@@ -78,6 +89,114 @@ void TestFit::closedShapes() {
     QCOMPARE(t.nonManifoldEdges, 0);
     QCOMPARE(t.flippedFaces, 0);
     QVERIFY2(o.meanToTruth < (noise > 0 ? 0.015 : 0.005), qPrintable(QString::number(o.meanToTruth)));
+}
+
+void TestFit::openHemisphere() {
+    // auto-detected as open: the rim is kept, not closed over
+    const Outcome o = fitShape(hemisphereShape(), {2000, true, 0.0, 3});
+    const TopologyReport& t = o.fit.topology;
+    QCOMPARE(o.fit.stats.closed, false);
+    QVERIFY(o.fit.stats.boundaryChains >= 1);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 1);
+    QCOMPARE(t.genus, 0);
+    QCOMPARE(t.flippedFaces, 0);
+    QVERIFY(o.meanToTruth < 0.005);
+    // nothing grew below the rim (the data stop at z = 0); the edge row sits
+    // up to a spacing out, where the spacing forces of a free edge put it
+    double lowest = 1;
+    for (const Vec3& v : o.fit.mesh.vertices) lowest = std::min(lowest, v.z());
+    QVERIFY2(lowest > -o.fit.stats.r0, qPrintable(QString::number(lowest / o.fit.stats.r0)));
+}
+
+void TestFit::holeAgainstMaxGap_data() {
+    QTest::addColumn<double>("gapOverHole");
+    QTest::addColumn<int>("loops");
+    QTest::addRow("gap narrower than the hole: it stays") << 0.6 << 2;
+    QTest::addRow("gap wider than the hole: it closes") << 1.4 << 1;
+}
+
+void TestFit::holeAgainstMaxGap() {
+    QFETCH(double, gapOverHole);
+    QFETCH(int, loops);
+    const double radius = 0.2;
+    FitOptions fo;
+    fo.maxGap = gapOverHole * 2 * radius;
+    for (bool noisy : {false, true}) {
+        const Outcome o = fitShape(saddleShape(radius), {2500, true, noisy ? 0.005 : 0.0, 4}, fo);
+        const TopologyReport& t = o.fit.topology;
+        QCOMPARE(o.fit.stats.closed, false);
+        QCOMPARE(t.components, 1);
+        QCOMPARE(t.boundaryLoops, loops);
+        QCOMPARE(t.genus, 0);
+        QCOMPARE(t.flippedFaces, 0);
+        QVERIFY(o.meanToTruth < (noisy ? 0.015 : 0.005));
+    }
+}
+
+void TestFit::spacingIsScaleInvariant() {
+    // the same samples scaled by 1000 give a spacing 1000 times larger, and
+    // a white-noise and a blue-noise sampling of one density agree within 15%
+    const std::vector<Vec3> pts = sample(sphereShape(), {1500, true, 0.0, 5});
+    std::vector<Vec3> big;
+    for (const Vec3& p : pts) big.push_back(1000 * p);
+    const double s = estimateSpacing(pts), sBig = estimateSpacing(big);
+    QVERIFY(std::abs(sBig / s - 1000) < 1e-6 * 1000);
+    const double hexSpacing = std::sqrt(4 * M_PI / (1500 * std::sqrt(3.0) / 2));
+    QVERIFY2(std::abs(s / hexSpacing - 1) < 0.15, qPrintable(QString::number(s / hexSpacing)));
+    const std::vector<Vec3> blue = thinned(project(sphereShape(), 40000, *new std::mt19937(7)), 0.9 * hexSpacing);
+    const double hexBlue = std::sqrt(4 * M_PI / (blue.size() * std::sqrt(3.0) / 2));
+    QVERIFY2(std::abs(estimateSpacing(blue) / hexBlue - 1) < 0.15, qPrintable(QString::number(estimateSpacing(blue) / hexBlue)));
+}
+
+void TestFit::distanceToMeshIsExact() {
+    // a unit square of two triangles: points above, beside and at a corner
+    Mesh m;
+    m.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
+    m.faces = {Face{0, 1, 2}, Face{0, 2, 3}};
+    const MeshDistance d = distanceToMesh({Vec3(0.5, 0.25, 0.3), Vec3(1.5, 0.5, 0), Vec3(-0.3, -0.4, 0)}, m);
+    QVERIFY(std::abs(d.max - 0.5) < 1e-12);
+    QVERIFY(std::abs(d.mean - (0.3 + 0.5 + 0.5) / 3) < 1e-12);
+}
+
+void TestFit::pointSetsWithNoSurface_data() {
+    QTest::addColumn<std::vector<Vec3>>("points");
+    QTest::addColumn<QString>("reason");
+    QTest::addRow("three") << std::vector<Vec3>{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)} << "at least 4";
+    QTest::addRow("identical") << std::vector<Vec3>(50, Vec3(1, 2, 3)) << "identical";
+    std::vector<Vec3> line, nan;
+    for (int i = 0; i < 50; ++i) line.push_back(Vec3(i, 2 * i, -i));
+    QTest::addRow("collinear") << line << "collinear";
+    nan = sample(sphereShape(), {200, true, 0.0, 1});
+    nan[17].y() = std::nan("");
+    QTest::addRow("nan") << nan << "point 18";
+    std::vector<Vec3> inf = sample(sphereShape(), {200, true, 0.0, 1});
+    inf[3].x() = HUGE_VAL;
+    QTest::addRow("inf") << inf << "point 4";
+}
+
+void TestFit::pointSetsWithNoSurface() {
+    QFETCH(std::vector<Vec3>, points);
+    QFETCH(QString, reason);
+    try {
+        fit(points);
+        QFAIL("no error");
+    } catch (const FitError& e) {
+        QVERIFY2(QString(e.what()).contains(reason), e.what());
+    }
+    // a spacing far too small for the points is refused, not attempted
+    FitOptions tiny;
+    tiny.spacing = 1e-5;
+    QVERIFY_THROWS_EXCEPTION(FitError, fit(sample(sphereShape(), {500, true, 0.0, 2}), tiny));
+}
+
+void TestFit::cancels() {
+    FitOptions fo;
+    int calls = 0;
+    fo.progress = [&](const std::string&, double) { return ++calls < 5; };
+    const FitResult r = fit(sample(sphereShape(), {800, true, 0.0, 6}), fo);
+    QVERIFY(r.cancelled);
+    QCOMPARE(calls, 5);
 }
 
 QTEST_GUILESS_MAIN(TestFit)
