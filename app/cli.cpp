@@ -5,6 +5,7 @@
 #include "model/io/scene_file.h"
 #include "model/triangulate.h"
 #include "model/analysis.h"
+#include "model/fit.h"
 #include "model/scenes/figures.h"
 #include "model/scenes/generators.h"
 #include "model/world.h"
@@ -21,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <sys/resource.h>
 
 namespace surfel::app {
 
@@ -382,6 +384,85 @@ int cmdExport(const QStringList& args) {
     return 0;
 }
 
+/// Peak resident memory of this process so far, in MiB.
+double peakMemoryMiB() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) / 1024.0;   // Linux reports KiB
+}
+
+int cmdFit(const QStringList& args) {
+    QCommandLineParser p;
+    p.addOption({{"o", "output"}, "Mesh to write (any export format by extension), or a .surfel scene of the particles.", "MESH"});
+    p.addOption({"open", "Fit an open surface: boundaries and holes wider than --max-gap stay."});
+    p.addOption({"closed", "Fit a closed surface: gaps are grown over until they close."});
+    p.addOption({"spacing", "Particle spacing r0 (default: from the points' density).", "R"});
+    p.addOption({"max-gap", "Largest gap an open surface bridges (default: 3 r0).", "G"});
+    p.addOption({"report", "Write the figures printed as JSON.", "REPORT"});
+    p.addOption({"threads", "Solver threads (default: all cores).", "T"});
+    const QString usage = "surfel fit POINTS -o MESH [--open|--closed] [--spacing R] [--max-gap G] [--report REPORT.json]";
+    const QStringList pos = parse(p, args, usage, 1);
+    if (!p.isSet("output")) throw UsageError{"missing -o MESH; " + usage};
+    if (p.isSet("open") && p.isSet("closed")) throw UsageError{"--open and --closed exclude each other"};
+    const QString output = p.value("output");
+    if (!output.endsWith(".surfel") && !io::formatForPath(output))
+        throw UsageError{output + ": unknown mesh format (use .obj, .ply, .stl, .gltf, .glb, .dae, .3mf or .surfel)"};
+    FitOptions fo;
+    fo.topology = p.isSet("open") ? FitTopology::Open : p.isSet("closed") ? FitTopology::Closed : FitTopology::Auto;
+    fo.spacing = positiveNumber(p, "spacing", 0);
+    fo.maxGap = positiveNumber(p, "max-gap", 0);
+    fo.threads = positiveInt(p, "threads", 0, 256);
+
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<Vec3> points;
+    try {
+        for (const Vec3& v : io::importPoints(pos[0]).vertices) points.push_back(v);
+    } catch (const io::MeshError& e) {
+        throw UsageError{QString::fromStdString(e.what())};
+    }
+    FitResult r;
+    try {
+        r = fit(points, fo);
+    } catch (const FitError& e) {
+        throw UsageError{pos[0] + ": " + QString::fromStdString(e.what())};
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    try {
+        if (output.endsWith(".surfel")) save(r.world, output);
+        else io::exportMesh(r.mesh, output);
+    } catch (const io::MeshError& e) {
+        throw UsageError{QString::fromStdString(e.what())};
+    }
+    Eigen::AlignedBox3d box;
+    for (const Vec3& x : points) box.extend(x);
+    const double diag = box.diagonal().norm();
+    const MeshDistance d = distanceToMesh(points, r.mesh);
+    const TopologyReport& t = r.topology;
+    const FitStats& st = r.stats;
+    const QJsonObject report{
+        {"input", pos[0]}, {"output", output}, {"input_points", st.samples}, {"distinct_points", st.distinctSamples},
+        {"topology", st.closed ? "closed" : "open"}, {"spacing", st.r0}, {"max_gap", st.maxGap},
+        {"particles", st.particles}, {"seeds", st.seeds}, {"grown", st.grown},
+        {"vertices", t.vertices}, {"faces", t.faces}, {"seconds", seconds}, {"peak_memory_mib", peakMemoryMiB()},
+        {"mean_distance", d.mean / diag}, {"max_distance", d.max / diag}, {"components", t.components},
+        {"boundary_loops", t.boundaryLoops}, {"genus", t.genus}, {"non_manifold_edges", t.nonManifoldEdges},
+        {"non_manifold_vertices", t.nonManifoldVertices}, {"flipped_faces", t.flippedFaces}};
+    out() << QString("fitted %1 points (%2 surface, spacing %3) in %4 s, peak memory %5 MiB\n"
+                     "wrote %6: %7 vertices, %8 faces, %9 components, %10 boundary loops, genus %11, "
+                     "%12 non-manifold edges, %13 flipped faces\n"
+                     "distance from the points to the surface: mean %14, max %15 of the bounding-box diagonal\n")
+                 .arg(st.samples).arg(st.closed ? "closed" : "open").arg(st.r0, 0, 'g', 4).arg(seconds, 0, 'f', 2)
+                 .arg(peakMemoryMiB(), 0, 'f', 0).arg(output).arg(t.vertices).arg(t.faces).arg(t.components)
+                 .arg(t.boundaryLoops).arg(t.genus).arg(t.nonManifoldEdges).arg(t.flippedFaces)
+                 .arg(d.mean / diag, 0, 'e', 2).arg(d.max / diag, 0, 'e', 2);
+    if (p.isSet("report")) {
+        QSaveFile f(p.value("report"));
+        if (!f.open(QIODevice::WriteOnly) || f.write(QJsonDocument(report).toJson()) < 0 || !f.commit())
+            throw UsageError{p.value("report") + ": cannot write the report"};
+    }
+    return 0;
+}
+
 /// Parses "WxH".
 void parseSize(const QString& text, int& w, int& h) {
     const QStringList parts = text.toLower().split('x');
@@ -470,6 +551,7 @@ int runCli(const QStringList& args) {
         "  run SCENE [--steps N] -o OUT   play the scene's timeline to its end\n"
         "  info SCENE|MESH [--json]\n"
         "  export SCENE -o MESH [--format F] [--steps N] [--heat-colours]\n"
+        "  fit POINTS -o MESH|SCENE [--open|--closed] [--spacing R] [--max-gap G] [--report REPORT.json]\n"
         "  render SCENE -o out.png [--mode points|axes|discs|wireframe|flat|smooth] [--size WxH]\n"
         "         [--steps N] [--camera YAW,PITCH[,ZOOM]] [--no-solids]\n"
         "SCENE may be ':default' or a figure scene embedded in surfel: ':" + figureList("', ':") + "'.\n";
@@ -484,6 +566,7 @@ int runCli(const QStringList& args) {
         if (cmd == "run") return cmdRun(args);
         if (cmd == "info") return cmdInfo(args);
         if (cmd == "export") return cmdExport(args);
+        if (cmd == "fit") return cmdFit(args);
         if (cmd == "render") return cmdRender(args);
         throw UsageError{QString("'%1' is neither a command nor a scene file; run 'surfel --help'").arg(cmd)};
     } catch (const UsageError& e) {

@@ -29,6 +29,7 @@ constexpr int kSpacingNeighbours = 10;
 constexpr int kNormalNeighbours = 12;
 constexpr int kBoundaryNeighbours = 16;
 constexpr int kSurfaceNeighbours = 40;
+constexpr int kProjectEvery = 4;
 /// A boundary of the samples is a run of at least this many boundary samples, as many spacings long.
 constexpr int kBoundaryRun = 8;
 /// Boundary loops of at most this many vertices are holes of the fit, not of the data.
@@ -235,10 +236,14 @@ void holdToSurface(ParticleSet& s, const SampleSurface& surface, int threads) {
 /// false when cancelled.
 bool relaxOnSurface(World& w, const SampleSurface& surface, int steps, int threads, const FitOptions& o,
                     const std::string& stage) {
+    // A step moves a particle at most maxStep (0.1 r0), mostly along the
+    // surface: projecting every few steps costs a quarter and changes little.
     for (int k = 0; k < steps; ++k) {
         w.step();
-        holdToSurface(w.particles(), surface, threads);
-        w.touch();
+        if (k % kProjectEvery == kProjectEvery - 1 || k == steps - 1) {
+            holdToSurface(w.particles(), surface, threads);
+            w.touch();
+        }
         if (k % 20 == 0 && !report(o, stage, double(k) / steps)) return false;
     }
     return true;
@@ -383,12 +388,14 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     w = World(relaxing);
     const int threads = std::max(1, relaxing.threads > 0 ? relaxing.threads : omp_get_max_threads());
     const SampleSurface surface(pts, normals, kSurfaceNeighbours);
+    std::vector<ParticleId> rimSeeds;   // an open surface's edge stays on its boundary samples
     for (int i : thin(pts, 0.8 * r0)) {
         ParticleInit init;
         init.p = pts[i];
         init.q = frameFromNormal(surface.project(init.p));
         init.flags = ParticleFlag::Fixed;
-        w.add(init);
+        const ParticleId id = w.add(init);
+        if (!st.closed && onBoundary[i]) rimSeeds.push_back(id);
     }
     st.seeds = w.particles().size();
 
@@ -421,6 +428,8 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     // half, where the evening out opens gaps.
     ParticleSet& s = w.particles();
     for (int i = 0; i < s.size(); ++i) s.flags[i] &= ~ParticleFlag::Fixed;
+    for (ParticleId id : rimSeeds)
+        if (const int i = s.indexOf(id); i >= 0) s.flags[i] |= ParticleFlag::Fixed;
     w.touch();
     const int chunk = std::max(1, o.releaseSteps / 10);
     for (int done = 0; done < o.releaseSteps; done += chunk) {
@@ -445,8 +454,9 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
                 extent.extend(res.mesh.vertices[v]);
             }
             at /= double(loop.size());
-            // an open surface keeps holes wider than the gap it may bridge
-            if (!st.closed && extent.diagonal().norm() > st.maxGap) continue;
+            // an open surface keeps holes wider than the gap it may bridge (the
+            // loop runs through particles: the gap is a spacing less than its extent)
+            if (!st.closed && extent.diagonal().norm() - r0 > st.maxGap) continue;
             const Vec3 n = surface.project(at);
             // a particle there that the triangles missed sits badly: replace it
             double gap = 0;
@@ -464,6 +474,8 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
         if (!relaxOnSurface(w, surface, o.settleSteps, threads, o, "closing holes")) return res.cancelled = true, res;
         w.setParams(fitParams(r0, o.threads));
     }
+    for (int i = 0; i < s.size(); ++i) s.flags[i] &= ~ParticleFlag::Fixed;
+    w.touch();
     st.particles = s.size();
     res.topology = analyze(res.mesh);
     report(o, "done", 1);
