@@ -71,9 +71,9 @@ void validate(const std::vector<Vec3>& p) {
     mean /= double(p.size());
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (const Vec3& x : p) cov += (x - mean) * (x - mean).transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(cov);
-    if (eig.eigenvalues()[1] <= 1e-12 * eig.eigenvalues()[2]) throw FitError("the points are collinear: they span no surface");
+    // the iterative solver: the closed form loses the small eigenvalues of a line
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    if (eig.eigenvalues()[1] <= 1e-10 * eig.eigenvalues()[2]) throw FitError("the points are collinear: they span no surface");
 }
 
 /// Greedy thinning in input order: keeps a point unless a kept one lies
@@ -373,8 +373,12 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
             ++size[label[i]];
             extent[label[i]].extend(rim[i]);
         }
+        // with as many samples as a real boundary has: its length over the
+        // spacing is at least 3.5 sqrt(N) for a disc of N samples, while gaps
+        // in white-noise sampling of a closed surface stay a few samples long
+        const int enough = std::max(kBoundaryRun, int(0.25 * std::sqrt(double(pts.size()))));
         for (int r = 0; r < runs; ++r)
-            if (size[r] >= kBoundaryRun && extent[r].diagonal().norm() >= kBoundaryRun * sampleSpacing) ++st.boundaryChains;
+            if (size[r] >= enough && extent[r].diagonal().norm() >= kBoundaryRun * sampleSpacing) ++st.boundaryChains;
     }
     st.closed = o.topology == FitTopology::Closed || (o.topology == FitTopology::Auto && st.boundaryChains == 0);
     if (!report(o, "placing particles", 0)) return res.cancelled = true, res;
@@ -418,8 +422,12 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
         st.grown += made;
         return made - removeCrowded(w, 0.5);
     };
+    // until growth all but stops: waiting for the last few particles costs
+    // a round each, and more rounds the larger the fit (the hole closing at
+    // the end takes those)
+    const int few = std::max(1, st.seeds / 1000);
     for (st.rounds = 0; st.rounds < o.maxRounds; ++st.rounds) {
-        if (create() == 0) break;
+        if (create() < few) break;
         if (!relaxOnSurface(w, surface, o.settleSteps, threads, o, "growing")) return res.cancelled = true, res;
     }
 
@@ -478,6 +486,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     w.touch();
     st.particles = s.size();
     res.topology = analyze(res.mesh);
+    if (res.mesh.faces.empty()) throw FitError("no surface came out: the points are too few or too scattered for a spacing of " + std::to_string(r0));
     report(o, "done", 1);
     return res;
 }

@@ -4,6 +4,8 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
+#include <QTextStream>
+#include <cmath>
 #include <QtTest>
 
 namespace {
@@ -31,6 +33,7 @@ private slots:
     void defaultSceneIsEmbedded();
     void exportAndTopology();
     void runPlaysAFigureToItsEnd();
+    void fitPointsToAMeshWithAReport();
     void badInputExitsTwoWithOneLine_data();
     void badInputExitsTwoWithOneLine();
 
@@ -122,6 +125,55 @@ void TestCli::runPlaysAFigureToItsEnd() {
     QCOMPARE(surfel({"export", done, "-o", m_dir.filePath("cut.ply")}).code, 0);
 }
 
+namespace {
+
+/// Writes n points of the unit sphere (a Fibonacci spiral) as XYZ text.
+QString writeSpherePoints(const QString& path, int n, int dropFrom = -1) {
+    QFile f(path);
+    if (!f.open(QIODevice::WriteOnly)) qFatal("cannot write %s", qPrintable(path));
+    QTextStream out(&f);
+    out << "# a sphere\n";
+    for (int k = 0; k < n; ++k) {
+        if (dropFrom >= 0 && k >= dropFrom) break;
+        const double z = 1 - (2 * k + 1.0) / n, r = std::sqrt(1 - z * z), phi = 2.399963229728653 * k;
+        out << r * std::cos(phi) << " " << r * std::sin(phi) << " " << z << "\n";
+    }
+    return path;
+}
+
+}  // namespace
+
+void TestCli::fitPointsToAMeshWithAReport() {
+    const QString points = writeSpherePoints(m_dir.filePath("sphere.xyz"), 1500);
+    const QString mesh = m_dir.filePath("sphere.ply"), report = m_dir.filePath("fit.json");
+    const Run r = surfel({"fit", points, "-o", mesh, "--report", report});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.out.contains("genus 0"), qPrintable(r.out));
+    QFile f(report);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QJsonObject j = QJsonDocument::fromJson(f.readAll()).object();
+    for (const char* key : {"input_points", "vertices", "faces", "seconds", "peak_memory_mib", "mean_distance",
+                            "max_distance", "components", "boundary_loops", "genus", "non_manifold_edges",
+                            "flipped_faces", "spacing", "topology"})
+        QVERIFY2(j.contains(key), key);
+    QCOMPARE(j["input_points"].toInt(), 1500);
+    QCOMPARE(j["topology"].toString(), QString("closed"));
+    QCOMPARE(j["genus"].toInt(), 0);
+    QCOMPARE(j["boundary_loops"].toInt(), 0);
+    QCOMPARE(j["flipped_faces"].toInt(), 0);
+    QVERIFY(j["mean_distance"].toDouble() < 0.005);
+    QVERIFY(j["peak_memory_mib"].toDouble() > 0);
+    // the mesh is there and reads back with the same topology
+    const QJsonObject back = QJsonDocument::fromJson(surfel({"info", mesh, "--json"}).out.toUtf8()).object();
+    QCOMPARE(back["genus"].toInt(), 0);
+    QCOMPARE(back["faces"].toInt(), j["faces"].toInt());
+    // the cap cut off (z > -0.5 only): found open, and --closed overrides it
+    const QString cap = writeSpherePoints(m_dir.filePath("cap.xyz"), 1500, 1125);
+    const Run open = surfel({"fit", cap, "-o", m_dir.filePath("cap.surfel"), "--report", report});
+    QCOMPARE(open.code, 0);
+    QVERIFY2(open.out.contains("open surface") && open.out.contains("1 boundary loops"), qPrintable(open.out));
+}
+
 void TestCli::badInputExitsTwoWithOneLine_data() {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("mention");
@@ -141,6 +193,18 @@ void TestCli::badInputExitsTwoWithOneLine_data() {
     QTest::newRow("missing mesh") << QStringList{"info", "/no/such/mesh.obj"} << "/no/such/mesh.obj";
     QTest::newRow("run without timeline") << QStringList{"run", ":default", "-o", m_dir.filePath("x")} << "no timeline";
     QTest::newRow("figure with count") << QStringList{"new", "weld", "--count", "9", "-o", m_dir.filePath("x")} << "fixed size";
+    const QString line = m_dir.filePath("line.xyz"), few = m_dir.filePath("few.xyz");
+    QFile l(line), w(few);
+    QVERIFY(l.open(QIODevice::WriteOnly) && w.open(QIODevice::WriteOnly));
+    for (int i = 0; i < 30; ++i) l.write(QString("%1 %2 0\n").arg(i).arg(2 * i).toUtf8());
+    w.write("0 0 0\n1 0 0\n");
+    l.close();
+    w.close();
+    QTest::newRow("fit collinear") << QStringList{"fit", line, "-o", m_dir.filePath("x.ply")} << "line.xyz: the points are collinear";
+    QTest::newRow("fit two points") << QStringList{"fit", few, "-o", m_dir.filePath("x.ply")} << "few.xyz: needs at least 4";
+    QTest::newRow("fit missing") << QStringList{"fit", "/no/such.xyz", "-o", m_dir.filePath("x.ply")} << "/no/such.xyz";
+    QTest::newRow("fit open and closed") << QStringList{"fit", few, "--open", "--closed", "-o", m_dir.filePath("x.ply")} << "exclude";
+    QTest::newRow("fit bad spacing") << QStringList{"fit", few, "--spacing", "0", "-o", m_dir.filePath("x.ply")} << "spacing";
     QTest::newRow("unwritable output") << QStringList{"new", "sheet", "-o", "/no/such/dir/x.surfel"} << "x.surfel";
 }
 

@@ -6,3 +6,6 @@ target_link_libraries(bench_solver PRIVATE surfel_model Qt6::Widgets Qt6::Charts
 
 add_executable(bench_surface bench_surface.cpp)
 target_link_libraries(bench_surface PRIVATE surfel_render_osmesa)
+
+add_executable(bench_fit bench_fit.cpp)
+target_link_libraries(bench_fit PRIVATE surfel_model Qt6::Widgets Qt6::Charts)

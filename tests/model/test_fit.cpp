@@ -20,6 +20,9 @@ struct Outcome {
     double meanToTruth = 0, maxToTruth = 0;   ///< mesh vertices to the true surface, over the diagonal
 };
 
+/// Set in the sanitizer jobs of CI.
+bool quick() { return qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS"); }
+
 Outcome fitShape(const Shape& shape, const SampleOptions& so, const FitOptions& fo = {}) {
     const std::vector<Vec3> pts = sample(shape, so);
     Outcome out{fit(pts, fo)};
@@ -63,6 +66,12 @@ void TestFit::closedShapes_data() {
     QTest::addColumn<bool>("uniform");
     QTest::addColumn<double>("noise");
     const char* names[] = {"sphere", "ellipsoid", "torus", "two-holed"};
+    // the sanitizer builds run a few times slower: one closed and one noisy case there
+    if (quick()) {
+        QTest::addRow("torus uniform clean") << 2 << true << 0.0;
+        QTest::addRow("sphere ramp noisy") << 0 << false << 0.01;
+        return;
+    }
     for (int s = 0; s < 4; ++s)
         for (bool uniform : {true, false})
             for (double noise : {0.0, 0.01})
@@ -123,6 +132,7 @@ void TestFit::holeAgainstMaxGap() {
     FitOptions fo;
     fo.maxGap = gapOverHole * 2 * radius;
     for (bool noisy : {false, true}) {
+        if (noisy && quick()) break;
         const Outcome o = fitShape(saddleShape(radius), {2500, true, noisy ? 0.005 : 0.0, 4}, fo);
         const TopologyReport& t = o.fit.topology;
         QCOMPARE(o.fit.stats.closed, false);
