@@ -397,7 +397,7 @@ int cmdFit(const QStringList& args) {
     p.addOption({"open", "Fit an open surface: boundaries and holes wider than --max-gap stay."});
     p.addOption({"closed", "Fit a closed surface: gaps are grown over until they close."});
     p.addOption({"spacing", "Particle spacing r0 (default: from the points' density).", "R"});
-    p.addOption({"max-gap", "Largest gap an open surface bridges (default: 3 r0).", "G"});
+    p.addOption({"max-gap", "Largest gap an open surface bridges (default: 5 r0).", "G"});
     p.addOption({"report", "Write the figures printed as JSON.", "REPORT"});
     p.addOption({"threads", "Solver threads (default: all cores).", "T"});
     const QString usage = "surfel fit POINTS -o MESH [--open|--closed] [--spacing R] [--max-gap G] [--report REPORT.json]";

@@ -13,12 +13,16 @@ struct Document::WorldState {
     model::ParticleSet particles;
     std::vector<model::Spring> springs;
     std::vector<model::Solid> solids;   // meshes shared, not copied
+    bool withParams = false;            // strokes that change the spacing (a fit) restore it
+    model::Params params;
     void capture(const model::World& w) {
         particles = w.particles();
         springs = w.springs();
         solids = w.solids();
+        if (withParams) params = w.params();
     }
     void restore(model::World& w) const {
+        if (withParams) w.setParams(params);
         w.particles() = particles;
         w.springs() = springs;
         w.setSolids(solids);
@@ -80,9 +84,11 @@ Document::Document(model::World world, QString path, QObject* parent)
 
 Document::~Document() { m_host->shutdown(); }
 
-void Document::beginStroke(const QString& name) {
+void Document::beginStroke(const QString& name, bool withParams) {
     m_strokeName = name;
+    m_strokeParams = withParams;
     auto before = std::make_shared<WorldState>();
+    before->withParams = withParams;
     m_strokeBefore = before;
     edit([before](model::World& w) { before->capture(w); });
 }
@@ -94,6 +100,7 @@ void Document::edit(model::Edit e) {
 void Document::endStroke() {
     if (!m_strokeBefore) return;
     auto after = std::make_shared<WorldState>();
+    after->withParams = m_strokeParams;
     edit([after](model::World& w) { after->capture(w); });
     auto restore = [](model::World& w, const void* s) { static_cast<const WorldState*>(s)->restore(w); };
     m_undo.push(new StrokeCommand(m_strokeName, *m_host, std::static_pointer_cast<const void>(m_strokeBefore),

@@ -32,12 +32,13 @@ public:
     model::World worldNow();
 
     // strokes (see tools::ToolContext)
-    void beginStroke(const QString& name);
+    /// A stroke `withParams` restores the world's parameters on undo too.
+    void beginStroke(const QString& name, bool withParams = false);
     void edit(model::Edit e);
     void endStroke();
     /// A one-edit stroke.
-    void commit(const QString& name, model::Edit e) {
-        beginStroke(name);
+    void commit(const QString& name, model::Edit e, bool withParams = false) {
+        beginStroke(name, withParams);
         edit(std::move(e));
         endStroke();
     }
@@ -62,6 +63,7 @@ private:
     std::set<model::ParticleId> m_selection;
     std::shared_ptr<WorldState> m_strokeBefore;
     QString m_strokeName;
+    bool m_strokeParams = false;
     int m_fileThreads = 0;
 };
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "main_window.h"
 
+#include "model/fit.h"
 #include "model/io/mesh_io.h"
 #include "model/io/scene_file.h"
 #include "model/triangulate.h"
@@ -16,6 +17,7 @@
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QFutureWatcher>
+#include <QPointer>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressDialog>
@@ -128,6 +130,8 @@ void MainWindow::buildMenus() {
     add(file, "file.importPoints", "Import &Points…", QKeySequence(), [this] { importPoints(); });
     add(file, "file.importSolid", "Import &Solid…", QKeySequence(), [this] { importSolid(); });
     add(file, "file.exportMesh", "&Export Mesh…", QKeySequence("Ctrl+E"), [this] { exportMesh(); });
+    QMenu* surface = menuBar()->addMenu("S&urface");
+    add(surface, "surface.fit", "&Fit to Points", QKeySequence("Ctrl+Shift+F"), [this] { fitPoints(); });
     file->addSeparator();
     add(file, "file.quit", "&Quit", QKeySequence::Quit, [this] { close(); });
     rebuildRecentMenu();
@@ -488,22 +492,112 @@ void MainWindow::exportMeshTo(const QString& path) {
 
 void MainWindow::importPoints() {
     const QString path = QFileDialog::getOpenFileName(this, "Import points", {}, "Point sets (*.xyz *.ply *.obj *.stl *.off)");
-    if (path.isEmpty()) return;
+    if (!path.isEmpty()) importPointsFrom(path);
+}
+
+bool MainWindow::importPointsFrom(const QString& path) {
+    Mesh pts;
     try {
-        const Mesh pts = io::importPoints(path);
-        m_doc->commit("Import points", [pts](World& w) {
-            for (std::size_t i = 0; i < pts.vertices.size(); ++i) {
-                ParticleInit init;
-                init.p = pts.vertices[i];
-                if (i < pts.normals.size()) init.q = frameFromNormal(pts.normals[i]);
-                init.mass = w.params().mass;
-                init.inertia = w.params().inertia;
-                w.add(init);
-            }
-        });
+        pts = io::importPoints(path);
     } catch (const io::MeshError& e) {
         showError(QString::fromStdString(e.what()));
+        return false;
     }
+    if (pts.vertices.empty()) {
+        showError(path + ": the file holds no points");
+        return false;
+    }
+    // markers: fixed, unoriented particles, so the points show and stay put
+    auto ids = std::make_shared<std::vector<ParticleId>>();
+    m_doc->commit("Import points", [pts, ids](World& w) {
+        for (const Vec3& v : pts.vertices) {
+            ParticleInit init;
+            init.p = v;
+            init.flags = ParticleFlag::Fixed | ParticleFlag::Unoriented;
+            ids->push_back(w.add(init));
+        }
+    });
+    m_doc->sync();
+    m_points = pts.vertices;
+    m_pointMarkers = *ids;
+    m_pointsPath = path;
+    statusBar()->showMessage(QString("Imported %1 points from %2; Surface > Fit to Points makes a surface of them")
+                                 .arg(pts.vertices.size()).arg(path), 6000);
+    return true;
+}
+
+void MainWindow::fitPoints() {
+    if (m_points.empty()) {
+        showError("Fit to Points: import a point set first (File > Import Points)");
+        emit fitFinished("no points");
+        return;
+    }
+    // fitting 10k points takes seconds: off the GUI thread, reporting its
+    // stage; Cancel is checked at every report and leaves the world alone
+    auto cancelled = std::make_shared<std::atomic<bool>>(false);
+    auto result = std::make_shared<FitResult>();
+    auto* watcher = new QFutureWatcher<QString>(this);
+    auto* progress = new QProgressDialog("Fitting " + QString::number(m_points.size()) + " points…", "Cancel", 0, 100, this);
+    progress->setObjectName("fitProgress");
+    progress->setMinimumDuration(300);
+    connect(progress, &QProgressDialog::canceled, this, [cancelled] { *cancelled = true; });
+    QPointer<QProgressDialog> guard(progress);
+    // A world has one spacing: beside other particles the fit takes theirs;
+    // on its own it takes the points' (and the world adopts it).
+    FitOptions fo;
+    const World now = m_doc->worldNow();
+    const bool alone = now.particles().size() <= int(m_pointMarkers.size());
+    if (!alone) fo.spacing = now.params().r0;
+    fo.progress = [cancelled, guard](const std::string& stage, double fraction) {
+        QMetaObject::invokeMethod(qApp, [guard, stage, fraction] {
+            if (!guard) return;
+            guard->setLabelText(QString::fromStdString("Fit: " + stage + "…"));
+            guard->setValue(int(100 * std::clamp(fraction, 0.0, 0.99)));
+        }, Qt::QueuedConnection);
+        return !*cancelled;
+    };
+    connect(watcher, &QFutureWatcher<QString>::finished, this, [this, watcher, progress, result, alone] {
+        progress->deleteLater();
+        const QString error = watcher->result();
+        watcher->deleteLater();
+        m_cancelFit.reset();
+        if (error.isEmpty()) {
+            const std::vector<ParticleId> markers = m_pointMarkers;
+            const World fitted = result->world;
+            m_doc->commit("Fit to points", [markers, fitted, alone](World& w) {
+                for (ParticleId id : markers) w.remove(id);
+                if (alone) {
+                    Params p = fitted.params();
+                    p.threads = w.params().threads;   // the editor's thread choice stays
+                    w.setParams(p);
+                }
+                const ParticleSet& s = fitted.particles();
+                for (int i = 0; i < s.size(); ++i) w.add(s.get(i));
+            }, true);
+            m_pointMarkers.clear();
+            m_points.clear();
+            const TopologyReport& t = result->topology;
+            statusBar()->showMessage(QString("Fitted %1 particles: %2 components, %3 boundary loops, genus %4")
+                                         .arg(result->stats.particles).arg(t.components).arg(t.boundaryLoops).arg(t.genus),
+                                     6000);
+        } else if (error == "cancelled") {
+            statusBar()->showMessage("Fit cancelled", 4000);
+        } else {
+            showError(error);
+        }
+        emit fitFinished(error);
+    });
+    m_cancelFit = cancelled;
+    const std::vector<Vec3> points = m_points;
+    const QString path = m_pointsPath;
+    watcher->setFuture(QtConcurrent::run([points, path, fo, result]() -> QString {
+        try {
+            *result = fit(points, fo);
+            return result->cancelled ? QString("cancelled") : QString();
+        } catch (const FitError& e) {
+            return path + ": " + QString::fromStdString(e.what());
+        }
+    }));
 }
 
 void MainWindow::importSolid() {

@@ -46,6 +46,17 @@ public:
     QString lastError() const { return m_lastError; }
     /// Exports the current scene in the background (File > Export Mesh without the dialog).
     void exportMeshTo(const QString& path);
+    /// File > Import Points without the dialog: the points appear as fixed
+    /// markers (an undoable step) and become the input of Fit; false on error.
+    bool importPointsFrom(const QString& path);
+    /// Fits a surface to the imported points in the background, with a
+    /// progress dialog and Cancel; the result replaces the markers in one
+    /// undoable step (Surface > Fit to Points).
+    void fitPoints();
+    /// Cancels a running fit; the world stays as it was.
+    void cancelFit() {
+        if (m_cancelFit) *m_cancelFit = true;
+    }
     /// Cancels a running export before its write begins.
     void cancelExport() {
         if (m_cancelExport) *m_cancelExport = true;
@@ -54,6 +65,8 @@ public:
 signals:
     /// After a background export: empty on success, "cancelled", or the error.
     void exportFinished(const QString& error);
+    /// After a fit: empty on success, "cancelled", or the error.
+    void fitFinished(const QString& error);
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -99,7 +112,11 @@ private:
     bool m_askBeforeClosing = true;
     bool m_loadingProperties = false;
     QString m_lastError;
-    std::shared_ptr<std::atomic<bool>> m_cancelExport;
+    std::shared_ptr<std::atomic<bool>> m_cancelExport, m_cancelFit;
+    // the imported point set: its samples and the marker particles showing them
+    std::vector<model::Vec3> m_points;
+    std::vector<model::ParticleId> m_pointMarkers;
+    QString m_pointsPath;
 };
 
 }  // namespace surfel::app

@@ -29,6 +29,8 @@ constexpr int kSpacingNeighbours = 10;
 constexpr int kNormalNeighbours = 12;
 constexpr int kBoundaryNeighbours = 16;
 constexpr int kSurfaceNeighbours = 40;
+/// (r0) default largest gap bridged: white-noise sampling at the density of r0 leaves gaps of up to ~5 r0.
+constexpr double kDefaultGap = 5;
 constexpr int kProjectEvery = 4;
 /// A boundary of the samples is a run of at least this many boundary samples, as many spacings long.
 constexpr int kBoundaryRun = 8;
@@ -156,10 +158,22 @@ class SampleSurface {
 public:
     SampleSurface(const std::vector<Vec3>& p, const std::vector<Vec3>& n, int k) : m_p(p), m_n(n), m_index(p), m_k(k) {}
 
+    /// An open surface's region: points farther than `reach` from every
+    /// segment of samples at most `gap` apart are pulled back towards their
+    /// nearest sample before they are projected (the quadric extrapolates
+    /// past a rim, and the particles of a free edge drift out along it).
+    void setRegion(double gap, double reach) {
+        m_gap = gap;
+        m_reach = reach;
+    }
+
     /// Moves x onto the surface and returns the unit normal there.
     Vec3 project(Vec3& x) const {
         Vec3 normal = Vec3::UnitZ();
         std::vector<int> near;
+        if (m_gap > 0)
+            for (int pull = 0; pull < 4 && !bridged(x, m_p, m_index, m_gap, m_reach, near); ++pull)
+                x = 0.5 * (x + m_p[m_index.nearest(x)]);
         std::vector<double> dist, w;
         for (int pass = 0; pass < 2; ++pass) {
             m_index.nearestK(x, m_k, near, &dist);
@@ -217,6 +231,7 @@ private:
     const std::vector<Vec3>& m_n;
     SpatialIndex m_index;
     int m_k;
+    double m_gap = 0, m_reach = 0;
 };
 
 /// Puts every particle on the sample surface, turning its frame the short way
@@ -354,7 +369,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
         throw FitError("a spacing of " + std::to_string(r0) + " would need about " + std::to_string(std::llround(particlesNeeded)) +
                        " particles; choose a larger spacing");
     st.r0 = r0;
-    st.maxGap = o.maxGap > 0 ? o.maxGap : 3 * r0;
+    st.maxGap = o.maxGap > 0 ? o.maxGap : kDefaultGap * r0;
 
     const std::vector<Vec3> normals = estimateNormals(pts);
     const std::vector<bool> onBoundary = boundarySamples(pts, normals);
@@ -391,7 +406,8 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     relaxing.alphaP = relaxing.alphaN = relaxing.alphaC = 0;
     w = World(relaxing);
     const int threads = std::max(1, relaxing.threads > 0 ? relaxing.threads : omp_get_max_threads());
-    const SampleSurface surface(pts, normals, kSurfaceNeighbours);
+    SampleSurface surface(pts, normals, kSurfaceNeighbours);
+    if (!st.closed) surface.setRegion(st.maxGap, 0.5 * r0);
     std::vector<ParticleId> rimSeeds;   // an open surface's edge stays on its boundary samples
     for (int i : thin(pts, 0.8 * r0)) {
         ParticleInit init;
@@ -463,8 +479,10 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
             }
             at /= double(loop.size());
             // an open surface keeps holes wider than the gap it may bridge (the
-            // loop runs through particles: the gap is a spacing less than its extent)
-            if (!st.closed && extent.diagonal().norm() - r0 > st.maxGap) continue;
+            // loop runs through particles: the gap is a spacing less than its
+            // extent), unless the samples say the middle is inside (a slit)
+            const bool narrow = extent.diagonal().norm() - r0 <= st.maxGap;
+            if (!st.closed && !narrow && !bridged(at, pts, sampleIndex, st.maxGap, 0.5 * r0, near)) continue;
             const Vec3 n = surface.project(at);
             // a particle there that the triangles missed sits badly: replace it
             double gap = 0;

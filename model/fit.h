@@ -33,7 +33,7 @@ enum class FitTopology { Auto, Open, Closed };
 struct FitOptions {
     FitTopology topology = FitTopology::Auto;   ///< Auto: open where the samples have a boundary
     double spacing = 0;        ///< particle spacing r0; 0: that of a hexagonal lattice as dense as the samples
-    double maxGap = 0;         ///< (absolute) largest gap an open surface bridges; 0: 3 r0
+    double maxGap = 0;         ///< (absolute) largest gap an open surface bridges; 0: 5 r0
     int settleSteps = 40;      ///< steps relaxing grown particles after each growth round
     int maxRounds = 60;        ///< growth rounds at most
     int releaseSteps = 250;    ///< steps after the samples are released

@@ -10,6 +10,8 @@
 
 #include <QDoubleSpinBox>
 #include <QTemporaryDir>
+#include <QTextStream>
+#include <cmath>
 #include <QtTest>
 
 using namespace surfel;
@@ -31,6 +33,7 @@ private slots:
     void badParametersAreRejected();
     void undoHistoryIsCapped();
     void exportRunsInTheBackgroundAndCancels();
+    void importPointsFitUndo();
 
 private:
     /// Applies pending edits and lets the view take the newest snapshot.
@@ -222,6 +225,66 @@ void TestEditor::exportRunsInTheBackgroundAndCancels() {
     QVERIFY(f.open(QIODevice::ReadOnly));
     if (result == "cancelled") QCOMPARE(f.readAll(), before);
     else QCOMPARE(result, QString());   // it had finished before the cancel arrived
+}
+
+void TestEditor::importPointsFitUndo() {
+    // 1200 points of a sphere of radius 3 as XYZ text
+    const QString path = m_dir.filePath("ball.xyz");
+    {
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        QTextStream out(&f);
+        for (int k = 0; k < 1200; ++k) {
+            const double z = 1 - (2 * k + 1.0) / 1200, r = std::sqrt(1 - z * z), phi = 2.399963229728653 * k;
+            out << 3 * r * std::cos(phi) + 10 << " " << 3 * r * std::sin(phi) << " " << 3 * z << "\n";
+        }
+    }
+    app::Document& doc = m_window->document();
+    // on an empty world the fit takes the points' own spacing
+    doc.commit("clear", [](World& w) {
+        w.particles().clear();
+        w.touch();
+    });
+    const int before = 0;
+    QVERIFY(m_window->importPointsFrom(path));
+    const World imported = doc.worldNow();
+    QCOMPARE(imported.particles().size(), before + 1200);
+    int markers = 0;
+    for (int i = 0; i < imported.particles().size(); ++i) markers += imported.particles().has(i, ParticleFlag::Fixed);
+    QCOMPARE(markers, 1200);
+
+    // cancelled: the world is left as it was
+    QSignalSpy done(m_window.get(), &app::MainWindow::fitFinished);
+    m_window->fitPoints();
+    m_window->cancelFit();
+    QVERIFY(done.wait(60000));
+    QCOMPARE(done.takeFirst().at(0).toString(), QString("cancelled"));
+    QCOMPARE(doc.worldNow().particles().size(), imported.particles().size());
+
+    // fitted: the markers give way to one closed surface near radius 3
+    m_window->fitPoints();
+    QVERIFY(done.wait(120000));
+    QCOMPARE(done.takeFirst().at(0).toString(), QString());
+    const World fitted = doc.worldNow();
+    std::vector<Vec3> surface;
+    for (int i = 0; i < fitted.particles().size(); ++i) {
+        QVERIFY(!fitted.particles().has(i, ParticleFlag::Fixed));
+        if ((fitted.particles().p[i] - Vec3(10, 0, 0)).norm() < 4) surface.push_back(fitted.particles().p[i]);
+    }
+    QCOMPARE(int(surface.size()), fitted.particles().size() - before);
+    for (const Vec3& p : surface) QVERIFY(std::abs((p - Vec3(10, 0, 0)).norm() - 3) < 0.05);
+    QVERIFY(std::abs(fitted.params().r0 - imported.params().r0) > 1e-6);   // the fit's spacing
+
+    // one undo brings back the markers and the old spacing exactly
+    doc.undoStack().undo();
+    const World undone = doc.worldNow();
+    QCOMPARE(undone.particles().size(), imported.particles().size());
+    QCOMPARE(undone.params().r0, imported.params().r0);
+    for (int i = 0; i < undone.particles().size(); ++i) {
+        const int j = imported.particles().indexOf(undone.particles().id[i]);
+        QVERIFY(j >= 0);
+        if (imported.particles().has(j, ParticleFlag::Fixed)) QCOMPARE(undone.particles().p[i], imported.particles().p[j]);
+    }
 }
 
 QTEST_MAIN(TestEditor)

@@ -22,6 +22,8 @@ struct Outcome {
 
 /// Set in the sanitizer jobs of CI.
 bool quick() { return qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS"); }
+/// Point counts: halved there (the sanitizers run the fit about 3x slower).
+int points(int n) { return quick() ? n / 2 : n; }
 
 Outcome fitShape(const Shape& shape, const SampleOptions& so, const FitOptions& fo = {}) {
     const std::vector<Vec3> pts = sample(shape, so);
@@ -86,7 +88,7 @@ void TestFit::closedShapes() {
     const Shape shapes[] = {sphereShape(), ellipsoidShape(), torusShape(), twoHoledShape()};
     const Shape& s = shapes[shape];
     SampleOptions so;
-    so.count = shape >= 2 ? 3000 : 2000;
+    so.count = points(shape >= 2 ? 3000 : 2000);
     so.uniform = uniform;
     so.noise = noise;
     const Outcome o = fitShape(s, so);
@@ -102,7 +104,7 @@ void TestFit::closedShapes() {
 
 void TestFit::openHemisphere() {
     // auto-detected as open: the rim is kept, not closed over
-    const Outcome o = fitShape(hemisphereShape(), {2000, true, 0.0, 3});
+    const Outcome o = fitShape(hemisphereShape(), {points(2000), true, 0.0, 3});
     const TopologyReport& t = o.fit.topology;
     QCOMPARE(o.fit.stats.closed, false);
     QVERIFY(o.fit.stats.boundaryChains >= 1);
@@ -111,8 +113,7 @@ void TestFit::openHemisphere() {
     QCOMPARE(t.genus, 0);
     QCOMPARE(t.flippedFaces, 0);
     QVERIFY(o.meanToTruth < 0.005);
-    // nothing grew far below the rim (the data stop at z = 0): the particles
-    // next to the pinned rim samples are pushed out by up to 1.3 spacings
+    // nothing grew below the rim (the data stop at z = 0)
     double lowest = 1;
     for (const Vec3& v : o.fit.mesh.vertices) lowest = std::min(lowest, v.z());
     QVERIFY2(lowest > -1.5 * o.fit.stats.r0, qPrintable(QString::number(lowest / o.fit.stats.r0)));
@@ -133,7 +134,7 @@ void TestFit::holeAgainstMaxGap() {
     fo.maxGap = gapOverHole * 2 * radius;
     for (bool noisy : {false, true}) {
         if (noisy && quick()) break;
-        const Outcome o = fitShape(saddleShape(radius), {2500, true, noisy ? 0.005 : 0.0, 4}, fo);
+        const Outcome o = fitShape(saddleShape(radius), {points(2500), true, noisy ? 0.005 : 0.0, 4}, fo);
         const TopologyReport& t = o.fit.topology;
         QCOMPARE(o.fit.stats.closed, false);
         QCOMPARE(t.components, 1);
@@ -154,7 +155,8 @@ void TestFit::spacingIsScaleInvariant() {
     QVERIFY(std::abs(sBig / s - 1000) < 1e-6 * 1000);
     const double hexSpacing = std::sqrt(4 * M_PI / (1500 * std::sqrt(3.0) / 2));
     QVERIFY2(std::abs(s / hexSpacing - 1) < 0.15, qPrintable(QString::number(s / hexSpacing)));
-    const std::vector<Vec3> blue = thinned(project(sphereShape(), 40000, *new std::mt19937(7)), 0.9 * hexSpacing);
+    std::mt19937 rng(7);
+    const std::vector<Vec3> blue = thinned(project(sphereShape(), 40000, rng), 0.9 * hexSpacing);
     const double hexBlue = std::sqrt(4 * M_PI / (blue.size() * std::sqrt(3.0) / 2));
     QVERIFY2(std::abs(estimateSpacing(blue) / hexBlue - 1) < 0.15, qPrintable(QString::number(estimateSpacing(blue) / hexBlue)));
 }
