@@ -10,6 +10,8 @@
 #include "model/fit.h"
 #include "../model/samplers.h"
 
+#include "bench_common.h"
+
 #include <QApplication>
 #include <QChart>
 #include <QChartView>
@@ -78,8 +80,6 @@ void writeChart(const std::vector<Run>& sweep, const QString& path) {
     auto* line = new QLineSeries;
     line->setName("mean distance from the points to the fitted mesh");
     line->setPointsVisible(true);
-    line->setPointLabelsVisible(true);
-    line->setPointLabelsFormat("@xPoint s");
     double lo = 1e300, hi = 0, tlo = 1e300, thi = 0;
     for (const Run& r : sweep) {
         line->append(r.seconds, 100 * r.meanPoints);
@@ -101,7 +101,7 @@ void writeChart(const std::vector<Run>& sweep, const QString& path) {
     chart->addSeries(line);
     line->attachAxis(x);
     line->attachAxis(y);
-    // label each point with its spacing factor
+    // one legend entry a point: its spacing factor and particle count
     for (const Run& r : sweep) {
         auto* dot = new QScatterSeries;
         dot->setName(QString("spacing x%1: %2 particles").arg(r.spacingFactor).arg(r.particles));
@@ -111,12 +111,7 @@ void writeChart(const std::vector<Run>& sweep, const QString& path) {
         dot->attachAxis(x);
         dot->attachAxis(y);
     }
-    line->setPointLabelsVisible(false);
-    chart->legend()->setAlignment(Qt::AlignBottom);
-    QChartView view(chart);
-    view.setRenderHint(QPainter::Antialiasing);
-    view.resize(900, 600);
-    view.grab().save(path);
+    surfel::bench::saveChart(chart, path, 900, 600);
 }
 
 }  // namespace
@@ -125,12 +120,9 @@ int main(int argc, char** argv) {
     qputenv("QT_QPA_PLATFORM", qgetenv("QT_QPA_PLATFORM").isEmpty() ? "offscreen" : qgetenv("QT_QPA_PLATFORM"));
     QApplication app(argc, argv);
     const QStringList args = app.arguments();
-    const bool quick = args.contains("--quick");
-    auto value = [&](const QString& flag, const QString& fallback) {
-        const int i = args.indexOf(flag);
-        return i >= 0 && i + 1 < args.size() ? args[i + 1] : fallback;
-    };
-    const QString csvPath = value("--csv", "bench_fit.csv"), chartPath = value("--chart", "bench_fit.png");
+    const surfel::bench::BenchArgs flags(args, "bench_fit.csv", "bench_fit.png");
+    const bool quick = flags.quick;
+    const QString csvPath = flags.csv, chartPath = flags.chart;
     const Shape torus = torusShape();
 
     std::vector<Run> byCount, sweep;

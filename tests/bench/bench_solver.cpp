@@ -8,6 +8,8 @@
 // usage: bench_solver [--quick] [--csv FILE] [--chart FILE.png]
 #include "model/scenes/generators.h"
 
+#include "bench_common.h"
+
 #include <QApplication>
 #include <QChart>
 #include <QChartView>
@@ -87,11 +89,7 @@ void writeChart(const std::vector<Result>& results, const QString& path) {
         s->attachAxis(x);
         s->attachAxis(y);
     }
-    chart->legend()->setAlignment(Qt::AlignBottom);
-    QChartView view(chart);
-    view.setRenderHint(QPainter::Antialiasing);
-    view.resize(900, 560);
-    view.grab().save(path);
+    surfel::bench::saveChart(chart, path, 900, 560);
 }
 
 }  // namespace
@@ -100,12 +98,9 @@ int main(int argc, char** argv) {
     qputenv("QT_QPA_PLATFORM", qgetenv("QT_QPA_PLATFORM").isEmpty() ? "offscreen" : qgetenv("QT_QPA_PLATFORM"));
     QApplication app(argc, argv);
     const QStringList args = app.arguments();
-    const bool quick = args.contains("--quick");
-    auto value = [&](const QString& flag, const QString& fallback) {
-        const int i = args.indexOf(flag);
-        return i >= 0 && i + 1 < args.size() ? args[i + 1] : fallback;
-    };
-    const QString csvPath = value("--csv", "bench_solver.csv"), chartPath = value("--chart", "bench_solver.png");
+    const surfel::bench::BenchArgs flags(args, "bench_solver.csv", "bench_solver.png");
+    const bool quick = flags.quick;
+    const QString csvPath = flags.csv, chartPath = flags.chart;
 
     const Variant variants[] = {{"neighbour list, 1 thread", 1, false},
                                 {"neighbour list, 2 threads", 2, false},

@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// What the benchmarks share: their flags and rendering a chart offscreen.
+
+#include <QChart>
+#include <QChartView>
+#include <QStringList>
+
+namespace surfel::bench {
+
+/// `--quick`, `--csv FILE` and `--chart FILE.png`, with the given defaults.
+struct BenchArgs {
+    bool quick = false;
+    QString csv, chart;
+    BenchArgs(const QStringList& args, const QString& csvDefault, const QString& chartDefault) {
+        quick = args.contains("--quick");
+        const auto value = [&](const QString& flag, const QString& fallback) {
+            const int i = args.indexOf(flag);
+            return i >= 0 && i + 1 < args.size() ? args[i + 1] : fallback;
+        };
+        csv = value("--csv", csvDefault);
+        chart = value("--chart", chartDefault);
+    }
+};
+
+/// Legend below, antialiased, grabbed to a PNG (Qt Charts draws offscreen).
+inline void saveChart(QChart* chart, const QString& path, int width, int height) {
+    chart->legend()->setAlignment(Qt::AlignBottom);
+    QChartView view(chart);   // takes the chart
+    view.setRenderHint(QPainter::Antialiasing);
+    view.resize(width, height);
+    view.grab().save(path);
+}
+
+}  // namespace surfel::bench
