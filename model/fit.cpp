@@ -11,8 +11,6 @@
 #include <cmath>
 #include <numbers>
 #include <queue>
-#include <cstdio>
-#include <cstdlib>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -66,8 +64,6 @@ void validate(const std::vector<Vec3>& p) {
     if (!(diag > 0)) throw FitError("all points are identical");
     if (!std::isfinite(diag) || diag > 1e150) throw FitError("the coordinates are too large to work with");
     // collinear: every point within a hair of the principal line
-    std::vector<int> all(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) all[i] = int(i);
     Vec3 mean = Vec3::Zero();
     for (const Vec3& x : p) mean += x;
     mean /= double(p.size());
