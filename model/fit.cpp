@@ -38,8 +38,8 @@ constexpr std::size_t kSmallHole = 12;
 constexpr double kMaxParticles = 4e6;
 
 /// Unit normal of the best plane through the points (smallest-eigenvalue
-/// direction of their covariance); `flatness` gets lambda_min / lambda_mid.
-Vec3 planeNormal(const std::vector<Vec3>& p, const std::vector<int>& idx, double* flatness = nullptr) {
+/// direction of their covariance).
+Vec3 planeNormal(const std::vector<Vec3>& p, const std::vector<int>& idx) {
     Vec3 mean = Vec3::Zero();
     for (int j : idx) mean += p[j];
     mean /= double(idx.size());
@@ -50,7 +50,6 @@ Vec3 planeNormal(const std::vector<Vec3>& p, const std::vector<int>& idx, double
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
     eig.computeDirect(cov);
-    if (flatness) *flatness = eig.eigenvalues()[0] / std::max(eig.eigenvalues()[1], 1e-300);
     return eig.eigenvectors().col(0).normalized();
 }
 

@@ -71,8 +71,7 @@ void World::externalForces(const ConfigView& c, ForceResult& out) const {
     for (const Spring& sp : m_springs) {
         const int i = s.indexOf(sp.id);
         if (i < 0) continue;
-        Vec3 d = c.p[i] - sp.anchor;
-        if (sp.direction.squaredNorm() > 0) d = sp.direction.dot(d) * sp.direction;
+        const Vec3 d = c.p[i] - sp.anchor;
         out.f[i] -= sp.stiffness * d;
         out.energy += 0.5 * sp.stiffness * d.squaredNorm();
     }

@@ -17,14 +17,11 @@
 
 namespace surfel::model {
 
-/// A spring pulling one particle towards a fixed anchor point. With a unit
-/// `direction` it pulls only along it, E = k (direction . (p - anchor))^2 / 2:
-/// a point-to-plane data term that lets the particle slide in the plane.
+/// A user spring pulling one particle towards a fixed anchor point.
 struct Spring {
     ParticleId id = 0;
     Vec3 anchor = Vec3::Zero();
     double stiffness = 1;
-    Vec3 direction = Vec3::Zero();   ///< zero: isotropic
 };
 
 struct StepResult {

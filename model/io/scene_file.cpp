@@ -342,11 +342,9 @@ QByteArray serializeScene(const World& w) {
                           {"mass", mass},        {"inertia", inertia}, {"heat", heat},
                           {"flags", flags}};
     QJsonArray springs;
-    for (const Spring& sp : w.springs()) {
-        QJsonObject o{{"id", double(sp.id)}, {"anchor", vec(sp.anchor)}, {"stiffness", sp.stiffness}};
-        if (sp.direction.squaredNorm() > 0) o["direction"] = vec(sp.direction);
-        springs.append(o);
-    }
+    for (const Spring& sp : w.springs())
+        springs.append(QJsonObject{{"id", double(sp.id)}, {"anchor", vec(sp.anchor)},
+                                   {"stiffness", sp.stiffness}});
     QJsonArray solids;
     for (const Solid& so : w.solids()) solids.append(solidToJson(so));
     QJsonObject root{{"format", "surfel-scene"},
@@ -421,13 +419,6 @@ World parseScene(const QByteArray& data, const QString& name) {
         if (a.size() != 3) rd.fail("spring anchor must be [x, y, z]");
         sp.anchor = rd.vec3(a, 0, "spring anchor");
         sp.stiffness = rd.number(o["stiffness"], "spring stiffness");
-        if (o.contains("direction")) {
-            const QJsonArray dir = o["direction"].toArray();
-            if (dir.size() != 3) rd.fail("spring direction must be [x, y, z]");
-            sp.direction = rd.vec3(dir, 0, "spring direction");
-            const double len = sp.direction.norm();
-            if (std::abs(len - 1) > 1e-6) rd.fail("spring direction must be a unit vector");
-        }
         if (s.indexOf(sp.id) < 0) rd.fail("a spring names a particle that does not exist");
         w.springs().push_back(sp);
     }
