@@ -283,14 +283,14 @@ void print(const QJsonObject& o, bool json) {
 }
 
 bool isScenePath(const QString& arg) {
-    return (arg.startsWith(':') && !arg.startsWith(":/")) || (!io::formatForPath(arg) && !arg.endsWith(".xyz", Qt::CaseInsensitive) &&
-                                    !arg.endsWith(".off", Qt::CaseInsensitive));
+    return (arg.startsWith(':') && !arg.startsWith(":/")) || !io::isMeshPath(arg);
 }
 
 int infoMesh(const QString& path, bool json) {
     Mesh m;
     try {
-        m = path.endsWith(".xyz", Qt::CaseInsensitive) ? io::importPoints(path) : io::importMesh(path);
+        m = path.endsWith(".xyz", Qt::CaseInsensitive) || path.endsWith(".txt", Qt::CaseInsensitive) ? io::importPoints(path)
+                                                                                                   : io::importMesh(path);
     } catch (const io::MeshError& e) {
         throw UsageError{QString::fromStdString(e.what())};
     }

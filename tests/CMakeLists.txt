@@ -23,6 +23,8 @@ surfel_test(test_fit SOURCES model/test_fit.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_triangulate SOURCES model/test_triangulate.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_mesh_io SOURCES model/test_mesh_io.cpp LIBS surfel_model_io LABELS unit)
 target_compile_definitions(test_mesh_io PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+surfel_test(test_bad_input SOURCES model/test_bad_input.cpp LIBS surfel_model_io LABELS unit)
+target_compile_definitions(test_bad_input PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 surfel_test(test_scene_io SOURCES model/test_scene_io.cpp LIBS surfel_model_io LABELS unit)
 surfel_test(test_render SOURCES image/test_render.cpp LIBS surfel_render_osmesa Qt6::Gui LABELS image)
 target_compile_definitions(test_render PRIVATE SURFEL_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/image/baselines")
@@ -30,7 +32,8 @@ surfel_test(test_views SOURCES views/test_views.cpp LIBS surfel_views LABELS gui
 surfel_test(test_editor SOURCES app/test_editor.cpp LIBS surfel_editor LABELS gui)
 surfel_test(test_tools SOURCES app/test_tools.cpp LIBS surfel_editor LABELS gui)
 surfel_test(test_cli SOURCES app/test_cli.cpp LIBS Qt6::Core LABELS cli)
-target_compile_definitions(test_cli PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>")
+target_compile_definitions(test_cli PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>"
+  SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_cli surfel)
 
 if(SURFEL_BUILD_BENCH)

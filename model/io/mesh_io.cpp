@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "mesh_io.h"
 
+#include "scene_file.h"
+
 #include <Eigen/Geometry>
 #include <QDir>
 #include <QFile>
@@ -13,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <unordered_map>
 
@@ -196,6 +199,13 @@ const MeshFormat* formatForPath(const QString& path) {
     return nullptr;
 }
 
+bool isMeshPath(const QString& path) {
+    const QString ext = QFileInfo(path).suffix().toLower();
+    if (ext.isEmpty()) return false;
+    if (ext == "xyz" || ext == "txt") return true;
+    return Assimp::Importer().IsExtensionSupported(("." + ext).toStdString());
+}
+
 void exportMesh(const Mesh& m, const QString& path, const QString& formatId) {
     QString id = formatId;
     if (id.isEmpty()) {
@@ -230,38 +240,132 @@ void exportMesh(const Mesh& m, const QString& path, const QString& formatId) {
     }
 }
 
+namespace {
+
+/// Bytes one PLY scalar type takes in a binary file, 0 when unknown.
+int plyTypeSize(const QByteArray& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+}
+
+/// Checks a PLY header before assimp sees the file. assimp 5.2 loops forever
+/// on a header without end_header, allocates whatever count a header
+/// declares, and silently returns the vertices present when a file holds
+/// fewer than declared; each is a clear error here instead.
+void checkPlyHeader(const QString& path) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
+    const QByteArray head = f.read(1 << 16);
+    if (!head.startsWith("ply")) return;   // not PLY after all: assimp decides
+    const qsizetype endAt = head.indexOf("end_header");
+    if (endAt < 0) fail(path, "the PLY header has no end_header line (truncated or not PLY)");
+    const qsizetype bodyStart = head.indexOf('\n', endAt) + 1;
+    const QList<QByteArray> lines = head.left(endAt).split('\n');
+    bool binary = false, haveFormat = false;
+    double minBytes = 0;           // the least the body can hold for the declared counts
+    double elementCount = 0, elementBytes = 0;
+    auto closeElement = [&] { minBytes += elementCount * elementBytes; };
+    for (const QByteArray& raw : lines) {
+        const QList<QByteArray> w = raw.simplified().split(' ');
+        if (w.isEmpty()) continue;
+        if (w[0] == "format") {
+            if (w.size() < 3) fail(path, "the PLY format line is incomplete");
+            if (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")
+                fail(path, "unknown PLY format '" + QString(w[1]) + "'");
+            if (w[2] != "1.0") fail(path, "unsupported PLY version " + QString(w[2]) + " (only 1.0 exists)");
+            binary = w[1] != "ascii";
+            haveFormat = true;
+        } else if (w[0] == "element") {
+            closeElement();
+            bool ok = false;
+            elementCount = w.size() == 3 ? w[2].toDouble(&ok) : 0;
+            if (!ok || elementCount < 0 || elementCount != std::floor(elementCount))
+                fail(path, "PLY element line '" + QString(raw.trimmed()) + "' has no valid count");
+            elementBytes = 0;
+        } else if (w[0] == "property") {
+            // a scalar takes its size in binary and at least two characters ("0 ") in ASCII;
+            // a list at least its count
+            const bool list = w.size() >= 2 && w[1] == "list";
+            const int size = plyTypeSize(list ? (w.size() > 2 ? w[2] : QByteArray()) : (w.size() > 1 ? w[1] : QByteArray()));
+            if (size == 0) fail(path, "PLY property line '" + QString(raw.trimmed()) + "' has an unknown type");
+            elementBytes += binary ? size : 2;
+        }
+    }
+    closeElement();
+    if (!haveFormat) fail(path, "the PLY header has no format line");
+    const double body = double(f.size()) - double(bodyStart);
+    if (minBytes > body + 1)
+        fail(path, QString("truncated: the PLY header declares data of at least %1 bytes, the file holds %2")
+                       .arg(minBytes, 0, 'f', 0).arg(body, 0, 'f', 0));
+}
+
+/// assimp's structures as its importers left them, checked before anything
+/// reads them: its own validation refuses point clouds (meshes without faces).
+void checkStructure(const aiScene* scene, const QString& path) {
+    if (scene->mNumMeshes > 0 && !scene->mMeshes) fail(path, "the file holds no mesh data");
+    for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {
+        const aiMesh* mesh = scene->mMeshes[mi];
+        if (!mesh || (mesh->mNumVertices > 0 && !mesh->mVertices) || (mesh->mNumFaces > 0 && !mesh->mFaces))
+            fail(path, QString("mesh %1 is incomplete").arg(mi));
+        for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+            const aiFace& face = mesh->mFaces[f];
+            if (face.mNumIndices > 0 && !face.mIndices) fail(path, QString("face %1 of mesh %2 is incomplete").arg(f).arg(mi));
+            for (unsigned c = 0; c < face.mNumIndices; ++c)
+                if (face.mIndices[c] >= mesh->mNumVertices)
+                    fail(path, QString("face %1 of mesh %2 uses vertex %3, but the mesh has %4")
+                                   .arg(f).arg(mi).arg(face.mIndices[c]).arg(mesh->mNumVertices));
+        }
+    }
+}
+
+/// Polygons as triangle fans (only where assimp's triangulation did not run:
+/// point clouds with a few faces).
+void appendFaces(const aiMesh* mesh, int base, Mesh& out) {
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const aiFace& face = mesh->mFaces[f];
+        for (unsigned c = 2; c < face.mNumIndices; ++c)   // points and lines give no triangles
+            out.faces.push_back({base + int(face.mIndices[0]), base + int(face.mIndices[c - 1]), base + int(face.mIndices[c])});
+    }
+}
+
+}  // namespace
+
 Mesh importMesh(const QString& path) {
     if (!QFileInfo::exists(path)) fail(path, "no such file");
+    if (QFileInfo(path).isDir()) fail(path, "is a folder, not a mesh file");
+    checkPlyHeader(path);
     Assimp::Importer importer;
-    // Read without post-processing and validate first: assimp's importers can
-    // return inconsistent scenes for truncated files (a binary PLY promising
-    // more faces than it holds crashed its Triangulate step).
-    const aiScene* scene = importer.ReadFile(path.toStdString(), aiProcess_ValidateDataStructure);
-    if (scene) scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
+    const aiScene* scene = importer.ReadFile(path.toStdString(), 0);
     if (!scene) fail(path, QString("cannot read mesh: ") + importer.GetErrorString());
+    checkStructure(scene, path);
+    bool allHaveFaces = scene->mNumMeshes > 0;
+    for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) allHaveFaces = allHaveFaces && scene->mMeshes[mi]->mNumFaces > 0;
+    if (allHaveFaces) {
+        // assimp's validation and triangulation handle what it knows; they refuse point clouds
+        scene = importer.ApplyPostProcessing(aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType);
+        if (!scene) fail(path, QString("cannot read mesh: ") + importer.GetErrorString());
+    }
     Mesh out;
     for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {
         const aiMesh* mesh = scene->mMeshes[mi];
         const int base = int(out.vertices.size());
+        if (out.vertices.size() + mesh->mNumVertices > std::size_t(std::numeric_limits<int>::max()))
+            fail(path, "more vertices than Surfel can index");
         for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
             const aiVector3D& p = mesh->mVertices[v];
             const Vec3 x(p.x, p.y, p.z);
             if (!x.allFinite()) fail(path, QString("vertex %1 is not finite").arg(base + int(v)));
+            if (x.cwiseAbs().maxCoeff() > kMaxCoordinate)
+                fail(path, QString("vertex %1 lies too far from the origin (a coordinate beyond %2)").arg(base + int(v)).arg(kMaxCoordinate));
             out.vertices.push_back(x);
             if (mesh->HasVertexColors(0))
                 out.colours.push_back(Eigen::Vector3f(mesh->mColors[0][v].r, mesh->mColors[0][v].g, mesh->mColors[0][v].b));
             if (mesh->HasNormals()) out.normals.push_back(Vec3(mesh->mNormals[v].x, mesh->mNormals[v].y, mesh->mNormals[v].z));
         }
-        for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-            const aiFace& face = mesh->mFaces[f];
-            if (face.mNumIndices != 3) continue;   // points and lines of a point set
-            Face t;
-            for (int c = 0; c < 3; ++c) {
-                if (face.mIndices[c] >= mesh->mNumVertices) fail(path, "a face index is out of range");
-                t[c] = base + int(face.mIndices[c]);
-            }
-            out.faces.push_back(t);
-        }
+        appendFaces(mesh, base, out);
     }
     if (out.normals.size() != out.vertices.size()) out.normals.clear();
     if (out.colours.size() != out.vertices.size()) out.colours.clear();
@@ -290,7 +394,10 @@ Mesh readXyz(const QString& path) {
             v[k] = parts[k].toDouble(&ok);
             if (!ok || !std::isfinite(v[k])) fail(path, QString("line %1: '%2' is not a finite number").arg(line).arg(QString(parts[k])));
         }
-        out.vertices.push_back(Vec3(v[0], v[1], v[2]));
+        const Vec3 p(v[0], v[1], v[2]);
+        if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
+            fail(path, QString("line %1: the point lies too far from the origin (a coordinate beyond %2)").arg(line).arg(kMaxCoordinate));
+        out.vertices.push_back(p);
         if (parts.size() == 6) out.normals.push_back(Vec3(v[3], v[4], v[5]));
         else allNormals = false;
     }

@@ -26,6 +26,10 @@ const std::vector<MeshFormat>& meshFormats();
 /// The format for a path's extension (".ply" is ASCII PLY), or nullptr.
 const MeshFormat* formatForPath(const QString& path);
 
+/// True when the path names a file importPoints or importMesh reads by its
+/// extension: any format assimp imports, or XYZ text (.xyz, .txt).
+bool isMeshPath(const QString& path);
+
 /// Writes the mesh (unused vertices dropped, unit normals, colours when the
 /// mesh has them) in `formatId`, or in the format of the path's extension
 /// when formatId is empty. Files are staged beside the target and renamed

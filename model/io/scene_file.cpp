@@ -13,7 +13,6 @@ namespace surfel::model::io {
 
 namespace {
 
-constexpr double kMaxCoordinate = 1e12;    // beyond this the grid and float export break
 constexpr double kMaxExactInteger = 9007199254740992.0;   // 2^53
 
 QJsonArray vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }

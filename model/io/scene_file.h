@@ -13,6 +13,9 @@
 namespace surfel::model::io {
 
 constexpr int kSceneVersion = 1;
+/// Coordinates beyond this are refused by every reader: the neighbour grid
+/// and single-precision export break down long before double overflows.
+constexpr double kMaxCoordinate = 1e12;
 
 /// A file that cannot be read or does not hold a valid scene. what() names
 /// the file and the problem in one line.

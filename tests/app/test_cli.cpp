@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The headless command line, run as a user would: exit codes, JSON, errors.
+#include <QDir>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
@@ -13,6 +14,7 @@ namespace {
 struct Run {
     int code;
     QString out, err;
+    bool crashed = false;
 };
 
 Run surfel(const QStringList& args) {
@@ -20,7 +22,7 @@ Run surfel(const QStringList& args) {
     p.start(SURFEL_EXE, args);
     if (!p.waitForFinished(120000)) qFatal("surfel did not finish");
     return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
+            QString::fromUtf8(p.readAllStandardError()), p.exitStatus() == QProcess::CrashExit};
 }
 
 }  // namespace
@@ -36,6 +38,7 @@ private slots:
     void fitPointsToAMeshWithAReport();
     void badInputExitsTwoWithOneLine_data();
     void badInputExitsTwoWithOneLine();
+    void everyCorpusFileGivesAResultOrAnError();
 
 private:
     QTemporaryDir m_dir;
@@ -216,6 +219,37 @@ void TestCli::badInputExitsTwoWithOneLine() {
     QVERIFY2(r.err.startsWith("surfel: "), qPrintable(r.err));
     QVERIFY2(r.err.contains(mention), qPrintable(r.err));
     QCOMPARE(r.err.count('\n'), 1);
+}
+
+void TestCli::everyCorpusFileGivesAResultOrAnError() {
+    // the malformed-input corpus through `info`, and the point sets through
+    // `fit`: exit 0 with valid output or 2 with one line naming the file
+    const QDir corpus(SURFEL_TEST_DATA "/bad");
+    const QStringList files = corpus.entryList(QDir::Files);
+    QVERIFY(files.size() >= 80);
+    int errors = 0;
+    for (const QString& name : files) {
+        const QString path = corpus.filePath(name);
+        QList<QStringList> commands{{"info", path, "--json"}};
+        if (name.endsWith(".xyz") || name.endsWith(".ply"))
+            commands.append({"fit", path, "--report", m_dir.filePath("fit.json"), "-o", m_dir.filePath("fit.ply")});
+        for (const QStringList& args : commands) {
+            const Run r = surfel(args);
+            const QString what = args.join(' ') + ": " + r.err;
+            QVERIFY2(!r.crashed, qPrintable(what));
+            QVERIFY2(r.code == 0 || r.code == 2, qPrintable(what));
+            if (r.code == 2) {
+                ++errors;
+                QVERIFY2(r.err.startsWith("surfel: " + path + ": "), qPrintable(what));
+                QVERIFY2(r.err.count('\n') == 1, qPrintable(what));
+            } else if (args[0] == "info") {
+                QJsonParseError err;
+                QJsonDocument::fromJson(r.out.toUtf8(), &err);
+                QVERIFY2(err.error == QJsonParseError::NoError, qPrintable(what + r.out));
+            }
+        }
+    }
+    QVERIFY(errors >= 70);
 }
 
 QTEST_GUILESS_MAIN(TestCli)
