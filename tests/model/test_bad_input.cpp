@@ -163,6 +163,8 @@ private slots:
     void corpus();
     void aMillionPoints();
     void solidsNeedAClosedMesh();
+    void parametersOutOfRangeAreRefusedWhereSet_data();
+    void parametersOutOfRangeAreRefusedWhereSet();
 
 private:
     QTemporaryDir m_dir;
@@ -250,6 +252,58 @@ void TestBadInput::solidsNeedAClosedMesh() {
         } catch (const io::MeshError& e) {
             QVERIFY2(QString(e.what()).startsWith(path + ": "), e.what());
         }
+    }
+}
+
+void TestBadInput::parametersOutOfRangeAreRefusedWhereSet_data() {
+    QTest::addColumn<int>("which");
+    QTest::addColumn<QString>("reason");
+    const char* rows[][2] = {{"negative r0", "r0 must be a positive number"}, {"b > a", "b < a"},
+                             {"zero mass", "mass must be positive"},       {"zero dt", "dt must be positive"},
+                             {"negative dt", "dt must be positive"},       {"NaN epsilon", "epsilon"},
+                             {"cutoff inside r0", "cutoff must lie in"},  {"negative threads", "threads"},
+                             {"zero inertia", "inertia must be positive"}};
+    for (int k = 0; k < int(std::size(rows)); ++k) QTest::newRow(rows[k][0]) << k << rows[k][1];
+}
+
+void TestBadInput::parametersOutOfRangeAreRefusedWhereSet() {
+    QFETCH(int, which);
+    QFETCH(QString, reason);
+    World w;
+    Params good = w.params();
+    good.r0 = 0.5;
+    QVERIFY(w.setParams(good).empty());
+    Params bad = good;
+    switch (which) {
+        case 0: bad.r0 = -1; break;
+        case 1: bad.psiB = 2 * bad.psiA; break;
+        case 2: bad.mass = 0; break;
+        case 3: bad.dt = 0; break;
+        case 4: bad.dt = -0.01; break;
+        case 5: bad.epsilon = std::nan(""); break;
+        case 6: bad.cutoff = 0.5; break;
+        case 7: bad.threads = -1; break;
+        default: bad.inertia = 0; break;
+    }
+    const std::vector<std::string> problems = w.setParams(bad);
+    QVERIFY(!problems.empty());
+    QVERIFY2(QString::fromStdString(problems.front()).contains(reason), problems.front().c_str());
+    QCOMPARE(w.params().r0, 0.5);   // the world keeps what it had
+    QCOMPARE(w.params().dt, good.dt);
+    QCOMPARE(w.params().mass, good.mass);
+    // a scene file carrying the same value is refused with the same reason
+    QByteArray scene = io::serializeScene(w);
+    const QByteArray key = which == 3 || which == 4 ? "\"dt\":" : which == 2 ? "\"mass\":" : which == 0 ? "\"r0\":" : "";
+    if (key.isEmpty()) return;
+    const qsizetype at = scene.indexOf(key);
+    QVERIFY(at >= 0);
+    const qsizetype end = scene.indexOf(',', at);
+    scene.replace(at, end - at, key + (which == 2 ? "0" : which == 3 ? "0" : "-1"));
+    try {
+        io::parseScene(scene, "edited.surfel");
+        QFAIL("accepted");
+    } catch (const io::SceneError& e) {
+        QVERIFY2(QString(e.what()).startsWith("edited.surfel: invalid parameter: " + reason.left(6)), e.what());
     }
 }
 
