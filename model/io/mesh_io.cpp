@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
 #include <QTemporaryDir>
@@ -13,8 +14,16 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <limits>
 #include <memory>
 #include <unordered_map>
@@ -258,40 +267,48 @@ int plyTypeSize(const QByteArray& t) {
 void checkPlyHeader(const QString& path) {
     QFile f(path);
     if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
-    const QByteArray head = f.read(1 << 16);
+    const QByteArray head = f.read(1 << 20);
     if (!head.startsWith("ply")) return;   // not PLY after all: assimp decides
-    const qsizetype endAt = head.indexOf("end_header");
-    if (endAt < 0) fail(path, "the PLY header has no end_header line (truncated or not PLY)");
-    const qsizetype bodyStart = head.indexOf('\n', endAt) + 1;
-    const QList<QByteArray> lines = head.left(endAt).split('\n');
-    bool binary = false, haveFormat = false;
+    bool binary = false, haveFormat = false, ended = false;
     double minBytes = 0;           // the least the body can hold for the declared counts
     double elementCount = 0, elementBytes = 0;
     auto closeElement = [&] { minBytes += elementCount * elementBytes; };
-    for (const QByteArray& raw : lines) {
+    qsizetype at = 0, bodyStart = 0;
+    for (int line = 1; !ended; ++line) {
+        const qsizetype eol = head.indexOf('\n', at);
+        if (eol < 0) fail(path, "the PLY header has no end_header line (truncated or not PLY)");
+        const QByteArray raw = head.mid(at, eol - at).trimmed();
+        at = eol + 1;
         const QList<QByteArray> w = raw.simplified().split(' ');
-        if (w.isEmpty()) continue;
-        if (w[0] == "format") {
+        const QByteArray& key = w[0];
+        if (line == 1) {
+            if (raw != "ply") fail(path, "the first line is not 'ply'");
+        } else if (key == "end_header") {
+            ended = true;
+            bodyStart = at;
+        } else if (key == "format") {
             if (w.size() < 3) fail(path, "the PLY format line is incomplete");
             if (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")
                 fail(path, "unknown PLY format '" + QString(w[1]) + "'");
             if (w[2] != "1.0") fail(path, "unsupported PLY version " + QString(w[2]) + " (only 1.0 exists)");
             binary = w[1] != "ascii";
             haveFormat = true;
-        } else if (w[0] == "element") {
+        } else if (key == "element") {
             closeElement();
             bool ok = false;
             elementCount = w.size() == 3 ? w[2].toDouble(&ok) : 0;
             if (!ok || elementCount < 0 || elementCount != std::floor(elementCount))
-                fail(path, "PLY element line '" + QString(raw.trimmed()) + "' has no valid count");
+                fail(path, QString("PLY header line %1: the element has no valid count").arg(line));
             elementBytes = 0;
-        } else if (w[0] == "property") {
+        } else if (key == "property") {
             // a scalar takes its size in binary and at least two characters ("0 ") in ASCII;
             // a list at least its count
             const bool list = w.size() >= 2 && w[1] == "list";
             const int size = plyTypeSize(list ? (w.size() > 2 ? w[2] : QByteArray()) : (w.size() > 1 ? w[1] : QByteArray()));
-            if (size == 0) fail(path, "PLY property line '" + QString(raw.trimmed()) + "' has an unknown type");
+            if (size == 0) fail(path, QString("PLY header line %1: a property of unknown type").arg(line));
             elementBytes += binary ? size : 2;
+        } else if (key != "comment" && key != "obj_info" && !raw.isEmpty()) {
+            fail(path, QString("PLY header line %1 is not a PLY header line").arg(line));
         }
     }
     closeElement();
@@ -333,10 +350,10 @@ void appendFaces(const aiMesh* mesh, int base, Mesh& out) {
 
 }  // namespace
 
-Mesh importMesh(const QString& path) {
-    if (!QFileInfo::exists(path)) fail(path, "no such file");
-    if (QFileInfo(path).isDir()) fail(path, "is a folder, not a mesh file");
-    checkPlyHeader(path);
+namespace {
+
+/// The file through assimp, in this process (see readIsolated).
+Mesh readWithAssimp(const QString& path) {
     Assimp::Importer importer;
     const aiScene* scene = importer.ReadFile(path.toStdString(), 0);
     if (!scene) fail(path, QString("cannot read mesh: ") + importer.GetErrorString());
@@ -369,6 +386,144 @@ Mesh importMesh(const QString& path) {
     }
     if (out.normals.size() != out.vertices.size()) out.normals.clear();
     if (out.colours.size() != out.vertices.size()) out.colours.clear();
+    return out;
+}
+
+// The child's answer on the pipe: a tag, then the error text or the arrays.
+template <class T>
+void put(std::string& out, const std::vector<T>& v) {
+    const std::uint64_t n = v.size();
+    out.append(reinterpret_cast<const char*>(&n), sizeof n);
+    if (n) out.append(reinterpret_cast<const char*>(v.data()), n * sizeof(T));
+}
+
+template <class T>
+bool take(const std::string& in, std::size_t& at, std::vector<T>& v) {
+    std::uint64_t n = 0;
+    if (in.size() - at < sizeof n) return false;
+    std::memcpy(&n, in.data() + at, sizeof n);
+    at += sizeof n;
+    if (n > (in.size() - at) / sizeof(T)) return false;
+    v.resize(n);
+    if (n) std::memcpy(static_cast<void*>(v.data()), in.data() + at, n * sizeof(T));
+    at += n * sizeof(T);
+    return true;
+}
+
+void writeAll(int fd, const std::string& data) {
+    for (std::size_t done = 0; done < data.size();) {
+        const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+        if (n <= 0) return;
+        done += std::size_t(n);
+    }
+}
+
+/// Caps the child's address space at what it has plus half the machine's
+/// memory, so that a
+/// count in a damaged file makes assimp fail an allocation instead of
+/// swapping the machine to a halt. Not under sanitizers: they reserve
+/// terabytes of address space for their shadow memory.
+void limitMemory() {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    return;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+    return;
+#endif
+#endif
+    const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGESIZE);
+    if (pages <= 0 || pageSize <= 0) return;
+    long used = 0;   // pages mapped now (a fork has all of its parent's)
+    if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+        if (std::fscanf(f, "%ld", &used) != 1) used = 0;
+        std::fclose(f);
+    }
+    const rlim_t limit = (rlim_t(used) + rlim_t(pages) / 2) * rlim_t(pageSize);
+    const rlimit cap{limit, limit};
+    ::setrlimit(RLIMIT_AS, &cap);
+}
+
+/// Reads the file with assimp in a forked child process. assimp 5.2 as
+/// shipped aborts on failed internal assertions (a damaged 3MF archive
+/// trips one in its zip reader), and some of its readers loop on malformed
+/// input; neither may take the editor and the user's work with it. The
+/// child sends the mesh back through a pipe; a child that dies or runs past
+/// the time limit is reported as an error naming the file.
+Mesh readIsolated(const QString& path) {
+    int fds[2];
+    if (::pipe(fds) != 0) fail(path, "cannot start the importer (no pipe)");
+    const qint64 bytes = QFileInfo(path).size();
+    const int timeoutMs = int(std::min<qint64>(600'000, 60'000 + bytes / 1000));   // 1 s per MB beyond a minute
+    const pid_t child = ::fork();
+    if (child < 0) {
+        ::close(fds[0]);
+        ::close(fds[1]);
+        fail(path, "cannot start the importer (fork failed)");
+    }
+    if (child == 0) {
+        ::close(fds[0]);
+        // assimp's own complaints (assertion texts) would garble the caller's output
+        const int null = ::open("/dev/null", O_WRONLY);
+        if (null >= 0) ::dup2(null, 2);
+        for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(sig, SIG_DFL);
+        limitMemory();
+        std::string answer;
+        try {
+            const Mesh m = readWithAssimp(path);
+            answer.push_back('M');
+            put(answer, m.vertices);
+            put(answer, m.normals);
+            put(answer, m.colours);
+            put(answer, m.faces);
+        } catch (const std::exception& e) {
+            answer = std::string("E") + e.what();
+        }
+        writeAll(fds[1], answer);
+        ::_exit(0);
+    }
+    ::close(fds[1]);
+    std::string answer;
+    bool timedOut = false;
+    QElapsedTimer clock;
+    clock.start();
+    for (char buffer[1 << 16];;) {
+        pollfd pfd{fds[0], POLLIN, 0};
+        const int left = timeoutMs - int(clock.elapsed());
+        const int ready = left > 0 ? ::poll(&pfd, 1, left) : 0;
+        if (ready < 0 && errno == EINTR) continue;
+        if (ready <= 0) {
+            timedOut = true;
+            ::kill(child, SIGKILL);
+            break;
+        }
+        const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        answer.append(buffer, std::size_t(n));
+    }
+    ::close(fds[0]);
+    int status = 0;
+    while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {}
+    if (timedOut) fail(path, QString("the importer did not finish within %1 s; the file is damaged or too large").arg(timeoutMs / 1000));
+    if (WIFSIGNALED(status) || answer.empty())
+        fail(path, QString("the importer crashed on this file (assimp, signal %1); it is damaged or not a valid %2 file")
+                       .arg(WIFSIGNALED(status) ? WTERMSIG(status) : 0).arg(QFileInfo(path).suffix().toUpper()));
+    if (answer[0] == 'E') throw MeshError(answer.substr(1));
+    Mesh m;
+    std::size_t at = 1;
+    if (answer[0] != 'M' || !take(answer, at, m.vertices) || !take(answer, at, m.normals) || !take(answer, at, m.colours) ||
+        !take(answer, at, m.faces) || at != answer.size())
+        fail(path, "the importer's answer was cut short");
+    return m;
+}
+
+}  // namespace
+
+Mesh importMesh(const QString& path, Isolation isolation) {
+    if (!QFileInfo::exists(path)) fail(path, "no such file");
+    if (QFileInfo(path).isDir()) fail(path, "is a folder, not a mesh file");
+    checkPlyHeader(path);
+    const Mesh out = isolation == Isolation::ChildProcess ? readIsolated(path) : readWithAssimp(path);
     if (out.vertices.empty()) fail(path, "the file holds no vertices");
     return weldVertices(out);
 }
@@ -408,9 +563,9 @@ Mesh readXyz(const QString& path) {
 
 }  // namespace
 
-Mesh importPoints(const QString& path) {
+Mesh importPoints(const QString& path, Isolation isolation) {
     if (path.endsWith(".xyz", Qt::CaseInsensitive) || path.endsWith(".txt", Qt::CaseInsensitive)) return readXyz(path);
-    Mesh m = importMesh(path);
+    Mesh m = importMesh(path, isolation);
     m.faces.clear();
     return m;
 }

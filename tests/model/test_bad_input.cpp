@@ -82,7 +82,9 @@ const std::map<QString, Expect>& expectations() {
         // PLY
         {"empty.ply", error("is empty")},
         {"header-truncated.ply", error("no end_header")},   // assimp 5.2 hangs on this one
-        {"garbage.ply", error("no end_header")},
+        {"garbage.ply", error("the first line is not 'ply'")},
+        // found by fuzz_mesh: assimp 5.2 loops forever on this header
+        {"header-unknown-keyword.ply", error("PLY header line 3 is not a PLY header line")},
         {"wrong-version.ply", error("unsupported PLY version 2.0")},
         {"ascii-fewer-vertices.ply", error("truncated")},   // assimp returns the 2 it finds
         {"binary-truncated.ply", error("truncated")},
@@ -138,6 +140,8 @@ const std::map<QString, Expect>& expectations() {
         {"truncated.glb", error("cannot read mesh")},
         {"truncated.dae", error("malformed XML")},
         {"garbage.3mf", error("cannot read mesh")},
+        // found by fuzz_mesh: assimp's zip reader aborts on a bad CRC; the import runs in a child process
+        {"damaged-crc.3mf", error("the importer crashed on this file (assimp, signal 6)")},
         {"truncated.fbx", error("too short")},
     };
     return expected;

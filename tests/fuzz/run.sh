@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang (ASan + UBSan) and runs each for a
+# bounded time on seed corpora made from tests/fuzz/seeds and the malformed
+# inputs of tests/data/bad.
+#   tests/fuzz/run.sh [SECONDS_PER_TARGET]   (default 60)
+# A crash leaves its input as build-fuzz/crash-* and fails the script: add it
+# to tests/data/bad with an expectation in tests/model/test_bad_input.cpp.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+seconds=${1:-60}
+build=build-fuzz
+
+CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSURFEL_FUZZ=ON \
+  -DSURFEL_BUILD_BENCH=OFF > /dev/null
+cmake --build "$build" -j "$(nproc)" --target fuzz_scene fuzz_mesh
+
+# seed corpora; the mesh target reads the format from the first byte
+exts=(ply obj stl xyz gltf glb off dae 3mf fbx)
+rm -rf "$build/corpus" && mkdir -p "$build/corpus/scene" "$build/corpus/mesh"
+cp tests/fuzz/seeds/scene/* tests/data/bad/*.surfel "$build/corpus/scene/"
+for f in tests/fuzz/seeds/mesh/* tests/data/bad/*; do
+  ext="${f##*.}"
+  for i in "${!exts[@]}"; do
+    if [ "${exts[$i]}" = "$ext" ]; then
+      { printf "\\x$(printf %02x "$i")"; cat "$f"; } > "$build/corpus/mesh/$(basename "$f")"
+    fi
+  done
+done
+
+# malloc_limit: our readers must refuse an absurd declared size, not try it
+export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp"
+status=0
+for target in fuzz_scene fuzz_mesh; do
+  corpus="$build/corpus/${target#fuzz_}"
+  echo "== $target: $(ls "$corpus" | wc -l) seeds, ${seconds} s"
+  if ! "$build/tests/fuzz/$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
+      -malloc_limit_mb=4096 -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/" 2> "$build/$target.log"; then
+    status=1
+    tail -n 60 "$build/$target.log"
+  fi
+  grep -E "^(Done|stat::number_of_executed_units|stat::peak_rss_mb)|#[0-9]+ *DONE" "$build/$target.log" || true
+done
+exit $status
