@@ -5,6 +5,7 @@ add_library(surfel_cli STATIC
 target_link_libraries(surfel_cli PUBLIC surfel_model surfel_model_io surfel_render_osmesa Qt6::Gui)
 
 add_library(surfel_editor STATIC
+  autosave.cpp
   document.cpp
   view_input.cpp
   main_window.cpp

@@ -115,13 +115,18 @@ model::World Document::worldNow() {
     return *copy;
 }
 
-void Document::save(const QString& path) {
+model::World Document::worldForFile() {
     model::World w = worldNow();
     model::Params p = w.params();
     p.threads = m_fileThreads;   // the editor's own thread choice is not the scene's
     w.setParams(p);
-    model::io::saveScene(w, path);
+    return w;
+}
+
+void Document::save(const QString& path) {
+    model::io::saveScene(worldForFile(), path);
     m_path = path;
+    m_recovered = false;
     m_undo.setClean();
     emit changed();
 }

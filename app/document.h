@@ -23,13 +23,21 @@ public:
     model::SolverHost& host() { return *m_host; }
     QUndoStack& undoStack() { return m_undo; }
     QString path() const { return m_path; }
-    bool modified() const { return !m_undo.isClean(); }
+    bool modified() const { return !m_undo.isClean() || m_recovered; }
+    /// A document recovered from an autosave has changes no file holds.
+    void markRecovered() {
+        m_recovered = true;
+        emit changed();
+    }
     std::set<model::ParticleId>& selection() { return m_selection; }
 
     /// Saves atomically; throws model::io::SceneError.
     void save(const QString& path);
     /// The world as it is now (waits for pending edits).
     model::World worldNow();
+    /// The world as a file should hold it (the scene's own thread count,
+    /// not the editor's).
+    model::World worldForFile();
 
     // strokes (see tools::ToolContext)
     /// A stroke `withParams` restores the world's parameters on undo too.
@@ -65,6 +73,7 @@ private:
     QString m_strokeName;
     bool m_strokeParams = false;
     int m_fileThreads = 0;
+    bool m_recovered = false;
 };
 
 }  // namespace surfel::app

@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
     QApplication::setApplicationVersion(SURFEL_VERSION);
     surfel::app::MainWindow window(argc > 1 ? QString::fromLocal8Bit(argv[1]) : QString());
     window.show();
+    // a session that crashed left its unsaved work: offer it once the window is up
+    if (!std::getenv("SURFEL_SCREENSHOT")) QTimer::singleShot(0, &window, [&window] { window.offerRecovery(); });
     // SURFEL_SCREENSHOT=file.png: grab the window after a few seconds of
     // simulation and quit (how the README's screenshot is made)
     if (const char* shot = std::getenv("SURFEL_SCREENSHOT")) {

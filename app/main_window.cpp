@@ -81,6 +81,9 @@ MainWindow::MainWindow(const QString& path, QWidget* parent) : QMainWindow(paren
     statusBar()->addPermanentWidget(m_energyLabel);
     connect(&m_statusTimer, &QTimer::timeout, this, &MainWindow::updateStatus);
     m_statusTimer.start(500);
+    m_autosave = std::make_unique<Autosaver>();
+    connect(&m_autosaveTimer, &QTimer::timeout, this, &MainWindow::autosaveNow);
+    m_autosaveTimer.start(Autosaver::defaultIntervalMs());
     resize(1200, 800);
     if (path.isEmpty() || !openScene(path))
         if (!openScene(kDefaultScene)) setDocument(std::make_unique<Document>(World()));   // never without a document
@@ -656,6 +659,44 @@ bool MainWindow::maybeSave() {
         return !m_doc->modified();
     }
     return true;
+}
+
+void MainWindow::autosaveNow() {
+    if (!m_doc) return;
+    if (m_doc->modified()) m_autosave->save(m_doc->worldForFile(), m_doc->path());
+    else m_autosave->discard();
+}
+
+bool MainWindow::recover(const Recovery& r) {
+    try {
+        World w = io::loadScene(r.scenePath);
+        setDocument(std::make_unique<Document>(std::move(w), r.originalPath));
+        m_doc->markRecovered();
+        Autosaver::remove(r);
+        autosaveNow();   // the recovered work is this session's to keep safe now
+        statusBar()->showMessage("Recovered the scene autosaved at " + r.saved.toLocalTime().toString(), 8000);
+        return true;
+    } catch (const io::SceneError& e) {
+        showError(QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+void MainWindow::offerRecovery() {
+    for (const Recovery& r : recoverableSessions()) {
+        const QString name = r.originalPath.isEmpty() ? QString("an untitled scene") : QFileInfo(r.originalPath).fileName();
+        const auto answer = QMessageBox::question(
+            this, "Surfel",
+            QString("Surfel did not close cleanly. Recover the unsaved changes to %1, autosaved at %2?")
+                .arg(name, r.saved.toLocalTime().toString()),
+            QMessageBox::Yes | QMessageBox::Discard | QMessageBox::Ignore, QMessageBox::Yes);
+        if (answer == QMessageBox::Yes) {
+            if (!maybeSave()) return;
+            if (recover(r)) return;   // one document at a time; the others are offered next start
+        } else if (answer == QMessageBox::Discard) {
+            Autosaver::remove(r);
+        }
+    }
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {

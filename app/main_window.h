@@ -3,6 +3,7 @@
 /// The editor window: the 3-D view in the centre, the tool palette, the
 /// world's properties, menus with the usual shortcuts and a status bar.
 
+#include "app/autosave.h"
 #include "app/document.h"
 #include "app/view_input.h"
 #include "tools/tool.h"
@@ -57,6 +58,16 @@ public:
     void cancelFit() {
         if (m_cancelFit) *m_cancelFit = true;
     }
+    /// Writes the recovery file now when the scene has unsaved changes, or
+    /// removes it when it has none (the autosave timer calls this).
+    void autosaveNow();
+    Autosaver& autosaver() { return *m_autosave; }
+    /// Scenes autosaved by editor sessions that did not end cleanly.
+    std::vector<Recovery> recoverableSessions() const { return Autosaver::orphans(m_autosave->dir()); }
+    /// Opens an autosaved scene as an unsaved document of its original file.
+    bool recover(const Recovery& r);
+    /// Asks about each recoverable session (at start, when interactive).
+    void offerRecovery();
     /// Cancels a running export before its write begins.
     void cancelExport() {
         if (m_cancelExport) *m_cancelExport = true;
@@ -98,7 +109,8 @@ private:
     QActionGroup* m_toolGroup = nullptr;
     QActionGroup* m_modeGroup = nullptr;
     QMenu* m_recentMenu = nullptr;
-    QTimer m_statusTimer;
+    QTimer m_statusTimer, m_autosaveTimer;
+    std::unique_ptr<Autosaver> m_autosave;
     QLabel *m_countLabel, *m_rateLabel, *m_energyLabel, *m_timelineLabel;
     std::map<QString, QDoubleSpinBox*> m_fields;
     QComboBox* m_integrator = nullptr;

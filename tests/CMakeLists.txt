@@ -7,8 +7,9 @@ function(surfel_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} Qt6::Test)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME ${name} COMMAND ${name})
+  # recovery files of the editor tests stay in the build tree
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery")
 endfunction()
 
 surfel_test(test_potentials SOURCES model/test_potentials.cpp LIBS surfel_model LABELS unit)
@@ -31,6 +32,11 @@ target_compile_definitions(test_render PRIVATE SURFEL_BASELINE_DIR="${CMAKE_CURR
 surfel_test(test_views SOURCES views/test_views.cpp LIBS surfel_views LABELS gui)
 surfel_test(test_editor SOURCES app/test_editor.cpp LIBS surfel_editor LABELS gui)
 surfel_test(test_tools SOURCES app/test_tools.cpp LIBS surfel_editor LABELS gui)
+add_executable(crash_helper app/crash_helper.cpp)
+target_link_libraries(crash_helper PRIVATE surfel_editor)
+surfel_test(test_recovery SOURCES app/test_recovery.cpp LIBS surfel_editor LABELS gui)
+target_compile_definitions(test_recovery PRIVATE SURFEL_CRASH_HELPER="$<TARGET_FILE:crash_helper>")
+add_dependencies(test_recovery crash_helper)
 surfel_test(test_cli SOURCES app/test_cli.cpp LIBS Qt6::Core LABELS cli)
 target_compile_definitions(test_cli PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>"
   SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
