@@ -5,6 +5,7 @@
 
 #include <QUndoCommand>
 #include <algorithm>
+#include <atomic>
 #include <thread>
 
 namespace surfel::app {
@@ -20,6 +21,7 @@ struct Document::WorldState {
         springs = w.springs();
         solids = w.solids();
         if (withParams) params = w.params();
+        measure();
     }
     void restore(model::World& w) const {
         if (withParams) w.setParams(params);
@@ -28,45 +30,63 @@ struct Document::WorldState {
         w.setSolids(solids);
         w.touch();
     }
-    std::size_t bytes() const { return std::size_t(particles.size()) * 160 + springs.size() * 48; }
+    // set by the solver thread after capture, read by the interface thread
+    std::atomic<std::size_t> bytes{0};
+    void measure() {
+        bytes = std::size_t(particles.size()) * (sizeof(model::Vec3) * 3 + sizeof(model::Quat) + 4 * sizeof(double) + 8) +
+                springs.size() * sizeof(model::Spring) + solids.size() * sizeof(model::Solid) + sizeof(*this);
+    }
 };
 
 namespace {
 
 /// One stroke: the world before and after it. The first redo is skipped:
-/// the stroke was applied live while it happened.
+/// the stroke was applied live while it happened. The states can be
+/// dropped to keep the history within its budget; the step then stays in
+/// the stack (QUndoStack removes only from its far end) but cannot be undone.
 class StrokeCommand final : public QUndoCommand {
 public:
-    StrokeCommand(const QString& name, model::SolverHost& host, std::shared_ptr<const void> before,
-                  std::shared_ptr<const void> after, std::function<void(model::World&, const void*)> restore)
-        : QUndoCommand(name), m_host(host), m_before(std::move(before)), m_after(std::move(after)),
-          m_restore(std::move(restore)) {}
-    void undo() override { apply(m_before); }
+    using State = Document::WorldStatePtr;
+    StrokeCommand(const QString& name, model::SolverHost& host, State before, State after)
+        : QUndoCommand(name), m_host(host), m_states(std::make_shared<States>(States{std::move(before), std::move(after)})) {}
+    void undo() override { apply(m_states->before); }
     void redo() override {
         if (m_first) {
             m_first = false;
             return;
         }
-        apply(m_after);
+        apply(m_states->after);
     }
+    bool released() const { return !m_states->before; }
+    std::size_t bytes() const {
+        return released() ? 0 : Document::stateBytes(m_states->before) + Document::stateBytes(m_states->after);
+    }
+    /// The stack hands out const commands; what is dropped is behind a pointer.
+    void release() const { *m_states = {}; }
 
 private:
-    void apply(const std::shared_ptr<const void>& state) {
+    struct States {
+        State before, after;
+    };
+    void apply(const State& state) {
+        if (!state) return;   // released: Document::undo never gets here
         // the bounded queue refuses only when thousands of edits are pending
-        while (!m_host.post([state, restore = m_restore](model::World& w) { restore(w, state.get()); })) m_host.sync();
+        while (!m_host.post([state](model::World& w) { Document::restoreState(*state, w); })) m_host.sync();
     }
     model::SolverHost& m_host;
-    std::shared_ptr<const void> m_before, m_after;
-    std::function<void(model::World&, const void*)> m_restore;
+    std::shared_ptr<States> m_states;
     bool m_first = true;
 };
+
+const StrokeCommand* strokeAt(const QUndoStack& stack, int index) {
+    return static_cast<const StrokeCommand*>(stack.command(index));
+}
 
 }  // namespace
 
 Document::Document(model::World world, QString path, QObject* parent)
     : QObject(parent), m_path(std::move(path)) {
-    const std::size_t perStep = 2 * (std::size_t(world.particles().size()) * 160 + 1024);
-    m_undo.setUndoLimit(int(std::clamp<std::size_t>(kUndoBudget / perStep, 8, 1000)));
+    m_undo.setUndoLimit(1000);   // steps; their bytes are capped by enforceUndoBudget
     // Keep one core for the interface and the views: a parallel step whose
     // second thread is preempted by rendering waits at every barrier
     // (measured: 100 instead of 700 steps/s on two cores).
@@ -102,11 +122,38 @@ void Document::endStroke() {
     auto after = std::make_shared<WorldState>();
     after->withParams = m_strokeParams;
     edit([after](model::World& w) { after->capture(w); });
-    auto restore = [](model::World& w, const void* s) { static_cast<const WorldState*>(s)->restore(w); };
-    m_undo.push(new StrokeCommand(m_strokeName, *m_host, std::static_pointer_cast<const void>(m_strokeBefore),
-                                  std::static_pointer_cast<const void>(after), restore));
+    m_undo.push(new StrokeCommand(m_strokeName, *m_host, std::move(m_strokeBefore), std::move(after)));
     m_strokeBefore.reset();
+    enforceUndoBudget();
 }
+
+void Document::restoreState(const WorldState& s, model::World& w) { s.restore(w); }
+std::size_t Document::stateBytes(const WorldStatePtr& s) { return s ? s->bytes.load() : 0; }
+
+void Document::enforceUndoBudget() {
+    // newest first: the newest step is always kept, then as many as fit
+    std::size_t total = 0;
+    for (int i = m_undo.count() - 1; i >= 0; --i) {
+        const StrokeCommand* c = strokeAt(m_undo, i);
+        if (c->released()) break;   // older ones were released before
+        total += c->bytes();
+        if (total > m_undoBudget && i < m_undo.count() - 1) c->release();
+    }
+}
+
+std::size_t Document::undoBytes() const {
+    std::size_t total = 0;
+    for (int i = 0; i < m_undo.count(); ++i) total += strokeAt(m_undo, i)->bytes();
+    return total;
+}
+
+bool Document::canUndo() const { return m_undo.index() > 0 && !strokeAt(m_undo, m_undo.index() - 1)->released(); }
+
+void Document::undo() {
+    if (canUndo()) m_undo.undo();
+}
+
+void Document::redo() { m_undo.redo(); }
 
 model::World Document::worldNow() {
     auto copy = std::make_shared<model::World>();

@@ -6,11 +6,12 @@
 /// after each stroke, so undo restores it exactly (ids included).
 
 #include "model/solver_host.h"
-#include "tools/tool.h"
 
 #include <QObject>
+#include <QString>
 #include <QUndoStack>
 #include <memory>
+#include <set>
 
 namespace surfel::app {
 
@@ -57,14 +58,31 @@ public:
         m_host->sync();
     }
 
-    /// Bytes the undo history may hold; the step limit follows from the scene size.
+    /// Undo and redo within the history's budget (use these, not the stack's:
+    /// steps whose states were dropped to stay within it cannot be undone).
+    void undo();
+    void redo();
+    bool canUndo() const;
+
+    /// Bytes the undo history may hold. When a new step takes it past the
+    /// budget, the oldest steps drop their states (the newest is always kept),
+    /// however the scene has grown since the document was opened.
     static constexpr std::size_t kUndoBudget = std::size_t(512) << 20;
+    void setUndoBudget(std::size_t bytes) { m_undoBudget = bytes; }
+    /// Bytes the states of the history hold now (as far as captured).
+    std::size_t undoBytes() const;
+
+    /// A stroke's record of the world (particles, springs, solids, and the
+    /// parameters for strokes that change them).
+    struct WorldState;
+    using WorldStatePtr = std::shared_ptr<WorldState>;
+    static void restoreState(const WorldState& s, model::World& w);
+    static std::size_t stateBytes(const WorldStatePtr& s);
 
 signals:
     void changed();
 
 private:
-    struct WorldState;   // particles + springs
     std::unique_ptr<model::SolverHost> m_host;
     QUndoStack m_undo;
     QString m_path;
@@ -74,6 +92,8 @@ private:
     bool m_strokeParams = false;
     int m_fileThreads = 0;
     bool m_recovered = false;
+    std::size_t m_undoBudget = kUndoBudget;
+    void enforceUndoBudget();
 };
 
 }  // namespace surfel::app

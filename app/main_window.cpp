@@ -143,11 +143,11 @@ void MainWindow::buildMenus() {
     QAction* undo = edit->addAction("&Undo");
     undo->setObjectName("edit.undo");
     undo->setShortcut(QKeySequence::Undo);
-    connect(undo, &QAction::triggered, this, [this] { m_doc->undoStack().undo(); });
+    connect(undo, &QAction::triggered, this, [this] { m_doc->undo(); });
     QAction* redo = edit->addAction("&Redo");
     redo->setObjectName("edit.redo");
     redo->setShortcut(QKeySequence::Redo);
-    connect(redo, &QAction::triggered, this, [this] { m_doc->undoStack().redo(); });
+    connect(redo, &QAction::triggered, this, [this] { m_doc->redo(); });
     edit->addSeparator();
     add(edit, "edit.selectAll", "Select &All", QKeySequence::SelectAll, [this] {
         const SnapshotPtr s = m_view->currentSnapshot();

@@ -193,18 +193,41 @@ void TestEditor::badParametersAreRejected() {
 }
 
 void TestEditor::undoHistoryIsCapped() {
-    // steps hold two copies of the world: the history fits its budget
-    for (int n : {400, 100000}) {
-        app::Document doc(scenes::hexSheet(n));
-        const std::size_t perStep = 2 * std::size_t(n) * 160;
-        const int limit = doc.undoStack().undoLimit();
-        qInfo("%d particles: %d undo steps", n, limit);
-        QVERIFY(limit >= 8);
-        QVERIFY(std::size_t(limit) * perStep <= app::Document::kUndoBudget || limit == 8);
-        for (int k = 0; k < limit + 5; ++k) doc.commit("nudge", [](World& w) { w.particles().p[0].x() += 1e-3; });
+    // a scene that grows stroke by stroke: the history's bytes stay within
+    // the budget, the oldest steps give up their states, the newest undo exactly
+    app::Document doc(scenes::hexSheet(400));
+    doc.host().setRunning(false);
+    const std::size_t budget = std::size_t(16) << 20;
+    doc.setUndoBudget(budget);
+    const int strokes = 40, grow = 1000;
+    std::size_t lastStep = 0;
+    for (int k = 0; k < strokes; ++k) {
+        doc.commit("grow", [](World& w) {
+            for (int i = 0; i < grow; ++i) {
+                ParticleInit p;
+                p.p = Vec3(0.01 * w.particles().size(), 5, 0);
+                w.particles().add(p);
+            }
+        });
         doc.sync();
-        QCOMPARE(doc.undoStack().count(), limit);   // the oldest steps were dropped
+        const std::size_t before = doc.undoBytes();
+        QVERIFY2(before <= budget + 2 * lastStep + (std::size_t(1) << 20),
+                 qPrintable(QString("%1 bytes held, budget %2").arg(before).arg(budget)));
+        lastStep = 2 * std::size_t(400 + (k + 1) * grow) * 160;
     }
+    QCOMPARE(doc.worldNow().particles().size(), 400 + strokes * grow);
+    int undone = 0;
+    while (doc.canUndo()) {
+        doc.undo();
+        ++undone;
+    }
+    qInfo("%d particles at the end: %d of %d steps kept within %zu MiB", 400 + strokes * grow, undone, strokes, budget >> 20);
+    QVERIFY(undone >= 1 && undone < strokes);
+    QCOMPARE(doc.worldNow().particles().size(), 400 + (strokes - undone) * grow);   // each undo exact
+    doc.undo();   // past the kept steps: nothing happens
+    QCOMPARE(doc.worldNow().particles().size(), 400 + (strokes - undone) * grow);
+    for (int k = 0; k < undone; ++k) doc.redo();
+    QCOMPARE(doc.worldNow().particles().size(), 400 + strokes * grow);
 }
 
 void TestEditor::exportRunsInTheBackgroundAndCancels() {
