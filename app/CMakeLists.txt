@@ -4,13 +4,18 @@ add_library(surfel_cli STATIC
 )
 target_link_libraries(surfel_cli PUBLIC surfel_model surfel_model_io surfel_render_osmesa Qt6::Gui)
 
+# the open scene: solver thread, undo history (no widgets, so the soak test
+# builds it under ThreadSanitizer)
+add_library(surfel_document STATIC document.cpp)
+target_link_libraries(surfel_document PUBLIC surfel_model_io Qt6::Gui)
+target_include_directories(surfel_document PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_library(surfel_editor STATIC
   autosave.cpp
-  document.cpp
   view_input.cpp
   main_window.cpp
 )
-target_link_libraries(surfel_editor PUBLIC surfel_views surfel_tools surfel_model_io Qt6::Widgets Qt6::Concurrent)
+target_link_libraries(surfel_editor PUBLIC surfel_document surfel_views surfel_tools surfel_model_io Qt6::Widgets Qt6::Concurrent)
 target_include_directories(surfel_editor PUBLIC ${PROJECT_SOURCE_DIR})
 
 # the embedded default scene, for the editor and the command line

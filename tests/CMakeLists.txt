@@ -32,6 +32,7 @@ target_compile_definitions(test_render PRIVATE SURFEL_BASELINE_DIR="${CMAKE_CURR
 surfel_test(test_views SOURCES views/test_views.cpp LIBS surfel_views LABELS gui)
 surfel_test(test_editor SOURCES app/test_editor.cpp LIBS surfel_editor LABELS gui)
 surfel_test(test_tools SOURCES app/test_tools.cpp LIBS surfel_editor LABELS gui)
+surfel_test(test_soak SOURCES app/test_soak.cpp LIBS surfel_document LABELS stress)
 add_executable(crash_helper app/crash_helper.cpp)
 target_link_libraries(crash_helper PRIVATE surfel_editor)
 surfel_test(test_recovery SOURCES app/test_recovery.cpp LIBS surfel_editor LABELS gui)

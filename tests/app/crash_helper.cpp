@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
         window.document().commit("add", [](model::World& w) {
             model::ParticleInit p;
             p.p = model::Vec3(0.1 * w.particles().size(), 0, 3);
-            w.particles().add(p);
+            w.add(p);
         });
         if (++made == 3) {   // edits made: autosave now, then tell the test
             window.autosaveNow();

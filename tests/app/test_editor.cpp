@@ -206,7 +206,7 @@ void TestEditor::undoHistoryIsCapped() {
             for (int i = 0; i < grow; ++i) {
                 ParticleInit p;
                 p.p = Vec3(0.01 * w.particles().size(), 5, 0);
-                w.particles().add(p);
+                w.add(p);
             }
         });
         doc.sync();

@@ -22,6 +22,7 @@ private slots:
     void queueIsBounded();
     void concurrentReadersAndPosters();
     void divergencePausesAndReports();
+    void oldSnapshotsDieWithTheirLastReader();
 };
 
 void TestSolverHost::stepsWhilePausedOnlyOnRequest() {
@@ -140,6 +141,30 @@ void TestSolverHost::divergencePausesAndReports() {
     QTRY_VERIFY_WITH_TIMEOUT(!host.lastError().empty(), 60000);   // generous: sanitizer builds on busy machines
     QVERIFY(!host.running());
     for (const Vec3& p : host.snapshot()->p) QVERIFY(p.allFinite());
+}
+
+void TestSolverHost::oldSnapshotsDieWithTheirLastReader() {
+    // over a long run only the newest snapshot (and the one a reader holds) lives
+    SolverHost host(scenes::hexSheet(400));
+    host.setPublishInterval(0);
+    host.start();
+    host.setRunning(true);
+    std::vector<std::weak_ptr<const Snapshot>> seen;
+    SnapshotPtr held = host.snapshot();   // a reader that keeps one
+    std::uint64_t last = 0;
+    while (seen.size() < 300) {
+        const SnapshotPtr s = host.snapshot();
+        if (s->revision != last) seen.push_back(s);
+        last = s->revision;
+    }
+    host.setRunning(false);
+    host.sync();
+    int alive = 0;
+    for (const auto& w : seen) alive += !w.expired();
+    QVERIFY2(alive <= 2, qPrintable(QString("%1 of 300 snapshots alive").arg(alive)));
+    QVERIFY(held->revision < last);   // the held one is still whole
+    QCOMPARE(held->id.size(), std::size_t(400));
+    host.shutdown();
 }
 
 QTEST_GUILESS_MAIN(TestSolverHost)
