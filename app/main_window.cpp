@@ -537,6 +537,17 @@ void MainWindow::fitPoints() {
     }
     // fitting 10k points takes seconds: off the GUI thread, reporting its
     // stage; Cancel is checked at every report and leaves the world alone
+    FitOptions fo;
+    const World now = m_doc->worldNow();
+    // the markers show what will be fitted: gone (Import Points undone, or
+    // the markers deleted) means nothing to fit
+    const bool markersShown = std::any_of(m_pointMarkers.begin(), m_pointMarkers.end(),
+                                          [&](ParticleId id) { return now.particles().indexOf(id) >= 0; });
+    if (!markersShown) {
+        showError("Fit to Points: the imported points are no longer in the scene; import them again (File > Import Points)");
+        emit fitFinished("no points");
+        return;
+    }
     auto cancelled = std::make_shared<std::atomic<bool>>(false);
     auto result = std::make_shared<FitResult>();
     auto* watcher = new QFutureWatcher<QString>(this);
@@ -547,8 +558,6 @@ void MainWindow::fitPoints() {
     QPointer<QProgressDialog> guard(progress);
     // A world has one spacing: beside other particles the fit takes theirs;
     // on its own it takes the points' (and the world adopts it).
-    FitOptions fo;
-    const World now = m_doc->worldNow();
     const bool alone = now.particles().size() <= int(m_pointMarkers.size());
     if (!alone) fo.spacing = now.params().r0;
     fo.progress = [cancelled, guard](const std::string& stage, double fraction) {

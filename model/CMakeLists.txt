@@ -9,6 +9,7 @@ add_library(surfel_model STATIC
   world.cpp
   snapshot.cpp
   solver_host.cpp
+  step_guard.cpp
   spatial_index.cpp
   triangulate.cpp
   creation.cpp

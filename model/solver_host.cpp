@@ -104,9 +104,11 @@ void SolverHost::loop() {
             e(m_world);
             m_world.touch();
         }
+        if (!edits.empty()) m_guard.edited();   // a rollback never goes back past an edit
         bool mustPublish = !edits.empty();
         if (doStep) {
-            last = m_world.step();
+            last = m_guard.step(m_world);
+            m_dtScale = m_world.dtScale();
             m_steps = m_world.stepCount();
             if (!last.ok) {
                 m_running = false;

@@ -10,6 +10,7 @@
 /// queue is bounded: post() refuses when it is full.
 
 #include "snapshot.h"
+#include "step_guard.h"
 #include "world.h"
 
 #include <atomic>
@@ -49,8 +50,13 @@ public:
 
     SnapshotPtr snapshot() const;
     std::uint64_t steps() const { return m_steps.load(); }
-    /// Last divergence report, empty when none. Divergence pauses the run.
+    /// Divergence is caught by a GuardedStepper: the world goes back to its
+    /// last checkpoint and the step is halved (dtScale() < 1 until it has
+    /// been calm for a while). Only divergence at the smallest step pauses
+    /// the run, with a report here; empty when none.
     std::string lastError() const;
+    /// The time step in use over the scene's own (1 unless the guard lowered it).
+    double dtScale() const { return m_dtScale.load(); }
     /// Minimum interval between publications while running continuously.
     void setPublishInterval(double seconds) { m_publishInterval = seconds; }
 
@@ -59,6 +65,7 @@ private:
     void publish();
 
     World m_world;
+    GuardedStepper m_guard;
     std::size_t m_maxPending;
     std::thread m_thread;
 
@@ -77,6 +84,7 @@ private:
     std::atomic<bool> m_running{false};
     std::atomic<std::uint64_t> m_steps{0};
     std::atomic<double> m_publishInterval{1.0 / 120};
+    std::atomic<double> m_dtScale{1};
 };
 
 }  // namespace surfel::model

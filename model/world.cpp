@@ -20,7 +20,7 @@ World::World(const World& o)
       m_solids(o.m_solids), m_nextSolidId(o.m_nextSolidId), m_timeline(o.m_timeline),
       m_clock(o.m_clock), m_playing(o.m_playing), m_created(o.m_created), m_deleted(o.m_deleted),
       m_integrator(makeIntegrator(o.m_params.integrator)), m_steps(o.m_steps),
-      m_rolledBack(o.m_rolledBack) {
+      m_rolledBack(o.m_rolledBack), m_dtScale(o.m_dtScale) {
     m_field.setParams(m_params);
 }
 
@@ -40,6 +40,7 @@ World& World::operator=(const World& o) {
         m_field.setParams(m_params);
         m_integrator = makeIntegrator(m_params.integrator);
         m_steps = copy.m_steps;
+        m_dtScale = copy.m_dtScale;
         m_rolledBack = copy.m_rolledBack;
     }
     return *this;
@@ -337,7 +338,7 @@ void World::applySolids(StepResult& res) {
 
 void World::applyHeat() {
     if (m_params.heatDecay <= 0) return;
-    const double keep = std::exp(-m_params.dt / m_params.heatDecay);
+    const double keep = std::exp(-effectiveDt() / m_params.heatDecay);
     for (double& h : m_particles.heat) h *= keep;
 }
 
@@ -357,7 +358,7 @@ StepResult World::step() {
     reorderIfStale();
     ParticleSet& s = m_particles;
     const int threads = m_field.threadsFor(s.size());
-    const StepSettings st{m_params.dt, m_params.dampingV, m_params.dampingW,
+    const StepSettings st{effectiveDt(), m_params.dampingV, m_params.dampingW,
                           m_params.maxStep * m_params.r0, threads};
     auto source = [this](const ConfigView& c, ForceResult& out) { evaluate(c, out); };
     res.clamped = m_integrator->advance(s, m_next, source, st, m_start);

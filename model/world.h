@@ -54,6 +54,12 @@ public:
     /// Call after adding, removing or moving particles from outside step().
     void touch();
 
+    /// The step actually taken is params().dt times this (the divergence
+    /// guard lowers it; the scene's own dt stays as the user set it).
+    void setDtScale(double scale) { m_dtScale = scale; }
+    double dtScale() const { return m_dtScale; }
+    double effectiveDt() const { return m_params.dt * m_dtScale; }
+
     ParticleId add(const ParticleInit& init) { touch(); return m_particles.add(init); }
     bool remove(ParticleId pid) { touch(); return m_particles.remove(pid); }
 
@@ -134,6 +140,7 @@ private:
     Motion m_next;
     StepResult m_last;
     std::uint64_t m_steps = 0, m_rolledBack = 0;
+    double m_dtScale = 1;
 };
 
 }  // namespace surfel::model

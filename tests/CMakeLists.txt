@@ -1,6 +1,7 @@
 # Tests: one Qt Test executable per area, driven by ctest.
 # Labels: unit (model), image (headless rendering), gui (widgets, offscreen), cli,
-# stress (the thread-sanitizer job runs these).
+# stress (the thread-sanitizer job runs these), long (whole scene runs of
+# minutes under the sanitizers: Release only, to keep CI short).
 function(surfel_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -15,10 +16,11 @@ endfunction()
 surfel_test(test_potentials SOURCES model/test_potentials.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_neighbours SOURCES model/test_neighbours.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_integrators SOURCES model/test_integrators.cpp LIBS surfel_model LABELS unit)
-surfel_test(test_relax SOURCES model/test_relax.cpp LIBS surfel_model LABELS unit)
+surfel_test(test_stability SOURCES model/test_stability.cpp LIBS surfel_model LABELS unit)
+surfel_test(test_relax SOURCES model/test_relax.cpp LIBS surfel_model LABELS "unit;long")
 surfel_test(test_solver_host SOURCES model/test_solver_host.cpp LIBS surfel_model LABELS "unit;stress")
 surfel_test(test_solids SOURCES model/test_solids.cpp LIBS surfel_model LABELS unit)
-surfel_test(test_figures SOURCES model/test_figures.cpp LIBS surfel_model LABELS unit)
+surfel_test(test_figures SOURCES model/test_figures.cpp LIBS surfel_model LABELS "unit;long")
 surfel_test(test_creation SOURCES model/test_creation.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_fit SOURCES model/test_fit.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_triangulate SOURCES model/test_triangulate.cpp LIBS surfel_model LABELS unit)
@@ -31,6 +33,7 @@ surfel_test(test_render SOURCES image/test_render.cpp LIBS surfel_render_osmesa 
 target_compile_definitions(test_render PRIVATE SURFEL_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/image/baselines")
 surfel_test(test_views SOURCES views/test_views.cpp LIBS surfel_views LABELS gui)
 surfel_test(test_editor SOURCES app/test_editor.cpp LIBS surfel_editor LABELS gui)
+target_compile_definitions(test_editor PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 surfel_test(test_tools SOURCES app/test_tools.cpp LIBS surfel_editor LABELS gui)
 surfel_test(test_soak SOURCES app/test_soak.cpp LIBS surfel_document LABELS stress)
 add_executable(crash_helper app/crash_helper.cpp)

@@ -34,6 +34,7 @@ private slots:
     void undoHistoryIsCapped();
     void exportRunsInTheBackgroundAndCancels();
     void importPointsFitUndo();
+    void badFilesGiveAnErrorAndKeepTheScene();
 
 private:
     /// Applies pending edits and lets the view take the newest snapshot.
@@ -308,6 +309,29 @@ void TestEditor::importPointsFitUndo() {
         QVERIFY(j >= 0);
         if (imported.particles().has(j, ParticleFlag::Fixed)) QCOMPARE(undone.particles().p[i], imported.particles().p[j]);
     }
+    // Import Points undone too: nothing is left to fit, and Fit says so
+    doc.undoStack().undo();
+    QCOMPARE(doc.worldNow().particles().size(), 0);
+    m_window->fitPoints();
+    QCOMPARE(done.takeFirst().at(0).toString(), QString("no points"));
+    QVERIFY(m_window->lastError().contains("File > Import Points"));
+}
+
+void TestEditor::badFilesGiveAnErrorAndKeepTheScene() {
+    // a sample of the malformed-input corpus through the editor's own paths
+    settle();
+    const QByteArray before = io::serializeScene(m_window->document().worldNow());
+    const QString dir = SURFEL_TEST_DATA "/bad/";
+    for (const char* name : {"truncated.surfel", "deeply-nested.surfel", "negative-r0.surfel", "duplicate-id.surfel"}) {
+        QVERIFY(!m_window->openScene(dir + name));
+        QVERIFY2(m_window->lastError().startsWith(dir + name + ": "), qPrintable(m_window->lastError()));
+    }
+    for (const char* name : {"nan.xyz", "binary-truncated.ply", "damaged-crc.3mf", "header-unknown-keyword.ply"}) {
+        QVERIFY(!m_window->importPointsFrom(dir + name));
+        QVERIFY2(m_window->lastError().startsWith(dir + name + ": "), qPrintable(m_window->lastError()));
+    }
+    QCOMPARE(io::serializeScene(m_window->document().worldNow()), before);   // the open scene is untouched
+    QVERIFY(!m_window->document().modified());
 }
 
 QTEST_MAIN(TestEditor)

@@ -228,7 +228,8 @@ void TestBadInput::aMillionPoints() {
     QFile f(path);
     QVERIFY(f.open(QIODevice::WriteOnly));
     QByteArray text;
-    const int n = 1000000;
+    // a million (a tenth of that in the sanitizer builds, which run it ten times slower)
+    const int n = qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS") ? 100000 : 1000000;
     text.reserve(n * 30);
     for (int i = 0; i < n; ++i) {
         const double t = i * 2.399963, z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z);   // Fibonacci sphere

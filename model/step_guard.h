@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// A divergence guard around World::step.
+///
+/// Past its stability limit an explicit integrator does not produce NaN
+/// here: the displacement clamp (Params::maxStep) holds every step to a
+/// tenth of r0, so a diverging run melts instead. Its energy climbs and the
+/// clamp fires over and over, which a stable run never does once settled
+/// (measured on a perturbed 400-particle sheet for all four integrators).
+/// So a step in which a tenth of the particles hit the clamp while the
+/// total energy has risen above that of the last checkpoint counts as
+/// diverging, as does a rise of energy when nothing drives the world, and a
+/// non-finite step. The guard then restores the checkpoint, halves the time step and
+/// carries on; after a calm stretch it doubles the step back towards the
+/// scene's own. Checkpoints are retaken after every outside edit, so a
+/// rollback never undoes the user's work.
+
+#include "world.h"
+
+namespace surfel::model {
+
+struct GuardSettings {
+    double energyRise = 0.01;      ///< relative rise of E above the checkpoint's that, with clamping, is divergence
+    double clampFraction = 0.1;    ///< clamping: more than this fraction of the particles hit the displacement clamp
+    double undrivenRise = 0.002;   ///< relative rise that is divergence by itself when nothing drives the world
+    int checkpointEvery = 25;      ///< calm steps between checkpoints
+    int staleSteps = 400;          ///< a checkpoint this old moves on even while the energy rises
+    int calmStepsToGrow = 400;     ///< calm steps before the step doubles back
+    int maxHalvings = 10;          ///< the step never goes below dt / 2^maxHalvings
+};
+
+class GuardedStepper {
+public:
+    explicit GuardedStepper(GuardSettings s = {}) : m_set(s) {}
+
+    /// One guarded step. At the smallest step a diverging run carries on
+    /// with error set; ok is false only when World::step refused a
+    /// non-finite state there (the world is as it was before the step).
+    StepResult step(World& w);
+    /// The world was changed from outside: the next step starts from a new checkpoint.
+    void edited() { m_haveCheckpoint = false; }
+
+    int rollbacks() const { return m_rollbacks; }
+    /// Calm steps since the last clamp or rollback (a stability margin: 0 right after trouble).
+    int calmSteps() const { return m_calm; }
+
+private:
+    void checkpoint(const World& w, double energy);
+    GuardSettings m_set;
+    ParticleSet m_saved;
+    bool m_haveCheckpoint = false;
+    double m_savedEnergy = 0, m_savedKinetic = 0;
+    double m_kinetic = 0;       ///< kinetic energy after the last accepted step
+    bool m_kineticKnown = false;
+    int m_sinceCheckpoint = 0, m_calm = 0, m_halvings = 0, m_rollbacks = 0;
+    int m_growWait = 0, m_sinceGrowth = 1 << 30;   ///< calm steps before growing back; steps since the last growth
+};
+
+}  // namespace surfel::model

@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Stability exactly where the methods fail. For each integrator the largest
+// time step at which a perturbed sheet still settles (to its analytic
+// equilibrium, the flat hexagonal lattice) is found by bisection; just below it the scene settles, above it the run diverges
+// (with the displacement clamp it melts rather than giving NaN), and the
+// divergence guard catches that, rolls back, halves the step and settles to
+// the same equilibrium. Then the hard cases: coincident particles, a tool
+// pulling with a huge force, extreme weights.
+#include "model/scenes/generators.h"
+#include "model/step_guard.h"
+
+#include <QtTest>
+#include <cmath>
+
+using namespace surfel::model;
+
+namespace {
+
+const char* name(IntegratorKind k) { return toString(k); }
+
+World perturbedSheet(IntegratorKind k, double dt) {
+    Params p;
+    p.integrator = k;
+    p.dt = dt;
+    p.threads = 1;
+    World w = scenes::hexSheet(400, p);
+    std::uint32_t s = 7;
+    for (Vec3& x : w.particles().p) {
+        s = s * 1103515245u + 12345u;
+        x.z() += 0.1 * (double((s >> 16) % 1000) / 1000 - 0.5);
+    }
+    w.touch();
+    return w;
+}
+
+using SceneMaker = World (*)(IntegratorKind, double);
+
+struct Outcome {
+    bool settled = false;
+    bool finite = true;
+    double potential = 0, kinetic = 0;
+    int rollbacks = 0;
+};
+
+/// Runs 30 time units (steps of the world's own dt, or guarded); settled:
+/// nearly at rest and no step clamped in the second half.
+Outcome run(World w, bool guarded, double time = 30) {
+    GuardedStepper guard;
+    Outcome o;
+    const int steps = int(std::ceil(time / w.params().dt));
+    int lateClamps = 0;
+    StepResult r;
+    double t = 0;
+    for (int i = 0; t < time && i < 40 * steps; ++i) {
+        r = guarded ? guard.step(w) : w.step();
+        t += guarded ? w.effectiveDt() : w.params().dt;
+        if (!r.ok) {
+            o.finite = false;
+            break;
+        }
+        if (t > time / 2 && r.clamped > 0) ++lateClamps;
+    }
+    for (const Vec3& x : w.particles().p) o.finite = o.finite && x.allFinite();
+    o.potential = r.potential;
+    o.kinetic = r.kinetic;
+    o.rollbacks = guard.rollbacks();
+    o.settled = o.finite && lateClamps == 0 && r.kinetic < 1e-3 * w.particles().size() * 1e-3;
+    return o;
+}
+
+/// The largest dt at which the scene settles, to 3%, bisecting in log dt.
+double stabilityLimit(SceneMaker make, IntegratorKind k) {
+    double lo = 1e-4, hi = 1.0;
+    while (hi / lo > 1.03) {
+        const double mid = std::sqrt(lo * hi);
+        (run(make(k, mid), false).settled ? lo : hi) = mid;
+    }
+    return lo;
+}
+
+}  // namespace
+
+class TestStability : public QObject {
+    Q_OBJECT
+private slots:
+    void limitsAndTheGuard_data();
+    void limitsAndTheGuard();
+    void coincidentParticles();
+    void hugeToolForce();
+    void extremeWeights();
+    void editsSurviveARollback();
+};
+
+void TestStability::limitsAndTheGuard_data() {
+    QTest::addColumn<int>("integrator");
+    for (IntegratorKind k : {IntegratorKind::ExplicitEuler, IntegratorKind::SymplecticEuler, IntegratorKind::VelocityVerlet,
+                             IntegratorKind::RK4}) {
+        // explicit Euler's limit is 20 times smaller: thousands of steps per trial,
+        // too slow for the sanitizer builds
+        if (k == IntegratorKind::ExplicitEuler && qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS")) continue;
+        QTest::newRow(name(k)) << int(k);
+    }
+}
+
+void TestStability::limitsAndTheGuard() {
+    QFETCH(int, integrator);
+    const IntegratorKind k = IntegratorKind(integrator);
+    const SceneMaker make = perturbedSheet;
+    const double limit = stabilityLimit(make, k);
+    const Outcome below = run(make(k, 0.9 * limit), false), above = run(make(k, 1.5 * limit), false);
+    const Outcome guarded = run(make(k, 2.5 * limit), true);
+    qInfo("%s on the sheet: settles up to dt = %.4f; at 2.5x the guarded run rolled back %d times, potential %.4f (%.4f at 0.9x)",
+          name(k), limit, guarded.rollbacks, guarded.potential, below.potential);
+    QVERIFY(below.settled);
+    QVERIFY(!above.settled);
+    QVERIFY(above.finite);   // the clamp keeps a diverging run finite: it melts instead
+    // guarded, far past the limit: caught, rolled back, carried on, and no NaN anywhere
+    QVERIFY(guarded.finite);
+    QVERIFY(guarded.rollbacks >= 1);
+    if (k != IntegratorKind::ExplicitEuler) {
+        // the same equilibrium as the stable run
+        QVERIFY(guarded.settled);
+        QVERIFY(std::abs(guarded.potential - below.potential) <= 1e-6 * std::abs(below.potential));
+    } else {
+        // explicit Euler creeps up in energy well before it runs away; it is caught,
+        // and ends much nearer the equilibrium than unguarded
+        QVERIFY(guarded.potential < above.potential);
+    }
+}
+
+void TestStability::coincidentParticles() {
+    // two particles on the same spot: the capped Lennard-Jones wall pushes them
+    // apart with a finite force, guarded steps stay finite and the sheet settles
+    World w = perturbedSheet(IntegratorKind::SymplecticEuler, 0.01);
+    ParticleInit twin = w.particles().get(200);
+    w.add(twin);
+    twin.p += Vec3(1e-12, 0, 0);
+    w.add(twin);
+    const Outcome o = run(w, true, 60);
+    QVERIFY(o.finite);
+    QVERIFY(o.kinetic < 1);
+}
+
+void TestStability::hugeToolForce() {
+    // a tool's spring a million times stiffer than the bonds pulls one
+    // particle away (omega dt = 10): the guard halves the step as often as it
+    // must; nothing becomes non-finite
+    World w = perturbedSheet(IntegratorKind::SymplecticEuler, 0.01);
+    w.springs().push_back({w.particles().id[200], w.particles().p[200] + Vec3(0, 0, 3), 1e6});
+    w.touch();
+    GuardedStepper guard;
+    int failures = 0;
+    for (int i = 0; i < 2000; ++i) failures += !guard.step(w).ok;
+    for (const Vec3& x : w.particles().p) QVERIFY(x.allFinite());
+    qInfo("spring stiffness 1e6: %d rollbacks, step scale %.4g, %d reports at the floor", guard.rollbacks(), w.dtScale(),
+          failures);
+    QVERIFY(guard.rollbacks() >= 1);
+}
+
+void TestStability::extremeWeights() {
+    // bending weights 1000 times the default: stiff beyond any explicit step;
+    // the guard keeps the world finite and either settles it or says so
+    Params p;
+    p.alphaP = p.alphaN = 1000;
+    p.threads = 1;
+    World w = scenes::hexSheet(200, p);
+    for (int i = 0; i < w.particles().size(); i += 7) w.particles().p[i].z() += 0.05;
+    w.touch();
+    GuardedStepper guard;
+    StepResult r;
+    int failures = 0;
+    for (int i = 0; i < 3000; ++i) {
+        r = guard.step(w);
+        failures += !r.ok;
+    }
+    for (const Vec3& x : w.particles().p) QVERIFY(x.allFinite());
+    qInfo("weights x1000: %d rollbacks, step scale %.4g, kinetic %.3g", guard.rollbacks(), w.dtScale(), r.kinetic);
+    QVERIFY(failures == 0 || !r.error.empty());
+}
+
+void TestStability::editsSurviveARollback() {
+    // an edit made while the guard is recovering is never rolled back
+    World w = perturbedSheet(IntegratorKind::SymplecticEuler, 0.3);   // far past the limit
+    GuardedStepper guard;
+    guard.step(w);
+    ParticleInit added;
+    added.p = Vec3(-5, -5, 0);
+    const ParticleId id = w.add(added);
+    guard.edited();
+    const int before = guard.rollbacks();
+    for (int i = 0; i < 2000; ++i) guard.step(w);
+    QVERIFY(guard.rollbacks() > before);
+    QVERIFY(w.particles().indexOf(id) >= 0);
+}
+
+QTEST_GUILESS_MAIN(TestStability)
+#include "test_stability.moc"
