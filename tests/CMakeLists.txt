@@ -2,9 +2,14 @@
 # Labels: unit (model), image (headless rendering), gui (widgets, offscreen), cli,
 # stress (the thread-sanitizer job runs these), long (whole scene runs of
 # minutes under the sanitizers: Release only, to keep CI short).
+# the sanitizer job builds only what it runs: unit tests that are not long
+add_custom_target(sanitizer_unit_tests)
 function(surfel_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  if("unit" IN_LIST T_LABELS AND NOT "long" IN_LIST T_LABELS)
+    add_dependencies(sanitizer_unit_tests ${name})
+  endif()
   target_link_libraries(${name} PRIVATE ${T_LIBS} Qt6::Test)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME ${name} COMMAND ${name})

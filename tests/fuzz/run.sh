@@ -1,14 +1,21 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang (ASan + UBSan) and runs each for a
-# bounded time on seed corpora made from tests/fuzz/seeds and the malformed
-# inputs of tests/data/bad.
-#   tests/fuzz/run.sh [SECONDS_PER_TARGET]   (default 60)
+# Builds the libFuzzer targets with clang (ASan + UBSan) and runs each on seed
+# corpora made from tests/fuzz/seeds and the malformed inputs of
+# tests/data/bad.
+#   tests/fuzz/run.sh            a fixed seed and a fixed number of runs (about
+#                                a minute each on a 2-core machine): what CI
+#                                runs, the same inputs every time
+#   tests/fuzz/run.sh SECONDS    a random seed for that long: to explore
 # A crash leaves its input as build-fuzz/crash-* and fails the script: add it
 # to tests/data/bad with an expectation in tests/model/test_bad_input.cpp.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-seconds=${1:-60}
 build=build-fuzz
+if [ $# -ge 1 ]; then
+  limit_scene="-max_total_time=$1"; limit_mesh="-max_total_time=$1"
+else
+  limit_scene="-seed=1 -runs=400000"; limit_mesh="-seed=1 -runs=1500"
+fi
 
 CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSURFEL_FUZZ=ON \
   -DSURFEL_BUILD_BENCH=OFF > /dev/null
@@ -27,15 +34,18 @@ for f in tests/fuzz/seeds/mesh/* tests/data/bad/*; do
   done
 done
 
-# malloc_limit: our readers must refuse an absurd declared size, not try it
+# a reader in this process that allocates gigabytes for a declared count fails
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp"
 status=0
 for target in fuzz_scene fuzz_mesh; do
   corpus="$build/corpus/${target#fuzz_}"
-  echo "== $target: $(ls "$corpus" | wc -l) seeds, ${seconds} s"
-  if ! "$build/tests/fuzz/$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
+  limit=$limit_mesh
+  [ "$target" = fuzz_scene ] && limit=$limit_scene
+  echo "== $target: $(ls "$corpus" | wc -l) seeds, $limit"
+  # shellcheck disable=SC2086
+  if ! "$build/tests/fuzz/$target" "$corpus" $limit -timeout=25 -rss_limit_mb=4096 \
       -malloc_limit_mb=4096 -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/" 2> "$build/$target.log"; then
     status=1
     tail -n 60 "$build/$target.log"

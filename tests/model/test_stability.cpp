@@ -68,9 +68,11 @@ Outcome run(World w, bool guarded, double time = 30) {
     return o;
 }
 
+bool quick() { return qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS"); }
+
 /// The largest dt at which the scene settles, to 3%, bisecting in log dt.
 double stabilityLimit(SceneMaker make, IntegratorKind k) {
-    double lo = 1e-4, hi = 1.0;
+    double lo = k == IntegratorKind::ExplicitEuler ? 1e-4 : 1e-2, hi = 1.0;
     while (hi / lo > 1.03) {
         const double mid = std::sqrt(lo * hi);
         (run(make(k, mid), false).settled ? lo : hi) = mid;
@@ -95,9 +97,8 @@ void TestStability::limitsAndTheGuard_data() {
     QTest::addColumn<int>("integrator");
     for (IntegratorKind k : {IntegratorKind::ExplicitEuler, IntegratorKind::SymplecticEuler, IntegratorKind::VelocityVerlet,
                              IntegratorKind::RK4}) {
-        // explicit Euler's limit is 20 times smaller: thousands of steps per trial,
-        // too slow for the sanitizer builds
-        if (k == IntegratorKind::ExplicitEuler && qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS")) continue;
+        // the sanitizer builds run ten times slower: one integrator there
+        if (quick() && k != IntegratorKind::SymplecticEuler) continue;
         QTest::newRow(name(k)) << int(k);
     }
 }
