@@ -268,7 +268,8 @@ void checkPlyHeader(const QString& path) {
     QFile f(path);
     if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
     const QByteArray head = f.read(1 << 20);
-    if (!head.startsWith("ply")) return;   // not PLY after all: assimp decides
+    // assimp takes "PLY" in any case as PLY (and loops on what follows "pLy")
+    if (!head.left(3).toLower().startsWith("ply")) return;   // not PLY after all: assimp decides
     bool binary = false, haveFormat = false, ended = false;
     double minBytes = 0;           // the least the body can hold for the declared counts
     double elementCount = 0, elementBytes = 0;

@@ -394,6 +394,10 @@ World parseScene(const QByteArray& data, const QString& name) {
         for (int d = 0; d < 4; ++d) qc[d] = rd.number(ori[4 * i + d], at + " orientation");
         init.q = Quat(qc[0], qc[1], qc[2], qc[3]);
         if (init.q.norm() < 1e-6) rd.fail(at + " orientation is not a rotation (zero quaternion)");
+        // stored as a rotation, so the scene writes back to a fixed point (found by
+        // fuzz_scene: a quaternion of norm just above the limit read back below it);
+        // unit ones are kept bit for bit
+        if (std::abs(init.q.norm() - 1) >= 1e-12) init.q.normalize();
         init.mass = rd.number(mass[i], at + " mass");
         init.inertia = rd.number(inertia[i], at + " inertia");
         if (init.mass <= 0 || init.inertia <= 0) rd.fail(at + " mass and inertia must be positive");

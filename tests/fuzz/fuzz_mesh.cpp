@@ -3,9 +3,9 @@
 // format (the file's extension, which selects the reader), the rest is the
 // file. Any input must import or throw MeshError naming the file; what
 // imports must be finite and indexed in range.
-// XYZ (our reader) and PLY (our header check in front of assimp's reader)
-// run in this process, so that any crash surfaces. The other formats go
-// through the child process the product uses: assimp 5.2's readers abort on
+// Our own code runs in this process, so that any crash in it surfaces: the
+// XYZ reader, the PLY header check, the pipe and the checks after it. assimp
+// runs in the child process the product uses: assimp 5.2's readers abort on
 // a damaged 3MF archive (tests/data/bad/damaged-crc.3mf) and allocate
 // gigabytes for counts in a COLLADA file, which is assimp's to fix; what is
 // tested there is that the caller survives all of it with a clear error.
@@ -42,7 +42,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (size < 1) return 0;
     const QString ext = kExtensions[data[0] % std::size(kExtensions)];
     const QString path = scratch() + "/input." + ext;
-    const io::Isolation isolation = ext == "xyz" || ext == "ply" ? io::Isolation::InProcess : io::Isolation::ChildProcess;
+    const io::Isolation isolation = ext == "xyz" ? io::Isolation::InProcess : io::Isolation::ChildProcess;
     {
         QFile f(path);
         if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate)) std::abort();

@@ -6,7 +6,9 @@
 #                                a minute each on a 2-core machine): what CI
 #                                runs, the same inputs every time
 #   tests/fuzz/run.sh SECONDS    a random seed for that long: to explore
-# A crash leaves its input as build-fuzz/crash-* and fails the script: add it
+# The timeout is above the importer's own limit (60 s), which turns a hang
+# inside assimp into an error. A crash leaves its input as build-fuzz/crash-*
+# and fails the script: add it
 # to tests/data/bad with an expectation in tests/model/test_bad_input.cpp.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -45,7 +47,7 @@ for target in fuzz_scene fuzz_mesh; do
   [ "$target" = fuzz_scene ] && limit=$limit_scene
   echo "== $target: $(ls "$corpus" | wc -l) seeds, $limit"
   # shellcheck disable=SC2086
-  if ! "$build/tests/fuzz/$target" "$corpus" $limit -timeout=25 -rss_limit_mb=4096 \
+  if ! "$build/tests/fuzz/$target" "$corpus" $limit -timeout=120 -rss_limit_mb=4096 \
       -malloc_limit_mb=4096 -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/" 2> "$build/$target.log"; then
     status=1
     tail -n 60 "$build/$target.log"

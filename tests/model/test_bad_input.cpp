@@ -85,6 +85,8 @@ const std::map<QString, Expect>& expectations() {
         {"garbage.ply", error("the first line is not 'ply'")},
         // found by fuzz_mesh: assimp 5.2 loops forever on this header
         {"header-unknown-keyword.ply", error("PLY header line 3 is not a PLY header line")},
+        // found by fuzz_mesh: assimp reads "pLy" as PLY and loops on the rest
+        {"header-magic-case.ply", error("the first line is not 'ply'")},
         {"wrong-version.ply", error("unsupported PLY version 2.0")},
         {"ascii-fewer-vertices.ply", error("truncated")},   // assimp returns the 2 it finds
         {"binary-truncated.ply", error("truncated")},
