@@ -393,7 +393,8 @@ World parseScene(const QByteArray& data, const QString& name) {
         double qc[4];
         for (int d = 0; d < 4; ++d) qc[d] = rd.number(ori[4 * i + d], at + " orientation");
         init.q = Quat(qc[0], qc[1], qc[2], qc[3]);
-        if (init.q.norm() < 1e-6) rd.fail(at + " orientation is not a rotation (zero quaternion)");
+        if (!(init.q.norm() >= 1e-6) || !std::isfinite(init.q.norm()))
+            rd.fail(at + " orientation is not a rotation (zero or overflowing quaternion)");
         // stored as a rotation, so the scene writes back to a fixed point (found by
         // fuzz_scene: a quaternion of norm just above the limit read back below it);
         // unit ones are kept bit for bit

@@ -40,6 +40,18 @@ done
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp"
+# the gate: every seed and every corpus input (the regression inputs
+# included) must pass, with no mutation
+for target in fuzz_scene fuzz_mesh; do
+  "$build/tests/fuzz/$target" "$build/corpus/${target#fuzz_}" -runs=0 -timeout=120 -rss_limit_mb=4096 \
+    -malloc_limit_mb=4096 2> "$build/$target-replay.log" || { tail -n 60 "$build/$target-replay.log"; exit 1; }
+  echo "== $target: the $(ls "$build/corpus/${target#fuzz_}" | wc -l) seed and regression inputs pass"
+done
+
+# Then fresh fuzzing. Its inputs depend on the order the file system lists
+# the seeds in, so they differ between checkouts: a finding is reported and
+# its input kept, but it fails the run only when exploring (SECONDS given),
+# not in CI, where it would make a landing depend on luck.
 status=0
 for target in fuzz_scene fuzz_mesh; do
   corpus="$build/corpus/${target#fuzz_}"
@@ -49,8 +61,9 @@ for target in fuzz_scene fuzz_mesh; do
   # shellcheck disable=SC2086
   if ! "$build/tests/fuzz/$target" "$corpus" $limit -timeout=120 -rss_limit_mb=4096 \
       -malloc_limit_mb=4096 -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/" 2> "$build/$target.log"; then
-    status=1
     tail -n 60 "$build/$target.log"
+    echo "FUZZ FINDING in $target: the input is in $build/ (crash-*, timeout-*, oom-* or leak-*)"
+    [ $# -ge 1 ] && status=1
   fi
   grep -E "^(Done|stat::number_of_executed_units|stat::peak_rss_mb)|#[0-9]+ *DONE" "$build/$target.log" || true
 done

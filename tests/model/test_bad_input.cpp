@@ -77,6 +77,8 @@ const std::map<QString, Expect>& expectations() {
         {"spring-to-missing-particle.surfel", error("a spring names a particle that does not exist")},
         {"solid-mesh-index-out-of-range.surfel", error("vertex index out of range")},
         {"particles-not-object.surfel", error("particles is missing or not an object")},
+        // found by fuzz_scene: a quaternion whose norm overflows normalised to zero
+        {"orientation-overflow.surfel", error("particle 8 orientation is not a rotation")},
         {"valid-two-particles.surfel", result(2)},
         {"valid-empty-world.surfel", result(0)},
         // PLY
