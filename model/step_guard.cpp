@@ -18,7 +18,6 @@ void GuardedStepper::checkpoint(const World& w, double energy) {
 
 StepResult GuardedStepper::step(World& w) {
     const int before = w.particles().size();
-    if (m_growWait == 0) m_growWait = m_set.calmStepsToGrow;
     if (!m_haveCheckpoint) checkpoint(w, std::numeric_limits<double>::infinity());   // energy known after the step
     StepResult r = w.step();
     // the energy at the start of the step: its potential and the kinetic
@@ -78,7 +77,6 @@ StepResult GuardedStepper::step(World& w) {
     const bool due = m_calm > 0 && m_sinceCheckpoint >= m_set.checkpointEvery && (!rising || m_sinceCheckpoint >= m_set.staleSteps);
     if (!sameParticles || due) checkpoint(w, energy);
     ++m_sinceGrowth;
-    if (m_growWait == 0) m_growWait = m_set.calmStepsToGrow;
     if (m_halvings > 0 && m_calm >= m_growWait) {
         w.setDtScale(w.dtScale() * 2);
         --m_halvings;

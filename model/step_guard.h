@@ -31,7 +31,7 @@ struct GuardSettings {
 
 class GuardedStepper {
 public:
-    explicit GuardedStepper(GuardSettings s = {}) : m_set(s) {}
+    explicit GuardedStepper(GuardSettings s = {}) : m_set(s), m_growWait(s.calmStepsToGrow) {}
 
     /// One guarded step. At the smallest step a diverging run carries on
     /// with error set; ok is false only when World::step refused a
@@ -53,7 +53,7 @@ private:
     double m_kinetic = 0;       ///< kinetic energy after the last accepted step
     bool m_kineticKnown = false;
     int m_sinceCheckpoint = 0, m_calm = 0, m_halvings = 0, m_rollbacks = 0;
-    int m_growWait = 0, m_sinceGrowth = 1 << 30;   ///< calm steps before growing back; steps since the last growth
+    int m_growWait, m_sinceGrowth = 1 << 30;   ///< calm steps before growing back; steps since the last growth
 };
 
 }  // namespace surfel::model

@@ -520,11 +520,11 @@ Mesh readIsolated(const QString& path) {
 
 }  // namespace
 
-Mesh importMesh(const QString& path, Isolation isolation) {
+Mesh importMesh(const QString& path) {
     if (!QFileInfo::exists(path)) fail(path, "no such file");
     if (QFileInfo(path).isDir()) fail(path, "is a folder, not a mesh file");
     checkPlyHeader(path);
-    const Mesh out = isolation == Isolation::ChildProcess ? readIsolated(path) : readWithAssimp(path);
+    const Mesh out = readIsolated(path);
     if (out.vertices.empty()) fail(path, "the file holds no vertices");
     return weldVertices(out);
 }
@@ -564,9 +564,9 @@ Mesh readXyz(const QString& path) {
 
 }  // namespace
 
-Mesh importPoints(const QString& path, Isolation isolation) {
+Mesh importPoints(const QString& path) {
     if (path.endsWith(".xyz", Qt::CaseInsensitive) || path.endsWith(".txt", Qt::CaseInsensitive)) return readXyz(path);
-    Mesh m = importMesh(path, isolation);
+    Mesh m = importMesh(path);
     m.faces.clear();
     return m;
 }

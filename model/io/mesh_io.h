@@ -36,20 +36,16 @@ bool isMeshPath(const QString& path);
 /// over it, so a failure leaves the old file.
 void exportMesh(const Mesh& m, const QString& path, const QString& formatId = {});
 
-/// Where assimp reads a file. It runs in a child process by default, so a
-/// reader that aborts or hangs on a damaged file (assimp 5.2 has both) gives
-/// an error instead of taking the caller down. InProcess is for the fuzzer,
-/// which must see every crash.
-enum class Isolation { ChildProcess, InProcess };
-
 /// Reads every mesh of a file into one (triangulated, identical vertices
 /// joined). Point clouds (no faces) give vertices only.
-Mesh importMesh(const QString& path, Isolation isolation = Isolation::ChildProcess);
+/// assimp reads in a child process, so a reader that aborts or hangs on a
+/// damaged file (assimp 5.2 has both) gives an error instead.
+Mesh importMesh(const QString& path);
 
 /// A point set: the vertices of any mesh file assimp reads (PLY and OBJ point
 /// clouds included), or plain XYZ text (".xyz": "x y z [nx ny nz]" per line,
 /// '#' comments). Normals come along when every point has one.
-Mesh importPoints(const QString& path, Isolation isolation = Isolation::ChildProcess);
+Mesh importPoints(const QString& path);
 
 /// A closed, edge-manifold, consistently wound mesh for the solid tools
 /// (polyhedron); anything else is an error naming the defect.

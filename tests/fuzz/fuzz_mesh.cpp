@@ -42,7 +42,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (size < 1) return 0;
     const QString ext = kExtensions[data[0] % std::size(kExtensions)];
     const QString path = scratch() + "/input." + ext;
-    const io::Isolation isolation = ext == "xyz" ? io::Isolation::InProcess : io::Isolation::ChildProcess;
     {
         QFile f(path);
         if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate)) std::abort();
@@ -50,7 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     for (int reader = 0; reader < 2; ++reader) {
         try {
-            const Mesh m = reader == 0 ? io::importPoints(path, isolation) : io::importMesh(path, isolation);
+            const Mesh m = reader == 0 ? io::importPoints(path) : io::importMesh(path);
             if (m.vertices.empty()) std::abort();   // an empty result must be an error
             for (const Vec3& v : m.vertices)
                 if (!v.allFinite()) std::abort();

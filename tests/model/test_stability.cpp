@@ -176,7 +176,8 @@ void TestStability::extremeWeights() {
     }
     for (const Vec3& x : w.particles().p) QVERIFY(x.allFinite());
     qInfo("weights x1000: %d rollbacks, step scale %.4g, kinetic %.3g", guard.rollbacks(), w.dtScale(), r.kinetic);
-    QVERIFY(failures == 0 || !r.error.empty());
+    QVERIFY(guard.rollbacks() >= 1);   // caught: the step was lowered
+    QCOMPARE(failures, 0);             // and never refused a non-finite state
 }
 
 void TestStability::editsSurviveARollback() {
