@@ -311,8 +311,7 @@ void MainWindow::buildProperties() {
     connect(m_gravityZ, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
     m_integrator = new QComboBox(panel);
     m_integrator->setObjectName("param.integrator");
-    for (auto k : {IntegratorKind::ExplicitEuler, IntegratorKind::SymplecticEuler, IntegratorKind::VelocityVerlet,
-                   IntegratorKind::RK4})
+    for (auto k : kIntegrators)
         m_integrator->addItem(toString(k));
     form->addRow("integrator", m_integrator);
     connect(m_integrator, &QComboBox::currentIndexChanged, this, &MainWindow::applyProperties);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "integrators.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace surfel::model {
@@ -199,6 +200,142 @@ private:
     std::vector<Vec3> m_dp, m_dv, m_dw, m_rot;
 };
 
+
+/// Linearised backward Euler on (p, theta): with u = (v, omega), M the mass
+/// and inertia, D the damping and K = dF/dy the force Jacobian,
+///     (M + h D - h^2 K) u' = M u + h F,   y' = y + h u'
+/// (one Newton step of backward Euler). K is never formed: its product
+/// with a vector is a directional difference of the forces, so any force
+/// the world adds (springs, attractors, melting) is linearised too. The
+/// system is solved by Jacobi-preconditioned conjugate gradients from the
+/// symplectic-Euler velocity; the solve stops early on negative curvature
+/// (K not negative definite: a buckling or collapsing configuration), which
+/// keeps the step a descent step of the damped system.
+class ImplicitEuler final : public Integrator {
+public:
+    int advance(const ParticleSet& s, Motion& next, const ForceSource& forces,
+                const StepSettings& st, ForceResult& f0) override {
+        const int n = s.size();
+        const double h = st.dt;
+        forces(view(s), f0);
+        m_iterations = 0;
+        resize(n);
+        // right-hand side b = M u + h F and the preconditioner diag(M + h D)
+        for (int i = 0; i < n; ++i) {
+            if (pinned(s, i)) {
+                m_b[i].setZero();
+                continue;
+            }
+            m_b[i] << s.mass[i] * s.v[i] + h * f0.f[i], s.inertia[i] * s.omega[i] + h * f0.t[i];
+            m_diag[i] << Vec3::Constant(s.mass[i] + h * st.dampingV), Vec3::Constant(s.inertia[i] + h * st.dampingW);
+        }
+        // start from the explicit prediction, u = P^-1 b
+        for (int i = 0; i < n; ++i) m_x[i] = pinned(s, i) ? Vec6::Zero() : Vec6(m_b[i].cwiseQuotient(m_diag[i]));
+        applySystem(s, forces, st, f0, m_x, m_ax);
+        for (int i = 0; i < n; ++i) m_r[i] = m_b[i] - m_ax[i];
+        solve(s, forces, st, f0);
+
+        next.resize(n);
+        int clamped = 0;
+        for (int i = 0; i < n; ++i) {
+            if (pinned(s, i)) { keep(s, next, i); continue; }
+            Vec3 v = m_x[i].head<3>();
+            const Vec3 w = m_x[i].tail<3>();
+            Vec3 dp = h * v;
+            if (clampStep(dp, st.maxStep)) {
+                ++clamped;
+                v = dp / h;
+            }
+            next.v[i] = v;
+            next.omega[i] = w;
+            next.p[i] = s.p[i] + dp;
+            next.q[i] = rotateBy(s.q[i], h * w);
+        }
+        return clamped;
+    }
+
+    int lastIterations() const { return m_iterations; }
+
+    /// Relative residual at which the solve stops, and its iteration cap.
+    static constexpr double kTolerance = 1e-3;
+    static constexpr int kMaxIterations = 30;
+
+private:
+    using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+    void resize(int n) {
+        for (auto* v : {&m_b, &m_diag, &m_x, &m_r, &m_z, &m_d, &m_ax}) v->resize(n);
+        m_diag.assign(n, Vec6::Ones());
+    }
+
+    static double dot(const std::vector<Vec6>& a, const std::vector<Vec6>& b) {
+        double sum = 0;   // serial: the same sum for any thread count
+        for (std::size_t i = 0; i < a.size(); ++i) sum += a[i].dot(b[i]);
+        return sum;
+    }
+
+    void precondition() {
+        for (std::size_t i = 0; i < m_r.size(); ++i) m_z[i] = m_r[i].cwiseQuotient(m_diag[i]);
+    }
+
+    void solve(const ParticleSet& s, const ForceSource& forces, const StepSettings& st, const ForceResult& f0) {
+        const double bNorm = std::sqrt(dot(m_b, m_b));
+        if (bNorm == 0) return;
+        precondition();
+        m_d = m_z;
+        double rz = dot(m_r, m_z);
+        for (m_iterations = 0; m_iterations < kMaxIterations; ++m_iterations) {
+            if (std::sqrt(dot(m_r, m_r)) <= kTolerance * bNorm) break;
+            applySystem(s, forces, st, f0, m_d, m_ax);
+            const double curvature = dot(m_d, m_ax);
+            if (!(curvature > 0)) break;   // negative curvature: keep what we have
+            const double alpha = rz / curvature;
+            for (std::size_t i = 0; i < m_x.size(); ++i) {
+                m_x[i] += alpha * m_d[i];
+                m_r[i] -= alpha * m_ax[i];
+            }
+            precondition();
+            const double rzNext = dot(m_r, m_z);
+            const double beta = rzNext / rz;
+            rz = rzNext;
+            for (std::size_t i = 0; i < m_d.size(); ++i) m_d[i] = m_z[i] + beta * m_d[i];
+        }
+    }
+
+    /// out = (M + h D - h^2 K) u, with K u = (F(y + eps u) - F(y)) / eps.
+    void applySystem(const ParticleSet& s, const ForceSource& forces, const StepSettings& st,
+                     const ForceResult& f0, const std::vector<Vec6>& u, std::vector<Vec6>& out) {
+        const int n = s.size();
+        double uMax = 0;
+        for (int i = 0; i < n; ++i) uMax = std::max(uMax, u[i].cwiseAbs().maxCoeff());
+        out.assign(n, Vec6::Zero());
+        if (uMax == 0) return;
+        // a displacement of 1e-5 of the step clamp (1e-6 r0): far above the
+        // rounding of positions, far below the scale on which forces bend
+        const double eps = 1e-5 * st.maxStep / uMax;
+        m_probe.p = s.p;
+        m_probe.q = s.q;
+        for (int i = 0; i < n; ++i) {
+            if (pinned(s, i)) continue;
+            m_probe.p[i] += eps * u[i].head<3>();
+            m_probe.q[i] = rotateBy(s.q[i], eps * u[i].tail<3>());
+        }
+        forces(ConfigView{m_probe.p, m_probe.q, s.flags}, m_f);
+        const double h = st.dt, h2 = h * h;
+        for (int i = 0; i < n; ++i) {
+            if (pinned(s, i)) continue;
+            Vec6 ku;
+            ku << (m_f.f[i] - f0.f[i]) / eps, (m_f.t[i] - f0.t[i]) / eps;
+            out[i] = m_diag[i].cwiseProduct(u[i]) - h2 * ku;
+        }
+    }
+
+    std::vector<Vec6> m_b, m_diag, m_x, m_r, m_z, m_d, m_ax;
+    Motion m_probe;
+    ForceResult m_f;
+    int m_iterations = 0;
+};
+
 }  // namespace
 
 std::unique_ptr<Integrator> makeIntegrator(IntegratorKind kind) {
@@ -207,6 +344,7 @@ std::unique_ptr<Integrator> makeIntegrator(IntegratorKind kind) {
     case IntegratorKind::SymplecticEuler: return std::make_unique<SymplecticEuler>();
     case IntegratorKind::VelocityVerlet: return std::make_unique<VelocityVerlet>();
     case IntegratorKind::RK4: return std::make_unique<RungeKutta4>();
+    case IntegratorKind::ImplicitEuler: return std::make_unique<ImplicitEuler>();
     }
     return std::make_unique<SymplecticEuler>();
 }

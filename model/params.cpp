@@ -15,6 +15,7 @@ const char* toString(IntegratorKind k) {
     case IntegratorKind::SymplecticEuler: return "symplectic_euler";
     case IntegratorKind::VelocityVerlet: return "velocity_verlet";
     case IntegratorKind::RK4: return "rk4";
+    case IntegratorKind::ImplicitEuler: return "implicit_euler";
     }
     return "?";
 }
@@ -26,8 +27,7 @@ bool parseSpacingKind(const std::string& s, SpacingKind& out) {
 }
 
 bool parseIntegratorKind(const std::string& s, IntegratorKind& out) {
-    for (auto k : {IntegratorKind::ExplicitEuler, IntegratorKind::SymplecticEuler,
-                   IntegratorKind::VelocityVerlet, IntegratorKind::RK4})
+    for (auto k : kIntegrators)
         if (s == toString(k)) { out = k; return true; }
     return false;
 }

@@ -13,7 +13,11 @@
 namespace surfel::model {
 
 enum class SpacingKind { LennardJones, Morse };
-enum class IntegratorKind { ExplicitEuler, SymplecticEuler, VelocityVerlet, RK4 };
+enum class IntegratorKind { ExplicitEuler, SymplecticEuler, VelocityVerlet, RK4, ImplicitEuler };
+/// Every integrator, in the order menus and benchmarks list them.
+inline constexpr IntegratorKind kIntegrators[] = {IntegratorKind::ExplicitEuler, IntegratorKind::SymplecticEuler,
+                                                  IntegratorKind::VelocityVerlet, IntegratorKind::RK4,
+                                                  IntegratorKind::ImplicitEuler};
 
 const char* toString(SpacingKind k);
 const char* toString(IntegratorKind k);

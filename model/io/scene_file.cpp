@@ -299,7 +299,7 @@ public:
             fail("params.spacing must be \"lennard_jones\" or \"morse\"");
         if (o.contains("integrator") &&
             !parseIntegratorKind(o["integrator"].toString().toStdString(), p.integrator))
-            fail("params.integrator is unknown (explicit_euler, symplectic_euler, velocity_verlet, rk4)");
+            fail("params.integrator is unknown (explicit_euler, symplectic_euler, velocity_verlet, rk4, implicit_euler)");
         for (const auto& f : intFields())
             if (o.contains(f.key)) f.ref(p) = integer(o[f.key], QString("params.") + f.key);
         if (o.contains("anisotropic")) p.anisotropic = boolean(o["anisotropic"], "params.anisotropic");

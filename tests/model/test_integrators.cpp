@@ -70,6 +70,7 @@ private slots:
     void dampedEnergyDecreasesMonotonically();
     void pinnedParticlesStay();
     void gravityAndSprings();
+    void implicitEulerIsBackwardEulerOnASpring();
     void divergenceIsRolledBack();
 };
 
@@ -127,6 +128,7 @@ void TestIntegrators::dampedEnergyDecreasesMonotonically_data() {
     QTest::addColumn<int>("kind");
     QTest::newRow("symplectic Euler") << int(IntegratorKind::SymplecticEuler);
     QTest::newRow("velocity Verlet") << int(IntegratorKind::VelocityVerlet);
+    QTest::newRow("implicit Euler") << int(IntegratorKind::ImplicitEuler);
 }
 
 void TestIntegrators::dampedEnergyDecreasesMonotonically() {
@@ -173,6 +175,33 @@ void TestIntegrators::gravityAndSprings() {
     h.springs().push_back({id, Vec3(0, 0, 1), 98.1});
     for (int s = 0; s < 3000; ++s) h.step();
     QVERIFY(std::abs(h.particles().p[0].z() - 0.9) < 1e-9);
+}
+
+// On a linear force the linearisation is exact, so the implicit integrator
+// must reproduce the backward Euler recurrence, here at a step 50 times
+// past the explicit limit of the spring (omega dt = 100).
+void TestIntegrators::implicitEulerIsBackwardEulerOnASpring() {
+    Params p;
+    p.integrator = IntegratorKind::ImplicitEuler;
+    p.dampingV = 0.5;
+    p.dt = 1;
+    p.maxStep = 1e6;
+    World w(p);
+    const ParticleId id = w.add(ParticleInit{});
+    const double k = 1e4, m = 1, h = p.dt;
+    w.springs().push_back({id, Vec3(0, 0, 0), k});
+    w.particles().p[0] = Vec3(1, -2, 0.5);
+    w.touch();
+    Vec3 x = w.particles().p[0], v = Vec3::Zero();
+    for (int s = 0; s < 20; ++s) {
+        QVERIFY(w.step().ok);
+        // (m + h beta + h^2 k) v' = m v - h k x,  x' = x + h v'
+        v = (m * v - h * k * x) / (m + h * p.dampingV + h * h * k);
+        x += h * v;
+        QVERIFY2((w.particles().p[0] - x).norm() <= 1e-6 * (1 + x.norm()),
+                 qPrintable(QString("step %1: %2 from the recurrence").arg(s).arg((w.particles().p[0] - x).norm())));
+    }
+    QVERIFY(x.norm() < 1e-3);   // and it decays, where explicit Euler would blow up
 }
 
 void TestIntegrators::divergenceIsRolledBack() {

@@ -38,13 +38,15 @@ using SceneMaker = World (*)(IntegratorKind, double);
 struct Outcome {
     bool settled = false;
     bool finite = true;
-    double potential = 0, kinetic = 0;
+    double potential = 0, kinetic = 0, maxForce = 0;
     int rollbacks = 0;
 };
 
-/// Runs 30 time units (steps of the world's own dt, or guarded); settled:
-/// nearly at rest and no step clamped in the second half.
+/// Runs 30 time units, at least 20 steps (of the world's own dt, or
+/// guarded); settled: nearly at rest, nearly in balance, and no step
+/// clamped in the second half.
 Outcome run(World w, bool guarded, double time = 30) {
+    time = std::max(time, 20 * w.params().dt);
     GuardedStepper guard;
     Outcome o;
     const int steps = int(std::ceil(time / w.params().dt));
@@ -63,8 +65,9 @@ Outcome run(World w, bool guarded, double time = 30) {
     for (const Vec3& x : w.particles().p) o.finite = o.finite && x.allFinite();
     o.potential = r.potential;
     o.kinetic = r.kinetic;
+    o.maxForce = r.maxForce;
     o.rollbacks = guard.rollbacks();
-    o.settled = o.finite && lateClamps == 0 && r.kinetic < 1e-3 * w.particles().size() * 1e-3;
+    o.settled = o.finite && lateClamps == 0 && r.kinetic < 1e-3 * w.particles().size() * 1e-3 && r.maxForce < 1e-2;
     return o;
 }
 
@@ -72,7 +75,7 @@ bool quick() { return qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS"); }
 
 /// The largest dt at which the scene settles, to 3%, bisecting in log dt.
 double stabilityLimit(SceneMaker make, IntegratorKind k) {
-    double lo = k == IntegratorKind::ExplicitEuler ? 1e-4 : 1e-2, hi = 1.0;
+    double lo = k == IntegratorKind::ExplicitEuler ? 1e-4 : 1e-2, hi = k == IntegratorKind::ImplicitEuler ? 20.0 : 1.0;
     while (hi / lo > 1.03) {
         const double mid = std::sqrt(lo * hi);
         (run(make(k, mid), false).settled ? lo : hi) = mid;
@@ -87,6 +90,7 @@ class TestStability : public QObject {
 private slots:
     void limitsAndTheGuard_data();
     void limitsAndTheGuard();
+    void implicitEulerDissipatesFarPastTheExplicitLimits();
     void coincidentParticles();
     void hugeToolForce();
     void extremeWeights();
@@ -95,8 +99,7 @@ private slots:
 
 void TestStability::limitsAndTheGuard_data() {
     QTest::addColumn<int>("integrator");
-    for (IntegratorKind k : {IntegratorKind::ExplicitEuler, IntegratorKind::SymplecticEuler, IntegratorKind::VelocityVerlet,
-                             IntegratorKind::RK4}) {
+    for (IntegratorKind k : kIntegrators) {
         // the sanitizer builds run ten times slower: one integrator there
         if (quick() && k != IntegratorKind::SymplecticEuler) continue;
         QTest::newRow(name(k)) << int(k);
@@ -110,8 +113,8 @@ void TestStability::limitsAndTheGuard() {
     const double limit = stabilityLimit(make, k);
     const Outcome below = run(make(k, 0.9 * limit), false), above = run(make(k, 1.5 * limit), false);
     const Outcome guarded = run(make(k, 2.5 * limit), true);
-    qInfo("%s on the sheet: settles up to dt = %.4f; at 2.5x the guarded run rolled back %d times, potential %.4f (%.4f at 0.9x)",
-          name(k), limit, guarded.rollbacks, guarded.potential, below.potential);
+    qInfo("%s on the sheet: settles up to dt = %.4f; at 2.5x the guarded run rolled back %d times, potential %.4f (%.4f at 0.9x) max force %.3g",
+          name(k), limit, guarded.rollbacks, guarded.potential, below.potential, below.maxForce);
     QVERIFY(below.settled);
     QVERIFY(!above.settled);
     QVERIFY(above.finite);   // the clamp keeps a diverging run finite: it melts instead
@@ -126,6 +129,29 @@ void TestStability::limitsAndTheGuard() {
         // explicit Euler creeps up in energy well before it runs away; it is caught,
         // and ends much nearer the equilibrium than unguarded
         QVERIFY(guarded.potential < above.potential);
+    }
+}
+
+void TestStability::implicitEulerDissipatesFarPastTheExplicitLimits() {
+    // at 10 and 50 times the symplectic limit the total energy never rises
+    // and the sheet reaches the same equilibrium as the explicit methods
+    for (double dt : {1.0, 5.0}) {
+        World w = perturbedSheet(IntegratorKind::ImplicitEuler, dt);
+        double last = w.totalEnergy(), worstRise = 0;
+        StepResult r;
+        int steps = 0;
+        for (; steps < 200 && !(steps > 0 && r.maxForce < 1e-4); ++steps) {
+            r = w.step();
+            QVERIFY(r.ok);
+            const double e = w.totalEnergy();
+            worstRise = std::max(worstRise, e - last);
+            last = e;
+        }
+        qInfo("implicit Euler, dt = %.1f: balanced to 1e-4 after %d steps, potential %.6f, worst energy rise %.2g", dt,
+              steps, r.potential, worstRise);
+        QVERIFY(worstRise <= 1e-9 * std::abs(last));
+        QVERIFY(r.maxForce < 1e-4);
+        QVERIFY(std::abs(r.potential - -1233.3135) < 1e-3);
     }
 }
 
