@@ -10,6 +10,7 @@ add_library(surfel_model STATIC
   snapshot.cpp
   solver_host.cpp
   step_guard.cpp
+  stability.cpp
   spatial_index.cpp
   triangulate.cpp
   creation.cpp

@@ -112,6 +112,8 @@ public:
     double totalEnergy() { return potentialEnergy() + kineticEnergy(); }
     /// Forces (internal + external, no damping) at the current state.
     void forces(ForceResult& out);
+    /// The same at another configuration of these particles (Jacobian probes).
+    void forcesAt(const ConfigView& c, ForceResult& out) { evaluate(c, out); }
 
     ForceField& forceField() { return m_field; }
 

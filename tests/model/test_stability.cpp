@@ -7,6 +7,7 @@
 // the same equilibrium. Then the hard cases: coincident particles, a tool
 // pulling with a huge force, extreme weights.
 #include "model/scenes/generators.h"
+#include "model/stability.h"
 #include "model/step_guard.h"
 
 #include <QtTest>
@@ -113,6 +114,18 @@ void TestStability::limitsAndTheGuard() {
     const double limit = stabilityLimit(make, k);
     const Outcome below = run(make(k, 0.9 * limit), false), above = run(make(k, 1.5 * limit), false);
     const Outcome guarded = run(make(k, 2.5 * limit), true);
+    // the limit predicted from the fastest frequency of the settled sheet
+    // (stiffer than the perturbed start: it is the state the run must hold)
+    World settled = make(IntegratorKind::SymplecticEuler, 0.05);
+    for (int i = 0; i < 600; ++i) settled.step();
+    Params withK = settled.params();
+    withK.integrator = k;
+    settled.setParams(withK);
+    const StabilityEstimate predicted = estimateStability(settled, 40);
+    qInfo("%s: predicted limit %.4f (omega_max %.3f, %d evaluations), bisected %.4f", name(k), predicted.stepLimit,
+          predicted.omegaMax, predicted.evaluations, limit);
+    if (k == IntegratorKind::ImplicitEuler) QVERIFY(std::isinf(predicted.stepLimit));
+    else QVERIFY(limit > 0.85 * predicted.stepLimit && limit < 1.15 * predicted.stepLimit);
     qInfo("%s on the sheet: settles up to dt = %.4f; at 2.5x the guarded run rolled back %d times, potential %.4f (%.4f at 0.9x) max force %.3g",
           name(k), limit, guarded.rollbacks, guarded.potential, below.potential, below.maxForce);
     QVERIFY(below.settled);
