@@ -111,6 +111,7 @@ double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) c
 }
 
 void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
+    ++m_evaluations;
     if (m_bruteForce) return evaluateBruteForce(c, out);
     const int threads = threadsFor(int(c.p.size()));
     if (m_list.stale(c.p, 0.5 * m_params.skin * m_params.r0, threads)) rebuild(c.p);

@@ -55,6 +55,8 @@ public:
     const std::vector<int>& rebuild(const std::vector<Vec3>& p);
     void relabel(const std::vector<int>& order) { m_list.relabel(order); }
     const NeighbourList& list() const { return m_list; }
+    /// Evaluations since construction (the cost unit of the benchmarks).
+    std::uint64_t evaluations() const { return m_evaluations; }
 
     /// Threads the parameters ask for (1 when built without OpenMP).
     int threadCount() const;
@@ -80,6 +82,7 @@ private:
     std::vector<Vec3> m_normals;
     std::vector<double> m_blockEnergy;
     bool m_bruteForce = false;
+    std::uint64_t m_evaluations = 0;
 };
 
 }  // namespace surfel::model

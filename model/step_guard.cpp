@@ -16,8 +16,43 @@ void GuardedStepper::checkpoint(const World& w, double energy) {
     m_sinceCheckpoint = 0;
 }
 
+// Re-estimates the stability limit when due. In adaptive mode the step
+// starts (and restarts after each edit) at the safe limit the estimate
+// gives, then probes upwards by a quarter at each calm checkpoint: the
+// linear limit is a bound for the worst mode, and the run may hold more.
+// The first divergence returns to the last step that held and ends the
+// probing until the next edit.
+void GuardedStepper::adapt(World& w) {
+    const bool restart = m_sinceEstimate == (1 << 30) || (m_editedSinceEstimate && m_sinceEstimate >= 10);
+    const bool periodic = m_set.estimateEvery > 0 && m_sinceEstimate >= m_set.estimateEvery;
+    if (!(periodic || (restart && (m_set.adaptive || m_set.estimateEvery > 0)))) return;
+    m_editedSinceEstimate = false;
+    m_stability = estimateStability(w, m_set.estimateIterations);
+    ++m_estimates;
+    m_sinceEstimate = 0;
+    if (!m_set.adaptive || !restart) return;
+    const Params& pr = w.params();
+    const double gamma = std::min(pr.dampingV / pr.mass, pr.dampingW / pr.inertia);
+    const double safeLimit = stepLimit(pr.integrator, m_stability.omegaMax / m_set.safety, gamma);
+    // No linear limit (implicit Euler): start where backward Euler damps the
+    // fastest mode hard (omega dt = 20, ten times the explicit limit) and
+    // probe in doublings. The explicit methods stay at the estimate: probing
+    // past it was tried and lost (a step just past the limit diverges slowly,
+    // after the probe has passed; RK4 rolled back three times and took 1.5x
+    // the time of the best fixed step).
+    const bool implicit = !std::isfinite(safeLimit);
+    const double start = implicit ? 20 * m_set.safety / std::max(m_stability.omegaMax, 1e-9) : safeLimit;
+    w.setDtScale(std::min(m_set.maxScale, start / pr.dt));
+    m_halvings = 0;
+    m_probing = implicit;
+    m_heldScale = 0;
+    m_sinceProbe = 0;
+}
+
 StepResult GuardedStepper::step(World& w) {
     const int before = w.particles().size();
+    adapt(w);
+    ++m_sinceEstimate;
     if (!m_haveCheckpoint) checkpoint(w, std::numeric_limits<double>::infinity());   // energy known after the step
     StepResult r = w.step();
     // the energy at the start of the step: its potential and the kinetic
@@ -54,9 +89,19 @@ StepResult GuardedStepper::step(World& w) {
         w.particles() = m_saved;
         m_kinetic = m_savedKinetic;
         w.touch();
+        ++m_rollbacks;
+        m_calm = 0;
+        r.ok = true;
+        if (m_probing && m_heldScale > 0 && m_heldScale < w.dtScale()) {
+            // the probe went too far: back to the step that held, and stay
+            w.setDtScale(m_heldScale);
+            m_probing = false;
+            r.error = "diverging: rolled back to the last checkpoint and returned to the last step that held";
+            return r;
+        }
+        m_probing = false;
         w.setDtScale(w.dtScale() / 2);
         ++m_halvings;
-        ++m_rollbacks;
         if (m_sinceGrowth < m_growWait) m_growWait *= 2;   // the larger step failed again: wait longer next time
         m_calm = 0;
         r.ok = true;
@@ -75,7 +120,14 @@ StepResult GuardedStepper::step(World& w) {
     // the energy by themselves, so they start afresh.
     ++m_sinceCheckpoint;
     const bool due = m_calm > 0 && m_sinceCheckpoint >= m_set.checkpointEvery && (!rising || m_sinceCheckpoint >= m_set.staleSteps);
-    if (!sameParticles || due) checkpoint(w, energy);
+    ++m_sinceProbe;
+    const bool probe = m_probing && m_calm > 0 && !rising && m_sinceProbe >= m_set.probeEvery;
+    if (!sameParticles || due || probe) checkpoint(w, energy);
+    if (probe) {
+        m_heldScale = w.dtScale();
+        w.setDtScale(std::min(m_set.maxScale, 2 * w.dtScale()));
+        m_sinceProbe = 0;
+    }
     ++m_sinceGrowth;
     if (m_halvings > 0 && m_calm >= m_growWait) {
         w.setDtScale(w.dtScale() * 2);

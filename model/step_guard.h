@@ -15,6 +15,7 @@
 /// scene's own. Checkpoints are retaken after every outside edit, so a
 /// rollback never undoes the user's work.
 
+#include "stability.h"
 #include "world.h"
 
 namespace surfel::model {
@@ -27,6 +28,18 @@ struct GuardSettings {
     int staleSteps = 400;          ///< a checkpoint this old moves on even while the energy rises
     int calmStepsToGrow = 400;     ///< calm steps before the step doubles back
     int maxHalvings = 10;          ///< the step never goes below dt / 2^maxHalvings
+
+    // Adaptive step (off: the scene's dt, lowered only on divergence).
+    bool adaptive = false;         ///< the step follows the estimated stability limit (implicit: probes upwards)
+    /// The limit is taken at omega_max / safety (explicit Euler's limit goes
+    /// with 1/omega^2: 0.72 of it). omega_max grows by 11% as the test sheet
+    /// settles, and Verlet holds 3.5% less than symplectic Euler: at 0.9
+    /// Verlet rolled back twice and explicit Euler never settled.
+    double safety = 0.85;
+    double maxScale = 1000;        ///< at most this many times the scene's dt (the implicit method has no linear limit)
+    int probeEvery = 3;            ///< adaptive, implicit: calm steps at one step size before doubling it
+    int estimateEvery = 100;       ///< steps between stability estimates for display (0: never; adaptive estimates after edits)
+    int estimateIterations = 12;   ///< power iterations per estimate
 };
 
 class GuardedStepper {
@@ -38,14 +51,21 @@ public:
     /// non-finite state there (the world is as it was before the step).
     StepResult step(World& w);
     /// The world was changed from outside: the next step starts from a new checkpoint.
-    void edited() { m_haveCheckpoint = false; }
+    void edited() {
+        m_haveCheckpoint = false;
+        m_editedSinceEstimate = true;   // an edit can change the stiffness: estimate again soon
+    }
 
     int rollbacks() const { return m_rollbacks; }
+    /// The most recent stability estimate (stepLimit infinite before the first).
+    const StabilityEstimate& stability() const { return m_stability; }
+    int estimates() const { return m_estimates; }
     /// Calm steps since the last clamp or rollback (a stability margin: 0 right after trouble).
     int calmSteps() const { return m_calm; }
 
 private:
     void checkpoint(const World& w, double energy);
+    void adapt(World& w);
     GuardSettings m_set;
     ParticleSet m_saved;
     bool m_haveCheckpoint = false;
@@ -54,6 +74,12 @@ private:
     bool m_kineticKnown = false;
     int m_sinceCheckpoint = 0, m_calm = 0, m_halvings = 0, m_rollbacks = 0;
     int m_growWait, m_sinceGrowth = 1 << 30;   ///< calm steps before growing back; steps since the last growth
+    StabilityEstimate m_stability;
+    int m_sinceEstimate = 1 << 30, m_estimates = 0;
+    bool m_editedSinceEstimate = false;
+    bool m_probing = false;     ///< adaptive: the step grows at calm checkpoints
+    double m_heldScale = 0;     ///< adaptive: the largest scale that reached a calm checkpoint
+    int m_sinceProbe = 0;
 };
 
 }  // namespace surfel::model

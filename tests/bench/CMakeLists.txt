@@ -9,3 +9,6 @@ target_link_libraries(bench_surface PRIVATE surfel_render_osmesa)
 
 add_executable(bench_fit bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE surfel_model Qt6::Widgets Qt6::Charts)
+
+add_executable(bench_integrators bench_integrators.cpp)
+target_link_libraries(bench_integrators PRIVATE surfel_model Qt6::Widgets Qt6::Charts)

@@ -92,6 +92,7 @@ private slots:
     void limitsAndTheGuard_data();
     void limitsAndTheGuard();
     void implicitEulerDissipatesFarPastTheExplicitLimits();
+    void adaptiveStepFollowsTheLimit();
     void coincidentParticles();
     void hugeToolForce();
     void extremeWeights();
@@ -165,6 +166,37 @@ void TestStability::implicitEulerDissipatesFarPastTheExplicitLimits() {
         QVERIFY(worstRise <= 1e-9 * std::abs(last));
         QVERIFY(r.maxForce < 1e-4);
         QVERIFY(std::abs(r.potential - -1233.3135) < 1e-3);
+    }
+}
+
+void TestStability::adaptiveStepFollowsTheLimit() {
+    // from the default dt, the adaptive step goes to the estimated limit
+    // (explicit methods: 0.85 of it, below the bisected one) or, implicit,
+    // probes up to where the Newton step still holds; both settle to the
+    // equilibrium in far fewer steps than the fixed default
+    for (IntegratorKind k : {IntegratorKind::SymplecticEuler, IntegratorKind::ImplicitEuler}) {
+        World w = perturbedSheet(k, 0.01);
+        GuardSettings g;
+        g.adaptive = true;
+        GuardedStepper guard(g);
+        StepResult r;
+        int steps = 0;
+        for (; steps < 3000 && !(steps > 0 && r.maxForce < 1e-4); ++steps) r = guard.step(w);
+        World fixed = perturbedSheet(k, 0.01);
+        int fixedSteps = 0;
+        for (StepResult f; fixedSteps < 20000 && !(fixedSteps > 0 && f.maxForce < 1e-4); ++fixedSteps) f = fixed.step();
+        qInfo("%s adaptive: dt %.4f (margin %.2f), %d steps (%d at dt 0.01), %d rollbacks, potential %.6f", name(k),
+              w.effectiveDt(), guard.stability().margin(w.effectiveDt()), steps, fixedSteps, guard.rollbacks(), r.potential);
+        QVERIFY(steps < fixedSteps / 4);
+        QVERIFY(r.maxForce < 1e-4);
+        QVERIFY(std::abs(r.potential - -1233.3135) < 1e-3);
+        QCOMPARE(guard.rollbacks(), 0);
+        if (k == IntegratorKind::SymplecticEuler) {
+            QVERIFY(w.effectiveDt() > 0.07 && w.effectiveDt() < 0.0914);   // near, and below, the bisected limit
+            QVERIFY(guard.stability().margin(w.effectiveDt()) > 1);
+        } else {
+            QVERIFY(w.effectiveDt() > 1);
+        }
     }
 }
 
