@@ -79,9 +79,11 @@ void ForceField::melt(const ConfigView& c, int i, int j, PairResult& r) const {
     r.f += (1 - b) * m_k.aLJ * dphiOverRho * d;
 }
 
-// Templated on the two rarely used features so the inner loop of a plain
-// scene carries neither test (measured: 7-10% per particle-step otherwise).
-template <bool Melting, bool OrientTaper>
+// Templated on the three rarely used features so the inner loop of a plain
+// scene carries none of their tests (measured: 7-10% per particle-step
+// otherwise). Sleeping: a pair of two sleepers is skipped (both are held,
+// and the pair's force has not changed since they fell asleep).
+template <bool Melting, bool OrientTaper, bool Sleeping>
 double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) const {
     const auto& order = m_list.order();
     const auto& offset = m_list.offset();
@@ -92,9 +94,12 @@ double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) c
         const int i = order[k];
         const Vec3 pi = c.p[i], ni = m_normals[i];
         const bool oi = oriented(c.flags[i]);
+        [[maybe_unused]] const bool iAsleep = c.flags[i] & ParticleFlag::Asleep;
         Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
         for (int e = offset[k]; e < offset[k + 1]; ++e) {
             const int j = partner[e];
+            if constexpr (Sleeping)
+                if (iAsleep && (c.flags[j] & ParticleFlag::Asleep)) continue;
             if (!evaluatePair<OrientTaper>(m_k, c.p[j] - pi, ni, m_normals[j], oi && oriented(c.flags[j]), r))
                 continue;
             if constexpr (Melting) melt(c, i, j, r);
@@ -117,16 +122,39 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     if (m_list.stale(c.p, 0.5 * m_params.skin * m_params.r0, threads)) rebuild(c.p);
     prepare(c, out);
     const int blocks = m_list.blockCount();
+    const bool sleeping = markAwakeBlocks(c);
     using Block = double (ForceField::*)(int, const ConfigView&, ForceResult&) const;
-    const Block block = c.heat ? (m_k.orientTaper ? &ForceField::evaluateBlock<true, true> : &ForceField::evaluateBlock<true, false>)
-                               : (m_k.orientTaper ? &ForceField::evaluateBlock<false, true> : &ForceField::evaluateBlock<false, false>);
+    static constexpr Block kBlocks[2][2][2] = {
+        {{&ForceField::evaluateBlock<false, false, false>, &ForceField::evaluateBlock<false, false, true>},
+         {&ForceField::evaluateBlock<false, true, false>, &ForceField::evaluateBlock<false, true, true>}},
+        {{&ForceField::evaluateBlock<true, false, false>, &ForceField::evaluateBlock<true, false, true>},
+         {&ForceField::evaluateBlock<true, true, false>, &ForceField::evaluateBlock<true, true, true>}}};
+    const Block block = kBlocks[c.heat != nullptr][m_k.orientTaper][sleeping];
     m_blockEnergy.assign(blocks, 0.0);
+    // a block whose pairs all join two sleepers is skipped whole: its pairs
+    // reach into the next block only, so both must be asleep
+    auto needed = [&](int b) { return !sleeping || m_blockAwake[b] || (b + 1 < blocks && m_blockAwake[b + 1]); };
     for (int phase = 0; phase < 2; ++phase) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1 && blocks > 2)
-        for (int b = phase; b < blocks; b += 2) m_blockEnergy[b] = (this->*block)(b, c, out);
+        for (int b = phase; b < blocks; b += 2)
+            if (needed(b)) m_blockEnergy[b] = (this->*block)(b, c, out);
     }
     out.energy = 0;
     for (double e : m_blockEnergy) out.energy += e;   // fixed order: deterministic
+}
+
+bool ForceField::markAwakeBlocks(const ConfigView& c) {
+    const int blocks = m_list.blockCount();
+    const auto& order = m_list.order();
+    m_blockAwake.assign(blocks, 0);
+    int asleep = 0;
+    for (int b = 0; b < blocks; ++b)
+        for (int k = m_list.blockBegin()[b]; k < m_list.blockBegin()[b + 1]; ++k) {
+            const bool a = c.flags[order[k]] & ParticleFlag::Asleep;
+            asleep += a;
+            m_blockAwake[b] |= !a;
+        }
+    return asleep > 0;
 }
 
 void ForceField::evaluateBruteForce(const ConfigView& c, ForceResult& out) const {

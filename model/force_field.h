@@ -69,7 +69,9 @@ public:
 private:
     /// Normals of the configuration, zeroed outputs.
     void prepare(const ConfigView& c, ForceResult& out);
-    template <bool Melting, bool OrientTaper>
+    /// Marks the blocks holding an awake particle; true when any particle sleeps.
+    bool markAwakeBlocks(const ConfigView& c);
+    template <bool Melting, bool OrientTaper, bool Sleeping>
     double evaluateBlock(int b, const ConfigView& c, ForceResult& out) const;
     /// Strength of a bond between particles of these heats: 1 cold, 0 molten,
     /// smooth in between. Depends on heat only, so forces stay conservative.
@@ -81,6 +83,7 @@ private:
     NeighbourList m_list;
     std::vector<Vec3> m_normals;
     std::vector<double> m_blockEnergy;
+    std::vector<std::uint8_t> m_blockAwake;
     bool m_bruteForce = false;
     std::uint64_t m_evaluations = 0;
 };

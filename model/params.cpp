@@ -72,6 +72,10 @@ std::vector<std::string> Params::problems() const {
     need(finite(heatDecay) && heatDecay >= 0, "heat_decay must be non-negative");
     need(finite(meltFrom) && finite(meltFull) && meltFrom > 0 && meltFull > meltFrom,
          "melting needs 0 < melt_from < melt_full");
+    need(finite(sleepSpeed) && sleepSpeed > 0 && finite(sleepForce) && sleepForce > 0,
+         "sleep_speed and sleep_force must be positive");
+    need(finite(wakeSpeed) && wakeSpeed >= sleepSpeed, "wake_speed must be at least sleep_speed");
+    need(sleepSteps >= 16 && sleepSteps <= 60000, "sleep_steps must lie in 16..60000");
     return out;
 }
 

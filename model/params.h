@@ -92,6 +92,13 @@ struct Params {
     double meltFrom = 1.0;     ///< bonds weaken above this heat ...
     double meltFull = 1.5;     ///< ... and are gone at this heat
 
+    // sleeping: particles at rest are skipped until something near them moves
+    bool sleeping = false;
+    double sleepSpeed = 1e-4;  ///< (r0 per time unit) slower than this, and ...
+    double sleepForce = 1e-3;  ///< ... a net force below this (epsilon / r0), ...
+    int sleepSteps = 64;       ///< ... for this many steps, with the speed not growing: asleep
+    double wakeSpeed = 2e-4;   ///< (r0 per time unit) a neighbour this fast wakes a sleeper
+
     /// Reasons the parameters are unusable; empty when valid.
     std::vector<std::string> problems() const;
 

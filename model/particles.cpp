@@ -19,7 +19,11 @@ ParticleId ParticleSet::add(const ParticleInit& init, ParticleId forcedId) {
     mass.push_back(init.mass);
     inertia.push_back(init.inertia);
     heat.push_back(init.heat);
-    flags.push_back(init.flags);
+    flags.push_back(init.flags & ~ParticleFlag::Asleep);   // a new particle starts awake
+    calm.push_back(0);
+    calmSpeed.push_back(-1);
+    restP.push_back(init.p);
+    restFlags.push_back(0);
     return pid;
 }
 
@@ -52,6 +56,10 @@ void ParticleSet::removeAt(int i) {
         inertia[i] = inertia[last];
         heat[i] = heat[last];
         flags[i] = flags[last];
+        calm[i] = calm[last];
+        calmSpeed[i] = calmSpeed[last];
+        restP[i] = restP[last];
+        restFlags[i] = restFlags[last];
         m_index[id[i]] = i;
     }
     id.pop_back();
@@ -63,6 +71,10 @@ void ParticleSet::removeAt(int i) {
     inertia.pop_back();
     heat.pop_back();
     flags.pop_back();
+    calm.pop_back();
+    calmSpeed.pop_back();
+    restP.pop_back();
+    restFlags.pop_back();
 }
 
 void ParticleSet::clear() {
@@ -87,6 +99,10 @@ void ParticleSet::permute(const std::vector<int>& order) {
     permuteVector(inertia, order);
     permuteVector(heat, order);
     permuteVector(flags, order);
+    permuteVector(calm, order);
+    permuteVector(calmSpeed, order);
+    permuteVector(restP, order);
+    permuteVector(restFlags, order);
     for (int i = 0; i < size(); ++i) m_index[id[i]] = i;
 }
 

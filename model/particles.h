@@ -44,6 +44,15 @@ public:
     std::vector<Quat> q;
     std::vector<double> mass, inertia, heat;
     std::vector<std::uint8_t> flags;
+    // Sleeping (World): consecutive calm steps; the speed at the last check
+    // of the calm window (negative: new since the last step); the position
+    // at the end of the last step and the Fixed and Unoriented bits a
+    // sleeper fell asleep with, so an edit that moves a particle or changes
+    // its flags is seen by comparing.
+    std::vector<std::uint16_t> calm;
+    std::vector<float> calmSpeed;
+    std::vector<Vec3> restP;
+    std::vector<std::uint8_t> restFlags;
 
     int size() const { return int(id.size()); }
     bool empty() const { return id.empty(); }

@@ -60,7 +60,9 @@ StepResult GuardedStepper::step(World& w) {
     // the next configuration, and under a huge force it leads the potential)
     const double energy = r.potential + (m_kineticKnown ? m_kinetic : r.kinetic);
     if (r.ok && !std::isfinite(m_savedEnergy)) m_savedEnergy = energy;
-    const bool sameParticles = w.particles().size() == before && r.created == 0 && r.deleted == 0;
+    // sleepers' pairs leave the potential: a change of who sleeps is a new baseline
+    const bool sameParticles = w.particles().size() == before && r.created == 0 && r.deleted == 0 &&
+                               r.fellAsleep == 0 && r.woke == 0;
     const bool rising = energy > m_savedEnergy + m_set.energyRise * std::abs(m_savedEnergy) + 1e-9;
     // Undriven (no timeline playing, no outside edit since the checkpoint, no
     // melting), a damped world cannot gain energy: a marked rise is divergence even

@@ -38,7 +38,7 @@ struct GuardSettings {
     double safety = 0.85;
     double maxScale = 1000;        ///< at most this many times the scene's dt (the implicit method has no linear limit)
     int probeEvery = 3;            ///< adaptive, implicit: calm steps at one step size before doubling it
-    int estimateEvery = 100;       ///< steps between stability estimates for display (0: never; adaptive estimates after edits)
+    int estimateEvery = 0;         ///< steps between stability estimates for display (0: never; adaptive estimates after edits)
     int estimateIterations = 12;   ///< power iterations per estimate
 };
 

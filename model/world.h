@@ -33,6 +33,8 @@ struct StepResult {
     int clamped = 0;          ///< particles whose displacement hit maxStep
     int created = 0;          ///< particles made by the creation rules after the step
     int deleted = 0;          ///< particles removed by erasers, crowding or the timeline
+    int asleep = 0;           ///< particles asleep after the step (sleeping on)
+    int fellAsleep = 0, woke = 0;   ///< changes this step (the potential leaves out pairs of two sleepers)
 };
 
 class World {
@@ -61,7 +63,7 @@ public:
     double effectiveDt() const { return m_params.dt * m_dtScale; }
 
     ParticleId add(const ParticleInit& init) { touch(); return m_particles.add(init); }
-    bool remove(ParticleId pid) { touch(); return m_particles.remove(pid); }
+    bool remove(ParticleId pid);
 
     std::vector<Spring>& springs() { return m_springs; }
     const std::vector<Spring>& springs() const { return m_springs; }
@@ -93,6 +95,9 @@ public:
     bool timelineDone() const { return m_clock > m_timeline.end(); }
     /// Applies one timeline action now.
     int apply(const TimelineAction& a);
+
+    /// Wakes every sleeper (parameters changed, or an edit the world cannot see).
+    void wakeAll();
 
     /// Particles made and removed by the world's own rules since it was made.
     std::uint64_t createdCount() const { return m_created; }
@@ -126,6 +131,12 @@ private:
     void applySolids(StepResult& res);
     void applyHeat();
     void applyCreation(StepResult& res);
+    // sleeping
+    void noticeOutsideChanges(StepResult& res);
+    void wakeNearSolids(StepResult& res);
+    void wakeByMotion(StepResult& res);
+    void updateSleep(StepResult& res);
+    bool wake(int i);
 
     Params m_params;
     ParticleSet m_particles;
@@ -143,6 +154,8 @@ private:
     StepResult m_last;
     std::uint64_t m_steps = 0, m_rolledBack = 0;
     double m_dtScale = 1;
+    std::vector<std::uint8_t> m_mover;   ///< this step: moved from outside, or new (wakes sleeping neighbours)
+    std::vector<Vec3> m_removedAt;       ///< removed from outside since the last step (their neighbours wake)
 };
 
 }  // namespace surfel::model

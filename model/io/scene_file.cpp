@@ -58,6 +58,9 @@ const std::vector<NumberField>& numberFields() {
         {"grow_theta_max", [](Params& p) -> double& { return p.growRule.thetaMax; }},
         {"grow_immediate", [](Params& p) -> double& { return p.growRule.immediate; }},
         {"grow_r_empty", [](Params& p) -> double& { return p.growRule.rEmpty; }},
+        {"sleep_speed", [](Params& p) -> double& { return p.sleepSpeed; }},
+        {"sleep_force", [](Params& p) -> double& { return p.sleepForce; }},
+        {"wake_speed", [](Params& p) -> double& { return p.wakeSpeed; }},
     };
     return fields;
 }
@@ -77,6 +80,7 @@ const std::vector<IntField>& intFields() {
         {"crowd_every", [](Params& p) -> int& { return p.crowdEvery; }},
         {"grow_n_min", [](Params& p) -> int& { return p.growRule.nMin; }},
         {"grow_n_max", [](Params& p) -> int& { return p.growRule.nMax; }},
+        {"sleep_steps", [](Params& p) -> int& { return p.sleepSteps; }},
     };
     return fields;
 }
@@ -90,6 +94,7 @@ QJsonObject paramsToJson(const Params& in) {
     for (const auto& f : intFields()) o[f.key] = f.ref(p);
     o["anisotropic"] = p.anisotropic;
     o["heat_gating"] = p.heatGating;
+    o["sleeping"] = p.sleeping;
     o["gravity"] = vec(p.gravity);
     return o;
 }
@@ -304,6 +309,7 @@ public:
             if (o.contains(f.key)) f.ref(p) = integer(o[f.key], QString("params.") + f.key);
         if (o.contains("anisotropic")) p.anisotropic = boolean(o["anisotropic"], "params.anisotropic");
         if (o.contains("heat_gating")) p.heatGating = boolean(o["heat_gating"], "params.heat_gating");
+        if (o.contains("sleeping")) p.sleeping = boolean(o["sleeping"], "params.sleeping");
         if (o.contains("gravity")) {
             const QJsonArray g = o["gravity"].toArray();
             if (g.size() != 3) fail("params.gravity must be [x, y, z]");

@@ -7,7 +7,8 @@
 //    against a tiny-step RK4 run (RMS distance in r0), and the wall time to
 //    equilibrium (max force < 1e-4) with the error of that equilibrium
 //    (energy against a tightly converged run, RMS distance from the plane).
-// 2. The adaptive step (GuardedStepper, safety 0.9 of the estimated limit)
+// 2. The adaptive step (GuardedStepper: 0.85 of the estimated limit; implicit
+//    Euler probes upwards)
 //    for every integrator, against the fastest fixed step that settled.
 // 3. Neighbour-list skin x thread count at each integrator's fastest step.
 // The solver computes in double only; there is no float variant to sweep.
@@ -154,10 +155,11 @@ Row runOne(World w, const std::string& mode, const std::map<ParticleId, Vec3>* r
 }
 
 void markPareto(std::vector<Row>& rows) {
+    // over the runs that settled: a step past the limit may still be accurate at T
     for (Row& a : rows) {
-        if (!std::isfinite(a.errT)) continue;
+        if (!std::isfinite(a.errT) || !a.settled) continue;
         a.pareto = std::none_of(rows.begin(), rows.end(), [&](const Row& b) {
-            return std::isfinite(b.errT) && &a != &b && b.wallT <= a.wallT && b.errT <= a.errT &&
+            return std::isfinite(b.errT) && b.settled && &a != &b && b.wallT <= a.wallT && b.errT <= a.errT &&
                    (b.wallT < a.wallT || b.errT < a.errT);
         });
     }
@@ -177,7 +179,7 @@ void accuracyChart(const std::vector<Row>& rows, const QString& path) {
     std::map<std::string, QScatterSeries*> series;
     std::vector<const Row*> front;
     for (const Row& r : rows) {
-        if (r.mode != "fixed" || !std::isfinite(r.errT) || r.errT <= 0) continue;
+        if (r.mode != "fixed" || !r.settled || !std::isfinite(r.errT) || r.errT <= 0) continue;
         auto*& s = series[r.integrator];
         if (!s) {
             s = new QScatterSeries;
@@ -305,7 +307,7 @@ int main(int argc, char** argv) {
     for (IntegratorKind k : kIntegrators) {
         const double limit = predicted[toString(k)];
         const double hi = std::isfinite(limit) ? 1.6 * limit : 12.0;
-        const double lo = k == IntegratorKind::ExplicitEuler ? hi / 8 : (k == IntegratorKind::ImplicitEuler ? 0.01 : hi / 16);
+        const double lo = k == IntegratorKind::ExplicitEuler ? hi / 4 : (k == IntegratorKind::ImplicitEuler ? 0.02 : hi / 16);
         int unsettledInARow = 0;
         for (double dt : steps(lo, hi, ratio)) {
             rows.push_back(runOne(sheet(k, dt), "fixed", &refT, eRef));

@@ -1,0 +1,232 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Sleeping: settled particles are skipped until something near them moves.
+// A settled result must match the run without sleeping to a stated
+// tolerance; edits, solids and removals must wake what they reach and only
+// that; and a sheet slowly leaving an unstable balance (a compressed sheet
+// that buckles) must not be frozen on it, the known failure of sleeping.
+#include "model/scenes/generators.h"
+
+#include <QtTest>
+#include <cmath>
+#include <map>
+
+using namespace surfel::model;
+
+namespace {
+
+// tolerances stated in the README: a settled sheet with sleeping lies within
+// 2e-3 r0 RMS of the run without, with the energy within 1e-6 of it
+constexpr double kRmsTolerance = 2e-3;
+constexpr double kEnergyTolerance = 1e-6;
+
+/// A perturbed hexagonal sheet; `pinnedRim`: the particles within 1.2 r0
+/// of its edge are fixed, so a local edit stays local.
+World perturbedSheet(bool sleeping, int count = 900, bool pinnedRim = false) {
+    Params p;
+    p.threads = 1;
+    p.sleeping = sleeping;
+    World w = scenes::hexSheet(count, p);
+    ParticleSet& ps = w.particles();
+    Eigen::AlignedBox3d box;
+    for (const Vec3& x : ps.p) box.extend(x);
+    std::uint32_t s = 7;
+    for (int i = 0; i < ps.size(); ++i) {
+        s = s * 1103515245u + 12345u;
+        const Vec3 x = ps.p[i];
+        const double edge = std::min({x.x() - box.min().x(), box.max().x() - x.x(), x.y() - box.min().y(), box.max().y() - x.y()});
+        if (pinnedRim && edge < 1.2) ps.flags[i] |= ParticleFlag::Fixed;
+        else ps.p[i].z() += 0.1 * (double((s >> 16) % 1000) / 1000 - 0.5);
+    }
+    w.touch();
+    return w;
+}
+
+/// Steps until every particle sleeps (sleeping) or for `steps`.
+StepResult run(World& w, int steps) {
+    StepResult r;
+    for (int i = 0; i < steps; ++i) r = w.step();
+    return r;
+}
+
+double rmsBetween(const World& a, const World& b) {
+    std::map<ParticleId, Vec3> at;
+    for (int i = 0; i < b.particles().size(); ++i) at[b.particles().id[i]] = b.particles().p[i];
+    double sum = 0;
+    for (int i = 0; i < a.particles().size(); ++i) sum += (a.particles().p[i] - at.at(a.particles().id[i])).squaredNorm();
+    return std::sqrt(sum / a.particles().size());
+}
+
+int asleep(const World& w) {
+    int n = 0;
+    for (std::uint8_t f : w.particles().flags) n += (f & ParticleFlag::Asleep) != 0;
+    return n;
+}
+
+/// Index of the particle nearest the sheet's centre.
+int central(const World& w) {
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& x : w.particles().p) c += x;
+    c /= w.particles().size();
+    int best = 0;
+    for (int i = 1; i < w.particles().size(); ++i)
+        if ((w.particles().p[i] - c).squaredNorm() < (w.particles().p[best] - c).squaredNorm()) best = i;
+    return best;
+}
+
+}  // namespace
+
+class TestSleep : public QObject {
+    Q_OBJECT
+private slots:
+    void settledResultMatchesTheRunWithout();
+    void anEditWakesItsNeighbourhoodOnly_data();
+    void anEditWakesItsNeighbourhoodOnly();
+    void aSolidWakesWhatItReaches();
+    void removalAndParametersWake();
+    void aSheetLeavingAnUnstableBalanceIsNotFrozen();
+};
+
+void TestSleep::settledResultMatchesTheRunWithout() {
+    World awake = perturbedSheet(false), sleepy = perturbedSheet(true);
+    run(awake, 3000);
+    int allAsleepAt = -1;
+    for (int i = 0; i < 3000; ++i) {
+        const StepResult r = sleepy.step();
+        if (allAsleepAt < 0 && r.asleep == sleepy.particles().size()) allAsleepAt = i;
+    }
+    const double rms = rmsBetween(sleepy, awake);
+    const double ea = awake.potentialEnergy(), es = sleepy.potentialEnergy();
+    qInfo("all asleep after %d of 3000 steps; RMS %.2e r0 from the run without, energy %.9f vs %.9f", allAsleepAt, rms, es,
+          ea);
+    QVERIFY(allAsleepAt > 0);
+    QVERIFY(rms < kRmsTolerance);
+    QVERIFY(std::abs(es - ea) < kEnergyTolerance * std::abs(ea));
+    // once all sleep a step evaluates no pair: its potential is empty
+    QCOMPARE(sleepy.step().potential, 0.0);
+}
+
+void TestSleep::anEditWakesItsNeighbourhoodOnly_data() {
+    QTest::addColumn<double>("wakeSpeed");
+    QTest::addColumn<double>("tolerance");
+    QTest::addColumn<double>("wokenShare");
+    // the default wakes the whole sheet: at 2e-4 r0 per time unit the lift is
+    // felt at the rim; a coarser threshold keeps the far side asleep for a
+    // few thousandths of r0 (measured 2.3e-4 and 2.3e-3 RMS, 100% and 39% woken)
+    QTest::newRow("default 2e-4") << 2e-4 << kRmsTolerance << 1.01;
+    QTest::newRow("coarse 3e-3") << 3e-3 << 5e-3 << 0.5;
+}
+
+void TestSleep::anEditWakesItsNeighbourhoodOnly() {
+    // a tool lifts one particle of a settled, sleeping 40x40 sheet pinned at
+    // its rim: what the lift moves faster than the wake speed wakes, the
+    // sheet settles again close to the same edit made without sleeping
+    QFETCH(double, wakeSpeed);
+    QFETCH(double, tolerance);
+    QFETCH(double, wokenShare);
+    World awake = perturbedSheet(false, 1600, true), sleepy = perturbedSheet(true, 1600, true);
+    Params p = sleepy.params();
+    p.wakeSpeed = wakeSpeed;
+    QVERIFY(sleepy.setParams(p).empty());
+    run(awake, 3000);
+    run(sleepy, 3000);
+    QCOMPARE(asleep(sleepy), sleepy.particles().size());
+    const ParticleId lifted = sleepy.particles().id[central(sleepy)];
+    for (World* w : {&awake, &sleepy}) {
+        const int i = w->particles().indexOf(lifted);
+        w->particles().p[i].z() += 0.2;
+        w->particles().flags[i] |= ParticleFlag::Fixed;
+        w->touch();
+    }
+    std::map<ParticleId, int> everWoke;
+    for (int s = 0; s < 3000; ++s) {
+        sleepy.step();
+        const ParticleSet& ps = sleepy.particles();
+        for (int i = 0; i < ps.size(); ++i)
+            if (!(ps.flags[i] & ParticleFlag::Asleep)) everWoke[ps.id[i]] = 1;
+    }
+    run(awake, 3000);
+    const double rms = rmsBetween(sleepy, awake);
+    qInfo("lifted one particle, wake speed %.0e: %zu of %d woke; RMS %.2e r0 from the run without sleeping", wakeSpeed,
+          everWoke.size(), sleepy.particles().size(), rms);
+    QVERIFY(everWoke.size() > 20);
+    QVERIFY(everWoke.size() < wokenShare * sleepy.particles().size());
+    QVERIFY(rms < tolerance);
+}
+
+void TestSleep::aSolidWakesWhatItReaches() {
+    World w = perturbedSheet(true, 1600, true);
+    run(w, 3000);
+    QCOMPARE(asleep(w), w.particles().size());
+    const Vec3 c = w.particles().p[central(w)];
+    Solid ball;
+    ball.shape = SolidShape::Sphere;
+    ball.role = SolidRole::Shaper;
+    ball.size = Vec3::Constant(2);
+    ball.position = c + Vec3(0, 0, -2.5);
+    const std::uint32_t id = w.addSolid(ball);
+    const ParticleId top = w.particles().id[central(w)];
+    for (int s = 0; s < 200; ++s) {
+        w.placeSolid(id, c + Vec3(0, 0, -2.5 + 0.005 * s), Quat::Identity());
+        w.step();
+    }
+    const int i = w.particles().indexOf(top);
+    qInfo("a ball rose 1 r0 under the sleeping sheet: the particle above it is at %.3f, %d asleep", w.particles().p[i].z() - c.z(),
+          asleep(w));
+    QVERIFY(w.particles().p[i].z() - c.z() > 0.3);   // pushed up, not frozen
+    QVERIFY(asleep(w) > 0);                           // the far rim slept on
+}
+
+void TestSleep::removalAndParametersWake() {
+    World w = perturbedSheet(true);
+    run(w, 3000);
+    QCOMPARE(asleep(w), w.particles().size());
+    w.remove(w.particles().id[central(w)]);
+    const StepResult r = w.step();
+    QVERIFY(r.woke >= 6);   // the ring around the hole
+    QVERIFY(r.woke < w.particles().size() / 4);
+    run(w, 3000);
+    Params p = w.params();
+    p.alphaP = 2;
+    QVERIFY(w.setParams(p).empty());
+    QCOMPARE(asleep(w), 0);
+}
+
+void TestSleep::aSheetLeavingAnUnstableBalanceIsNotFrozen() {
+    // A sheet pinned at its rim and squeezed 2% in its plane is an unstable
+    // balance when flat: from 1e-7 of noise it buckles, slowly, its motion
+    // below the sleep speed for the first few hundred steps. Without the
+    // growth check the whole sheet fell asleep at step 64 and stayed flat
+    // (height 1.5e-5 r0 after 8,000 steps; measured while writing this).
+    double heights[2];
+    for (bool sleeping : {false, true}) {
+        Params p;
+        p.threads = 1;
+        p.sleeping = sleeping;
+        World w = scenes::hexSheet(400, p);
+        ParticleSet& s = w.particles();
+        Vec3 c = Vec3::Zero();
+        for (const Vec3& x : s.p) c += x;
+        c /= s.size();
+        double rim = 0;
+        for (const Vec3& x : s.p) rim = std::max(rim, (x - c).head<2>().norm());
+        std::uint32_t seed = 3;
+        for (int i = 0; i < s.size(); ++i) {
+            Vec3& x = s.p[i];
+            x.head<2>() = c.head<2>() + 0.98 * (x - c).head<2>();
+            seed = seed * 1103515245u + 12345u;
+            x.z() += 1e-7 * (double((seed >> 16) % 1000) / 1000 - 0.5);
+            if ((x - c).head<2>().norm() > 0.98 * rim - 1.2) s.flags[i] |= ParticleFlag::Fixed;
+        }
+        w.touch();
+        run(w, 5000);
+        double h = 0;
+        for (const Vec3& x : w.particles().p) h = std::max(h, std::abs(x.z() - c.z()));
+        heights[sleeping] = h;
+    }
+    qInfo("buckled height after 5,000 steps: %.3f r0 without sleeping, %.3f with", heights[0], heights[1]);
+    QVERIFY(heights[0] > 0.15);
+    QVERIFY(std::abs(heights[1] - heights[0]) < 0.1 * heights[0]);
+}
+
+QTEST_GUILESS_MAIN(TestSleep)
+#include "test_sleep.moc"
