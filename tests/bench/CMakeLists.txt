@@ -12,3 +12,6 @@ target_link_libraries(bench_fit PRIVATE surfel_model Qt6::Widgets Qt6::Charts)
 
 add_executable(bench_integrators bench_integrators.cpp)
 target_link_libraries(bench_integrators PRIVATE surfel_model Qt6::Widgets Qt6::Charts)
+
+add_executable(bench_active bench_active.cpp)
+target_link_libraries(bench_active PRIVATE surfel_model Qt6::Widgets Qt6::Charts)
