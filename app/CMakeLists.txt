@@ -14,8 +14,10 @@ add_library(surfel_editor STATIC
   autosave.cpp
   view_input.cpp
   main_window.cpp
+  solver_panel.cpp
 )
-target_link_libraries(surfel_editor PUBLIC surfel_document surfel_views surfel_tools surfel_model_io Qt6::Widgets Qt6::Concurrent)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Charts)
+target_link_libraries(surfel_editor PUBLIC surfel_document surfel_views surfel_tools surfel_model_io Qt6::Widgets Qt6::Concurrent Qt6::Charts)
 target_include_directories(surfel_editor PUBLIC ${PROJECT_SOURCE_DIR})
 
 # the embedded default scene, for the editor and the command line

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "main_window.h"
 
+#include "solver_panel.h"
+
 #include "model/fit.h"
 #include "model/io/mesh_io.h"
 #include "model/io/scene_file.h"
@@ -71,6 +73,7 @@ MainWindow::MainWindow(const QString& path, QWidget* parent) : QMainWindow(paren
     buildPalette();
     buildProperties();
     buildToolPanel();
+    buildSolverPanel();
     m_countLabel = new QLabel(this);
     m_rateLabel = new QLabel(this);
     m_energyLabel = new QLabel(this);
@@ -319,6 +322,16 @@ void MainWindow::buildProperties() {
     m_heatGating->setObjectName("param.heat_gating");
     form->addRow("heat gating", m_heatGating);
     connect(m_heatGating, &QCheckBox::toggled, this, &MainWindow::applyProperties);
+    m_sleeping = new QCheckBox("skip settled particles", panel);
+    m_sleeping->setObjectName("param.sleeping");
+    m_sleeping->setToolTip("particles at rest sleep until something near them moves");
+    form->addRow("sleeping", m_sleeping);
+    connect(m_sleeping, &QCheckBox::toggled, this, &MainWindow::applyProperties);
+    m_adaptiveDt = new QCheckBox("follow the stability limit", panel);
+    m_adaptiveDt->setObjectName("param.adaptive_dt");
+    m_adaptiveDt->setToolTip("the step becomes 0.85 of the estimated stable step (implicit: grows while calm)");
+    form->addRow("adaptive step", m_adaptiveDt);
+    connect(m_adaptiveDt, &QCheckBox::toggled, this, &MainWindow::applyProperties);
     auto steps = [&](const char* name, const char* label) {
         auto* box = new QSpinBox(panel);
         box->setObjectName(name);
@@ -334,6 +347,16 @@ void MainWindow::buildProperties() {
     addDockWidget(Qt::RightDockWidgetArea, dock);
 }
 
+void MainWindow::buildSolverPanel() {
+    auto* dock = new QDockWidget("Solver", this);
+    dock->setObjectName("solver");
+    m_solverPanel = new SolverPanel([this] { return m_doc ? m_doc->host().snapshot() : nullptr; }, dock);
+    dock->setWidget(m_solverPanel);
+    addDockWidget(Qt::RightDockWidgetArea, dock);
+    connect(&m_solverTimer, &QTimer::timeout, m_solverPanel, &SolverPanel::sample);
+    m_solverTimer.start(100);
+}
+
 void MainWindow::loadPropertiesFromWorld() {
     const Params p = m_doc->worldNow().params();
     m_loadingProperties = true;
@@ -341,6 +364,8 @@ void MainWindow::loadPropertiesFromWorld() {
     m_integrator->setCurrentIndex(int(p.integrator));
     m_gravityZ->setValue(p.gravity.z());
     m_heatGating->setChecked(p.heatGating);
+    m_sleeping->setChecked(p.sleeping);
+    m_adaptiveDt->setChecked(p.adaptiveDt);
     m_stretchEvery->setValue(p.stretchEvery);
     m_crowdEvery->setValue(p.crowdEvery);
     m_loadingProperties = false;
@@ -353,6 +378,8 @@ void MainWindow::applyProperties() {
     p.integrator = IntegratorKind(m_integrator->currentIndex());
     p.gravity.z() = m_gravityZ->value();
     p.heatGating = m_heatGating->isChecked();
+    p.sleeping = m_sleeping->isChecked();
+    p.adaptiveDt = m_adaptiveDt->isChecked();
     p.stretchEvery = m_stretchEvery->value();
     p.crowdEvery = m_crowdEvery->value();
     const auto problems = p.problems();
@@ -361,7 +388,7 @@ void MainWindow::applyProperties() {
         loadPropertiesFromWorld();
         return;
     }
-    m_doc->commit("Change parameters", [p](World& w) { w.setParams(p); });
+    m_doc->commit("Change parameters", [p](World& w) { w.setParams(p); }, true);   // undo restores them
 }
 
 void MainWindow::setDocument(std::unique_ptr<Document> doc) {
@@ -381,6 +408,7 @@ void MainWindow::setDocument(std::unique_ptr<Document> doc) {
     connect(d, &Document::changed, this, &MainWindow::updateTitle);
     d->host().setRunning(action("sim.run")->isChecked());   // the run state carries over
     loadPropertiesFromWorld();
+    if (m_solverPanel) m_solverPanel->clear();
     updateTitle();
 }
 

@@ -28,6 +28,8 @@ namespace surfel::app {
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
+    /// The Solver dock (tests read it).
+    class SolverPanel* solverPanel() const { return m_solverPanel; }
     /// Opens `path`, or the embedded default scene when empty.
     explicit MainWindow(const QString& path = {}, QWidget* parent = nullptr);
     ~MainWindow() override;
@@ -87,6 +89,7 @@ private:
     void buildPalette();
     void buildProperties();
     void buildToolPanel();
+    void buildSolverPanel();
     void showToolParams(tools::Tool* tool);
     void importSolid();
     void setDocument(std::unique_ptr<Document> doc);
@@ -115,7 +118,9 @@ private:
     std::map<QString, QDoubleSpinBox*> m_fields;
     QComboBox* m_integrator = nullptr;
     QDoubleSpinBox* m_gravityZ = nullptr;
-    QCheckBox* m_heatGating = nullptr;
+    QCheckBox *m_heatGating = nullptr, *m_sleeping = nullptr, *m_adaptiveDt = nullptr;
+    class SolverPanel* m_solverPanel = nullptr;
+    QTimer m_solverTimer;
     QSpinBox *m_stretchEvery = nullptr, *m_crowdEvery = nullptr;
     QWidget* m_toolPanel = nullptr;
     QFormLayout* m_toolForm = nullptr;

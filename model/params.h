@@ -69,6 +69,7 @@ struct Params {
     // dynamics
     IntegratorKind integrator = IntegratorKind::SymplecticEuler;
     double dt = 0.01;
+    bool adaptiveDt = false;   ///< the editor's solver follows the estimated stability limit (GuardedStepper)
     double dampingV = 2.0;     ///< beta_v
     double dampingW = 0.5;     ///< beta_omega
     double mass = 1.0;         ///< default mass of new particles

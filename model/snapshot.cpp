@@ -5,7 +5,7 @@
 
 namespace surfel::model {
 
-std::shared_ptr<const Snapshot> Snapshot::of(const World& w, std::uint64_t revision) {
+std::shared_ptr<const Snapshot> Snapshot::of(const World& w, std::uint64_t revision, const SolverStatus& solver) {
     auto s = std::make_shared<Snapshot>();
     const ParticleSet& ps = w.particles();
     s->step = w.stepCount();
@@ -23,6 +23,9 @@ std::shared_ptr<const Snapshot> Snapshot::of(const World& w, std::uint64_t revis
     s->potential = w.lastStep().potential;
     s->maxForce = w.lastStep().maxForce;
     s->r0 = w.params().r0;
+    s->dt = w.effectiveDt();
+    for (std::uint8_t f : ps.flags) s->asleep += (f & ParticleFlag::Asleep) != 0;
+    s->solver = solver;
     return s;
 }
 

@@ -7,12 +7,20 @@
 #include "solids.h"
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
 namespace surfel::model {
 
 class World;
+
+/// What the solver thread knows beyond the world: its stepping state.
+struct SolverStatus {
+    double stepLimit = std::numeric_limits<double>::infinity();   ///< estimated stable dt (infinite: none known, or implicit)
+    int rollbacks = 0;
+    bool limitKnown = false;
+};
 
 struct Snapshot {
     std::uint64_t step = 0;       ///< steps taken by the world
@@ -27,9 +35,12 @@ struct Snapshot {
     bool playing = false;
     double potential = 0, kinetic = 0, maxForce = 0;
     double r0 = 1;
+    double dt = 0;          ///< the step in use (the scene's, scaled by the guard)
+    int asleep = 0;
+    SolverStatus solver;
 
     int size() const { return int(id.size()); }
-    static std::shared_ptr<const Snapshot> of(const World& w, std::uint64_t revision);
+    static std::shared_ptr<const Snapshot> of(const World& w, std::uint64_t revision, const SolverStatus& solver = {});
 };
 
 using SnapshotPtr = std::shared_ptr<const Snapshot>;

@@ -5,8 +5,20 @@
 
 namespace surfel::model {
 
+namespace {
+
+// The editor shows the stability margin: an estimate every 250 steps, 12
+// force evaluations each (under 5% of the steps' work).
+GuardSettings editorGuard() {
+    GuardSettings g;
+    g.estimateEvery = 250;
+    return g;
+}
+
+}  // namespace
+
 SolverHost::SolverHost(World world, std::size_t maxPendingEdits)
-    : m_world(std::move(world)), m_maxPending(maxPendingEdits) {
+    : m_world(std::move(world)), m_guard(editorGuard()), m_maxPending(maxPendingEdits) {
     publish();
 }
 
@@ -74,7 +86,11 @@ std::string SolverHost::lastError() const {
 }
 
 void SolverHost::publish() {
-    auto snap = Snapshot::of(m_world, ++m_revision);
+    SolverStatus status;
+    status.rollbacks = m_guard.rollbacks();
+    status.limitKnown = m_guard.estimates() > 0;
+    status.stepLimit = m_guard.stability().stepLimit;
+    auto snap = Snapshot::of(m_world, ++m_revision, status);
     std::lock_guard lock(m_snapMutex);
     m_snapshot = std::move(snap);
 }
@@ -107,6 +123,7 @@ void SolverHost::loop() {
         if (!edits.empty()) m_guard.edited();   // a rollback never goes back past an edit
         bool mustPublish = !edits.empty();
         if (doStep) {
+            m_guard.setAdaptive(m_world, m_world.params().adaptiveDt);
             last = m_guard.step(m_world);
             m_dtScale = m_world.dtScale();
             m_steps = m_world.stepCount();

@@ -49,6 +49,15 @@ void GuardedStepper::adapt(World& w) {
     m_sinceProbe = 0;
 }
 
+void GuardedStepper::setAdaptive(World& w, bool on) {
+    if (on == m_set.adaptive) return;
+    m_set.adaptive = on;
+    m_probing = false;
+    m_halvings = 0;
+    w.setDtScale(1);
+    m_sinceEstimate = 1 << 30;   // on: estimate at the next step
+}
+
 StepResult GuardedStepper::step(World& w) {
     const int before = w.particles().size();
     adapt(w);

@@ -57,6 +57,9 @@ public:
     }
 
     int rollbacks() const { return m_rollbacks; }
+    bool adaptive() const { return m_set.adaptive; }
+    /// Turns the adaptive step on (from the next step) or off (back to the scene's dt).
+    void setAdaptive(World& w, bool on);
     /// The most recent stability estimate (stepLimit infinite before the first).
     const StabilityEstimate& stability() const { return m_stability; }
     int estimates() const { return m_estimates; }

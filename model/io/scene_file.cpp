@@ -95,6 +95,7 @@ QJsonObject paramsToJson(const Params& in) {
     o["anisotropic"] = p.anisotropic;
     o["heat_gating"] = p.heatGating;
     o["sleeping"] = p.sleeping;
+    o["adaptive_dt"] = p.adaptiveDt;
     o["gravity"] = vec(p.gravity);
     return o;
 }
@@ -310,6 +311,7 @@ public:
         if (o.contains("anisotropic")) p.anisotropic = boolean(o["anisotropic"], "params.anisotropic");
         if (o.contains("heat_gating")) p.heatGating = boolean(o["heat_gating"], "params.heat_gating");
         if (o.contains("sleeping")) p.sleeping = boolean(o["sleeping"], "params.sleeping");
+        if (o.contains("adaptive_dt")) p.adaptiveDt = boolean(o["adaptive_dt"], "params.adaptive_dt");
         if (o.contains("gravity")) {
             const QJsonArray g = o["gravity"].toArray();
             if (g.size() != 3) fail("params.gravity must be [x, y, z]");

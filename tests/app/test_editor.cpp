@@ -2,13 +2,16 @@
 // The editor driven as a person drives it, offscreen: mouse events on the
 // real view (the software view draws OSMesa images there), menus by name.
 #include "app/main_window.h"
+#include "app/solver_panel.h"
 #include "editor_harness.h"
 #include "model/io/scene_file.h"
 #include "model/scenes/generators.h"
 #include "views/picking.h"
 #include "views/software_view.h"
 
+#include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QLabel>
 #include <QTemporaryDir>
 #include <QTextStream>
 #include <cmath>
@@ -35,6 +38,7 @@ private slots:
     void exportRunsInTheBackgroundAndCancels();
     void importPointsFitUndo();
     void badFilesGiveAnErrorAndKeepTheScene();
+    void solverPanelPlotsAndTheAdaptiveStepFollowsTheLimit();
 
 private:
     /// Applies pending edits and lets the view take the newest snapshot.
@@ -332,6 +336,49 @@ void TestEditor::badFilesGiveAnErrorAndKeepTheScene() {
     }
     QCOMPARE(io::serializeScene(m_window->document().worldNow()), before);   // the open scene is untouched
     QVERIFY(!m_window->document().modified());
+}
+
+void TestEditor::solverPanelPlotsAndTheAdaptiveStepFollowsTheLimit() {
+    app::SolverPanel* panel = m_window->solverPanel();
+    QVERIFY(panel);
+    app::Document& doc = m_window->document();
+    const double dt = doc.worldNow().params().dt;
+    auto runSteps = [&](int n) {
+        const std::uint64_t target = doc.host().steps() + n;
+        doc.host().stepOnce(n);
+        QTRY_VERIFY_WITH_TIMEOUT(doc.host().steps() >= target, 20000);
+        doc.host().sync();
+    };
+    // steps while sampling: a history, a rate, and after the first estimate a margin
+    for (int round = 0; round < 6; ++round) {
+        runSteps(60);
+        QTest::qWait(20);
+        panel->sample();
+    }
+    QVERIFY(panel->samples() >= 5);
+    QVERIFY(panel->marginText().contains("x (limit"));
+    const SnapshotPtr before = doc.host().snapshot();
+    QVERIFY(before->solver.limitKnown);
+    QCOMPARE(before->dt, dt);
+    const double margin = before->solver.stepLimit / before->dt;
+    QVERIFY2(margin > 1, qPrintable(panel->marginText()));   // the default scene runs inside its limit
+    // the adaptive step moves the step to 0.85 of the limit (near it, below it)
+    auto* adaptive = m_window->findChild<QCheckBox*>("param.adaptive_dt");
+    QVERIFY(adaptive);
+    adaptive->setChecked(true);
+    QVERIFY(doc.worldNow().params().adaptiveDt);
+    runSteps(30);
+    const SnapshotPtr after = doc.host().snapshot();
+    qInfo("default scene: dt %.4g, margin %.2f; adaptive: dt %.4g, estimated limit %.4g", before->dt, margin, after->dt,
+          after->solver.stepLimit);
+    QVERIFY(after->dt > before->dt);
+    QVERIFY(after->dt < after->solver.stepLimit);
+    QVERIFY(after->dt > 0.7 * after->solver.stepLimit);
+    // and undo takes the setting back, with the scene's own step
+    m_window->action("edit.undo")->trigger();
+    runSteps(2);
+    QVERIFY(!doc.worldNow().params().adaptiveDt);
+    QCOMPARE(doc.host().snapshot()->dt, dt);
 }
 
 QTEST_MAIN(TestEditor)
