@@ -85,7 +85,8 @@ void SolverPanel::sample() {
     m_lastStep = s->step;
     m_step->setText(QString("%1").arg(s->dt, 0, 'g', 4));
     if (!s->solver.limitKnown) m_margin->setText("not estimated yet");
-    else if (std::isinf(s->solver.stepLimit)) m_margin->setText("no explicit limit (implicit)");
+    else if (std::isinf(s->solver.stepLimit))
+        m_margin->setText(s->solver.implicit ? "no linear limit (implicit)" : "nothing free to limit it");
     else
         m_margin->setText(QString("%1x (limit %2)").arg(s->solver.stepLimit / s->dt, 0, 'f', 2).arg(s->solver.stepLimit, 0, 'g', 3));
     m_awake->setText(QString("%1 of %2").arg(s->size() - s->asleep).arg(s->size()));

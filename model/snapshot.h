@@ -20,6 +20,7 @@ struct SolverStatus {
     double stepLimit = std::numeric_limits<double>::infinity();   ///< estimated stable dt (infinite: none known, or implicit)
     int rollbacks = 0;
     bool limitKnown = false;
+    bool implicit = false;   ///< the integrator has no linear limit
 };
 
 struct Snapshot {

@@ -90,6 +90,7 @@ void SolverHost::publish() {
     status.rollbacks = m_guard.rollbacks();
     status.limitKnown = m_guard.estimates() > 0;
     status.stepLimit = m_guard.stability().stepLimit;
+    status.implicit = m_world.params().integrator == IntegratorKind::ImplicitEuler;
     auto snap = Snapshot::of(m_world, ++m_revision, status);
     std::lock_guard lock(m_snapMutex);
     m_snapshot = std::move(snap);

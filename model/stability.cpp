@@ -28,7 +28,12 @@ double dot(const std::vector<Vec6>& a, const std::vector<Vec6>& b) {
     return sum;
 }
 
-bool free(const ParticleSet& s, int i) { return !(s.flags[i] & (ParticleFlag::Fixed | ParticleFlag::Frozen)); }
+// Sleepers count as free: the limit belongs to the configuration, and they
+// wake at the first disturbance.
+bool free(const ParticleSet& s, int i) {
+    const std::uint8_t f = s.flags[i];
+    return !(f & ParticleFlag::Fixed) && (!(f & ParticleFlag::Frozen) || (f & ParticleFlag::Asleep));
+}
 
 }  // namespace
 
@@ -37,8 +42,11 @@ StabilityEstimate estimateStability(World& w, int iterations) {
     const ParticleSet& s = w.particles();
     const int n = s.size();
     if (n == 0) return out;
+    // every pair, sleepers' too (a step skips pairs of two sleepers)
+    std::vector<std::uint8_t> flags = s.flags;
+    for (auto& fl : flags) fl &= ~ParticleFlag::Asleep;
     ForceResult f0, f;
-    w.forces(f0);
+    w.forcesAt(ConfigView{s.p, s.q, flags}, f0);
     out.evaluations = 1;
     // y lives in mass-normalised coordinates: displacement u = M^-1/2 y
     std::vector<Vec6> y(n, Vec6::Zero()), ay(n);
@@ -70,7 +78,7 @@ StabilityEstimate estimateStability(World& w, int iterations) {
             p[i] = s.p[i] + u.head<3>();
             q[i] = free(s, i) ? rotateBy(s.q[i], u.tail<3>()) : s.q[i];
         }
-        w.forcesAt(ConfigView{p, q, s.flags}, f);
+        w.forcesAt(ConfigView{p, q, flags}, f);
         ++out.evaluations;
         for (int i = 0; i < n; ++i) {
             if (!free(s, i)) {

@@ -80,7 +80,11 @@ StepResult GuardedStepper::step(World& w) {
     const std::vector<double>& heat = w.particles().heat;
     const bool melting = std::any_of(heat.begin(), heat.end(), [&](double h) { return h >= w.params().meltFrom; });
     const bool undriven = !w.playing() && !melting && sameParticles && m_sinceCheckpoint < m_set.staleSteps;
-    const bool climbing = energy > m_savedEnergy + m_set.undrivenRise * std::abs(m_savedEnergy) + 1e-9;
+    // While the adaptive step probes upwards (implicit Euler, which must
+    // dissipate every step) any rise above the probe's checkpoint ends the probe:
+    // a step just past the Newton limit fails slowly, at 30 CG iterations a step.
+    const double allowed = m_probing ? 0.0 : m_set.undrivenRise;
+    const bool climbing = energy > m_savedEnergy + allowed * std::abs(m_savedEnergy) + 1e-9;
     // A tool pushing a row of particles hard clamps a few; a diverging run
     // clamps a good part of the world within a few steps.
     const bool runaway = r.clamped > std::max(2, int(m_set.clampFraction * w.particles().size()));
@@ -133,7 +137,10 @@ StepResult GuardedStepper::step(World& w) {
     const bool due = m_calm > 0 && m_sinceCheckpoint >= m_set.checkpointEvery && (!rising || m_sinceCheckpoint >= m_set.staleSteps);
     ++m_sinceProbe;
     const bool probe = m_probing && m_calm > 0 && !rising && m_sinceProbe >= m_set.probeEvery;
-    if (!sameParticles || due || probe) checkpoint(w, energy);
+    // after a change of particles or sleepers this step's energy is of the old
+    // set: the next step's energy becomes the checkpoint's
+    if (!sameParticles) checkpoint(w, std::numeric_limits<double>::infinity());
+    else if (due || probe) checkpoint(w, energy);
     if (probe) {
         m_heldScale = w.dtScale();
         w.setDtScale(std::min(m_set.maxScale, 2 * w.dtScale()));

@@ -19,6 +19,7 @@
 //
 // usage: bench_integrators [--quick] [--csv FILE] [--chart FILE.png]
 //   (the second chart goes beside the first, named *-stability.png)
+#include "model/scenes/figures.h"
 #include "model/scenes/generators.h"
 #include "model/stability.h"
 #include "model/step_guard.h"
@@ -27,6 +28,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <QApplication>
+#include <QBarCategoryAxis>
+#include <QBarSeries>
+#include <QBarSet>
 #include <QChart>
 #include <QLineSeries>
 #include <QLogValueAxis>
@@ -173,11 +177,17 @@ QLogValueAxis* logAxis(const QString& title, const char* format) {
     return a;
 }
 
+/// Log axes do not range themselves over several series: whole decades around [lo, hi].
+void decades(QLogValueAxis* a, double lo, double hi) {
+    a->setRange(std::pow(10, std::floor(std::log10(lo))), std::pow(10, std::ceil(std::log10(hi))));
+}
+
 void accuracyChart(const std::vector<Row>& rows, const QString& path) {
     auto* chart = new QChart;
     chart->setTitle(QString("Integrators on a %1-particle sheet: error at t = 1 against wall time").arg(g_side * g_side));
     std::map<std::string, QScatterSeries*> series;
     std::vector<const Row*> front;
+    double tlo = 1e300, thi = 0, elo = 1e300, ehi = 0;
     for (const Row& r : rows) {
         if (r.mode != "fixed" || !r.settled || !std::isfinite(r.errT) || r.errT <= 0) continue;
         auto*& s = series[r.integrator];
@@ -188,6 +198,8 @@ void accuracyChart(const std::vector<Row>& rows, const QString& path) {
         }
         s->append(r.wallT * 1e3, r.errT);
         if (r.pareto) front.push_back(&r);
+        tlo = std::min(tlo, r.wallT * 1e3), thi = std::max(thi, r.wallT * 1e3);
+        elo = std::min(elo, r.errT), ehi = std::max(ehi, r.errT);
     }
     std::sort(front.begin(), front.end(), [](const Row* a, const Row* b) { return a->wallT < b->wallT; });
     auto* line = new QLineSeries;
@@ -199,6 +211,8 @@ void accuracyChart(const std::vector<Row>& rows, const QString& path) {
     for (const Row* r : front) line->append(r->wallT * 1e3, r->errT);
     auto* x = logAxis("wall time to t = 1 (ms)", "%g");
     auto* y = logAxis("RMS error at t = 1 against RK4 at dt 1/400 (r0)", "%.0e");
+    decades(x, tlo, thi);
+    decades(y, elo, ehi);
     chart->addAxis(x, Qt::AlignBottom);
     chart->addAxis(y, Qt::AlignLeft);
     for (auto& [name, s] : series) {
@@ -214,9 +228,9 @@ void accuracyChart(const std::vector<Row>& rows, const QString& path) {
 
 void stabilityChart(const std::vector<Row>& rows, const std::map<std::string, double>& predicted, const QString& path) {
     auto* chart = new QChart;
-    chart->setTitle("Wall time to equilibrium against the step; crosses: predicted stability limit");
+    chart->setTitle("Wall time to equilibrium against the step; squares: predicted stability limit of each explicit method");
     std::map<std::string, QLineSeries*> series;
-    double lo = 1e300, hi = 0;
+    double lo = 1e300, hi = 0, dlo = 1e300, dhi = 0;
     for (const Row& r : rows) {
         if (r.mode != "fixed" || !r.settled) continue;
         auto*& s = series[r.integrator];
@@ -228,16 +242,21 @@ void stabilityChart(const std::vector<Row>& rows, const std::map<std::string, do
         s->append(r.dt, r.wallEq * 1e3);
         lo = std::min(lo, r.wallEq * 1e3);
         hi = std::max(hi, r.wallEq * 1e3);
+        dlo = std::min(dlo, r.dt), dhi = std::max(dhi, r.dt);
     }
     auto* limits = new QScatterSeries;
     limits->setName("predicted limit (omega_max)");
     limits->setMarkerShape(QScatterSeries::MarkerShapeRectangle);
     limits->setMarkerSize(12);
     for (const auto& [name, dt] : predicted)
-        if (std::isfinite(dt)) limits->append(dt, lo / 1.5);
+        if (std::isfinite(dt)) {
+            limits->append(dt, lo / 1.5);
+            dhi = std::max(dhi, dt);
+        }
     auto* x = logAxis("time step dt", "%g");
-    auto* y = logAxis("wall time to max force < 1e-4 (ms)", "%g");
-    y->setRange(lo / 2, hi * 2);
+    auto* y = logAxis("wall time to equilibrium (ms)", "%g");
+    decades(x, dlo, dhi);
+    decades(y, lo / 2, hi);
     chart->addAxis(x, Qt::AlignBottom);
     chart->addAxis(y, Qt::AlignLeft);
     for (auto& [name, s] : series) {
@@ -271,6 +290,88 @@ std::vector<double> steps(double lo, double hi, double ratio) {
     }
     std::reverse(out.begin(), out.end());
     return out;
+}
+
+// --- stability boundaries on the reference scenes ----------------------------
+
+using SceneMaker = World (*)();
+
+World sphereScene() {
+    World w = scenes::sphere(500);
+    std::uint32_t s = 11;
+    for (Vec3& x : w.particles().p) {
+        s = s * 1103515245u + 12345u;
+        x *= 1 + 0.02 * (double((s >> 16) % 1000) / 1000 - 0.5);
+    }
+    w.touch();
+    return w;
+}
+
+World sheetScene() { return sheet(IntegratorKind::SymplecticEuler, 0.01); }
+
+struct ReferenceScene {
+    const char* name;
+    SceneMaker make;
+    int steps;   // steps that must stay stable (timelines play in steps)
+};
+
+/// Stable: `steps` steps without a non-finite state and without a step in
+/// which a tenth of the particles hit the displacement clamp (a diverging
+/// run melts: the clamp fires everywhere).
+bool stableAt(const ReferenceScene& sc, IntegratorKind k, double dt) {
+    World w = sc.make();
+    Params p = w.params();
+    p.integrator = k;
+    p.dt = dt;
+    p.threads = 1;
+    w.setParams(p);
+    for (int i = 0; i < sc.steps; ++i) {
+        const StepResult r = w.step();
+        if (!r.ok || r.clamped > std::max(2, w.particles().size() / 10)) return false;
+    }
+    for (const Vec3& x : w.particles().p)
+        if (!x.allFinite()) return false;
+    return true;
+}
+
+/// The largest stable dt to 5%, bisecting in log dt between 1e-4 and 50.
+double boundary(const ReferenceScene& sc, IntegratorKind k) {
+    double lo = 1e-4, hi = 50;
+    if (!stableAt(sc, k, lo)) return 0;
+    if (stableAt(sc, k, hi)) return hi;
+    while (hi / lo > 1.05) {
+        const double mid = std::sqrt(lo * hi);
+        (stableAt(sc, k, mid) ? lo : hi) = mid;
+    }
+    return lo;
+}
+
+void boundaryChart(const std::vector<ReferenceScene>& scenes, const std::map<std::string, std::vector<double>>& limits,
+                   const QString& path) {
+    auto* chart = new QChart;
+    chart->setTitle("Largest stable time step per integrator and reference scene (log scale)");
+    auto* bars = new QBarSeries;
+    double lo = 1e300, hi = 0;
+    for (IntegratorKind k : kIntegrators) {
+        auto* set = new QBarSet(toString(k));
+        for (double v : limits.at(toString(k))) {
+            *set << v;
+            if (v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
+        }
+        bars->append(set);
+    }
+    QStringList names;
+    for (const ReferenceScene& sc : scenes) names << sc.name;
+    auto* x = new QBarCategoryAxis;
+    x->append(names);
+    auto* y = logAxis("largest stable dt", "%g");
+    y->setRange(lo / 2, hi * 2);
+    chart->addSeries(bars);
+    chart->addAxis(x, Qt::AlignBottom);
+    chart->addAxis(y, Qt::AlignLeft);
+    bars->attachAxis(x);
+    bars->attachAxis(y);
+    surfel::bench::saveChart(chart, path, 1000, 600);
 }
 
 }  // namespace
@@ -355,6 +456,42 @@ int main(int argc, char** argv) {
             }
     }
 
+    // stability boundaries on the four reference scenes
+    const int scale = args.quick ? 2 : 1;
+    const std::vector<ReferenceScene> refScenes = {{"perturbed sheet", sheetScene, 400 / scale},
+                                                   {"sphere", sphereScene, 400 / scale},
+                                                   {"stretch (ball pushing)", scenes::stretchScene, 800 / scale},
+                                                   {"cloth drape", scenes::drapeScene, 400 / scale}};
+    std::map<std::string, std::vector<double>> limits;
+    std::printf("\nlargest stable dt%-17s", "");
+    for (const ReferenceScene& sc : refScenes) std::printf(" %22s", sc.name);
+    std::printf("\n");
+    for (IntegratorKind k : kIntegrators) {
+        std::printf("%-34s", toString(k));
+        for (const ReferenceScene& sc : refScenes) {
+            limits[toString(k)].push_back(boundary(sc, k));
+            std::printf(" %22.4g", limits[toString(k)].back());
+            std::fflush(stdout);
+        }
+        std::printf("\n");
+    }
+    QString limitsCsv = args.csv;
+    limitsCsv.replace(".csv", "-limits.csv");
+    {
+        std::ofstream out(limitsCsv.toStdString());
+        out << "integrator";
+        for (const ReferenceScene& sc : refScenes) out << ",\"" << sc.name << '"';
+        out << '\n';
+        for (IntegratorKind k : kIntegrators) {
+            out << toString(k);
+            for (double v : limits[toString(k)]) out << ',' << v;
+            out << '\n';
+        }
+    }
+    QString third = args.chart;
+    third.replace(".png", "-limits.png");
+    boundaryChart(refScenes, limits, third);
+
     std::vector<Row> all = rows;
     all.insert(all.end(), adaptive.begin(), adaptive.end());
     all.insert(all.end(), sweep.begin(), sweep.end());
@@ -363,6 +500,7 @@ int main(int argc, char** argv) {
     QString second = args.chart;
     second.replace(".png", "-stability.png");
     stabilityChart(rows, predicted, second);
-    std::printf("\nwrote %s, %s and %s\n", qPrintable(args.csv), qPrintable(args.chart), qPrintable(second));
+    std::printf("\nwrote %s, %s, %s, %s and %s\n", qPrintable(args.csv), qPrintable(limitsCsv), qPrintable(args.chart),
+                qPrintable(second), qPrintable(third));
     return 0;
 }

@@ -5,6 +5,7 @@
 // that; and a sheet slowly leaving an unstable balance (a compressed sheet
 // that buckles) must not be frozen on it, the known failure of sleeping.
 #include "model/scenes/generators.h"
+#include "model/stability.h"
 
 #include <QtTest>
 #include <cmath>
@@ -103,6 +104,12 @@ void TestSleep::settledResultMatchesTheRunWithout() {
     QVERIFY(std::abs(es - ea) < kEnergyTolerance * std::abs(ea));
     // once all sleep a step evaluates no pair: its potential is empty
     QCOMPARE(sleepy.step().potential, 0.0);
+    // and the stability limit is the configuration's, asleep or not
+    const double asleepLimit = estimateStability(sleepy, 20).stepLimit;
+    sleepy.wakeAll();
+    const double awakeLimit = estimateStability(sleepy, 20).stepLimit;
+    QVERIFY(std::isfinite(asleepLimit));
+    QCOMPARE(asleepLimit, awakeLimit);
 }
 
 void TestSleep::anEditWakesItsNeighbourhoodOnly_data() {
