@@ -108,6 +108,7 @@ void writeChart(const std::vector<Result>& results, const std::vector<Variant>& 
     auto* y = new QValueAxis;
     y->setTitleText("steps / s");
     y->setRange(0, hi * 1.1);
+    y->applyNiceNumbers();
     auto* goal = new QLineSeries;
     goal->setName("goal: 60 steps/s");
     goal->append(-0.5, 60);

@@ -119,7 +119,8 @@ void TestSleep::anEditWakesItsNeighbourhoodOnly_data() {
     // the default wakes the whole sheet: at 2e-4 r0 per time unit the lift is
     // felt at the rim; a coarser threshold keeps the far side asleep for a
     // few thousandths of r0 (measured 2.3e-4 and 2.3e-3 RMS, 100% and 39% woken)
-    QTest::newRow("default 2e-4") << 2e-4 << kRmsTolerance << 1.01;
+    // (the sanitizer builds run ten times slower: the coarse row only)
+    if (!qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS")) QTest::newRow("default 2e-4") << 2e-4 << kRmsTolerance << 1.01;
     QTest::newRow("coarse 3e-3") << 3e-3 << 5e-3 << 0.5;
 }
 
