@@ -144,6 +144,7 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
 }
 
 bool ForceField::markAwakeBlocks(const ConfigView& c) {
+    if (!m_params.sleeping) return false;   // no sleepers: no pass over the particles
     const int blocks = m_list.blockCount();
     const auto& order = m_list.order();
     m_blockAwake.assign(blocks, 0);

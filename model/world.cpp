@@ -50,6 +50,12 @@ std::vector<std::string> World::setParams(const Params& p) {
     auto problems = p.problems();
     if (!problems.empty()) return problems;
     wakeAll();
+    if (p.sleeping && !m_params.sleeping) {
+        // sleeping starts now: what the particles did before is not an outside change
+        ParticleSet& s = m_particles;
+        s.restP = s.p;
+        std::fill(s.calmSpeed.begin(), s.calmSpeed.end(), 0.0f);
+    }
     const bool newIntegrator = p.integrator != m_params.integrator;
     m_params = p;
     m_field.setParams(p);
@@ -395,12 +401,10 @@ void World::wakeAll() {
 void World::noticeOutsideChanges(StepResult& res) {
     ParticleSet& s = m_particles;
     const int n = s.size();
+    std::vector<Vec3> removed;
+    removed.swap(m_removedAt);
+    if (!m_params.sleeping) return;   // setParams woke every sleeper when it was turned off
     m_mover.assign(n, 0);
-    if (!m_params.sleeping) {
-        for (int i = 0; i < n; ++i) wake(i);
-        m_removedAt.clear();
-        return;
-    }
     constexpr std::uint8_t kKept = ParticleFlag::Fixed | ParticleFlag::Unoriented;
     const double hot = m_params.coldBelow;
     for (int i = 0; i < n; ++i) {
@@ -412,15 +416,14 @@ void World::noticeOutsideChanges(StepResult& res) {
         if ((moved || disturbed) && wake(i)) ++res.woke;
     }
     // removed from outside: their neighbours lose a bond (few: scan; many: all)
-    if (m_removedAt.size() > 32) {
+    if (removed.size() > 32) {
         for (int i = 0; i < n; ++i) res.woke += wake(i);
     } else {
         const double r2 = m_params.listRadius() * m_params.listRadius();
-        for (const Vec3& at : m_removedAt)
+        for (const Vec3& at : removed)
             for (int i = 0; i < n; ++i)
                 if ((s.p[i] - at).squaredNorm() <= r2 && wake(i)) ++res.woke;
     }
-    m_removedAt.clear();
 }
 
 // Particles within reach of an active solid that acts stay awake: a moving
@@ -475,9 +478,10 @@ void World::wakeByMotion(StepResult& res) {
 }
 
 void World::updateSleep(StepResult& res) {
+    if (!m_params.sleeping) return;
     ParticleSet& s = m_particles;
     const int n = s.size();
-    if (m_params.sleeping) {
+    {
         const Params& p = m_params;
         const double slow = p.sleepSpeed * p.r0, still = p.sleepForce * p.epsilon / p.r0;
         std::vector<std::uint8_t> sprung(n, 0);

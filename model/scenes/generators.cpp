@@ -65,6 +65,16 @@ World hexSheet(int count, const Params& params) {
     return w;
 }
 
+World perturbedSheet(int count, const Params& params, double amplitude, std::uint32_t seed) {
+    World w = hexSheet(count, params);
+    for (Vec3& x : w.particles().p) {
+        seed = seed * 1103515245u + 12345u;   // the same offsets on every platform
+        x.z() += amplitude * (double((seed >> 16) % 1000) / 1000 - 0.5);
+    }
+    w.touch();
+    return w;
+}
+
 double sphereRadius(int count, double r0) {
     // area per particle of a hexagonal lattice: (sqrt 3 / 2) r0^2
     return r0 * std::sqrt(count * kRowHeight / (4 * kPi));

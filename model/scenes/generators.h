@@ -18,6 +18,10 @@ Params sphereParams();
 /// Flat hexagonal sheet in the z = 0 plane, centred at the origin, normals +z.
 /// Rows x columns chosen close to a square with rows * cols ~ count.
 World hexSheet(int count, const Params& params = {});
+/// The hexagonal sheet with each particle raised or lowered by up to
+/// amplitude / 2 (a fixed pseudo-random sequence from `seed`): the reference
+/// scene of the stability tests and benchmarks, whose equilibrium is flat.
+World perturbedSheet(int count, const Params& params = {}, double amplitude = 0.1, std::uint32_t seed = 7);
 /// Sphere of radius chosen so that the hexagonal density matches r0
 /// (Fibonacci lattice), outward normals. Preset: co-circularity on.
 World sphere(int count, const Params& params = sphereParams());

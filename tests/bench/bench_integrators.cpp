@@ -24,9 +24,9 @@
 #include "model/stability.h"
 #include "model/step_guard.h"
 
+#include "../model/test_util.h"
 #include "bench_common.h"
 
-#include <Eigen/Eigenvalues>
 #include <QApplication>
 #include <QBarCategoryAxis>
 #include <QBarSeries>
@@ -59,14 +59,7 @@ World sheet(IntegratorKind k, double dt, double skin = 0.3, int threads = 1) {
     p.dt = dt;
     p.skin = skin;
     p.threads = threads;
-    World w = scenes::hexSheet(g_side * g_side, p);
-    std::uint32_t s = 7;
-    for (Vec3& x : w.particles().p) {
-        s = s * 1103515245u + 12345u;
-        x.z() += 0.1 * (double((s >> 16) % 1000) / 1000 - 0.5);
-    }
-    w.touch();
-    return w;
+    return scenes::perturbedSheet(g_side * g_side, p);
 }
 
 /// Positions by particle id (runs reorder particles for locality).
@@ -82,17 +75,7 @@ double rmsDistance(const World& w, const std::map<ParticleId, Vec3>& ref) {
     return std::sqrt(sum / w.particles().size());
 }
 
-/// RMS distance from the least-squares plane.
-double planeRms(const World& w) {
-    const auto& p = w.particles().p;
-    Vec3 c = Vec3::Zero();
-    for (const Vec3& x : p) c += x;
-    c /= double(p.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const Vec3& x : p) cov += (x - c) * (x - c).transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-    return std::sqrt(std::max(0.0, eig.eigenvalues()[0]) / double(p.size()));
-}
+double planeRms(const World& w) { return surfel::test::planeRms(w.particles().p); }
 
 struct Row {
     std::string integrator, mode;

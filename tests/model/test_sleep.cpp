@@ -21,22 +21,22 @@ constexpr double kRmsTolerance = 2e-3;
 constexpr double kEnergyTolerance = 1e-6;
 
 /// A perturbed hexagonal sheet; `pinnedRim`: the particles within 1.2 r0
-/// of its edge are fixed, so a local edit stays local.
+/// of its edge are fixed (and flat), so a local edit stays local.
 World perturbedSheet(bool sleeping, int count = 900, bool pinnedRim = false) {
     Params p;
     p.threads = 1;
     p.sleeping = sleeping;
-    World w = scenes::hexSheet(count, p);
+    World w = scenes::perturbedSheet(count, p);
+    if (!pinnedRim) return w;
     ParticleSet& ps = w.particles();
     Eigen::AlignedBox3d box;
     for (const Vec3& x : ps.p) box.extend(x);
-    std::uint32_t s = 7;
     for (int i = 0; i < ps.size(); ++i) {
-        s = s * 1103515245u + 12345u;
         const Vec3 x = ps.p[i];
         const double edge = std::min({x.x() - box.min().x(), box.max().x() - x.x(), x.y() - box.min().y(), box.max().y() - x.y()});
-        if (pinnedRim && edge < 1.2) ps.flags[i] |= ParticleFlag::Fixed;
-        else ps.p[i].z() += 0.1 * (double((s >> 16) % 1000) / 1000 - 0.5);
+        if (edge >= 1.2) continue;
+        ps.flags[i] |= ParticleFlag::Fixed;
+        ps.p[i].z() = 0;
     }
     w.touch();
     return w;

@@ -24,14 +24,7 @@ World perturbedSheet(IntegratorKind k, double dt) {
     p.integrator = k;
     p.dt = dt;
     p.threads = 1;
-    World w = scenes::hexSheet(400, p);
-    std::uint32_t s = 7;
-    for (Vec3& x : w.particles().p) {
-        s = s * 1103515245u + 12345u;
-        x.z() += 0.1 * (double((s >> 16) % 1000) / 1000 - 0.5);
-    }
-    w.touch();
-    return w;
+    return scenes::perturbedSheet(400, p);
 }
 
 using SceneMaker = World (*)(IntegratorKind, double);
