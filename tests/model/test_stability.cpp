@@ -84,6 +84,7 @@ class TestStability : public QObject {
 private slots:
     void limitsAndTheGuard_data();
     void limitsAndTheGuard();
+    void estimateOfASpringIsExact();
     void implicitEulerDissipatesFarPastTheExplicitLimits();
     void adaptiveStepFollowsTheLimit();
     void coincidentParticles();
@@ -137,6 +138,30 @@ void TestStability::limitsAndTheGuard() {
         // and ends much nearer the equilibrium than unguarded
         QVERIFY(guarded.potential < above.potential);
     }
+}
+
+void TestStability::estimateOfASpringIsExact() {
+    // one particle on a spring k = 400, mass 4: omega = 10 exactly, and each
+    // method's limit is its formula at that frequency
+    Params p;
+    p.mass = 4;
+    World w(p);
+    ParticleInit init;
+    init.mass = 4;
+    const ParticleId id = w.add(init);
+    w.springs().push_back({id, Vec3(0.3, 0, 0), 400});
+    for (IntegratorKind k : kIntegrators) {
+        Params withK = w.params();
+        withK.integrator = k;
+        QVERIFY(w.setParams(withK).empty());
+        const StabilityEstimate e = estimateStability(w, 20);
+        QVERIFY2(std::abs(e.omegaMax - 10) < 1e-5, qPrintable(QString::number(e.omegaMax, 'g', 12)));
+        const double gamma = std::min(p.dampingV / p.mass, p.dampingW / p.inertia);
+        QCOMPARE(e.stepLimit, stepLimit(k, e.omegaMax, gamma));
+    }
+    QCOMPARE(stepLimit(IntegratorKind::SymplecticEuler, 10, 0.5), 0.2);
+    QCOMPARE(stepLimit(IntegratorKind::ExplicitEuler, 10, 0.5), 0.005);
+    QVERIFY(std::isinf(stepLimit(IntegratorKind::ImplicitEuler, 10, 0.5)));
 }
 
 void TestStability::implicitEulerDissipatesFarPastTheExplicitLimits() {
