@@ -119,8 +119,7 @@ void TestSleep::anEditWakesItsNeighbourhoodOnly_data() {
     // the default wakes the whole sheet: at 2e-4 r0 per time unit the lift is
     // felt at the rim; a coarser threshold keeps the far side asleep for a
     // few thousandths of r0 (measured 2.3e-4 and 2.3e-3 RMS, 100% and 39% woken)
-    // (the sanitizer builds run ten times slower: the coarse row only)
-    if (!qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS")) QTest::newRow("default 2e-4") << 2e-4 << kRmsTolerance << 1.01;
+    QTest::newRow("default 2e-4") << 2e-4 << kRmsTolerance << 1.01;
     QTest::newRow("coarse 3e-3") << 3e-3 << 5e-3 << 0.5;
 }
 
@@ -128,6 +127,9 @@ void TestSleep::anEditWakesItsNeighbourhoodOnly() {
     // a tool lifts one particle of a settled, sleeping 40x40 sheet pinned at
     // its rim: what the lift moves faster than the wake speed wakes, the
     // sheet settles again close to the same edit made without sleeping
+    // 29 million particle-steps a row: too slow for the sanitizer builds (six
+    // minutes under ASan); the ball and the removal exercise waking there
+    if (qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS")) QSKIP("Release builds only");
     QFETCH(double, wakeSpeed);
     QFETCH(double, tolerance);
     QFETCH(double, wokenShare);
