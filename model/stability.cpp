@@ -94,7 +94,7 @@ StabilityEstimate estimateStability(World& w, int iterations) {
     }
     const Params& pr = w.params();
     out.omegaMax = std::sqrt(std::max(lambda, 0.0));
-    const double gamma = std::min(pr.dampingV / pr.mass, pr.dampingW / pr.inertia);
+    const double gamma = dampingRate(pr);
     out.stepLimit = stepLimit(pr.integrator, out.omegaMax, gamma);
     return out;
 }

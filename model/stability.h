@@ -13,6 +13,7 @@
 
 #include "world.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace surfel::model {
@@ -35,5 +36,9 @@ StabilityEstimate estimateStability(World& w, int iterations = 20);
 /// symplectic Euler and velocity Verlet h < 2 / omega, RK4 h < 2.83 / omega,
 /// backward Euler unbounded.
 double stepLimit(IntegratorKind k, double omega, double gamma);
+
+/// The damping rate that bounds explicit Euler: the smaller of the linear and
+/// angular rates beta / m (the limit of a mode goes with its own rate).
+inline double dampingRate(const Params& p) { return std::min(p.dampingV / p.mass, p.dampingW / p.inertia); }
 
 }  // namespace surfel::model

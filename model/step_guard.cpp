@@ -32,7 +32,7 @@ void GuardedStepper::adapt(World& w) {
     m_sinceEstimate = 0;
     if (!m_set.adaptive || !restart) return;
     const Params& pr = w.params();
-    const double gamma = std::min(pr.dampingV / pr.mass, pr.dampingW / pr.inertia);
+    const double gamma = dampingRate(pr);
     const double safeLimit = stepLimit(pr.integrator, m_stability.omegaMax / m_set.safety, gamma);
     // No linear limit (implicit Euler): start where backward Euler damps the
     // fastest mode hard (omega dt = 20, ten times the explicit limit) and

@@ -252,7 +252,8 @@ int World::apply(const TimelineAction& a) {
         return 0;
     }
     const std::vector<int> hit = inside(s, a.region, 0);
-    for (int i : inside(s, a.region, m_params.listRadius())) wake(i);   // what it touches and their neighbours
+    if (m_params.sleeping)   // wake what it touches and their neighbours
+        for (int i : inside(s, a.region, m_params.listRadius())) wake(i);
     switch (a.kind) {
     case ActionKind::Heat:
         for (int i : hit) s.heat[i] = std::max(s.heat[i], a.amount);

@@ -156,8 +156,7 @@ void TestStability::estimateOfASpringIsExact() {
         QVERIFY(w.setParams(withK).empty());
         const StabilityEstimate e = estimateStability(w, 20);
         QVERIFY2(std::abs(e.omegaMax - 10) < 1e-5, qPrintable(QString::number(e.omegaMax, 'g', 12)));
-        const double gamma = std::min(p.dampingV / p.mass, p.dampingW / p.inertia);
-        QCOMPARE(e.stepLimit, stepLimit(k, e.omegaMax, gamma));
+        QCOMPARE(e.stepLimit, stepLimit(k, e.omegaMax, dampingRate(w.params())));
     }
     QCOMPARE(stepLimit(IntegratorKind::SymplecticEuler, 10, 0.5), 0.2);
     QCOMPARE(stepLimit(IntegratorKind::ExplicitEuler, 10, 0.5), 0.005);
