@@ -350,7 +350,7 @@ int cmdInfo(const QStringList& args) {
         {"potential_energy", w.potentialEnergy()},
         {"kinetic_energy", w.kineticEnergy()},
     };
-    addTopology(o, triangulate(s, prm.r0));
+    addTopology(o, triangulate(w));
     print(o, p.isSet("json"));
     return 0;
 }
@@ -366,7 +366,7 @@ int cmdExport(const QStringList& args) {
     if (!p.isSet("output")) throw UsageError{"missing -o MESH; " + usage};
     World w = load(pos[0]);
     relaxFor(w, p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000) : 0, pos[0]);
-    Mesh m = triangulate(w.particles(), w.params().r0);
+    Mesh m = triangulate(w);
     if (p.isSet("heat-colours"))
         for (double h : w.particles().heat) {
             const float t = float(std::clamp(h, 0.0, 1.0));   // cold blue to hot red
@@ -520,7 +520,7 @@ int cmdRender(const QStringList& args) {
     const ParticleSet& s = world.particles();
     const views::Camera cam = cameraFor(s, w, h, p.value("camera"));
     Mesh mesh;
-    if (render::needsMesh(mode)) mesh = triangulate(s, world.params().r0);
+    if (render::needsMesh(mode)) mesh = triangulate(world);
     std::vector<float> heat;
     render::RenderScene scene = render::sceneOf(s, world.params().r0, &mesh, heat);
     const std::vector<Mesh> solids = render::solidOutlines(world.solids(), world.params().r0);

@@ -510,7 +510,7 @@ void MainWindow::exportMeshTo(const QString& path) {
     watcher->setFuture(QtConcurrent::run([w, path, cancelled]() -> QString {
         try {
             if (*cancelled) return "cancelled";
-            const Mesh m = triangulate(w.particles(), w.params().r0);
+            const Mesh m = triangulate(w);
             if (*cancelled) return "cancelled";
             io::exportMesh(m, path);
             return {};

@@ -14,6 +14,7 @@ add_library(surfel_model STATIC
   spatial_index.cpp
   triangulate.cpp
   creation.cpp
+  adaptive_spacing.cpp
   fit.cpp
   analysis.cpp
   sculpt.cpp

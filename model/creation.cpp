@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "creation.h"
 
+#include "adaptive_spacing.h"
 #include "spatial_index.h"
 
 #include <algorithm>
@@ -39,20 +40,23 @@ ParticleId addLike(World& w, int parent, const Vec3& at, const Quat& q, const Ve
 
 }  // namespace
 
+// Distances are in units of the local spacing: r0 times the pair's (or the
+// particle's) spacing factor, 1 without adaptive spacing.
 std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHeat, const PlacementFilter& accept) {
-    const double r0 = w.params().r0;
+    const double base = w.params().r0, most = maxSpacingScale(w);
     ParticleSet& s = w.particles();
     const int n = s.size();
-    Occupancy occ(s.p, rule.rEmpty * r0);
+    Occupancy occ(s.p, rule.rEmpty * base * most);
     const SpatialIndex index(s.p);
     std::vector<ParticleId> created;
     std::vector<int> near;
     for (int i = 0; i < n; ++i) {
         if (s.heat[i] < minHeat) continue;
-        index.within(s.p[i], rule.dMax * r0, near);
+        index.within(s.p[i], rule.dMax * base * most, near);
         std::sort(near.begin(), near.end());
         for (int j : near) {
             if (j <= i || s.heat[j] < minHeat) continue;
+            const double r0 = base * 0.5 * (spacingScale(w, i) + spacingScale(w, j));
             const Vec3 r = s.p[j] - s.p[i];
             const double d = r.norm();
             if (d < rule.dMin * r0 || d > rule.dMax * r0) continue;
@@ -100,15 +104,16 @@ std::vector<double> neighbourGaps(const World& w, int i, double immediate) {
 }
 
 std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat, const PlacementFilter& accept) {
-    const double r0 = w.params().r0;
+    const double base = w.params().r0;
     ParticleSet& s = w.particles();
     const int n = s.size();
-    Occupancy occ(s.p, rule.rEmpty * r0);
+    Occupancy occ(s.p, rule.rEmpty * base * maxSpacingScale(w));
     const SpatialIndex index(s.p);
     std::vector<ParticleId> created;
     std::vector<int> near;
     for (int i = 0; i < n; ++i) {
         if (s.has(i, ParticleFlag::Unoriented) || s.heat[i] < minHeat) continue;   // no plane, or cold
+        const double r0 = base * spacingScale(w, i);
         const Vec3 t1 = s.q[i] * Vec3::UnitX(), t2 = s.q[i] * Vec3::UnitY();
         index.within(s.p[i], rule.immediate * r0, near);
         std::vector<double> angles;
@@ -152,15 +157,17 @@ std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat, con
 int removeCrowded(World& w, double fraction) {
     ParticleSet& s = w.particles();
     const SpatialIndex index(s.p);
-    const double r = fraction * w.params().r0;
+    const double base = fraction * w.params().r0, reach = base * maxSpacingScale(w);
     std::vector<int> near;
     std::vector<ParticleId> doomed;
     std::vector<char> gone(s.size(), 0);
     for (int i = 0; i < s.size(); ++i) {
         if (gone[i]) continue;
-        index.within(s.p[i], r, near);
+        index.within(s.p[i], reach, near);
         for (int j : near)
             if (j != i && !gone[j]) {
+                const double r = base * 0.5 * (spacingScale(w, i) + spacingScale(w, j));
+                if ((s.p[j] - s.p[i]).squaredNorm() >= r * r) continue;
                 // keep the older (smaller id), drop the younger
                 const int drop = s.id[j] > s.id[i] ? j : i;
                 gone[drop] = 1;

@@ -4,6 +4,8 @@
 #include "particles.h"
 
 #include <algorithm>
+#include <array>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -26,8 +28,14 @@ int ForceField::threadCount() const {
 }
 
 const std::vector<int>& ForceField::rebuild(const std::vector<Vec3>& p) {
-    m_list.build(p, m_params.listRadius());
+    m_builtScale = m_listScale;
+    m_list.build(p, (m_params.cutoff * m_listScale + m_params.skin) * m_params.r0);
     return m_list.order();
+}
+
+bool ForceField::listStale(const std::vector<Vec3>& p) const {
+    return m_builtScale < m_listScale ||
+           m_list.stale(p, 0.5 * m_params.skin * m_params.r0, threadsFor(int(p.size())));
 }
 
 int ForceField::threadsFor(int n) const {
@@ -63,27 +71,29 @@ double ForceField::bondStrength(const ConfigView& c, int i, int j) const {
 // A molten pair keeps only the repulsive core of the spacing potential, the
 // WCA split of note 6.4's weakened bond: E = b E_pair + (1 - b) a_LJ (phi + eps)
 // below r0, so hot particles slide past each other without overlapping.
-void ForceField::melt(const ConfigView& c, int i, int j, PairResult& r) const {
+void ForceField::melt(const ConfigView& c, int i, int j, PairResult& r, double invScale) const {
     const double b = bondStrength(c, i, j);
     if (b >= 1) return;
     r.f *= b;
     r.ti *= b;
     r.tj *= b;
     r.e *= b;
-    const Vec3 d = c.p[j] - c.p[i];
+    const Vec3 d = (c.p[j] - c.p[i]) * invScale;
     const double rho2 = d.squaredNorm();
     if (rho2 >= m_k.r0 * m_k.r0) return;
     double phi, dphiOverRho;
     spacingPotential(m_k, rho2, -1, phi, dphiOverRho);
     r.e += (1 - b) * m_k.aLJ * (phi + m_k.eps);
-    r.f += (1 - b) * m_k.aLJ * dphiOverRho * d;
+    r.f += ((1 - b) * m_k.aLJ * dphiOverRho * invScale) * d;
 }
 
-// Templated on the three rarely used features so the inner loop of a plain
+// Templated on the four rarely used features so the inner loop of a plain
 // scene carries none of their tests (measured: 7-10% per particle-step
 // otherwise). Sleeping: a pair of two sleepers is skipped (both are held,
-// and the pair's force has not changed since they fell asleep).
-template <bool Melting, bool OrientTaper, bool Sleeping>
+// and the pair's force has not changed since they fell asleep). Scaled: the
+// pair is the kernel at the mean spacing factor s, evaluated at r / s; its
+// force is then 1/s of the kernel's, its torques and energy the kernel's.
+template <bool Melting, bool OrientTaper, bool Sleeping, bool Scaled>
 double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) const {
     const auto& order = m_list.order();
     const auto& offset = m_list.offset();
@@ -100,9 +110,15 @@ double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) c
             const int j = partner[e];
             if constexpr (Sleeping)
                 if (iAsleep && (c.flags[j] & ParticleFlag::Asleep)) continue;
-            if (!evaluatePair<OrientTaper>(m_k, c.p[j] - pi, ni, m_normals[j], oi && oriented(c.flags[j]), r))
-                continue;
-            if constexpr (Melting) melt(c, i, j, r);
+            [[maybe_unused]] double inv = 1;
+            Vec3 rij = c.p[j] - pi;
+            if constexpr (Scaled) {
+                inv = 2 / ((*c.scale)[i] + (*c.scale)[j]);
+                rij *= inv;
+            }
+            if (!evaluatePair<OrientTaper>(m_k, rij, ni, m_normals[j], oi && oriented(c.flags[j]), r)) continue;
+            if constexpr (Scaled) r.f *= inv;
+            if constexpr (Melting) melt(c, i, j, r, inv);
             fi += r.f;
             ti += r.ti;
             out.f[j] -= r.f;
@@ -119,17 +135,11 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     ++m_evaluations;
     if (m_bruteForce) return evaluateBruteForce(c, out);
     const int threads = threadsFor(int(c.p.size()));
-    if (m_list.stale(c.p, 0.5 * m_params.skin * m_params.r0, threads)) rebuild(c.p);
+    if (listStale(c.p)) rebuild(c.p);
     prepare(c, out);
     const int blocks = m_list.blockCount();
     const bool sleeping = markAwakeBlocks(c);
-    using Block = double (ForceField::*)(int, const ConfigView&, ForceResult&) const;
-    static constexpr Block kBlocks[2][2][2] = {
-        {{&ForceField::evaluateBlock<false, false, false>, &ForceField::evaluateBlock<false, false, true>},
-         {&ForceField::evaluateBlock<false, true, false>, &ForceField::evaluateBlock<false, true, true>}},
-        {{&ForceField::evaluateBlock<true, false, false>, &ForceField::evaluateBlock<true, false, true>},
-         {&ForceField::evaluateBlock<true, true, false>, &ForceField::evaluateBlock<true, true, true>}}};
-    const Block block = kBlocks[c.heat != nullptr][m_k.orientTaper][sleeping];
+    const Block block = pickBlock(c.heat != nullptr, m_k.orientTaper, sleeping, c.scale != nullptr);
     m_blockEnergy.assign(blocks, 0.0);
     // a block whose pairs all join two sleepers is skipped whole: its pairs
     // reach into the next block only, so both must be asleep
@@ -141,6 +151,21 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     }
     out.energy = 0;
     for (double e : m_blockEnergy) out.energy += e;   // fixed order: deterministic
+}
+
+namespace {
+template <class Table, std::size_t... I>
+constexpr Table blockTable(std::index_sequence<I...>, auto make) {
+    return Table{make.template operator()<I>()...};
+}
+}  // namespace
+
+ForceField::Block ForceField::pickBlock(bool melting, bool orientTaper, bool sleeping, bool scaled) {
+    using Table = std::array<Block, 16>;
+    static constexpr Table kTable = blockTable<Table>(std::make_index_sequence<16>{}, []<std::size_t I>() {
+        return &ForceField::evaluateBlock<bool(I & 8), bool(I & 4), bool(I & 2), bool(I & 1)>;
+    });
+    return kTable[melting * 8 + orientTaper * 4 + sleeping * 2 + scaled];
 }
 
 bool ForceField::markAwakeBlocks(const ConfigView& c) {
@@ -168,10 +193,12 @@ void ForceField::evaluateBruteForce(const ConfigView& c, ForceResult& out) const
     PairResult r;
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) {
-            if (!evaluatePair(m_k, c.p[j] - c.p[i], normals[i], normals[j],
+            const double inv = c.scale ? 2 / ((*c.scale)[i] + (*c.scale)[j]) : 1.0;
+            if (!evaluatePair(m_k, (c.p[j] - c.p[i]) * inv, normals[i], normals[j],
                               oriented(c.flags[i]) && oriented(c.flags[j]), r))
                 continue;
-            if (c.heat) melt(c, i, j, r);
+            r.f *= inv;
+            if (c.heat) melt(c, i, j, r, inv);
             out.f[i] += r.f;
             out.f[j] -= r.f;
             out.t[i] += r.ti;

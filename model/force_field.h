@@ -29,6 +29,10 @@ struct ConfigView {
     /// Per-particle heat; pairs whose hotter particle is above Params::meltFrom
     /// are weakened (note 6.4). Null: no melting.
     const std::vector<double>* heat = nullptr;
+    /// Per-particle spacing factors (adaptive spacing): a pair interacts as
+    /// the kernel at r0 s, s the mean of the two factors, i.e. E(r / s).
+    /// Null: every factor is 1.
+    const std::vector<double>* scale = nullptr;
 };
 
 struct ForceResult {
@@ -47,6 +51,13 @@ public:
     void setBruteForce(bool on) { m_bruteForce = on; }
     /// O(N^2) reference over all pairs (tests and benchmarks).
     void evaluateBruteForce(const ConfigView& c, ForceResult& out) const;
+
+    /// Largest spacing factor the next evaluations may meet: the neighbour
+    /// list reaches (cutoff * factor + skin) r0. 1 without adaptive spacing.
+    void setListScale(double factor) { m_listScale = factor; }
+    /// True when the list must be rebuilt: particles moved by half the skin,
+    /// their count changed or the list is shorter than the factor needs.
+    bool listStale(const std::vector<Vec3>& p) const;
 
     /// Forces a rebuild before the next evaluation (after edits).
     void invalidate() { m_list.invalidate(); }
@@ -71,12 +82,15 @@ private:
     void prepare(const ConfigView& c, ForceResult& out);
     /// Marks the blocks holding an awake particle; true when any particle sleeps.
     bool markAwakeBlocks(const ConfigView& c);
-    template <bool Melting, bool OrientTaper, bool Sleeping>
+    template <bool Melting, bool OrientTaper, bool Sleeping, bool Scaled>
     double evaluateBlock(int b, const ConfigView& c, ForceResult& out) const;
+    using Block = double (ForceField::*)(int, const ConfigView&, ForceResult&) const;
+    static Block pickBlock(bool melting, bool orientTaper, bool sleeping, bool scaled);
     /// Strength of a bond between particles of these heats: 1 cold, 0 molten,
     /// smooth in between. Depends on heat only, so forces stay conservative.
     double bondStrength(const ConfigView& c, int i, int j) const;
-    void melt(const ConfigView& c, int i, int j, PairResult& r) const;
+    /// invScale: 1 / the pair's spacing factor.
+    void melt(const ConfigView& c, int i, int j, PairResult& r, double invScale = 1) const;
 
     Params m_params;
     KernelConstants m_k;
@@ -84,6 +98,7 @@ private:
     std::vector<Vec3> m_normals;
     std::vector<double> m_blockEnergy;
     std::vector<std::uint8_t> m_blockAwake;
+    double m_listScale = 1, m_builtScale = 1;
     bool m_bruteForce = false;
     std::uint64_t m_evaluations = 0;
 };

@@ -75,6 +75,16 @@ std::vector<std::string> Params::problems() const {
     need(finite(sleepSpeed) && sleepSpeed > 0 && finite(sleepForce) && sleepForce > 0,
          "sleep_speed and sleep_force must be positive");
     need(finite(wakeSpeed) && wakeSpeed >= sleepSpeed, "wake_speed must be at least sleep_speed");
+    const SpacingRule& sr = spacingRule;
+    need(finite(sr.minScale) && finite(sr.maxScale) && sr.minScale >= 0.05 && sr.maxScale >= sr.minScale &&
+             sr.maxScale <= 20,
+         "spacing scales need 0.05 <= min_scale <= max_scale <= 20");
+    need(finite(sr.tolerance) && sr.tolerance > 0, "spacing tolerance must be positive");
+    need(finite(sr.grading) && sr.grading > 0, "spacing grading must be positive");
+    need(finite(sr.rate) && sr.rate > 0 && sr.rate <= 1, "spacing rate must lie in (0, 1]");
+    need(sr.every >= 1, "spacing updates need every >= 1 step");
+    need(finite(sr.crowd) && sr.crowd >= 0 && sr.crowd < 1, "spacing crowd must lie in [0, 1)");
+    need(finite(sr.growGap) && sr.growGap > 0 && sr.growGap <= 360, "spacing grow_gap must lie in (0, 360] degrees");
     need(sleepSteps >= 16 && sleepSteps <= 60000, "sleep_steps must lie in 16..60000");
     return out;
 }

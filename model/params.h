@@ -42,6 +42,23 @@ struct GrowRule {
     double rEmpty = 0.8;             ///< (r0)
 };
 
+/// Curvature-adaptive spacing (the paper's future work; adaptive_spacing.h):
+/// each particle's r0 follows the local curvature within [minScale, maxScale]
+/// r0, so flat regions carry fewer particles for the same geometric error.
+struct SpacingRule {
+    double minScale = 0.5, maxScale = 2.0;   ///< bounds of a particle's spacing factor
+    double tolerance = 0.02;   ///< (r0) target deviation of a chord from the surface, kappa h^2 / 8
+    double grading = 0.3;      ///< largest change of the factor per r0 of distance
+    double rate = 0.5;         ///< fraction of the way to the target taken per update
+    int every = 10;            ///< steps between updates (and creation and removal passes)
+    double crowd = 0.7;        ///< a neighbour closer than this (local r0) is removed (the younger)
+    /// Growth while adapting fills angular gaps of at least this (degrees).
+    /// The sheet rule's 100 churns on a closed surface: measured on the
+    /// rounded disc at spacing 0.5, 5,587 particles created and 5,562 removed
+    /// in 1,000 steps, against 96 and 0 at 130.
+    double growGap = 130;
+};
+
 struct Params {
     // spacing potential (paper eq. 2, note 2.1)
     SpacingKind spacing = SpacingKind::LennardJones;
@@ -92,6 +109,10 @@ struct Params {
     double heatDecay = 0;      ///< time constant of the decay towards 0; 0 = heat stays
     double meltFrom = 1.0;     ///< bonds weaken above this heat ...
     double meltFull = 1.5;     ///< ... and are gone at this heat
+
+    // curvature-adaptive spacing: off, every particle's r0 is r0
+    bool adaptiveSpacing = false;
+    SpacingRule spacingRule;
 
     // sleeping: particles at rest are skipped until something near them moves
     bool sleeping = false;

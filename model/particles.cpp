@@ -19,6 +19,7 @@ ParticleId ParticleSet::add(const ParticleInit& init, ParticleId forcedId) {
     mass.push_back(init.mass);
     inertia.push_back(init.inertia);
     heat.push_back(init.heat);
+    scale.push_back(init.scale);
     flags.push_back(init.flags & ~ParticleFlag::Asleep);   // a new particle starts awake
     calm.push_back(0);
     calmSpeed.push_back(-1);
@@ -33,7 +34,7 @@ int ParticleSet::indexOf(ParticleId pid) const {
 }
 
 ParticleInit ParticleSet::get(int i) const {
-    return {p[i], q[i], v[i], omega[i], mass[i], inertia[i], flags[i], heat[i]};
+    return {p[i], q[i], v[i], omega[i], mass[i], inertia[i], flags[i], heat[i], scale[i]};
 }
 
 bool ParticleSet::remove(ParticleId pid) {
@@ -55,6 +56,7 @@ void ParticleSet::removeAt(int i) {
         mass[i] = mass[last];
         inertia[i] = inertia[last];
         heat[i] = heat[last];
+        scale[i] = scale[last];
         flags[i] = flags[last];
         calm[i] = calm[last];
         calmSpeed[i] = calmSpeed[last];
@@ -70,6 +72,7 @@ void ParticleSet::removeAt(int i) {
     mass.pop_back();
     inertia.pop_back();
     heat.pop_back();
+    scale.pop_back();
     flags.pop_back();
     calm.pop_back();
     calmSpeed.pop_back();
@@ -98,6 +101,7 @@ void ParticleSet::permute(const std::vector<int>& order) {
     permuteVector(mass, order);
     permuteVector(inertia, order);
     permuteVector(heat, order);
+    permuteVector(scale, order);
     permuteVector(flags, order);
     permuteVector(calm, order);
     permuteVector(calmSpeed, order);

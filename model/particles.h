@@ -35,6 +35,7 @@ struct ParticleInit {
     double mass = 1, inertia = 0.1;
     std::uint8_t flags = 0;
     double heat = 0;
+    double scale = 1;              ///< spacing factor: this particle's r0 is scale * Params::r0 (adaptive spacing)
 };
 
 class ParticleSet {
@@ -43,6 +44,9 @@ public:
     std::vector<Vec3> p, v, omega;
     std::vector<Quat> q;
     std::vector<double> mass, inertia, heat;
+    /// Spacing factor per particle (1: Params::r0). Honoured only while
+    /// Params::adaptiveSpacing is on; see adaptive_spacing.h.
+    std::vector<double> scale;
     std::vector<std::uint8_t> flags;
     // Sleeping (World): consecutive calm steps; the speed at the last check
     // of the calm window (negative: new since the last step); the position

@@ -15,6 +15,7 @@ std::shared_ptr<const Snapshot> Snapshot::of(const World& w, std::uint64_t revis
     s->q = ps.q;
     s->flags = ps.flags;
     s->heat.assign(ps.heat.begin(), ps.heat.end());
+    if (w.params().adaptiveSpacing) s->scale = ps.scale;
     s->solids = w.solids();
     s->timelineClock = w.timelineClock();
     s->timelineEnd = w.timeline().end();

@@ -31,6 +31,7 @@ struct Snapshot {
     std::vector<Quat> q;
     std::vector<std::uint8_t> flags;
     std::vector<float> heat;
+    std::vector<double> scale;          ///< spacing factors; empty without adaptive spacing
     std::vector<Solid> solids;          ///< the world's solids (meshes shared, not copied)
     std::uint64_t timelineClock = 0, timelineEnd = 0;
     bool playing = false;

@@ -3,6 +3,7 @@
 
 #include "particles.h"
 #include "spatial_index.h"
+#include "world.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -91,7 +92,9 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
     const int count = int(p.size());
     if (count < 3) return mesh;
     const SpatialIndex index(p);
-    const double reach = opt.candidateRadius * r0, reach2 = reach * reach, maxR = opt.maxCircumradius * r0;
+    const std::vector<double>* scale = opt.scale && opt.scale->size() == p.size() ? opt.scale : nullptr;
+    const double maxScale = scale ? *std::max_element(scale->begin(), scale->end()) : 1.0;
+    const double reach = opt.candidateRadius * r0 * maxScale;
     auto isOriented = [&](int v) { return v < int(oriented.size()) && oriented[v] && v < int(n.size()); };
 
     std::vector<Candidate> found;
@@ -103,13 +106,17 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
         for (std::size_t a = 0; a < near.size(); ++a)
             for (std::size_t b = a + 1; b < near.size(); ++b) {
                 const int j = near[a], k = near[b];
-                if ((p[j] - p[k]).squaredNorm() > reach2) continue;
-                const Vec3 u = p[j] - p[i], v = p[k] - p[i], uxv = u.cross(v);
+                const double s = scale ? ((*scale)[i] + (*scale)[j] + (*scale)[k]) / 3 : 1.0;
+                const double local = opt.candidateRadius * r0 * s, local2 = local * local;
+                const Vec3 u = p[j] - p[i], v = p[k] - p[i];
+                if (scale && (u.squaredNorm() > local2 || v.squaredNorm() > local2)) continue;
+                if ((p[j] - p[k]).squaredNorm() > local2) continue;
+                const Vec3 uxv = u.cross(v);
                 const double uxv2 = uxv.squaredNorm();
                 if (uxv2 <= 1e-12 * u.squaredNorm() * v.squaredNorm()) continue;   // degenerate
                 const Vec3 centre = p[i] + (u.squaredNorm() * v - v.squaredNorm() * u).cross(uxv) / (2 * uxv2);
                 const double R = (centre - p[i]).norm();
-                if (R > maxR) continue;
+                if (R > opt.maxCircumradius * r0 * s) continue;
                 const int corners[3] = {i, j, k};
                 if (index.anyWithin(centre, R * (1 - 1e-9), corners, 3)) continue;   // paper's rule
                 // wind along the oriented corners' normals, reject strong disagreement
@@ -155,6 +162,11 @@ Mesh triangulate(const ParticleSet& s, double r0, const TriangulationOptions& op
         oriented[i] = !s.has(i, ParticleFlag::Unoriented);
     }
     return triangulate(s.p, normals, oriented, r0, opt);
+}
+
+Mesh triangulate(const World& w, TriangulationOptions opt) {
+    if (w.params().adaptiveSpacing) opt.scale = &w.particles().scale;
+    return triangulate(w.particles(), w.params().r0, opt);
 }
 
 std::vector<std::vector<int>> boundaryLoops(const Mesh& m) {

@@ -33,6 +33,9 @@ struct TriangulationOptions {
     double candidateRadius = 1.8;   ///< (r0) corners of a triangle are at most this far apart
     double maxCircumradius = 1.0;   ///< (r0) larger triangles are slivers or span gaps
     double minNormalCosine = 0.5;   ///< faces must agree with every oriented corner within 60 deg
+    /// Per-vertex spacing factors (adaptive spacing): the radii above are in
+    /// units of r0 times a triangle's mean factor. Null: every factor is 1.
+    const std::vector<double>* scale = nullptr;
 };
 
 /// `oriented[i]` false marks crease particles, whose normals are ignored.
@@ -62,5 +65,9 @@ std::vector<std::vector<int>> boundaryLoops(const Mesh& m);
 class ParticleSet;
 /// Triangulates particles as stored in a world.
 Mesh triangulate(const ParticleSet& s, double r0, const TriangulationOptions& opt = {});
+class World;
+/// The world's particles at the world's spacing (its particles' own factors
+/// while adaptive spacing is on).
+Mesh triangulate(const World& w, TriangulationOptions opt = {});
 
 }  // namespace surfel::model

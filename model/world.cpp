@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "world.h"
 
+#include "adaptive_spacing.h"
 #include "creation.h"
 #include "parallel.h"
 
@@ -117,7 +118,10 @@ void World::externalForces(const ConfigView& c, ForceResult& out) const {
 void World::evaluate(const ConfigView& c, ForceResult& out) {
     const bool melting = std::any_of(m_particles.heat.begin(), m_particles.heat.end(),
                                      [&](double h) { return h > m_params.meltFrom; });
-    m_field.evaluate({c.p, c.q, c.flags, melting ? &m_particles.heat : nullptr}, out);
+    const bool scaled = m_params.adaptiveSpacing && m_particles.scale.size() == c.p.size();
+    if (scaled) m_field.setListScale(maxSpacingScale(*this));
+    m_field.evaluate({c.p, c.q, c.flags, melting ? &m_particles.heat : nullptr, scaled ? &m_particles.scale : nullptr},
+                     out);
     externalForces(c, out);
 }
 
@@ -157,7 +161,8 @@ static bool finite(const Motion& m, int threads) {
 // order, so neighbours are close in memory.
 void World::reorderIfStale() {
     const auto& p = m_particles.p;
-    if (!m_field.list().stale(p, 0.5 * m_params.skin * m_params.r0, m_field.threadsFor(int(p.size())))) return;
+    m_field.setListScale(maxSpacingScale(*this));
+    if (!m_field.listStale(p)) return;
     const std::vector<int> order = m_field.rebuild(p);
     bool identity = true;
     for (std::size_t k = 0; k < order.size() && identity; ++k) identity = order[k] == int(k);
@@ -372,6 +377,11 @@ void World::applyCreation(StepResult& res) {
     if (due(p.stretchEvery)) res.created += int(stretch(*this, p.stretchRule, minHeat).size());
     if (due(p.growEvery)) res.created += int(grow(*this, p.growRule, minHeat).size());
     if (due(p.crowdEvery)) res.deleted += removeCrowded(*this, p.crowdFraction);
+    if (p.adaptiveSpacing && due(p.spacingRule.every)) {
+        const SpacingUpdate u = adaptSpacing(*this);
+        res.created += u.created;
+        res.deleted += u.removed;
+    }
 }
 
 // --- sleeping ------------------------------------------------------------------

@@ -12,7 +12,9 @@ model::Mesh triangulateSnapshot(const model::Snapshot& s) {
         normals[i] = s.q[i] * Eigen::Vector3d::UnitZ();
         oriented[i] = !(s.flags[i] & model::ParticleFlag::Unoriented);
     }
-    return model::triangulate(s.p, normals, oriented, s.r0);
+    model::TriangulationOptions opt;
+    if (!s.scale.empty()) opt.scale = &s.scale;
+    return model::triangulate(s.p, normals, oriented, s.r0, opt);
 }
 
 MeshWorker::MeshWorker() : m_thread([this] { loop(); }) {}

@@ -6,6 +6,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QSaveFile>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -61,6 +62,13 @@ const std::vector<NumberField>& numberFields() {
         {"sleep_speed", [](Params& p) -> double& { return p.sleepSpeed; }},
         {"sleep_force", [](Params& p) -> double& { return p.sleepForce; }},
         {"wake_speed", [](Params& p) -> double& { return p.wakeSpeed; }},
+        {"spacing_min_scale", [](Params& p) -> double& { return p.spacingRule.minScale; }},
+        {"spacing_max_scale", [](Params& p) -> double& { return p.spacingRule.maxScale; }},
+        {"spacing_tolerance", [](Params& p) -> double& { return p.spacingRule.tolerance; }},
+        {"spacing_grading", [](Params& p) -> double& { return p.spacingRule.grading; }},
+        {"spacing_rate", [](Params& p) -> double& { return p.spacingRule.rate; }},
+        {"spacing_crowd", [](Params& p) -> double& { return p.spacingRule.crowd; }},
+        {"spacing_grow_gap", [](Params& p) -> double& { return p.spacingRule.growGap; }},
     };
     return fields;
 }
@@ -81,6 +89,7 @@ const std::vector<IntField>& intFields() {
         {"grow_n_min", [](Params& p) -> int& { return p.growRule.nMin; }},
         {"grow_n_max", [](Params& p) -> int& { return p.growRule.nMax; }},
         {"sleep_steps", [](Params& p) -> int& { return p.sleepSteps; }},
+        {"spacing_every", [](Params& p) -> int& { return p.spacingRule.every; }},
     };
     return fields;
 }
@@ -96,6 +105,7 @@ QJsonObject paramsToJson(const Params& in) {
     o["heat_gating"] = p.heatGating;
     o["sleeping"] = p.sleeping;
     o["adaptive_dt"] = p.adaptiveDt;
+    o["adaptive_spacing"] = p.adaptiveSpacing;
     o["gravity"] = vec(p.gravity);
     return o;
 }
@@ -312,6 +322,8 @@ public:
         if (o.contains("heat_gating")) p.heatGating = boolean(o["heat_gating"], "params.heat_gating");
         if (o.contains("sleeping")) p.sleeping = boolean(o["sleeping"], "params.sleeping");
         if (o.contains("adaptive_dt")) p.adaptiveDt = boolean(o["adaptive_dt"], "params.adaptive_dt");
+        if (o.contains("adaptive_spacing"))
+            p.adaptiveSpacing = boolean(o["adaptive_spacing"], "params.adaptive_spacing");
         if (o.contains("gravity")) {
             const QJsonArray g = o["gravity"].toArray();
             if (g.size() != 3) fail("params.gravity must be [x, y, z]");
@@ -330,8 +342,11 @@ private:
 
 QByteArray serializeScene(const World& w) {
     const ParticleSet& s = w.particles();
-    QJsonArray id, pos, ori, vel, ang, mass, inertia, heat, flags;
+    QJsonArray id, pos, ori, vel, ang, mass, inertia, heat, flags, scale;
+    // spacing factors only when some differ from 1: older readers and plain scenes stay as they were
+    const bool scaled = std::any_of(s.scale.begin(), s.scale.end(), [](double x) { return x != 1; });
     for (int i = 0; i < s.size(); ++i) {
+        if (scaled) scale.append(s.scale[i]);
         id.append(double(s.id[i]));
         for (int d = 0; d < 3; ++d) {
             pos.append(s.p[i][d]);
@@ -348,6 +363,7 @@ QByteArray serializeScene(const World& w) {
                           {"orientation", ori},  {"velocity", vel},  {"angular_velocity", ang},
                           {"mass", mass},        {"inertia", inertia}, {"heat", heat},
                           {"flags", flags}};
+    if (scaled) particles["scale"] = scale;
     QJsonArray springs;
     for (const Spring& sp : w.springs())
         springs.append(QJsonObject{{"id", double(sp.id)}, {"anchor", vec(sp.anchor)},
@@ -390,6 +406,7 @@ World parseScene(const QByteArray& data, const QString& name) {
                      ang = rd.array(po, "angular_velocity", 3 * qsizetype(n)),
                      mass = rd.array(po, "mass", n), inertia = rd.array(po, "inertia", n),
                      heat = rd.array(po, "heat", n), flags = rd.array(po, "flags", n);
+    const QJsonArray scale = po.contains("scale") ? rd.array(po, "scale", n) : QJsonArray();
     ParticleSet& s = w.particles();
     for (int i = 0; i < n; ++i) {
         const QString at = QString("particle %1").arg(i);
@@ -411,6 +428,10 @@ World parseScene(const QByteArray& data, const QString& name) {
         init.inertia = rd.number(inertia[i], at + " inertia");
         if (init.mass <= 0 || init.inertia <= 0) rd.fail(at + " mass and inertia must be positive");
         init.heat = rd.number(heat[i], at + " heat");
+        if (!scale.isEmpty()) {
+            init.scale = rd.number(scale[i], at + " scale");
+            if (!(init.scale >= 0.05 && init.scale <= 20)) rd.fail(at + " scale must lie in [0.05, 20]");
+        }
         const int f = rd.integer(flags[i], at + " flags");
         if (f < 0 || f > 15) rd.fail(at + " flags must lie in 0..15");
         init.flags = std::uint8_t(f);

@@ -178,3 +178,82 @@ bool byName(const std::string& name, int count, double r0, World& out) {
 }
 
 }  // namespace surfel::model::scenes
+
+namespace surfel::model::scenes {
+
+double RoundedDisc::signedDistance(const Vec3& p, Vec3* normal) const {
+    const double radial = std::hypot(p.x(), p.y());
+    const Vec3 onDisc = radial <= radius ? Vec3(p.x(), p.y(), 0) : Vec3(p.x() * radius / radial, p.y() * radius / radial, 0);
+    const Vec3 away = p - onDisc;
+    const double d = away.norm();
+    if (normal) *normal = d > 1e-12 ? Vec3(away / d) : Vec3(0, 0, p.z() < 0 ? -1 : 1);
+    return d - rim;
+}
+
+void RoundedDisc::constrain(ParticleSet& s) const {
+    for (int i = 0; i < s.size(); ++i) {
+        Vec3 n;
+        const double d = signedDistance(s.p[i], &n);
+        s.p[i] -= d * n;
+        s.v[i] -= s.v[i].dot(n) * n;
+        s.q[i] = (Quat::FromTwoVectors(s.normal(i), n) * s.q[i]).normalized();
+        s.omega[i] = s.omega[i].dot(n) * n;   // spin about the normal only
+    }
+}
+
+RoundedDisc::Deviation RoundedDisc::deviation(const Mesh& m) const {
+    Deviation out;
+    double sum2 = 0;
+    long count = 0;
+    auto sample = [&](const Vec3& x) {
+        const double d = std::abs(signedDistance(x));
+        out.max = std::max(out.max, d);
+        sum2 += d * d;
+        ++count;
+    };
+    for (const Vec3& v : m.vertices) sample(v);
+    for (const auto& f : m.faces) {
+        const Vec3 &a = m.vertices[f[0]], &b = m.vertices[f[1]], &c = m.vertices[f[2]];
+        sample((a + b + c) / 3);
+        // each edge is shared by two faces; sampling it twice weighs all alike
+        sample(0.5 * (a + b));
+        sample(0.5 * (b + c));
+        sample(0.5 * (c + a));
+    }
+    out.rms = count ? std::sqrt(sum2 / double(count)) : 0;
+    return out;
+}
+
+World roundedDisc(const RoundedDisc& shape, double spacing, const Params& params) {
+    World w(params);
+    auto add = [&](const Vec3& p, const Vec3& n) {
+        ParticleInit init = at(params, p, n);
+        init.scale = spacing / params.r0;
+        w.particles().add(init);
+    };
+    // the faces: a hexagonal lattice inside the rim's start, on both sides
+    const double R = shape.radius, h = spacing;
+    const int rows = int(std::ceil(R / (kRowHeight * h)));
+    for (double z : {shape.rim, -shape.rim})
+        for (int r = -rows; r <= rows; ++r)
+            for (int c = -int(std::ceil(R / h)) - 1; c <= int(std::ceil(R / h)) + 1; ++c) {
+                const Vec3 p((c + 0.5 * (r & 1)) * h, r * kRowHeight * h, z);
+                if (std::hypot(p.x(), p.y()) <= R - 0.5 * h) add(p, Vec3(0, 0, z > 0 ? 1 : -1));
+            }
+    // the rim: rings of the half torus, evenly spread in elevation
+    const int rings = std::max(1, int(std::lround(kPi * shape.rim / h)));
+    for (int k = 0; k < rings; ++k) {
+        const double phi = -kPi / 2 + (k + 0.5) * kPi / rings;
+        const double ringRadius = R + shape.rim * std::cos(phi);
+        const int around = std::max(3, int(std::lround(2 * kPi * ringRadius / h)));
+        for (int a = 0; a < around; ++a) {
+            const double theta = (a + 0.5 * (k & 1)) * 2 * kPi / around;
+            const Vec3 n(std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta), std::sin(phi));
+            add(Vec3(R * std::cos(theta), R * std::sin(theta), 0) + shape.rim * n, n);
+        }
+    }
+    w.touch();
+    return w;
+}
+
+}  // namespace surfel::model::scenes

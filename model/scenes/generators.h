@@ -5,6 +5,7 @@
 /// (locally) hexagonal lattice with outward normals.
 
 #include "../params.h"
+#include "../triangulate.h"
 #include "../world.h"
 
 #include <string>
@@ -29,6 +30,30 @@ World sphere(int count, const Params& params = sphereParams());
 World cylinder(int count, const Params& params = sphereParams());
 /// Torus with major radius 2.5 x minor radius, around the z axis.
 World torus(int count, const Params& params = sphereParams());
+
+/// A closed reference surface with flat and curved parts, for measuring
+/// spacing against geometric error: the points at distance `rim` from a flat
+/// disc of radius `radius` in the plane z = 0 (a puck: two flat faces joined
+/// by a half-torus rim of curvature 1 / rim). Its distances are exact.
+struct RoundedDisc {
+    double radius = 4, rim = 0.5;
+    /// Signed distance (positive outside) and the outward unit normal.
+    double signedDistance(const Vec3& p, Vec3* normal = nullptr) const;
+    /// Moves every particle onto the surface, turns its normal to the
+    /// surface's and takes the normal part out of its velocity and the
+    /// tilting part out of its spin: the surface as a hard constraint.
+    void constrain(ParticleSet& s) const;
+    struct Deviation {
+        double max = 0, rms = 0;   ///< absolute
+    };
+    /// Distance of a mesh from the surface at its vertices, edge midpoints
+    /// and face centroids (where a chord strays furthest).
+    Deviation deviation(const Mesh& m) const;
+};
+/// Particles about `spacing` apart on the rounded disc (hexagonal on the
+/// faces, rings on the rim), normals outwards, each with spacing factor
+/// spacing / params.r0.
+World roundedDisc(const RoundedDisc& shape, double spacing, const Params& params = {});
 
 /// Adds reproducible noise: positions by up to `amplitude` r0 per axis,
 /// frames turned by up to `amplitude` rad.

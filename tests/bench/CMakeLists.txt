@@ -15,3 +15,6 @@ target_link_libraries(bench_integrators PRIVATE surfel_model Qt6::Widgets Qt6::C
 
 add_executable(bench_active bench_active.cpp)
 target_link_libraries(bench_active PRIVATE surfel_model Qt6::Widgets Qt6::Charts)
+
+add_executable(bench_spacing bench_spacing.cpp)
+target_link_libraries(bench_spacing PRIVATE surfel_model Qt6::Widgets Qt6::Charts)
