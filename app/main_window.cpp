@@ -146,11 +146,12 @@ void MainWindow::buildMenus() {
     QAction* undo = edit->addAction("&Undo");
     undo->setObjectName("edit.undo");
     undo->setShortcut(QKeySequence::Undo);
-    connect(undo, &QAction::triggered, this, [this] { m_doc->undo(); });
+    // the World dock shows what undo and redo restored (a parameter change)
+    connect(undo, &QAction::triggered, this, [this] { m_doc->undo(); loadPropertiesFromWorld(); });
     QAction* redo = edit->addAction("&Redo");
     redo->setObjectName("edit.redo");
     redo->setShortcut(QKeySequence::Redo);
-    connect(redo, &QAction::triggered, this, [this] { m_doc->redo(); });
+    connect(redo, &QAction::triggered, this, [this] { m_doc->redo(); loadPropertiesFromWorld(); });
     edit->addSeparator();
     add(edit, "edit.selectAll", "Select &All", QKeySequence::SelectAll, [this] {
         const SnapshotPtr s = m_view->currentSnapshot();
@@ -332,6 +333,25 @@ void MainWindow::buildProperties() {
     m_adaptiveDt->setToolTip("the step becomes 0.85 of the estimated stable step (implicit: grows while calm)");
     form->addRow("adaptive step", m_adaptiveDt);
     connect(m_adaptiveDt, &QCheckBox::toggled, this, &MainWindow::applyProperties);
+    m_adaptiveSpacing = new QCheckBox("spacing follows curvature", panel);
+    m_adaptiveSpacing->setObjectName("param.adaptive_spacing");
+    m_adaptiveSpacing->setToolTip("each particle's r0 follows the local curvature within the bounds below: "
+                                  "flat regions get fewer particles for the same geometric error");
+    form->addRow("adaptive spacing", m_adaptiveSpacing);
+    connect(m_adaptiveSpacing, &QCheckBox::toggled, this, &MainWindow::applyProperties);
+    auto spacing = [&](const char* name, const char* label, double lo, double hi, double step) {
+        auto* box = new QDoubleSpinBox(panel);
+        box->setObjectName(name);
+        box->setRange(lo, hi);
+        box->setSingleStep(step);
+        box->setDecimals(3);
+        form->addRow(label, box);
+        connect(box, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
+        return box;
+    };
+    m_spacingMin = spacing("param.spacing_min_scale", "finest spacing (r0)", 0.05, 20, 0.05);
+    m_spacingMax = spacing("param.spacing_max_scale", "coarsest spacing (r0)", 0.05, 20, 0.05);
+    m_spacingTolerance = spacing("param.spacing_tolerance", "chord tolerance (r0)", 0.001, 10, 0.005);
     auto steps = [&](const char* name, const char* label) {
         auto* box = new QSpinBox(panel);
         box->setObjectName(name);
@@ -366,6 +386,10 @@ void MainWindow::loadPropertiesFromWorld() {
     m_heatGating->setChecked(p.heatGating);
     m_sleeping->setChecked(p.sleeping);
     m_adaptiveDt->setChecked(p.adaptiveDt);
+    m_adaptiveSpacing->setChecked(p.adaptiveSpacing);
+    m_spacingMin->setValue(p.spacingRule.minScale);
+    m_spacingMax->setValue(p.spacingRule.maxScale);
+    m_spacingTolerance->setValue(p.spacingRule.tolerance);
     m_stretchEvery->setValue(p.stretchEvery);
     m_crowdEvery->setValue(p.crowdEvery);
     m_loadingProperties = false;
@@ -380,6 +404,10 @@ void MainWindow::applyProperties() {
     p.heatGating = m_heatGating->isChecked();
     p.sleeping = m_sleeping->isChecked();
     p.adaptiveDt = m_adaptiveDt->isChecked();
+    p.adaptiveSpacing = m_adaptiveSpacing->isChecked();
+    p.spacingRule.minScale = m_spacingMin->value();
+    p.spacingRule.maxScale = m_spacingMax->value();
+    p.spacingRule.tolerance = m_spacingTolerance->value();
     p.stretchEvery = m_stretchEvery->value();
     p.crowdEvery = m_crowdEvery->value();
     const auto problems = p.problems();

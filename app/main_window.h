@@ -118,7 +118,8 @@ private:
     std::map<QString, QDoubleSpinBox*> m_fields;
     QComboBox* m_integrator = nullptr;
     QDoubleSpinBox* m_gravityZ = nullptr;
-    QCheckBox *m_heatGating = nullptr, *m_sleeping = nullptr, *m_adaptiveDt = nullptr;
+    QCheckBox *m_heatGating = nullptr, *m_sleeping = nullptr, *m_adaptiveDt = nullptr, *m_adaptiveSpacing = nullptr;
+    QDoubleSpinBox *m_spacingMin = nullptr, *m_spacingMax = nullptr, *m_spacingTolerance = nullptr;
     class SolverPanel* m_solverPanel = nullptr;
     QTimer m_solverTimer;
     QSpinBox *m_stretchEvery = nullptr, *m_crowdEvery = nullptr;

@@ -39,6 +39,7 @@ private slots:
     void importPointsFitUndo();
     void badFilesGiveAnErrorAndKeepTheScene();
     void solverPanelPlotsAndTheAdaptiveStepFollowsTheLimit();
+    void adaptiveSpacingIsSetInTheWorldDockAndUndone();
 
 private:
     /// Applies pending edits and lets the view take the newest snapshot.
@@ -379,6 +380,45 @@ void TestEditor::solverPanelPlotsAndTheAdaptiveStepFollowsTheLimit() {
     runSteps(2);
     QVERIFY(!doc.worldNow().params().adaptiveDt);
     QCOMPARE(doc.host().snapshot()->dt, dt);
+}
+
+// The World dock turns adaptive spacing on with the user's bounds; the flat
+// default scene then coarsens towards the coarsest bound, the snapshot
+// carries the factors the mesh worker triangulates with, and undo restores
+// the uniform world.
+void TestEditor::adaptiveSpacingIsSetInTheWorldDockAndUndone() {
+    app::Document& doc = m_window->document();
+    auto* on = m_window->findChild<QCheckBox*>("param.adaptive_spacing");
+    auto* lo = m_window->findChild<QDoubleSpinBox*>("param.spacing_min_scale");
+    auto* hi = m_window->findChild<QDoubleSpinBox*>("param.spacing_max_scale");
+    QVERIFY(on && lo && hi);
+    QVERIFY(!on->isChecked());
+    lo->setValue(0.8);
+    hi->setValue(1.3);
+    emit hi->editingFinished();
+    on->setChecked(true);
+    const Params p = doc.worldNow().params();
+    QVERIFY(p.adaptiveSpacing);
+    QCOMPARE(p.spacingRule.minScale, 0.8);
+    QCOMPARE(p.spacingRule.maxScale, 1.3);
+    const std::uint64_t target = doc.host().steps() + 40;
+    doc.host().stepOnce(40);
+    QTRY_VERIFY_WITH_TIMEOUT(doc.host().steps() >= target, 20000);
+    doc.host().sync();
+    const SnapshotPtr s = doc.host().snapshot();
+    QCOMPARE(int(s->scale.size()), s->size());
+    double grown = 0;
+    for (double f : s->scale) {
+        QVERIFY(f >= 0.8 && f <= 1.3);
+        grown = std::max(grown, f);
+    }
+    QVERIFY(grown > 1.05);   // flat: the factors head for the coarsest bound
+    for (int k = 0; k < 2; ++k) m_window->action("edit.undo")->trigger();   // the check, then the bounds
+    doc.host().sync();
+    QVERIFY(!doc.worldNow().params().adaptiveSpacing);
+    QCOMPARE(doc.worldNow().params().spacingRule.maxScale, SpacingRule().maxScale);
+    QCOMPARE(hi->value(), SpacingRule().maxScale);
+    QVERIFY(doc.host().snapshot()->scale.empty());
 }
 
 QTEST_MAIN(TestEditor)
