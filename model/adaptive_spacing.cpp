@@ -17,14 +17,13 @@ double maxSpacingScale(const World& w) {
 
 std::vector<double> estimateCurvature(const World& w) {
     const ParticleSet& s = w.particles();
-    const double r0 = w.params().r0, reachScale = 1.5 * maxSpacingScale(w);
+    const double r0 = w.params().r0;
     const SpatialIndex index(s.p);
     std::vector<double> kappa(s.size(), 0.0);
     std::vector<int> near;
     for (int i = 0; i < s.size(); ++i) {
         if (s.has(i, ParticleFlag::Unoriented)) continue;
-        const double local = 1.5 * r0 * spacingScale(w, i);
-        index.within(s.p[i], std::min(local, reachScale * r0), near);
+        index.within(s.p[i], 1.5 * r0 * spacingScale(w, i), near);
         const Vec3 ni = s.normal(i);
         for (int j : near) {
             if (j == i || s.has(j, ParticleFlag::Unoriented)) continue;
