@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <type_traits>
 #include <utility>
 
 #ifdef _OPENMP
@@ -16,6 +17,7 @@ namespace surfel::model {
 void ForceField::setParams(const Params& p) {
     m_params = p;
     m_k = KernelConstants::from(p);
+    m_kf = m_k.as<float>();
     m_list.invalidate();
 }
 
@@ -93,16 +95,27 @@ void ForceField::melt(const ConfigView& c, int i, int j, PairResult& r, double i
 // and the pair's force has not changed since they fell asleep). Scaled: the
 // pair is the kernel at the mean spacing factor s, evaluated at r / s; its
 // force is then 1/s of the kernel's, its torques and energy the kernel's.
-template <bool Melting, bool OrientTaper, bool Sleeping, bool Scaled>
+//
+// Single: the pair is evaluated in float (Params::floatKernel) from the
+// double difference of the positions, and summed in double.
+template <bool Melting, bool OrientTaper, bool Sleeping, bool Scaled, bool Single>
 double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) const {
+    using T = std::conditional_t<Single, float, double>;
+    using V = Eigen::Matrix<T, 3, 1>;
+    const BasicKernelConstants<T>& kc = [&]() -> const BasicKernelConstants<T>& {
+        if constexpr (Single) return m_kf;
+        else return m_k;
+    }();
     const auto& order = m_list.order();
     const auto& offset = m_list.offset();
     const auto& partner = m_list.partner();
     double energy = 0;
-    PairResult r;
+    BasicPairResult<T> rt;
+    [[maybe_unused]] PairResult rd;
     for (int k = m_list.blockBegin()[b]; k < m_list.blockBegin()[b + 1]; ++k) {
         const int i = order[k];
-        const Vec3 pi = c.p[i], ni = m_normals[i];
+        const Vec3 pi = c.p[i];
+        const V ni = m_normals[i].template cast<T>();
         const bool oi = oriented(c.flags[i]);
         [[maybe_unused]] const bool iAsleep = c.flags[i] & ParticleFlag::Asleep;
         Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
@@ -111,12 +124,22 @@ double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) c
             if constexpr (Sleeping)
                 if (iAsleep && (c.flags[j] & ParticleFlag::Asleep)) continue;
             [[maybe_unused]] double inv = 1;
-            Vec3 rij = c.p[j] - pi;
+            V rij = (c.p[j] - pi).template cast<T>();
             if constexpr (Scaled) {
                 inv = 2 / ((*c.scale)[i] + (*c.scale)[j]);
-                rij *= inv;
+                rij *= T(inv);
             }
-            if (!evaluatePair<OrientTaper>(m_k, rij, ni, m_normals[j], oi && oriented(c.flags[j]), r)) continue;
+            if (!evaluatePair<OrientTaper>(kc, rij, ni, m_normals[j].template cast<T>(), oi && oriented(c.flags[j]), rt))
+                continue;
+            PairResult* rp;
+            if constexpr (Single) {
+                rd = {rt.f.template cast<double>(), rt.ti.template cast<double>(), rt.tj.template cast<double>(),
+                      double(rt.e)};
+                rp = &rd;
+            } else {
+                rp = &rt;
+            }
+            PairResult& r = *rp;
             if constexpr (Scaled) r.f *= inv;
             if constexpr (Melting) melt(c, i, j, r, inv);
             fi += r.f;
@@ -139,7 +162,7 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     prepare(c, out);
     const int blocks = m_list.blockCount();
     const bool sleeping = markAwakeBlocks(c);
-    const Block block = pickBlock(c.heat != nullptr, m_k.orientTaper, sleeping, c.scale != nullptr);
+    const Block block = pickBlock(c.heat != nullptr, m_k.orientTaper, sleeping, c.scale != nullptr, m_params.floatKernel);
     m_blockEnergy.assign(blocks, 0.0);
     // a block whose pairs all join two sleepers is skipped whole: its pairs
     // reach into the next block only, so both must be asleep
@@ -160,12 +183,12 @@ constexpr Table blockTable(std::index_sequence<I...>, auto make) {
 }
 }  // namespace
 
-ForceField::Block ForceField::pickBlock(bool melting, bool orientTaper, bool sleeping, bool scaled) {
-    using Table = std::array<Block, 16>;
-    static constexpr Table kTable = blockTable<Table>(std::make_index_sequence<16>{}, []<std::size_t I>() {
-        return &ForceField::evaluateBlock<bool(I & 8), bool(I & 4), bool(I & 2), bool(I & 1)>;
+ForceField::Block ForceField::pickBlock(bool melting, bool orientTaper, bool sleeping, bool scaled, bool single) {
+    using Table = std::array<Block, 32>;
+    static constexpr Table kTable = blockTable<Table>(std::make_index_sequence<32>{}, []<std::size_t I>() {
+        return &ForceField::evaluateBlock<bool(I & 16), bool(I & 8), bool(I & 4), bool(I & 2), bool(I & 1)>;
     });
-    return kTable[melting * 8 + orientTaper * 4 + sleeping * 2 + scaled];
+    return kTable[melting * 16 + orientTaper * 8 + sleeping * 4 + scaled * 2 + single];
 }
 
 bool ForceField::markAwakeBlocks(const ConfigView& c) {

@@ -82,10 +82,10 @@ private:
     void prepare(const ConfigView& c, ForceResult& out);
     /// Marks the blocks holding an awake particle; true when any particle sleeps.
     bool markAwakeBlocks(const ConfigView& c);
-    template <bool Melting, bool OrientTaper, bool Sleeping, bool Scaled>
+    template <bool Melting, bool OrientTaper, bool Sleeping, bool Scaled, bool Single>
     double evaluateBlock(int b, const ConfigView& c, ForceResult& out) const;
     using Block = double (ForceField::*)(int, const ConfigView&, ForceResult&) const;
-    static Block pickBlock(bool melting, bool orientTaper, bool sleeping, bool scaled);
+    static Block pickBlock(bool melting, bool orientTaper, bool sleeping, bool scaled, bool single);
     /// Strength of a bond between particles of these heats: 1 cold, 0 molten,
     /// smooth in between. Depends on heat only, so forces stay conservative.
     double bondStrength(const ConfigView& c, int i, int j) const;
@@ -94,6 +94,7 @@ private:
 
     Params m_params;
     KernelConstants m_k;
+    BasicKernelConstants<float> m_kf;   ///< m_k rounded, for the float kernel
     NeighbourList m_list;
     std::vector<Vec3> m_normals;
     std::vector<double> m_blockEnergy;

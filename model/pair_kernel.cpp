@@ -8,6 +8,12 @@ Exp2Table::Exp2Table() {
 }
 const Exp2Table kExp2Table;
 
+Exp2TableF::Exp2TableF() {
+    for (int j = 0; j < 64; ++j) v[j] = float(std::exp2(j / 64.0));
+}
+const Exp2TableF kExp2TableF;
+
+template <>
 KernelConstants KernelConstants::from(const Params& p) {
     KernelConstants k;
     k.spacing = p.spacing;

@@ -16,28 +16,47 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 namespace surfel::model {
 
 using Vec3 = Eigen::Vector3d;
 
-/// Parameters of the kernel in the form the inner loop needs them.
-struct KernelConstants {
+/// Parameters of the kernel in the form the inner loop needs them, in the
+/// precision T of the loop (double; float for the single-precision kernel).
+template <class T>
+struct BasicKernelConstants {
     SpacingKind spacing = SpacingKind::LennardJones;
-    double r0 = 1, eps = 1;
+    T r0 = 1, eps = 1;
     int n = 12, m = 6;
-    double ljScale = 0;            // eps / (n - m)
-    double capR = 0, capPhi = 0, capDphi = 0, capDdphi = 0;
-    double morseAlpha = 6;         // absolute (1 / length)
-    double aLJ = 1, aP = 0, aN = 0, aC = 0;
+    T ljScale = 0;            // eps / (n - m)
+    T capR = 0, capPhi = 0, capDphi = 0, capDdphi = 0;
+    T morseAlpha = 6;         // absolute (1 / length)
+    T aLJ = 1, aP = 0, aN = 0, aC = 0;
     bool orientation = false;      // any orientation weight non-zero
-    double K = 1, invA2 = 1, c = 0;
-    double rc = 2.5, rs = 2.0, rc2 = 6.25;
+    T K = 1, invA2 = 1, c = 0;
+    T rc = 2.5, rs = 2.0, rc2 = 6.25;
     bool orientTaper = false;      // orientation terms end before the cutoff
-    double ors = 0, orc = 0, orc2 = 0;
+    T ors = 0, orc = 0, orc2 = 0;
 
-    static KernelConstants from(const Params& p);
+    static BasicKernelConstants from(const Params& p);
+    /// The same constants rounded to another precision.
+    template <class U>
+    BasicKernelConstants<U> as() const {
+        BasicKernelConstants<U> o;
+        o.spacing = spacing;
+        o.n = n;
+        o.m = m;
+        o.orientation = orientation;
+        o.orientTaper = orientTaper;
+        o.r0 = U(r0), o.eps = U(eps), o.ljScale = U(ljScale), o.capR = U(capR), o.capPhi = U(capPhi);
+        o.capDphi = U(capDphi), o.capDdphi = U(capDdphi), o.morseAlpha = U(morseAlpha);
+        o.aLJ = U(aLJ), o.aP = U(aP), o.aN = U(aN), o.aC = U(aC), o.K = U(K), o.invA2 = U(invA2), o.c = U(c);
+        o.rc = U(rc), o.rs = U(rs), o.rc2 = U(rc2), o.ors = U(ors), o.orc = U(orc), o.orc2 = U(orc2);
+        return o;
+    }
 };
+using KernelConstants = BasicKernelConstants<double>;
 
 /// 2^(j/64) for j = 0..63, the table of fastExp.
 struct Exp2Table {
@@ -70,8 +89,37 @@ inline double fastExp(double x) {
     return kExp2Table.v[j] * p * scale;
 }
 
-inline double ipow(double x, int k) {
-    double r = 1;
+/// 2^(j/64) for j = 0..63 in float, the table of fastExpf.
+struct Exp2TableF {
+    float v[64];
+    Exp2TableF();
+};
+extern const Exp2TableF kExp2TableF;
+
+/// expf(x) for |x| <= 87 (clamped beyond), relative error below 2e-7: the
+/// same scheme as fastExp with a degree-3 polynomial (|r| <= ln2 / 128).
+inline float fastExp(float x) {
+    if (x < -87.f) return 0;
+    if (x > 87.f) x = 87.f;
+    constexpr float kInvLn2x64 = 92.332482616893656f;
+    // ln 2 = hi + lo with hi = 355 / 512 (9 bits), so kf * hi is exact for
+    // |kf| < 2^15 (|x| <= 87 gives |kf| <= 8032)
+    constexpr float kLn2Hi = 0.693359375f / 64, kLn2Lo = -2.121944400546905828e-04f / 64;
+    constexpr float kRound = 12582912.f;   // 1.5 * 2^23
+    const float kf = (x * kInvLn2x64 + kRound) - kRound;
+    const float r = (x - kf * kLn2Hi) - kf * kLn2Lo;
+    const float p = (1 + r) + r * r * (0.5f + r * (1.f / 6));
+    const int k = int(kf);
+    const int j = k & 63, m = (k - j) / 64;
+    const std::uint32_t bits = std::uint32_t(m + 127) << 23;   // m >= -87/ln2/1 > -126
+    float scale;
+    std::memcpy(&scale, &bits, sizeof scale);
+    return kExp2TableF.v[j] * p * scale;
+}
+
+template <class T>
+inline T ipow(T x, int k) {
+    T r = 1;
     for (; k > 0; k >>= 1, x *= x)
         if (k & 1) r *= x;
     return r;
@@ -81,56 +129,59 @@ inline double ipow(double x, int k) {
 /// (note 2.1): LJ n-m continued by its second-order Taylor polynomial below
 /// capR (so squeezed particles get a bounded push and the energy stays C2), or Morse. For even LJ exponents no square root is
 /// taken; the caller passes rho when it has one (rho < 0: not yet known).
-inline void spacingPotential(const KernelConstants& k, double rho2, double rho, double& phi,
-                             double& dphiOverRho) {
+template <class T>
+inline void spacingPotential(const BasicKernelConstants<T>& k, std::type_identity_t<T> rho2, std::type_identity_t<T> rho,
+                             T& phi, T& dphiOverRho) {
     if (k.spacing == SpacingKind::Morse) {
         if (rho < 0) rho = std::sqrt(rho2);
-        const double e1 = fastExp(-k.morseAlpha * (rho - k.r0));
+        const T e1 = fastExp(-k.morseAlpha * (rho - k.r0));
         phi = k.eps * (e1 * e1 - 2 * e1);
         dphiOverRho = 2 * k.morseAlpha * k.eps * (e1 - e1 * e1) / rho;
         return;
     }
     if (rho2 < k.capR * k.capR) {   // C2 quadratic continuation of the wall
         if (rho < 0) rho = std::sqrt(rho2);
-        const double d = rho - k.capR;
-        phi = k.capPhi + d * (k.capDphi + 0.5 * k.capDdphi * d);
-        dphiOverRho = (k.capDphi + k.capDdphi * d) / std::max(rho, 1e-12 * k.r0);
+        const T d = rho - k.capR;
+        phi = k.capPhi + d * (k.capDphi + T(0.5) * k.capDdphi * d);
+        dphiOverRho = (k.capDphi + k.capDdphi * d) / std::max(rho, T(1e-12) * k.r0);
         return;
     }
-    double xm, xn;
+    T xm, xn;
     if (k.n == 12 && k.m == 6) {   // the default, without ipow's loop
-        const double x2 = k.r0 * k.r0 / rho2;
+        const T x2 = k.r0 * k.r0 / rho2;
         xm = x2 * x2 * x2;
         xn = xm * xm;
     } else if (!(k.m & 1) && !(k.n & 1)) {
-        const double x2 = k.r0 * k.r0 / rho2;
+        const T x2 = k.r0 * k.r0 / rho2;
         xm = ipow(x2, k.m / 2);
         xn = k.m * 2 == k.n ? xm * xm : ipow(x2, k.n / 2);
     } else {
         if (rho < 0) rho = std::sqrt(rho2);
-        const double x = k.r0 / rho;
+        const T x = k.r0 / rho;
         xm = ipow(x, k.m);
         xn = ipow(x, k.n);
     }
-    phi = k.ljScale * (k.m * xn - k.n * xm);
-    dphiOverRho = k.ljScale * k.n * k.m / rho2 * (xm - xn);
+    phi = k.ljScale * (T(k.m) * xn - T(k.n) * xm);
+    dphiOverRho = k.ljScale * T(k.n * k.m) / rho2 * (xm - xn);
 }
 
 /// Result of one unordered pair (i, j): force on i (the force on j is -f),
 /// torques on i and j, and the pair energy.
-struct PairResult {
-    Vec3 f, ti, tj;
-    double e;
+template <class T>
+struct BasicPairResult {
+    Eigen::Matrix<T, 3, 1> f, ti, tj;
+    T e;
 };
+using PairResult = BasicPairResult<double>;
 
 /// Multiplies an energy and its gradients by the C2 taper
 /// S = 1 - 10x^3 + 15x^4 - 6x^5, x = (rho - from) / (to - from), adding the
 /// taper's own gradient e S'(rho) r / rho to the position gradient.
-[[gnu::always_inline]] inline void applyTaper(double rho, double from, double to, const Vec3& r, double& e,
-                                              Vec3& gR, Vec3& gWi, Vec3& gWj) {
-    const double w = to - from, x = (rho - from) / w, x1 = 1 - x;
-    const double s = 1 - x * x * x * (10 - 15 * x + 6 * x * x);
-    const double ds = -30 * x * x * x1 * x1 / w;
+template <class T, class V = Eigen::Matrix<T, 3, 1>>
+[[gnu::always_inline]] inline void applyTaper(T rho, T from, T to, const V& r, T& e, V& gR, V& gWi, V& gWj) {
+    const T w = to - from, x = (rho - from) / w, x1 = 1 - x;
+    const T s = 1 - x * x * x * (10 - 15 * x + 6 * x * x);
+    const T ds = -30 * x * x * x1 * x1 / w;
     gR = s * gR + (e * ds / rho) * r;
     gWi *= s;
     gWj *= s;
@@ -141,39 +192,42 @@ struct PairResult {
 /// beyond the cutoff or coincident (no direction to push along).
 /// OrientTaper: whether k.orientTaper may be set; the force loop picks the
 /// instantiation once per pass, so the common case pays nothing for creases.
-template <bool OrientTaper = true>
-[[gnu::always_inline]] inline bool evaluatePair(const KernelConstants& k, const Vec3& r, const Vec3& ni, const Vec3& nj,
-                         bool bothOriented, PairResult& out) {
-    const double rho2 = r.squaredNorm();
-    if (rho2 >= k.rc2 || rho2 < 1e-24 * k.r0 * k.r0) return false;
+/// T: the precision of the evaluation (the kernel constants' and vectors').
+template <bool OrientTaper = true, class T, class V = Eigen::Matrix<T, 3, 1>>
+[[gnu::always_inline]] inline bool evaluatePair(const BasicKernelConstants<T>& k, const std::type_identity_t<V>& r,
+                                                const std::type_identity_t<V>& ni, const std::type_identity_t<V>& nj,
+                                                bool bothOriented, BasicPairResult<T>& out) {
+    const T rho2 = r.squaredNorm();
+    if (rho2 >= k.rc2 || rho2 < T(1e-24) * k.r0 * k.r0) return false;
     const bool tapered = rho2 > k.rs * k.rs;
-    const double rho = tapered ? std::sqrt(rho2) : -1.0;
+    const T rho = tapered ? std::sqrt(rho2) : T(-1);
 
-    double phi, dphiOverRho;
+    T phi, dphiOverRho;
     spacingPotential(k, rho2, rho, phi, dphiOverRho);
-    double e = k.aLJ * phi;
-    Vec3 gR = (k.aLJ * dphiOverRho) * r;   // gradient of the pair energy w.r.t. r
-    Vec3 gWi = Vec3::Zero(), gWj = Vec3::Zero();
+    T e = k.aLJ * phi;
+    V gR = (k.aLJ * dphiOverRho) * r;   // gradient of the pair energy w.r.t. r
+    V gWi = V::Zero(), gWj = V::Zero();
 
     if (bothOriented && k.orientation) {
-        const double sPi = ni.dot(r), sPj = nj.dot(r);
-        const double sC = sPi + sPj;                      // (n_i + n_j) . r
-        const double dd = (ni - nj).squaredNorm();
-        const double base = -0.5 * rho2 * k.invA2;
-        const double psiI = k.K * fastExp(base - 0.5 * k.c * sPi * sPi);
-        const double psiJ = k.K * fastExp(base - 0.5 * k.c * sPj * sPj);
-        const double gI = k.aP * sPi * sPi + k.aN * dd + k.aC * sC * sC;
-        const double gJ = k.aP * sPj * sPj + k.aN * dd + k.aC * sC * sC;
+        const T sPi = ni.dot(r), sPj = nj.dot(r);
+        const T sC = sPi + sPj;                      // (n_i + n_j) . r
+        const T dd = (ni - nj).squaredNorm();
+        const T half = T(0.5);
+        const T base = -half * rho2 * k.invA2;
+        const T psiI = k.K * fastExp(base - half * k.c * sPi * sPi);
+        const T psiJ = k.K * fastExp(base - half * k.c * sPj * sPj);
+        const T gI = k.aP * sPi * sPi + k.aN * dd + k.aC * sC * sC;
+        const T gJ = k.aP * sPj * sPj + k.aN * dd + k.aC * sC * sC;
         // coefficients shared by the force and the torques (derivation in README)
-        const double aI = psiI * sPi * (k.aP - 0.5 * k.c * gI);
-        const double aJ = psiJ * sPj * (k.aP - 0.5 * k.c * gJ);
-        const double cS = k.aC * sC * (psiI + psiJ);
-        const double cN = k.aN * (psiI + psiJ);
-        const Vec3 crossI = ni.cross(r), crossJ = nj.cross(r), crossN = ni.cross(nj);
-        Vec3 gO = (-0.5 * k.invA2 * (psiI * gI + psiJ * gJ)) * r + (aI + cS) * ni + (aJ + cS) * nj;
+        const T aI = psiI * sPi * (k.aP - half * k.c * gI);
+        const T aJ = psiJ * sPj * (k.aP - half * k.c * gJ);
+        const T cS = k.aC * sC * (psiI + psiJ);
+        const T cN = k.aN * (psiI + psiJ);
+        const V crossI = ni.cross(r), crossJ = nj.cross(r), crossN = ni.cross(nj);
+        V gO = (-half * k.invA2 * (psiI * gI + psiJ * gJ)) * r + (aI + cS) * ni + (aJ + cS) * nj;
         gWi = (aI + cS) * crossI - cN * crossN;
         gWj = (aJ + cS) * crossJ + cN * crossN;
-        double eO = 0.5 * (psiI * gI + psiJ * gJ);
+        T eO = half * (psiI * gI + psiJ * gJ);
         if (OrientTaper && k.orientTaper && rho2 > k.ors * k.ors) {
             // the orientation terms' own C2 taper (creases: no bending across a row)
             if (rho2 >= k.orc2) {

@@ -82,6 +82,10 @@ struct Params {
     double cutoffStart = 2.0;  ///< (r0)
     double orientCutoff = 0;   ///< (r0) orientation terms taper to 0 over [0.8, 1] of this; 0 = at the cutoff
     double skin = 0.3;         ///< (r0) Verlet skin; lists rebuilt after skin/2 motion
+    /// Pairs evaluated in float from the double difference of positions and
+    /// summed in double; positions, integration and everything else stay
+    /// double (bench_integrators measures what it costs and gains).
+    bool floatKernel = false;
 
     // dynamics
     IntegratorKind integrator = IntegratorKind::SymplecticEuler;

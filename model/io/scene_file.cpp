@@ -106,6 +106,7 @@ QJsonObject paramsToJson(const Params& in) {
     o["sleeping"] = p.sleeping;
     o["adaptive_dt"] = p.adaptiveDt;
     o["adaptive_spacing"] = p.adaptiveSpacing;
+    o["float_kernel"] = p.floatKernel;
     o["gravity"] = vec(p.gravity);
     return o;
 }
@@ -322,6 +323,7 @@ public:
         if (o.contains("heat_gating")) p.heatGating = boolean(o["heat_gating"], "params.heat_gating");
         if (o.contains("sleeping")) p.sleeping = boolean(o["sleeping"], "params.sleeping");
         if (o.contains("adaptive_dt")) p.adaptiveDt = boolean(o["adaptive_dt"], "params.adaptive_dt");
+        if (o.contains("float_kernel")) p.floatKernel = boolean(o["float_kernel"], "params.float_kernel");
         if (o.contains("adaptive_spacing"))
             p.adaptiveSpacing = boolean(o["adaptive_spacing"], "params.adaptive_spacing");
         if (o.contains("gravity")) {

@@ -11,7 +11,9 @@
 //    Euler probes upwards)
 //    for every integrator, against the fastest fixed step that settled.
 // 3. Neighbour-list skin x thread count at each integrator's fastest step.
-// The solver computes in double only; there is no float variant to sweep.
+// 4. Float against double: the pair kernel in float (Params::floatKernel,
+//    positions and sums in double) at each integrator's fastest step,
+//    interleaved with the double run, best of two each.
 //
 // Writes a CSV and two charts: error at T against wall time with the Pareto
 // front marked, and time to equilibrium against dt with each method's
@@ -437,6 +439,29 @@ int main(int argc, char** argv) {
                 std::printf("%-17s %8.4f %6.2f %8d %12.1f %8.2f\n", name.c_str(), r.dt, skin, threads, r.wallEq * 1e3,
                             r.wallEq / best->wallEq);
             }
+    }
+
+    // float against double kernel
+    std::printf("\n%-17s %8s %10s %10s %7s %10s %10s %9s %9s\n", "integrator", "dt", "double ms", "float ms", "ratio",
+                "err T dbl", "err T flt", "E err flt", "plane flt");
+    for (const auto& [name, best] : fastest) {
+        IntegratorKind k;
+        parseIntegratorKind(name, k);
+        Row d, f;
+        for (int round = 0; round < 2; ++round) {
+            Row a = runOne(sheet(k, best->dt), "double", &refT, eRef);
+            World w = sheet(k, best->dt);
+            Params p = w.params();
+            p.floatKernel = true;
+            w.setParams(p);
+            Row b = runOne(std::move(w), "float", &refT, eRef);
+            if (round == 0 || a.wallEq < d.wallEq) d = a;
+            if (round == 0 || b.wallEq < f.wallEq) f = b;
+        }
+        std::printf("%-17s %8.4f %10.1f %10.1f %7.2f %10.2e %10.2e %9.1e %9.1e\n", name.c_str(), d.dt, d.wallEq * 1e3,
+                    f.wallEq * 1e3, f.wallEq / d.wallEq, d.errT, f.errT, f.energyErr, f.planarity);
+        sweep.push_back(d);
+        sweep.push_back(f);
     }
 
     // stability boundaries on the four reference scenes

@@ -148,6 +148,28 @@ private slots:
             *out = w;
         };
         World adaptive, uniform;
+        if (qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS")) {
+            // sanitizer builds: 150 steps (15 updates with removal and growth), then
+            // only that the world stayed sound; the comparison runs in Release
+            Params p;
+            p.integrator = IntegratorKind::VelocityVerlet;
+            p.dt = 0.005;
+            p.adaptiveSpacing = true;
+            p.spacingRule.minScale = 0.25;
+            p.spacingRule.maxScale = 0.8;
+            World w = scenes::roundedDisc(shape, 0.25, p);
+            const int before = w.particles().size();
+            for (int i = 0; i < 150; ++i) {
+                QVERIFY(w.step().ok);
+                shape.constrain(w.particles());
+            }
+            QVERIFY(w.particles().size() < before);   // the flat faces coarsened
+            for (int i = 0; i < w.particles().size(); ++i) {
+                QVERIFY(w.particles().p[i].allFinite());
+                QVERIFY(w.particles().scale[i] >= 0.25 && w.particles().scale[i] <= 0.8);
+            }
+            return;
+        }
         run(0.25, 0.8, 0.01, &adaptive);
         run(0.25, 0.25, 0.01, &uniform);
         const Mesh ma = triangulate(adaptive), mu = triangulate(uniform);

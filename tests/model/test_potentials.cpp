@@ -56,6 +56,7 @@ private slots:
     void zeroSets();
     void fastExpIsAccurate();
     void zeroWeightsSkipOrientation();
+    void floatKernelAgreesToSinglePrecision();
 
 private:
     const Case* m_cases = nullptr;
@@ -217,7 +218,62 @@ void TestPotentials::fastExpIsAccurate() {
     }
     qInfo("fastExp worst relative error %.2e", worst);
     QVERIFY(worst < 1e-15);
-    QCOMPARE(fastExp(-800), 0.0);
+    QCOMPARE(fastExp(-800.0), 0.0);
+    float worstF = 0;
+    for (float x = -80; x <= 80; x += 0.0137f) {
+        const double ref = std::exp(double(x));
+        worstF = std::max(worstF, float(std::abs(fastExp(x) - ref) / ref));
+    }
+    qInfo("fastExp(float) worst relative error %.2e", worstF);
+    QVERIFY(worstF < 3e-7);
+    QCOMPARE(fastExp(-90.f), 0.f);
+}
+
+// The float kernel (pairs in float from the double difference of positions,
+// summed in double) agrees with the double kernel to single precision on a
+// perturbed sheet with every term on, and settles to the same flat
+// equilibrium: its rounding is far below the solver's balance threshold.
+void TestPotentials::floatKernelAgreesToSinglePrecision() {
+    Params p;
+    p.alphaC = 0.5;
+    p.threads = 1;
+    World dbl = scenes::perturbedSheet(400, p);
+    scenes::perturb(dbl, 0.05, 5);
+    World flt = dbl;
+    p.floatKernel = true;
+    QVERIFY(flt.setParams(p).empty());
+    ForceResult a, b;
+    dbl.forces(a);
+    flt.forces(b);
+    double fMax = 0, df = 0, dt = 0;
+    for (int i = 0; i < 400; ++i) {
+        fMax = std::max(fMax, a.f[i].norm());
+        df = std::max(df, (a.f[i] - b.f[i]).norm());
+        dt = std::max(dt, (a.t[i] - b.t[i]).norm());
+    }
+    qInfo("float kernel: force error %.2e of the largest force, torque %.2e, energy %.2e", df / fMax, dt / fMax,
+          std::abs(a.energy - b.energy) / std::abs(a.energy));
+    QVERIFY(df < 1e-5 * fMax);
+    QVERIFY(dt < 1e-5 * fMax);
+    QVERIFY(std::abs(a.energy - b.energy) < 1e-6 * std::abs(a.energy));
+    QVERIFY(df > 0);   // it did run in float
+    for (World* w : {&dbl, &flt}) {
+        StepResult s;
+        for (int k = 0; k < 20000 && !(s.maxForce > 0 && s.maxForce < 1e-4); ++k) s = w->step();
+        QVERIFY2(s.maxForce < 1e-4, qPrintable(QString("max force %1").arg(s.maxForce)));
+    }
+    const double planeD = surfel::test::planeRms(dbl.particles().p), planeF = surfel::test::planeRms(flt.particles().p);
+    double moved = 0;   // RMS distance between the two equilibria, particle by particle
+    for (int i = 0; i < 400; ++i) {
+        const int j = flt.particles().indexOf(dbl.particles().id[i]);
+        moved += (dbl.particles().p[i] - flt.particles().p[j]).squaredNorm();
+    }
+    moved = std::sqrt(moved / 400);
+    qInfo("settled: energy %.10g and %.10g, plane RMS %.2e and %.2e, %.1e r0 apart", dbl.potentialEnergy(),
+          flt.potentialEnergy(), planeD, planeF, moved);
+    QVERIFY(std::abs(dbl.potentialEnergy() - flt.potentialEnergy()) < 1e-6 * std::abs(dbl.potentialEnergy()));
+    QVERIFY(std::abs(planeF - planeD) < 0.01 * planeD);
+    QVERIFY(moved < 1e-5);
 }
 
 void TestPotentials::zeroWeightsSkipOrientation() {
