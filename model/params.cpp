@@ -60,6 +60,10 @@ std::vector<std::string> Params::problems() const {
     need(gravity.allFinite(), "gravity must be finite");
     need(finite(maxStep) && maxStep > 0, "max_step must be positive");
     need(threads >= 0 && threads <= 256, "threads must lie in [0, 256]");
+    // its Jacobian products difference the forces over a 1e-5 step: float rounding
+    // (1e-7 of a pair force) swamps them, and it did not settle (bench_integrators)
+    need(!(floatKernel && integrator == IntegratorKind::ImplicitEuler),
+         "float_kernel does not work with implicit_euler (its Jacobian products difference the forces)");
     need(stretchEvery >= 0 && growEvery >= 0 && crowdEvery >= 0, "creation intervals must be >= 0 steps");
     need(finite(crowdFraction) && crowdFraction >= 0 && crowdFraction < 1, "crowd_fraction must lie in [0, 1)");
     need(finite(stretchRule.dMin) && stretchRule.dMin > 0 && stretchRule.dMax >= stretchRule.dMin &&

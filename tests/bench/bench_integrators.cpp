@@ -447,6 +447,10 @@ int main(int argc, char** argv) {
     for (const auto& [name, best] : fastest) {
         IntegratorKind k;
         parseIntegratorKind(name, k);
+        if (k == IntegratorKind::ImplicitEuler) {   // refused by Params::problems: it did not settle in float
+            std::printf("%-17s %8s  float kernel refused (Jacobian products difference the forces)\n", name.c_str(), "");
+            continue;
+        }
         Row d, f;
         for (int round = 0; round < 2; ++round) {
             Row a = runOne(sheet(k, best->dt), "double", &refT, eRef);

@@ -257,6 +257,9 @@ void TestPotentials::floatKernelAgreesToSinglePrecision() {
     QVERIFY(dt < 1e-5 * fMax);
     QVERIFY(std::abs(a.energy - b.energy) < 1e-6 * std::abs(a.energy));
     QVERIFY(df > 0);   // it did run in float
+    Params implicit = p;
+    implicit.integrator = IntegratorKind::ImplicitEuler;
+    QVERIFY(!implicit.problems().empty());   // its force differences drown in float rounding
     for (World* w : {&dbl, &flt}) {
         StepResult s;
         for (int k = 0; k < 20000 && !(s.maxForce > 0 && s.maxForce < 1e-4); ++k) s = w->step();
