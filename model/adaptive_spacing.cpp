@@ -68,34 +68,6 @@ void grade(const World& w, std::vector<double>& target) {
     }
 }
 
-/// Removes the younger particle of each pair closer than `crowd` times the
-/// pair's mean spacing; returns how many.
-int removeCrowdedLocal(World& w, double crowd) {
-    ParticleSet& s = w.particles();
-    const double r0 = w.params().r0, reach = crowd * r0 * maxSpacingScale(w);
-    const SpatialIndex index(s.p);
-    std::vector<int> near;
-    std::vector<char> gone(s.size(), 0);
-    std::vector<ParticleId> doomed;
-    for (int i = 0; i < s.size(); ++i) {
-        if (gone[i] || s.has(i, ParticleFlag::Fixed)) continue;
-        index.within(s.p[i], reach, near);
-        for (int j : near) {
-            if (j == i || gone[j]) continue;
-            const double limit = crowd * r0 * 0.5 * (s.scale[i] + s.scale[j]);
-            if ((s.p[j] - s.p[i]).squaredNorm() >= limit * limit) continue;
-            int drop = s.id[j] > s.id[i] ? j : i;
-            if (s.has(drop, ParticleFlag::Fixed)) drop = drop == i ? j : i;
-            if (s.has(drop, ParticleFlag::Fixed)) continue;
-            gone[drop] = 1;
-            doomed.push_back(s.id[drop]);
-            if (drop == i) break;
-        }
-    }
-    for (ParticleId id : doomed) w.remove(id);
-    return int(doomed.size());
-}
-
 }  // namespace
 
 SpacingUpdate adaptSpacing(World& w) {
@@ -119,7 +91,7 @@ SpacingUpdate adaptSpacing(World& w) {
             s.calm[i] = 0;
         }
     }
-    out.removed = removeCrowdedLocal(w, p.spacingRule.crowd);
+    out.removed = removeCrowded(w, p.spacingRule.crowd);
     const double minHeat = p.heatGating ? p.coldBelow : -1;
     GrowRule growth = p.growRule;
     growth.thetaMin = p.spacingRule.growGap;

@@ -154,6 +154,8 @@ std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat, con
     return created;
 }
 
+// The younger of each crowded pair goes, unless it is pinned: then the other
+// (two pinned particles both stay). World::remove, so sleepers near it wake.
 int removeCrowded(World& w, double fraction) {
     ParticleSet& s = w.particles();
     const SpatialIndex index(s.p);
@@ -164,19 +166,19 @@ int removeCrowded(World& w, double fraction) {
     for (int i = 0; i < s.size(); ++i) {
         if (gone[i]) continue;
         index.within(s.p[i], reach, near);
-        for (int j : near)
-            if (j != i && !gone[j]) {
-                const double r = base * 0.5 * (spacingScale(w, i) + spacingScale(w, j));
-                if ((s.p[j] - s.p[i]).squaredNorm() >= r * r) continue;
-                // keep the older (smaller id), drop the younger
-                const int drop = s.id[j] > s.id[i] ? j : i;
-                gone[drop] = 1;
-                doomed.push_back(s.id[drop]);
-                if (drop == i) break;
-            }
+        for (int j : near) {
+            if (j == i || gone[j]) continue;
+            const double r = base * 0.5 * (spacingScale(w, i) + spacingScale(w, j));
+            if ((s.p[j] - s.p[i]).squaredNorm() >= r * r) continue;
+            int drop = s.id[j] > s.id[i] ? j : i;
+            if (s.has(drop, ParticleFlag::Fixed)) drop = drop == i ? j : i;
+            if (s.has(drop, ParticleFlag::Fixed)) continue;
+            gone[drop] = 1;
+            doomed.push_back(s.id[drop]);
+            if (drop == i) break;
+        }
     }
-    for (ParticleId id : doomed) s.remove(id);
-    if (!doomed.empty()) w.touch();
+    for (ParticleId id : doomed) w.remove(id);
     return int(doomed.size());
 }
 

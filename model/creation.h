@@ -26,8 +26,8 @@ std::vector<ParticleId> stretch(World& w, const StretchRule& rule = {}, double m
 /// Candidates that `accept` (when given) turns down are not created.
 std::vector<ParticleId> grow(World& w, const GrowRule& rule = {}, double minHeat = -1,
                              const PlacementFilter& accept = {});
-/// Removes particles closer than `fraction` r0 to another (the younger of
-/// each pair); returns how many.
+/// Removes particles closer than `fraction` local spacings to another (the
+/// younger of each pair, never a pinned one); returns how many.
 int removeCrowded(World& w, double fraction = 0.5);
 
 /// The angular gaps (degrees) between successive immediate neighbours of
