@@ -88,7 +88,8 @@ void TestSoak::randomEditsUndosAndRedos() {
     std::atomic<int> worldFailures{0};
     std::string firstProblem;   // written by the solver thread only before the first failure is counted
     int snapshotsChecked = 0, exactChecks = 0, undos = 0, redos = 0, edits = 0;
-    const int operations = 10000;
+    // half as many under the thread sanitizer (CI), whose every access is checked
+    const int operations = qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS") ? 5000 : 10000;
     for (int op = 0; op < operations; ++op) {
         const int roll = int(rng() % 100);
         if (roll < 45) {

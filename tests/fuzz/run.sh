@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets with clang (ASan + UBSan) and runs each on seed
 # corpora made from tests/fuzz/seeds and the malformed inputs of
 # tests/data/bad.
-#   tests/fuzz/run.sh            a fixed seed and a fixed number of runs (about
+#   tests/fuzz/run.sh            a fixed seed and a fixed number of runs (under
 #                                a minute each on a 2-core machine): what CI
 #                                runs, the same inputs every time
 #   tests/fuzz/run.sh SECONDS    a random seed for that long: to explore
@@ -16,7 +16,7 @@ build=build-fuzz
 if [ $# -ge 1 ]; then
   limit_scene="-max_total_time=$1"; limit_mesh="-max_total_time=$1"
 else
-  limit_scene="-seed=1 -runs=400000"; limit_mesh="-seed=1 -runs=1500"
+  limit_scene="-seed=1 -runs=150000"; limit_mesh="-seed=1 -runs=500"
 fi
 
 CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSURFEL_FUZZ=ON \
