@@ -37,7 +37,8 @@ struct GuardSettings {
     /// Verlet rolled back twice and explicit Euler never settled.
     double safety = 0.85;
     double maxScale = 1000;        ///< at most this many times the scene's dt (the implicit method has no linear limit)
-    int probeEvery = 3;            ///< adaptive, implicit: calm steps at one step size before doubling it
+    int probeEvery = 1;            ///< adaptive, implicit: calm steps at one step size before doubling it
+    double implicitStart = 80;     ///< adaptive, implicit: the first step, as omega_max dt (times safety); see adapt()
     int estimateEvery = 0;         ///< steps between stability estimates for display (0: never; adaptive estimates after edits)
     int estimateIterations = 12;   ///< power iterations per estimate
 };

@@ -8,8 +8,9 @@
 //    equilibrium (max force < 1e-4) with the error of that equilibrium
 //    (energy against a tightly converged run, RMS distance from the plane).
 // 2. The adaptive step (GuardedStepper: 0.85 of the estimated limit; implicit
-//    Euler probes upwards)
-//    for every integrator, against the fastest fixed step that settled.
+//    Euler probes upwards) for every integrator, against the fastest fixed
+//    step that settled: force evaluations, and wall times interleaved
+//    (median of three each).
 // 3. Neighbour-list skin x thread count at each integrator's fastest step.
 // 4. Float against double: the pair kernel in float (Params::floatKernel,
 //    positions and sums in double) at each integrator's fastest step,
@@ -413,17 +414,35 @@ int main(int argc, char** argv) {
     for (const Row& r : rows)
         if (r.pareto) std::printf("  %-17s dt %.4f: %.2e r0 in %.1f ms\n", r.integrator.c_str(), r.dt, r.errT, r.wallT * 1e3);
 
-    // adaptive against the fastest fixed step of the same integrator
-    std::printf("\n%-17s %12s %12s %8s %10s %8s\n", "adaptive", "fixed ms", "adaptive ms", "ratio", "rollbacks", "E err");
+    // adaptive against the fastest fixed step of the same integrator, the two
+    // interleaved and the median of three each: on this machine the sweep's
+    // times drift by up to a third over its minutes, so a ratio against the
+    // sweep's own run would measure the drift
+    std::printf("\n%-17s %12s %12s %8s %12s %8s %10s %8s\n", "adaptive", "fixed ms", "adaptive ms", "ratio", "evals f/a",
+                "ratio", "rollbacks", "E err");
     std::vector<Row> adaptive;
+    const int reps = args.quick ? 1 : 3;
+    const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
     for (IntegratorKind k : kIntegrators) {
         GuardSettings g;
         g.adaptive = true;
-        adaptive.push_back(runOne(sheet(k, 0.01), "adaptive", nullptr, eRef, &g));
-        const Row& a = adaptive.back();
-        const Row* f = fastest.count(a.integrator) ? fastest[a.integrator] : nullptr;
-        std::printf("%-17s %12.1f %12.1f %8.2f %10d %8.1e\n", a.integrator.c_str(), f ? f->wallEq * 1e3 : NAN,
-                    a.wallEq * 1e3, f ? a.wallEq / f->wallEq : NAN, a.rollbacks, a.energyErr);
+        const Row* f = fastest.count(toString(k)) ? fastest[toString(k)] : nullptr;
+        std::vector<double> fixedWall, adaptiveWall;
+        Row a;
+        for (int rep = 0; rep < reps; ++rep) {
+            if (f) fixedWall.push_back(runOne(sheet(k, f->dt), "fixed", nullptr, eRef).wallEq);
+            a = runOne(sheet(k, 0.01), "adaptive", nullptr, eRef, &g);
+            adaptiveWall.push_back(a.wallEq);
+        }
+        a.wallEq = median(adaptiveWall);
+        adaptive.push_back(a);
+        const double fw = f ? median(fixedWall) : NAN;
+        std::printf("%-17s %12.1f %12.1f %8.2f %5llu/%-6llu %8.3f %10d %8.1e\n", a.integrator.c_str(), fw * 1e3,
+                    a.wallEq * 1e3, a.wallEq / fw, f ? (unsigned long long)f->evalsEq : 0ull,
+                    (unsigned long long)a.evalsEq, f ? double(a.evalsEq) / f->evalsEq : NAN, a.rollbacks, a.energyErr);
     }
 
     // skin x threads at each integrator's fastest step
