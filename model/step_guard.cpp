@@ -36,14 +36,15 @@ void GuardedStepper::adapt(World& w) {
     const double safeLimit = stepLimit(pr.integrator, m_stability.omegaMax / m_set.safety, gamma);
     // No linear limit (implicit Euler): start where backward Euler is close
     // to a Newton step on the energy (omega dt = 80) and double after every
-    // calm step until the energy rises. On the 1,600-particle test sheet that
-    // settles in 429 force evaluations against 448 at the best fixed step; a
-    // start at omega dt = 20 with doublings every 3 steps took 749. Where the
-    // scene holds much less (the perturbed sphere: 0.115), each doubling too
-    // many costs one rollback of about 25 evaluations. The explicit methods stay at the estimate: probing
-    // past it was tried and lost (a step just past the limit diverges slowly,
-    // after the probe has passed; RK4 rolled back three times and took 1.5x
-    // the time of the best fixed step).
+    // calm step until the energy rises. On bench_integrators' sheet that
+    // settles in 430 force evaluations against 481 at the fastest fixed step;
+    // a start at omega dt = 20 with doublings every 3 steps took 749. Where
+    // the scene holds much less (the perturbed sphere: dt 0.115), each
+    // doubling too many costs one rollback of about 25 evaluations.
+    // The explicit methods stay at the estimate: probing past it was tried
+    // and lost (a step just past the limit diverges slowly, after the probe
+    // has passed; RK4 rolled back three times and took 1.5x the time of the
+    // best fixed step).
     const bool implicit = !std::isfinite(safeLimit);
     const double start = implicit ? m_set.implicitStart * m_set.safety / std::max(m_stability.omegaMax, 1e-9) : safeLimit;
     w.setDtScale(std::min(m_set.maxScale, start / pr.dt));

@@ -237,7 +237,7 @@ void TestPotentials::floatKernelAgreesToSinglePrecision() {
     Params p;
     p.alphaC = 0.5;
     p.threads = 1;
-    p.dt = 0.07;   // settles in a seventh of the steps of the default 0.01 (the sheet holds 0.09)
+    p.dt = 0.07;   // seven times the default step, below the sheet's limit of 0.09: it settles sooner
     World dbl = scenes::perturbedSheet(400, p);
     scenes::perturb(dbl, 0.05, 5);
     World flt = dbl;
