@@ -9,6 +9,10 @@
 
 namespace surfel::model {
 
+namespace {
+constexpr double kTwoPi = 6.283185307179586;
+}
+
 const char* toString(SolidShape s) {
     switch (s) {
     case SolidShape::Plane: return "plane";
@@ -16,6 +20,7 @@ const char* toString(SolidShape s) {
     case SolidShape::Cylinder: return "cylinder";
     case SolidShape::Box: return "box";
     case SolidShape::Mesh: return "mesh";
+    case SolidShape::Torus: return "torus";
     }
     return "?";
 }
@@ -31,7 +36,8 @@ const char* toString(SolidRole r) {
 }
 
 bool parseSolidShape(const std::string& s, SolidShape& out) {
-    for (SolidShape k : {SolidShape::Plane, SolidShape::Sphere, SolidShape::Cylinder, SolidShape::Box, SolidShape::Mesh})
+    for (SolidShape k : {SolidShape::Plane, SolidShape::Sphere, SolidShape::Cylinder, SolidShape::Box, SolidShape::Mesh,
+                         SolidShape::Torus})
         if (s == toString(k)) {
             out = k;
             return true;
@@ -195,6 +201,25 @@ double boxDistance(const Vec3& x, const Vec3& half, Vec3& g) {
     return q[axis];
 }
 
+/// A tube of radius `tube` about an arc of the circle of radius `radius` in
+/// the x-y plane, from angle 0 to `sweep`: the distance to the nearest point
+/// of the arc, less the tube radius. On the circle the distance to the point
+/// at angle t grows with |t - angle of x|, so the nearest point is the radial
+/// one when x's angle lies on the arc and otherwise the nearer end.
+double torusDistance(const Vec3& x, double radius, double tube, double sweep, Vec3& g) {
+    double angle = std::atan2(x.y(), x.x());
+    if (angle < 0) angle += kTwoPi;
+    if (angle > sweep) {   // beyond the arc: the end nearer in angle
+        const double pastEnd = angle - sweep, beforeStart = kTwoPi - angle;
+        angle = pastEnd < beforeStart ? sweep : 0;
+    }
+    const Vec3 nearest(radius * std::cos(angle), radius * std::sin(angle), 0);
+    const Vec3 off = x - nearest;
+    const double len = off.norm();
+    g = len > 1e-12 ? Vec3(off / len) : Vec3::UnitZ();
+    return len - tube;
+}
+
 }  // namespace
 
 double Solid::signedDistance(const Vec3& x, Vec3& grad) const {
@@ -210,6 +235,7 @@ double Solid::signedDistance(const Vec3& x, Vec3& grad) const {
         if (mesh) d = size.x() * mesh->signedDistance(local / size.x(), g);
         else d = std::numeric_limits<double>::infinity();
         break;
+    case SolidShape::Torus: d = torusDistance(local, size.x(), size.y(), std::min(size.z(), kTwoPi), g); break;
     }
     grad = frame * g;
     return d;
@@ -222,6 +248,7 @@ double Solid::extent() const {
     case SolidShape::Cylinder: return std::hypot(size.x(), size.z());
     case SolidShape::Box: return size.norm();
     case SolidShape::Mesh: return mesh ? size.x() * mesh->boundingRadius() : 0;
+    case SolidShape::Torus: return size.x() + size.y();
     }
     return 0;
 }
@@ -232,6 +259,8 @@ std::vector<std::string> Solid::problems() const {
         p.push_back("solid '" + name + "' has a non-finite position or a frame that is not a unit quaternion");
     if (!(size.allFinite() && size.minCoeff() > 0) && shape != SolidShape::Plane)
         p.push_back("solid '" + name + "' needs positive sizes");
+    if (shape == SolidShape::Torus && size.z() > kTwoPi + 1e-9)
+        p.push_back("solid '" + name + "' is a torus sweeping more than a full turn (size z is at most 2 pi)");
     if (shape == SolidShape::Mesh && !mesh) p.push_back("solid '" + name + "' is a mesh without a mesh");
     if (!(friction >= 0 && friction <= 1)) p.push_back("solid '" + name + "' needs friction in [0, 1]");
     for (double v : {stiffness, align, margin, reach, heat, heatReach})
@@ -259,6 +288,30 @@ void grid(Mesh& m, int nu, int nv, F&& at) {
             m.faces.push_back({a, b, d});
             m.faces.push_back({a, d, c});
         }
+}
+
+/// The tube of a torus arc, and a round cap over each end short of a full ring.
+void torusMesh(Mesh& m, double radius, double tube, double sweep) {
+    constexpr double kTau = 6.283185307179586;
+    const int along = std::max(4, int(std::ceil(48 * sweep / kTau)));
+    auto centre = [&](double t) { return Vec3(radius * std::cos(t), radius * std::sin(t), 0); };
+    // u runs along the arc, v around the tube (outwards, then up)
+    grid(m, along, 16, [&](double u, double v) -> Vec3 {
+        const double t = sweep * u, a = kTau * v;
+        const Vec3 out(std::cos(t), std::sin(t), 0);
+        return centre(t) + tube * (std::cos(a) * out + std::sin(a) * Vec3::UnitZ());
+    });
+    if (sweep >= kTau - 1e-9) return;
+    for (int end = 0; end < 2; ++end) {
+        const double t = end ? sweep : 0;
+        const Vec3 out(std::cos(t), std::sin(t), 0);
+        const Vec3 ahead = (end ? 1.0 : -1.0) * Vec3(-std::sin(t), std::cos(t), 0);   // away from the arc
+        grid(m, 16, 6, [&](double u, double v) -> Vec3 {
+            const double a = kTau * (end ? 1 - u : u), lat = 0.25 * kTau * v;
+            const Vec3 ring = std::cos(a) * out + std::sin(a) * Vec3::UnitZ();
+            return centre(t) + tube * (std::cos(lat) * ring + std::sin(lat) * ahead);
+        });
+    }
 }
 
 }  // namespace
@@ -301,6 +354,7 @@ Mesh solidMesh(const Solid& s, double planeHalf) {
             for (const auto& t : s.mesh->triangles()) m.faces.push_back({t[0], t[1], t[2]});
         }
         break;
+    case SolidShape::Torus: torusMesh(m, s.size.x(), s.size.y(), std::min(s.size.z(), kTau)); break;
     }
     for (Vec3& v : m.vertices) v = s.toWorld(v);
     return m;

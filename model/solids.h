@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// Solid objects used as tools (paper section 6.2, note 6.2): planes,
-/// spheres, cylinders, boxes and closed polyhedra, each with a role.
+/// spheres, cylinders, boxes, tori (whole or an arc of one)
+/// and closed polyhedra, each with a role.
 ///
 /// Every solid is a signed distance s(x) (< 0 inside) with gradient g = grad s,
 /// in a local frame placed by `position` and `frame`, so direct manipulation
@@ -18,7 +19,7 @@
 
 namespace surfel::model {
 
-enum class SolidShape { Plane, Sphere, Cylinder, Box, Mesh };
+enum class SolidShape { Plane, Sphere, Cylinder, Box, Mesh, Torus };
 enum class SolidRole {
     Shaper,      ///< impenetrable: particles are kept `margin` outside it
     Attractor,   ///< pulls particles within `reach` onto its surface and aligns their normals
@@ -61,6 +62,10 @@ struct Solid {
     Quat frame = Quat::Identity();   ///< local -> world
     /// Sphere: x = radius. Cylinder: x = radius, z = half length (axis local z).
     /// Box: half extents. Plane (local z = 0, inside below): unused. Mesh: scale x.
+    /// Torus: x = radius of its centre circle (about local z, in the local x-y
+    /// plane), y = tube radius, z = the arc it sweeps from the local x axis
+    /// (radians, at most 2 pi; short of a full ring the ends are round): a ring,
+    /// or a curved rod that turns about its axis within its own track.
     Vec3 size = Vec3::Ones();
     std::shared_ptr<const TriangleMesh> mesh;   ///< the polyhedron, local coordinates
     double stiffness = 20;     ///< attractor spring constant (per unit mass)
@@ -74,7 +79,14 @@ struct Solid {
     /// Mover: the particles it holds, grabbed (those inside) when it first
     /// moves and let go when it is deactivated or released.
     std::vector<ParticleId> held;
-    Vec3 lastMove = Vec3::Zero();   ///< displacement of its latest placement (for friction)
+    Vec3 lastMove = Vec3::Zero();       ///< displacement of its latest placement (for friction) ...
+    Quat lastTurn = Quat::Identity();   ///< ... and its turn about the new position
+
+    /// Where its latest placement carried a point that was at `x` (friction
+    /// moves touching particles along the surface's own motion, turns included).
+    Vec3 carried(const Vec3& x) const { return position + lastTurn * (x - (position - lastMove)); }
+    /// Whether its latest placement moved or turned it.
+    bool moved() const { return !lastMove.isZero() || !lastTurn.coeffs().isApprox(Quat::Identity().coeffs(), 0); }
 
     /// Signed distance of a world point and its world gradient (unit where defined).
     double signedDistance(const Vec3& x, Vec3& grad) const;

@@ -229,6 +229,7 @@ void World::placeSolid(std::uint32_t id, const Vec3& position, const Quat& frame
     }
     // a solid alone is not in the neighbour list: moving it invalidates nothing
     so->lastMove = position - so->position;
+    so->lastTurn = (frame * so->frame.conjugate()).normalized();
     so->position = position;
     so->frame = frame.normalized();
 }
@@ -295,6 +296,7 @@ void World::advanceTimeline() {
     }
     for (Solid& so : m_solids) {
         so.lastMove.setZero();   // set again below if it moves this step
+        so.lastTurn = Quat::Identity();
         Vec3 at;
         Quat frame;
         if (m_timeline.poseAt(so.id, m_clock, at, frame) && (at != so.position || !frame.isApprox(so.frame, 0)))
@@ -339,7 +341,7 @@ void World::applySolids(StepResult& res) {
             for (int i : inside(s, so, margin)) {
                 if (s.flags[i] & ParticleFlag::Fixed) continue;
                 // friction: what it touches moves with it (a share of its last move)
-                if (so.friction > 0) s.p[i] += so.friction * so.lastMove;
+                if (so.friction > 0) s.p[i] += so.friction * (so.carried(s.p[i]) - s.p[i]);
                 Vec3 g;
                 const double d = so.signedDistance(s.p[i], g);
                 s.p[i] -= (d - margin) * g;
@@ -444,7 +446,7 @@ void World::noticeOutsideChanges(StepResult& res) {
 void World::wakeNearSolids(StepResult& res) {
     const double reach = m_params.listRadius();
     for (const Solid& so : m_solids) {
-        const bool still = (so.role == SolidRole::Shaper || so.role == SolidRole::Mover) && so.lastMove.isZero();
+        const bool still = (so.role == SolidRole::Shaper || so.role == SolidRole::Mover) && !so.moved();
         if (!so.active || (still && so.heat <= 0)) continue;
         const double within = std::max({so.margin, so.reach, so.heatReach}) * m_params.r0 + reach;
         for (int i : inside(m_particles, so, within)) res.woke += wake(i);

@@ -230,7 +230,7 @@ public:
     Solid shape(const QJsonObject& o, const QString& what) const {
         Solid so;
         if (!parseSolidShape(o["shape"].toString().toStdString(), so.shape))
-            fail(what + " shape must be plane, sphere, cylinder, box or mesh");
+            fail(what + " shape must be plane, sphere, cylinder, box, mesh or torus");
         so.position = vec3(o["position"], what + " position");
         if (o.contains("frame")) so.frame = quat(o["frame"], what + " frame");
         if (o.contains("size")) so.size = vec3(o["size"], what + " size");

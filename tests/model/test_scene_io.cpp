@@ -65,6 +65,13 @@ World richScene() {
                                               std::vector<Eigen::Vector3i>{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
     tet.position = Vec3(9, 9, 9);
     w.addSolid(tet);
+    Solid needle;   // an arc of a torus, turned, clear of the particles
+    needle.shape = SolidShape::Torus;
+    needle.position = Vec3(0, 0, 12);
+    needle.size = Vec3(4, 0.75, 2.5);
+    needle.frame = randomRotation(rng);
+    needle.friction = 0.5;
+    w.addSolid(needle);
     w.timeline().keys.push_back({boxId, 5, Vec3(1, 1, 1), randomRotation(rng)});
     w.timeline().keys.push_back({boxId, 50, Vec3(2, 1, 1), Quat::Identity()});
     TimelineAction heat;
@@ -128,7 +135,9 @@ void TestSceneIo::roundTripIsExact() {
     QVERIFY(back.params().integrator == IntegratorKind::VelocityVerlet);
     QVERIFY(back.params().gravity == w.params().gravity);
     QCOMPARE(back.springs().size(), std::size_t(1));
-    QCOMPARE(back.solids().size(), std::size_t(3));
+    QCOMPARE(back.solids().size(), std::size_t(4));
+    QVERIFY(back.solids()[3].shape == SolidShape::Torus);
+    QVERIFY(back.solids()[3].size == Vec3(4, 0.75, 2.5));
     QCOMPARE(back.solids()[0].name, std::string("carrier"));
     QVERIFY(back.solids()[0].frame.coeffs() == w.solids()[0].frame.coeffs());
     QCOMPARE(back.solids()[2].mesh->triangles().size(), std::size_t(4));

@@ -36,8 +36,10 @@ std::shared_ptr<TriangleMesh> cubeMesh() {
 std::vector<Solid> everyShape() {
     const Quat turned = Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
     std::vector<Solid> out;
-    for (SolidShape shape : {SolidShape::Plane, SolidShape::Sphere, SolidShape::Cylinder, SolidShape::Box, SolidShape::Mesh}) {
+    for (SolidShape shape : {SolidShape::Plane, SolidShape::Sphere, SolidShape::Cylinder, SolidShape::Box, SolidShape::Mesh,
+                             SolidShape::Torus}) {
         Solid s = solidOf(shape, SolidRole::Shaper, Vec3(0.3, -0.2, 0.5), Vec3(1.5, 1.0, 2.0));
+        if (shape == SolidShape::Torus) s.size = Vec3(2.0, 0.6, 4.0);   // an arc of 229 degrees with round ends
         s.frame = turned;
         if (shape == SolidShape::Mesh) {
             s.mesh = cubeMesh();
@@ -55,6 +57,8 @@ class TestSolids : public QObject {
 private slots:
     void gradientsMatchFiniteDifferences();
     void meshDistanceMatchesTheBox();
+    void torusDistanceMatchesTheSampledArc();
+    void frictionFollowsATurningSolid();
     void badMeshesAreRefused();
     void shaperIsImpenetrable();
     void attractorPullsParticlesOntoItsSurface();
@@ -88,7 +92,81 @@ void TestSolids::gradientsMatchFiniteDifferences() {
             QVERIFY(std::abs(g.norm() - 1) < 1e-9);
         }
         QVERIFY2(checked > 300, toString(s.shape));
-        QVERIFY(s.signedDistance(s.position) <= 0);   // the centre is inside (on, for the plane)
+        // the centre is inside (on, for the plane; a torus's centre is the hole of its ring)
+        if (s.shape == SolidShape::Torus) QVERIFY(s.signedDistance(s.toWorld(Vec3(2.0, 0, 0))) < 0);
+        else QVERIFY(s.signedDistance(s.position) <= 0);
+    }
+}
+
+// The torus arc's distance is the distance to the nearest of many points on
+// its centre arc, less the tube radius: checked everywhere around it, the
+// round ends and the gap between them included.
+void TestSolids::torusDistanceMatchesTheSampledArc() {
+    constexpr double radius = 3, tube = 0.8;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-5, 5);
+    for (double sweep : {1.0, 3.5, 6.283185307179586}) {
+        Solid s = solidOf(SolidShape::Torus, SolidRole::Shaper, Vec3(1, 2, 3), Vec3(radius, tube, sweep));
+        s.frame = Quat(Eigen::AngleAxisd(0.9, Vec3(1, -1, 2).normalized()));
+        std::vector<Vec3> arc;
+        for (int k = 0; k <= 20000; ++k) {
+            const double t = sweep * k / 20000;
+            arc.push_back(s.toWorld(Vec3(radius * std::cos(t), radius * std::sin(t), 0)));
+        }
+        double worst = 0;
+        for (int trial = 0; trial < 300; ++trial) {
+            const Vec3 x = s.position + Vec3(u(rng), u(rng), u(rng));
+            double nearest = 1e9;
+            for (const Vec3& a : arc) nearest = std::min(nearest, (x - a).norm());
+            worst = std::max(worst, std::abs(s.signedDistance(x) - (nearest - tube)));
+        }
+        // the samples are 1e-3 apart along the arc at most: their error is below 1e-6
+        QVERIFY2(worst < 1e-5, qPrintable(QString("sweep %1: off by %2").arg(sweep).arg(worst)));
+    }
+    // its display mesh is wound outwards and encloses the tube and its two round ends
+    const Solid arc = solidOf(SolidShape::Torus, SolidRole::Shaper, Vec3(1, 2, 3), Vec3(radius, tube, 3.5));
+    const Mesh m = solidMesh(arc);
+    double volume = 0;
+    for (const auto& f : m.faces)
+        volume += (m.vertices[f[0]] - arc.position).dot((m.vertices[f[1]] - arc.position).cross(m.vertices[f[2]] - arc.position)) / 6;
+    const double exact = std::numbers::pi * tube * tube * radius * 3.5 + 4.0 / 3 * std::numbers::pi * std::pow(tube, 3);
+    qInfo("torus arc display mesh: volume %.3f, exact %.3f", volume, exact);
+    QVERIFY(std::abs(volume / exact - 1) < 0.05);   // positive: outwards; 5%: the facets
+    Solid tooFar = solidOf(SolidShape::Torus, SolidRole::Shaper, Vec3::Zero(), Vec3(3, 1, 7));
+    QVERIFY(!tooFar.problems().empty());   // more than a full turn
+    QVERIFY(solidOf(SolidShape::Torus, SolidRole::Shaper, Vec3::Zero(), Vec3(3, 1, 6)).problems().empty());
+}
+
+// A shaper with friction carries what touches it along its own motion,
+// turns included: a rod spun about its axis takes a particle pressed onto
+// its side (gravity towards the axis) round with it; without friction the
+// particle stays where gravity holds it.
+void TestSolids::frictionFollowsATurningSolid() {
+    for (double friction : {0.0, 1.0}) {
+        Params p;
+        p.gravity = Vec3(-0.2, 0, 0);
+        World w(p);
+        w.setPlaying(true);
+        ParticleInit init;
+        init.p = Vec3(2.5, 0, 0);   // on the rod's margin
+        init.mass = p.mass;
+        init.inertia = p.inertia;
+        w.add(init);
+        Solid rod = solidOf(SolidShape::Cylinder, SolidRole::Shaper, Vec3::Zero(), Vec3(2, 2, 5));
+        rod.friction = friction;
+        const std::uint32_t id = w.addSolid(rod);
+        // a quarter turn about its axis over 400 steps, in keys 30 degrees apart (slerp takes the short way)
+        for (int k = 0; k <= 3; ++k)
+            w.timeline().keys.push_back({id, std::uint64_t(400 * k / 3), Vec3::Zero(),
+                                         Quat(Eigen::AngleAxisd(std::numbers::pi / 6 * k, Vec3::UnitZ()))});
+        w.timeline().length = 401;
+        while (w.playing()) QVERIFY(w.step().ok);
+        const Vec3 at = w.particles().p[0];
+        const double angle = std::atan2(at.y(), at.x()) * 180 / std::numbers::pi;
+        qInfo("friction %.0f: the particle turned %.2f degrees, %.4f from the axis", friction, angle, at.head<2>().norm());
+        QVERIFY(std::abs(at.head<2>().norm() - 2.5) < 1e-2);   // still on the margin
+        if (friction > 0) QVERIFY(angle > 80 && angle < 90.5);   // gravity pulls it back a little once it is round
+        else QVERIFY(std::abs(angle) < 1e-6);
     }
 }
 
