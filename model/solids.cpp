@@ -292,22 +292,21 @@ void grid(Mesh& m, int nu, int nv, F&& at) {
 
 /// The tube of a torus arc, and a round cap over each end short of a full ring.
 void torusMesh(Mesh& m, double radius, double tube, double sweep) {
-    constexpr double kTau = 6.283185307179586;
-    const int along = std::max(4, int(std::ceil(48 * sweep / kTau)));
+    const int along = std::max(4, int(std::ceil(48 * sweep / kTwoPi)));
     auto centre = [&](double t) { return Vec3(radius * std::cos(t), radius * std::sin(t), 0); };
     // u runs along the arc, v around the tube (outwards, then up)
     grid(m, along, 16, [&](double u, double v) -> Vec3 {
-        const double t = sweep * u, a = kTau * v;
+        const double t = sweep * u, a = kTwoPi * v;
         const Vec3 out(std::cos(t), std::sin(t), 0);
         return centre(t) + tube * (std::cos(a) * out + std::sin(a) * Vec3::UnitZ());
     });
-    if (sweep >= kTau - 1e-9) return;
+    if (sweep >= kTwoPi - 1e-9) return;
     for (int end = 0; end < 2; ++end) {
         const double t = end ? sweep : 0;
         const Vec3 out(std::cos(t), std::sin(t), 0);
         const Vec3 ahead = (end ? 1.0 : -1.0) * Vec3(-std::sin(t), std::cos(t), 0);   // away from the arc
         grid(m, 16, 6, [&](double u, double v) -> Vec3 {
-            const double a = kTau * (end ? 1 - u : u), lat = 0.25 * kTau * v;
+            const double a = kTwoPi * (end ? 1 - u : u), lat = 0.25 * kTwoPi * v;
             const Vec3 ring = std::cos(a) * out + std::sin(a) * Vec3::UnitZ();
             return centre(t) + tube * (std::cos(lat) * ring + std::sin(lat) * ahead);
         });

@@ -86,7 +86,7 @@ struct Solid {
     /// moves touching particles along the surface's own motion, turns included).
     Vec3 carried(const Vec3& x) const { return position + lastTurn * (x - (position - lastMove)); }
     /// Whether its latest placement moved or turned it.
-    bool moved() const { return !lastMove.isZero() || !lastTurn.coeffs().isApprox(Quat::Identity().coeffs(), 0); }
+    bool moved() const { return !lastMove.isZero() || lastTurn.coeffs() != Quat::Identity().coeffs(); }
 
     /// Signed distance of a world point and its world gradient (unit where defined).
     double signedDistance(const Vec3& x, Vec3& grad) const;
