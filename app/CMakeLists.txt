@@ -30,6 +30,7 @@ qt_add_resources(surfel_editor "surfel_resources"
     ${PROJECT_SOURCE_DIR}/resources/scenes/cut.surfel
     ${PROJECT_SOURCE_DIR}/resources/scenes/crease.surfel
     ${PROJECT_SOURCE_DIR}/resources/scenes/stretch.surfel
+    ${PROJECT_SOURCE_DIR}/resources/scenes/handle.surfel
     ${PROJECT_SOURCE_DIR}/resources/scenes/sphere-to-torus.surfel
     ${PROJECT_SOURCE_DIR}/resources/scenes/drape.surfel
     ${PROJECT_SOURCE_DIR}/resources/icons/select.png

@@ -154,6 +154,63 @@ World stretchScene() {
     return w;
 }
 
+World handleScene() {
+    Params p;
+    // the torus scene's softer bending: with the default weights the layers
+    // do not dimple far enough to meet (tried: they stay two holes apart)
+    p.alphaN = 0.5;
+    p.alphaC = 2;
+    p.stretchEvery = 5;
+    p.crowdEvery = 5;
+    p.stretchRule.dMin = 1.5;
+    World w(p);
+    w.setPlaying(true);
+    // a 14-wide strip laid along the profile: a lower layer (z = 0, normal up)
+    // from x = -20 to 0, a half turn of radius 2.1 about x = 0, and an upper
+    // layer (z = 4.2, face down) back to x = -13. The profile is walked by arc
+    // length, so the lattice is bent, not stretched; the layers sit beyond the
+    // 3 r0 cutoff, so they do not pull each other together.
+    const double bend = 2.1, lower = 20, upper = 13, turn = std::numbers::pi * bend;
+    const int cols = 14, rows = int((lower + turn + upper) / kRow) + 1;
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) {
+            const double s = r * kRow, y = c + 0.5 * (r & 1) - 0.5 * cols + 0.25;
+            Vec3 at, n;
+            if (s <= lower) {
+                at = Vec3(s - lower, y, 0);
+                n = Vec3::UnitZ();
+            } else if (s <= lower + turn) {
+                const double a = (s - lower) / bend;
+                at = Vec3(bend * std::sin(a), y, bend * (1 - std::cos(a)));
+                n = Vec3(-std::sin(a), 0, std::cos(a));   // the front side faces into the loop
+            } else {
+                at = Vec3(lower + turn - s, y, 2 * bend);
+                n = -Vec3::UnitZ();
+            }
+            w.add(like(w, at, frameFromNormal(n)));
+        }
+    // the lower layer's far edge is pinned, so the loop stays where it is
+    action(w, 0, ActionKind::Pin, makeSolid(SolidShape::Box, SolidRole::Shaper, Vec3(-lower, 0, 0), Vec3(1.5, cols, 0.5)));
+    // two balls press the layers together 7 r0 inside the loop, overlap by 2 r0
+    // (so the particles between them are pushed out to the rims, which fuse),
+    // hold, and draw back 2.5 r0 from the layers so the fused rims open into a tunnel
+    const double tool = 3.6, xh = -7;
+    for (int side = -1; side <= 1; side += 2) {
+        Solid ball = makeSolid(SolidShape::Sphere, SolidRole::Shaper, Vec3(xh, 0, bend + side * (bend + tool + 1)),
+                               Vec3(tool, tool, tool));
+        ball.name = side < 0 ? "lower press" : "upper press";
+        ball.friction = 1;   // the layers go in with the balls rather than sliding off them
+        const std::uint32_t id = w.addSolid(ball);
+        const Vec3 pressed(xh, 0, bend + side * (tool - 1)), drawnBack(xh, 0, bend + side * (tool + 2.5));
+        key(w, id, 0, ball.position);
+        key(w, id, 3000, pressed);
+        key(w, id, 3500, pressed);
+        key(w, id, 6500, drawnBack);
+    }
+    w.timeline().length = 9500;
+    return w;
+}
+
 World drapeScene() {
     Params p;
     p.gravity = Vec3(0, 0, -0.15);
@@ -196,7 +253,9 @@ World torusScene() {
     return w;
 }
 
-std::vector<std::string> figureNames() { return {"weld", "cut", "crease", "stretch", "sphere-to-torus", "drape"}; }
+std::vector<std::string> figureNames() {
+    return {"weld", "cut", "crease", "stretch", "handle", "sphere-to-torus", "drape"};
+}
 
 bool figureByName(const std::string& name, World& out) {
     if (name == "weld") out = weldScene();
@@ -205,6 +264,7 @@ bool figureByName(const std::string& name, World& out) {
     else if (name == "crease-control") out = creaseScene(false);
     else if (name == "stretch") out = stretchScene();
     else if (name == "drape") out = drapeScene();
+    else if (name == "handle") out = handleScene();
     else if (name == "sphere-to-torus") out = torusScene();
     else return false;
     return true;

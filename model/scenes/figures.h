@@ -32,6 +32,10 @@ World stretchScene();
 /// Figure 12: two spherical shapers squeeze a sphere from its poles into a
 /// torus; particles trapped between them are deleted, stretching adds more.
 World torusScene();
+/// Figure 11: a sheet looped over onto itself; two spherical shapers press
+/// the layers together from outside until they fuse, then draw back: a
+/// tunnel opens through both layers and the loop becomes a handle.
+World handleScene();
 /// Section 8: a cloth sheet under gravity draped over a sphere.
 World drapeScene();
 

@@ -60,6 +60,7 @@ private slots:
     void stretchGrowsWithoutTearing();
     void clothDrapesOverTheBar();
     void sphereBecomesATorus();
+    void loopedSheetGrowsAHandle();
     void everyFigureSceneBuilds();
 };
 
@@ -78,6 +79,28 @@ void TestFigures::sphereBecomesATorus() {
     QCOMPARE(t.genus, 1);           // with one handle: a torus
     QCOMPARE(t.eulerCharacteristic, 0);
     QCOMPARE(t.nonManifoldEdges, 0);
+}
+
+void TestFigures::loopedSheetGrowsAHandle() {
+    World w = scenes::handleScene();
+    const double r0 = w.params().r0;
+    TopologyReport t = analyze(triangulate(w.particles(), r0));
+    QCOMPARE(t.genus, 0);   // a disc, bent
+    QCOMPARE(t.boundaryLoops, 1);
+    const Vec3 axis = w.solids().front().position;   // where the presses meet
+    play(w);
+    t = analyze(triangulate(w.particles(), r0));
+    // the tunnel is open: nothing is left near the presses' axis between the layers
+    double nearestToAxis = 1e9;
+    for (const Vec3& p : w.particles().p) nearestToAxis = std::min(nearestToAxis, (p - axis).head<2>().norm());
+    qInfo("handle: %d particles, %d components, genus %d, %d boundary loops, chi %d, nearest to the axis %.2f r0",
+          w.particles().size(), t.components, t.genus, t.boundaryLoops, t.eulerCharacteristic, nearestToAxis);
+    QCOMPARE(connectedComponents(w.particles().p, 1.5 * r0), 1);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.genus, 1);           // the loop is now a handle
+    QCOMPARE(t.boundaryLoops, 1);   // the strip's rim, and no hole left open
+    QCOMPARE(t.nonManifoldEdges, 0);
+    QVERIFY(nearestToAxis > r0);
 }
 
 void TestFigures::clothDrapesOverTheBar() {
