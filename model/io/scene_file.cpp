@@ -128,7 +128,10 @@ QJsonObject shapeToJson(const Solid& so) {
     return o;
 }
 
-QJsonObject solidToJson(const Solid& so) {
+/// A solid with its settings. A mover's held list names only live particles:
+/// a held particle deleted since (trapped, crowded, erased) is dropped here,
+/// where it is inert, rather than written as a reference the loader refuses.
+QJsonObject solidToJson(const Solid& so, const ParticleSet& s) {
     QJsonObject o = shapeToJson(so);
     o["id"] = double(so.id);
     o["name"] = QString::fromStdString(so.name);
@@ -143,8 +146,9 @@ QJsonObject solidToJson(const Solid& so) {
     o["active"] = so.active;
     if (!so.held.empty()) {
         QJsonArray held;
-        for (ParticleId pid : so.held) held.append(double(pid));
-        o["held"] = held;
+        for (ParticleId pid : so.held)
+            if (s.indexOf(pid) >= 0) held.append(double(pid));
+        if (!held.isEmpty()) o["held"] = held;
     }
     return o;
 }
@@ -367,11 +371,12 @@ QByteArray serializeScene(const World& w) {
                           {"flags", flags}};
     if (scaled) particles["scale"] = scale;
     QJsonArray springs;
-    for (const Spring& sp : w.springs())
-        springs.append(QJsonObject{{"id", double(sp.id)}, {"anchor", vec(sp.anchor)},
+    for (const Spring& sp : w.springs())   // a spring whose particle is gone does nothing: not written
+        if (s.indexOf(sp.id) >= 0)
+            springs.append(QJsonObject{{"id", double(sp.id)}, {"anchor", vec(sp.anchor)},
                                    {"stiffness", sp.stiffness}});
     QJsonArray solids;
-    for (const Solid& so : w.solids()) solids.append(solidToJson(so));
+    for (const Solid& so : w.solids()) solids.append(solidToJson(so, s));
     QJsonObject root{{"format", "surfel-scene"},
                      {"version", kSceneVersion},
                      {"params", paramsToJson(w.params())},

@@ -109,6 +109,7 @@ class TestSceneIo : public QObject {
 private slots:
     void roundTripIsExact();
     void saveIsAtomicAndLoadable();
+    void deletedParticlesLeaveNoDanglingReferences();
     void badInputNamesFileAndProblem_data();
     void badInputNamesFileAndProblem();
     void missingFile();
@@ -153,6 +154,31 @@ void TestSceneIo::roundTripIsExact() {
     World x = w, y = back;
     for (int k = 0; k < 5; ++k) { x.step(); y.step(); }
     QCOMPARE(io::serializeScene(x), io::serializeScene(y));
+}
+
+// A mover holding particles and a spring on a particle, then those particles
+// deleted (trapped, crowded, erased in a real scene): the saved file must load.
+// Found on the handle's fold, where a crowded particle in the hand's grip made
+// the world unsaveable ("solid 1 holds particle 621, which does not exist").
+void TestSceneIo::deletedParticlesLeaveNoDanglingReferences() {
+    World w = scenes::sphere(200);
+    Solid hand;
+    hand.shape = SolidShape::Sphere;
+    hand.role = SolidRole::Mover;
+    hand.size = Vec3(20, 20, 20);   // holds them all
+    const std::uint32_t id = w.addSolid(hand);
+    w.placeSolid(id, Vec3(0.1, 0, 0), Quat::Identity());   // its first move grabs what is inside
+    const std::size_t held = w.solid(id)->held.size();
+    QCOMPARE(held, std::size_t(w.particles().size()));
+    const ParticleId gone = w.particles().id[7], kept = w.particles().id[8];
+    w.springs().push_back({gone, Vec3::Zero(), 2});
+    w.springs().push_back({kept, Vec3::Zero(), 3});
+    QVERIFY(w.remove(gone));
+    const World back = io::parseScene(io::serializeScene(w), "memory");
+    QCOMPARE(back.particles().size(), w.particles().size());
+    QCOMPARE(back.solid(id)->held.size(), held - 1);
+    QCOMPARE(back.springs().size(), std::size_t(1));
+    QCOMPARE(back.springs()[0].id, kept);
 }
 
 void TestSceneIo::saveIsAtomicAndLoadable() {
