@@ -107,6 +107,8 @@ public:
     /// reported (ok = false); the world is then exactly as before it.
     StepResult step();
     std::uint64_t stepCount() const { return m_steps; }
+    /// Restores the counter of a saved world (creation passes run every N of its steps).
+    void setStepCount(std::uint64_t n) { m_steps = n; }
     std::uint64_t rolledBack() const { return m_rolledBack; }
     /// Result of the most recent step.
     const StepResult& lastStep() const { return m_last; }

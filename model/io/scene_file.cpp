@@ -381,6 +381,7 @@ QByteArray serializeScene(const World& w) {
                      {"version", kSceneVersion},
                      {"params", paramsToJson(w.params())},
                      {"next_id", double(s.nextId())},
+                     {"steps", double(w.stepCount())},   // the phase of the every-N-steps passes
                      {"particles", particles},
                      {"springs", springs},
                      {"solids", solids},
@@ -451,6 +452,9 @@ World parseScene(const QByteArray& data, const QString& name) {
         if (next > kMaxExactInteger) rd.fail("next_id is too large");
         if (next > double(s.nextId())) s.setNextId(ParticleId(next));
     }
+    // the step counter sets when the creation and crowding passes run: without
+    // it a reloaded world would run them out of phase with the one saved
+    if (root.contains("steps")) w.setStepCount(rd.step(root["steps"], "steps"));
     for (const QJsonValue v : root["springs"].toArray()) {
         const QJsonObject o = v.toObject();
         Spring sp;

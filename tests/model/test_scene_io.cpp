@@ -110,6 +110,7 @@ private slots:
     void roundTripIsExact();
     void saveIsAtomicAndLoadable();
     void deletedParticlesLeaveNoDanglingReferences();
+    void reloadedWorldRunsItsPassesInPhase();
     void badInputNamesFileAndProblem_data();
     void badInputNamesFileAndProblem();
     void missingFile();
@@ -179,6 +180,27 @@ void TestSceneIo::deletedParticlesLeaveNoDanglingReferences() {
     QCOMPARE(back.solid(id)->held.size(), held - 1);
     QCOMPARE(back.springs().size(), std::size_t(1));
     QCOMPARE(back.springs()[0].id, kept);
+}
+
+// The creation and crowding passes run every N steps of the world's counter.
+// A still ball cutting the relaxed sphere makes them fire (it crowds and
+// opens the shell); the reloaded world must run them at the same steps as
+// the one saved. Before the counter was saved, after one step the copy held
+// 201 particles and the reloaded world 199.
+void TestSceneIo::reloadedWorldRunsItsPassesInPhase() {
+    World w = richScene();
+    QVERIFY(w.stepCount() > 0);   // the sphere generator relaxes its shell
+    Solid ball;   // a still ball shaper at the origin, cutting the shell
+    ball.size = Vec3(4, 4, 4);
+    w.addSolid(ball);
+    World x = w, y = io::parseScene(io::serializeScene(w), "memory");
+    QCOMPARE(y.stepCount(), w.stepCount());
+    for (int k = 0; k < 5; ++k) {
+        x.step();
+        y.step();
+    }
+    QCOMPARE(io::serializeScene(y), io::serializeScene(x));
+    QVERIFY(x.createdCount() + x.deletedCount() > 0);   // the passes did act
 }
 
 void TestSceneIo::saveIsAtomicAndLoadable() {
