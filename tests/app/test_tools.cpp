@@ -43,7 +43,13 @@ private:
     void run(int n);
     QPointF pixelOf(const Vec3& p) const;
     QWidget* view() const { return m_window->view().widget(); }
-    QByteArray worldBytes() { return io::serializeScene(m_window->document().worldNow()); }
+    /// The world as a file, less its step counter: undo restores what a stroke
+    /// changed, while the simulation's count of steps goes on.
+    QByteArray worldBytes() {
+        model::World w = m_window->document().worldNow();
+        w.setStepCount(0);
+        return io::serializeScene(w);
+    }
     /// Undoes everything and checks the world is `start` again.
     void undoAllRestores(const QByteArray& start);
 
