@@ -156,8 +156,8 @@ World stretchScene() {
 
 World handleScene() {
     Params p;
-    // the torus scene's softer bending: with the default weights the layers
-    // do not dimple far enough to meet (tried: they stay two holes apart)
+    // the torus scene's softer bending: with the default weights (3 and 5)
+    // the run ends in two components and four boundary loops, no handle
     p.alphaN = 0.5;
     p.alphaC = 2;
     p.stretchEvery = 5;
