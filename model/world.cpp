@@ -295,8 +295,6 @@ void World::advanceTimeline() {
         return;
     }
     for (Solid& so : m_solids) {
-        so.lastMove.setZero();   // set again below if it moves this step
-        so.lastTurn = Quat::Identity();
         Vec3 at;
         Quat frame;
         if (m_timeline.poseAt(so.id, m_clock, at, frame) && (at != so.position || !frame.isApprox(so.frame, 0)))
@@ -584,6 +582,12 @@ StepResult World::step() {
         wakeByMotion(res);
     }
     applySolids(res);
+    // a placement's motion is spent by the step after it (friction, waking),
+    // whether the timeline or a drag in the editor placed the solid
+    for (Solid& so : m_solids) {
+        so.lastMove.setZero();
+        so.lastTurn = Quat::Identity();
+    }
     applyHeat();
     updateSleep(res);
     if (res.woke > wokeBefore || res.fellAsleep > 0) m_integrator->reset();

@@ -168,6 +168,25 @@ void TestSolids::frictionFollowsATurningSolid() {
         if (friction > 0) QVERIFY(angle > 80 && angle < 90.5);   // gravity pulls it back a little once it is round
         else QVERIFY(std::abs(angle) < 1e-6);
     }
+    // a solid placed once (a drag in the editor, no timeline) carries what it
+    // touches once, not again on every later step
+    Params p;
+    p.gravity = Vec3(-0.2, 0, 0);
+    World w(p);
+    ParticleInit init;
+    init.p = Vec3(2.5, 0, 0);
+    init.mass = p.mass;
+    init.inertia = p.inertia;
+    w.add(init);
+    Solid rod = solidOf(SolidShape::Cylinder, SolidRole::Shaper, Vec3::Zero(), Vec3(2, 2, 5));
+    rod.friction = 1;
+    const std::uint32_t id = w.addSolid(rod);
+    w.placeSolid(id, Vec3::Zero(), Quat(Eigen::AngleAxisd(0.05, Vec3::UnitZ())));
+    for (int k = 0; k < 50; ++k) QVERIFY(w.step().ok);
+    const Vec3 at = w.particles().p[0];
+    const double turned = std::atan2(at.y(), at.x());
+    qInfo("one placement turned 0.05 rad: the particle turned %.4f rad in 50 steps", turned);
+    QVERIFY(turned > 0.04 && turned < 0.055);
 }
 
 void TestSolids::meshDistanceMatchesTheBox() {
