@@ -84,33 +84,63 @@ void Autosaver::discard() {
     QFile::remove(m_meta);
 }
 
+namespace {
+
+/// "session-12-0" of "session-12-0.surfel.a1B2c3".
+QString sessionOf(const QString& fileName) { return fileName.section('.', 0, 0); }
+
+/// Every file of one session: its scene, meta and lock, and the temporaries
+/// of a save killed mid-write (QSaveFile names them "<file>.XXXXXX" where the
+/// file system cannot make unnamed ones).
+QStringList filesOfSession(const QDir& d, const QString& session) {
+    QStringList out;
+    for (const QString& name : d.entryList({session + ".*"}, QDir::Files | QDir::Hidden)) out << d.filePath(name);
+    return out;
+}
+
+bool sessionAlive(const QDir& d, const QString& session) {
+    QLockFile lock(d.filePath(session + ".lock"));
+    lock.setStaleLockTime(0);
+    if (!lock.tryLock(0)) return true;
+    lock.unlock();
+    return false;
+}
+
+Recovery recoveryOf(const QDir& d, const QString& session) {
+    Recovery r;
+    r.scenePath = d.filePath(session + ".surfel");
+    QFile meta(d.filePath(session + ".json"));
+    if (meta.open(QIODevice::ReadOnly)) {
+        const QJsonObject o = QJsonDocument::fromJson(meta.readAll()).object();
+        r.originalPath = o["original"].toString();
+        r.saved = QDateTime::fromString(o["saved"].toString(), Qt::ISODateWithMs);
+    }
+    if (!r.saved.isValid()) r.saved = QFileInfo(r.scenePath).lastModified();
+    return r;
+}
+
+}  // namespace
+
 std::vector<Recovery> Autosaver::orphans(const QString& dir) {
     std::vector<Recovery> out;
     const QDir d(dir);
-    for (const QString& name : d.entryList({"session-*.surfel"}, QDir::Files)) {
-        const QString base = d.filePath(name.chopped(int(sizeof(".surfel")) - 1));
-        QLockFile lock(base + ".lock");
-        lock.setStaleLockTime(0);
-        if (!lock.tryLock(0)) continue;   // its editor is still running
-        lock.unlock();
-        Recovery r;
-        r.scenePath = base + ".surfel";
-        QFile meta(base + ".json");
-        if (meta.open(QIODevice::ReadOnly)) {
-            const QJsonObject o = QJsonDocument::fromJson(meta.readAll()).object();
-            r.originalPath = o["original"].toString();
-            r.saved = QDateTime::fromString(o["saved"].toString(), Qt::ISODateWithMs);
-        }
-        if (!r.saved.isValid()) r.saved = QFileInfo(r.scenePath).lastModified();
-        out.push_back(r);
+    QStringList sessions;
+    for (const QString& name : d.entryList({"session-*"}, QDir::Files | QDir::Hidden))
+        if (!sessions.contains(sessionOf(name))) sessions << sessionOf(name);
+    for (const QString& session : sessions) {
+        if (sessionAlive(d, session)) continue;
+        if (QFileInfo::exists(d.filePath(session + ".surfel")))
+            out.push_back(recoveryOf(d, session));
+        else   // killed before its first autosave was whole: nothing to offer, only debris
+            for (const QString& f : filesOfSession(d, session)) QFile::remove(f);
     }
     std::sort(out.begin(), out.end(), [](const Recovery& a, const Recovery& b) { return a.saved > b.saved; });
     return out;
 }
 
 void Autosaver::remove(const Recovery& r) {
-    const QString base = r.scenePath.chopped(int(sizeof(".surfel")) - 1);
-    for (const char* ext : {".surfel", ".json", ".lock"}) QFile::remove(base + ext);
+    const QFileInfo scene(r.scenePath);
+    for (const QString& f : filesOfSession(scene.dir(), sessionOf(scene.fileName()))) QFile::remove(f);
 }
 
 }  // namespace surfel::app

@@ -44,9 +44,12 @@ public:
     void wait();
 
     /// Recovery files of sessions whose process is gone (their lock is
-    /// stale), newest first.
+    /// stale), newest first. A dead session that left no whole scene (killed
+    /// before its first autosave finished) has nothing to offer: its debris
+    /// goes.
     static std::vector<Recovery> orphans(const QString& dir);
-    /// Removes an orphan's files (after recovering or declining it).
+    /// Removes all of an orphan's files, the temporaries of a save cut short
+    /// included (after recovering or declining it).
     static void remove(const Recovery& r);
 
 private:

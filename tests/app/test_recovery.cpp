@@ -34,8 +34,20 @@ void killNow(QProcess& p) {
     p.waitForFinished(10000);
 }
 
+QStringList sessionFileNames(const QString& dir) {
+    return QDir(dir).entryList({"session-*"}, QDir::Files | QDir::Hidden);
+}
+
 int sessionFiles(const QString& dir) {
-    return int(QDir(dir).entryList({"session-*"}, QDir::Files).size());
+    const QStringList names = sessionFileNames(dir);
+    if (!names.isEmpty()) qInfo("left in %s: %s", qPrintable(dir), qPrintable(names.join(' ')));
+    return int(names.size());
+}
+
+void writeFile(const QString& path, const QByteArray& bytes) {
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(bytes);
 }
 
 }  // namespace
@@ -47,6 +59,7 @@ private slots:
     void killedEditorLeavesALoadableAutosave();
     void recoveryOpensTheAutosaveAsUnsaved();
     void cleanExitLeavesNothing();
+    void deadSessionsLeaveNoDebris();
 
 private:
     QTemporaryDir m_dir;
@@ -136,6 +149,34 @@ void TestRecovery::cleanExitLeavesNothing() {
         QCOMPARE(io::loadScene(window.autosaver().scenePath()).particles().size(),
                  window.document().worldNow().particles().size());
     }
+    QCOMPARE(sessionFiles(dir), 0);
+}
+
+void TestRecovery::deadSessionsLeaveNoDebris() {
+    // What a killed session leaves where QSaveFile falls back to named
+    // temporaries (file systems without O_TMPFILE): a whole autosave beside
+    // the half-written next one, or only a half-written first one.
+    const QString dir = m_dir.filePath("recovery-debris");
+    QVERIFY(QDir().mkpath(dir));
+    const QByteArray scene = io::serializeScene(scenes::hexSheet(50));
+    const QString killed = dir + "/session-999999-1", early = dir + "/session-999999-2",
+                  neighbour = dir + "/session-999999-10";
+    writeFile(killed + ".surfel", scene);
+    writeFile(killed + ".json", R"({"original":"","saved":"2026-12-14T06:00:00.000Z"})");
+    writeFile(killed + ".surfel.a1B2c3", scene.left(scene.size() / 2));
+    writeFile(killed + ".json.Zy9x8W", "{\"orig");
+    writeFile(early + ".surfel.Qw3eR4", scene.left(100));
+    writeFile(neighbour + ".surfel", scene);
+
+    std::vector<app::Recovery> left = app::Autosaver::orphans(dir);
+    QCOMPARE(int(left.size()), 2);   // the two with a whole scene; the early one is swept
+    QVERIFY(!QFileInfo::exists(early + ".surfel.Qw3eR4"));
+    const auto it = std::find_if(left.begin(), left.end(), [&](const app::Recovery& r) { return r.scenePath == killed + ".surfel"; });
+    QVERIFY(it != left.end());
+    QCOMPARE(it->saved, QDateTime::fromString("2026-12-14T06:00:00.000Z", Qt::ISODateWithMs));
+    app::Autosaver::remove(*it);
+    QCOMPARE(sessionFileNames(dir), QStringList{"session-999999-10.surfel"});   // a neighbour's files stay
+    app::Autosaver::remove(app::Autosaver::orphans(dir).at(0));
     QCOMPARE(sessionFiles(dir), 0);
 }
 
