@@ -53,6 +53,14 @@ target_compile_definitions(test_cli PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>"
   SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(test_cli surfel)
 
+# A clean checkout has no timing history, so ctest would start the tests in
+# the order above and the longest could start last; the costs (seconds in
+# Release on a 2-core machine) let it start them first and pack the cores.
+set_tests_properties(test_fit PROPERTIES COST 160)
+set_tests_properties(test_cli PROPERTIES COST 55)
+set_tests_properties(test_stability PROPERTIES COST 32)
+set_tests_properties(test_soak test_sleep test_recovery test_figures PROPERTIES COST 15)
+
 if(SURFEL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

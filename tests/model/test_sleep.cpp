@@ -20,6 +20,11 @@ namespace {
 constexpr double kRmsTolerance = 2e-3;
 constexpr double kEnergyTolerance = 1e-6;
 
+/// Set in the sanitizer jobs of CI, where a step costs about 20 times more:
+/// the sheets of the tests that hold at any size are smaller there.
+bool quick() { return qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS"); }
+int sheetSize(int n) { return quick() ? n * 4 / 9 : n; }
+
 /// A perturbed hexagonal sheet; `pinnedRim`: the particles within 1.2 r0
 /// of its edge are fixed (and flat), so a local edit stays local.
 World perturbedSheet(bool sleeping, int count = 900, bool pinnedRim = false) {
@@ -88,7 +93,7 @@ private slots:
 };
 
 void TestSleep::settledResultMatchesTheRunWithout() {
-    World awake = perturbedSheet(false), sleepy = perturbedSheet(true);
+    World awake = perturbedSheet(false, sheetSize(900)), sleepy = perturbedSheet(true, sheetSize(900));
     run(awake, 3000);
     int allAsleepAt = -1;
     for (int i = 0; i < 3000; ++i) {
@@ -129,7 +134,7 @@ void TestSleep::anEditWakesItsNeighbourhoodOnly() {
     // sheet settles again close to the same edit made without sleeping
     // 29 million particle-steps a row: too slow for the sanitizer builds (six
     // minutes under ASan); the ball and the removal exercise waking there
-    if (qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS")) QSKIP("Release builds only");
+    if (quick()) QSKIP("Release builds only");
     QFETCH(double, wakeSpeed);
     QFETCH(double, tolerance);
     QFETCH(double, wokenShare);
@@ -187,7 +192,7 @@ void TestSleep::aSolidWakesWhatItReaches() {
 }
 
 void TestSleep::removalAndParametersWake() {
-    World w = perturbedSheet(true);
+    World w = perturbedSheet(true, sheetSize(900));
     run(w, 3000);
     QCOMPARE(asleep(w), w.particles().size());
     w.remove(w.particles().id[central(w)]);
