@@ -316,7 +316,6 @@ void torusMesh(Mesh& m, double radius, double tube, double sweep) {
 }  // namespace
 
 Mesh solidMesh(const Solid& s, double planeHalf) {
-    constexpr double kTau = 6.283185307179586;
     Mesh m;
     switch (s.shape) {
     case SolidShape::Plane:
@@ -324,14 +323,14 @@ Mesh solidMesh(const Solid& s, double planeHalf) {
         break;
     case SolidShape::Sphere:
         grid(m, 24, 12, [&](double u, double v) {
-            const double th = kTau * u, ph = 0.5 * kTau * v;
+            const double th = kTwoPi * u, ph = 0.5 * kTwoPi * v;
             return Vec3(s.size.x() * std::sin(ph) * std::cos(th), s.size.x() * std::sin(ph) * std::sin(th),
                         -s.size.x() * std::cos(ph));
         });
         break;
     case SolidShape::Cylinder:
         grid(m, 24, 1, [&](double u, double v) {
-            return Vec3(s.size.x() * std::cos(kTau * u), s.size.x() * std::sin(kTau * u), (2 * v - 1) * s.size.z());
+            return Vec3(s.size.x() * std::cos(kTwoPi * u), s.size.x() * std::sin(kTwoPi * u), (2 * v - 1) * s.size.z());
         });
         break;
     case SolidShape::Box:
@@ -353,7 +352,7 @@ Mesh solidMesh(const Solid& s, double planeHalf) {
             for (const auto& t : s.mesh->triangles()) m.faces.push_back({t[0], t[1], t[2]});
         }
         break;
-    case SolidShape::Torus: torusMesh(m, s.size.x(), s.size.y(), std::min(s.size.z(), kTau)); break;
+    case SolidShape::Torus: torusMesh(m, s.size.x(), s.size.y(), std::min(s.size.z(), kTwoPi)); break;
     }
     for (Vec3& v : m.vertices) v = s.toWorld(v);
     return m;

@@ -11,7 +11,9 @@
 #include "model/sculpt.h"
 #include "views/picking.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace surfel::tools {
 
@@ -77,9 +79,12 @@ std::uint32_t pickSolid(const ToolContext& c, const Pointer& p) {
 class SolidTool final : public Tool {
 public:
     SolidTool() {
-        m_params = {choice("shape", "shape", {"plane", "sphere", "cylinder", "box"}, 1),
+        m_params = {choice("shape", "shape", {"plane", "sphere", "cylinder", "box", "torus"}, 1),
                     choice("role", "role", {"shaper", "attractor", "mover", "eraser"}),
-                    number("size", "size (r0)", 2, 0.1, 100, 0.5), number("heat", "heat", 0, 0, 3, 0.1)};
+                    number("size", "size (r0)", 2, 0.1, 100, 0.5),
+                    number("tube", "tube radius (r0, torus)", 0.7, 0.05, 50, 0.1),
+                    number("sweep", "sweep (degrees, torus)", 360, 5, 360, 15),
+                    number("heat", "heat", 0, 0, 3, 0.1)};
     }
     QString name() const override { return "solid"; }
     QString label() const override { return "Solid"; }
@@ -102,11 +107,8 @@ public:
             c.beginStroke("Move solid");
             return;
         }
-        Solid so;
-        so.shape = SolidShape(int(param("shape")));
+        Solid so = paletteSolid(r0Of(c));
         so.role = SolidRole(int(param("role")));
-        const double r0 = r0Of(c), size = param("size") * r0;
-        so.size = so.shape == SolidShape::Box ? Vec3(size, size, size) : Vec3(size, size, so.shape == SolidShape::Cylinder ? 2 * size : size);
         so.heat = param("heat");
         so.position = surfacePoint(c, p);
         so.frame = model::frameFromNormal(-c.camera().forward());
@@ -127,6 +129,24 @@ public:
     bool dragging() const override { return m_id != 0; }
 
 private:
+    /// The palette's shape and its sizes in model units. The choice's index
+    /// is the palette's order, not the enum's (meshes come from File ›
+    /// Import Solid). Size is the radius (the half width of a box, the
+    /// centre circle's radius of a torus); a cylinder is as long as it is wide.
+    Solid paletteSolid(double r0) const {
+        static constexpr SolidShape kShapes[] = {SolidShape::Plane, SolidShape::Sphere, SolidShape::Cylinder, SolidShape::Box,
+                                                 SolidShape::Torus};
+        Solid so;
+        so.shape = kShapes[std::clamp(int(param("shape")), 0, int(std::size(kShapes)) - 1)];
+        const double size = param("size") * r0;
+        switch (so.shape) {
+        case SolidShape::Cylinder: so.size = Vec3(size, size, 2 * size); break;
+        case SolidShape::Torus: so.size = Vec3(size, param("tube") * r0, param("sweep") * M_PI / 180); break;
+        default: so.size = Vec3::Constant(size); break;
+        }
+        return so;
+    }
+
     std::uint32_t m_id = 0;
     double m_depth = 0;
     Vec3 m_at = Vec3::Zero(), m_grab = Vec3::Zero();

@@ -27,6 +27,7 @@ private slots:
     void cleanup();
     void everyToolHasAnIconAndSettings();
     void solidToolPlacesMovesAndRemoves();
+    void torusFromThePalette();
     void moverSolidCarriesParticles();
     void weldJoinsTwoSheets();
     void cutSplitsASheet();
@@ -154,6 +155,34 @@ void TestTools::solidToolPlacesMovesAndRemoves() {
     click(view(), pixelOf(s->solids.front().position), Qt::ControlModifier);
     QCOMPARE(int(settle()->solids.size()), 0);
     QCOMPARE(m_window->document().undoStack().count(), 3);   // add, move, remove
+    undoAllRestores(start);
+}
+
+void TestTools::torusFromThePalette() {
+    open(scenes::hexSheet(400));
+    const QByteArray start = worldBytes();
+    m_window->selectTool("solid");
+    auto* shape = m_window->findChild<QComboBox*>("tool.solid.shape");
+    QCOMPARE(shape->itemText(4), QString("torus"));
+    shape->setCurrentIndex(4);
+    m_window->findChild<QDoubleSpinBox*>("tool.solid.size")->setValue(3);
+    m_window->findChild<QDoubleSpinBox*>("tool.solid.tube")->setValue(1);
+    m_window->findChild<QDoubleSpinBox*>("tool.solid.sweep")->setValue(180);
+    click(view(), pixelOf(Vec3::Zero()));
+    const Solid placed = settle()->solids.front();
+    QVERIFY(placed.shape == SolidShape::Torus);
+    QVERIFY((placed.size - Vec3(3, 1, M_PI)).norm() < 1e-12);   // r0 = 1: centre radius, tube, half a turn
+    QVERIFY(placed.problems().empty());
+    // its ring faces the camera, so it lies across the sheet seen from above
+    QVERIFY(std::abs((placed.frame * Vec3::UnitZ()).dot(-m_window->view().camera().forward())) > 1 - 1e-9);
+    // a shaper: after a step no particle is inside its tube
+    run(1);
+    int near = 0;
+    for (const Vec3& p : settle()->p) {
+        QVERIFY(placed.signedDistance(p) >= 0);
+        near += placed.signedDistance(p) < 1;
+    }
+    QVERIFY(near > 5);   // and the half ring did reach the sheet
     undoAllRestores(start);
 }
 
