@@ -132,7 +132,7 @@ private:
     /// The palette's shape and its sizes in model units. The choice's index
     /// is the palette's order, not the enum's (meshes come from File ›
     /// Import Solid). Size is the radius (the half width of a box, the
-    /// centre circle's radius of a torus); a cylinder is as long as it is wide.
+    /// centre circle's radius of a torus); a cylinder is twice as long as wide.
     Solid paletteSolid(double r0) const {
         static constexpr SolidShape kShapes[] = {SolidShape::Plane, SolidShape::Sphere, SolidShape::Cylinder, SolidShape::Box,
                                                  SolidShape::Torus};
