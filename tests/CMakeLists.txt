@@ -56,7 +56,10 @@ add_dependencies(test_cli surfel)
 # A clean checkout has no timing history, so ctest would start the tests in
 # the order above and the longest could start last; the costs (seconds in
 # Release on a 2-core machine) let it start them first and pack the cores.
-set_tests_properties(test_fit PROPERTIES COST 160)
+# The fit runs on all cores (OpenMP): beside another test its spinning
+# threads and the other's share two cores, and it took 311 s instead of 81,
+# slowing what ran beside it too. So it runs alone, first.
+set_tests_properties(test_fit PROPERTIES COST 160 PROCESSORS 2)
 set_tests_properties(test_cli PROPERTIES COST 55)
 set_tests_properties(test_stability PROPERTIES COST 32)
 set_tests_properties(test_soak test_sleep test_recovery test_figures PROPERTIES COST 15)
