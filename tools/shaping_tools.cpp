@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <numbers>
 
 namespace surfel::tools {
 
@@ -141,7 +142,7 @@ private:
         const double size = param("size") * r0;
         switch (so.shape) {
         case SolidShape::Cylinder: so.size = Vec3(size, size, 2 * size); break;
-        case SolidShape::Torus: so.size = Vec3(size, param("tube") * r0, param("sweep") * M_PI / 180); break;
+        case SolidShape::Torus: so.size = Vec3(size, param("tube") * r0, param("sweep") * std::numbers::pi / 180); break;
         default: so.size = Vec3::Constant(size); break;
         }
         return so;

@@ -160,9 +160,9 @@ World handleScene() {
     // the run ends in two components and four boundary loops, no handle
     p.alphaN = 0.5;
     p.alphaC = 2;
-    p.stretchEvery = 5;
-    p.crowdEvery = 5;
-    p.stretchRule.dMin = 1.5;
+    // no stretching or crowding passes (off by default): the presses move
+    // particles, they neither open gaps nor trap any (with both passes every
+    // 5 steps they made and removed none, and the run took 1.6 to 1.8 times as long)
     World w(p);
     w.setPlaying(true);
     // a 14-wide strip laid along the profile: a lower layer (z = 0, normal up)
