@@ -6,6 +6,7 @@
 #include "model/triangulate.h"
 #include "model/analysis.h"
 #include "model/fit.h"
+#include "model/guarded_run.h"
 #include "model/scenes/figures.h"
 #include "model/scenes/generators.h"
 #include "model/world.h"
@@ -31,15 +32,37 @@ using namespace surfel::model;
 namespace {
 
 constexpr int kBadInput = 2;
+constexpr int kDiverged = 1;
 
 /// Thrown for bad input; main turns it into one stderr line and exit 2.
 struct UsageError {
     QString message;
 };
 
+/// Thrown when the simulation diverges beyond the guard: one line, exit 1.
+struct Diverged {
+    QString message;
+};
+
 QTextStream& out() {
     static QTextStream s(stdout);
     return s;
+}
+
+/// The one line a diverged run prints (relax and run write nothing then).
+int diverged(const QString& scene, const RunReport& run) {
+    std::fprintf(stderr, "surfel: %s: %s; nothing written\n", qPrintable(scene), run.error.c_str());
+    return kDiverged;
+}
+
+/// The step the run took and its stability margin, in the scene's time unit.
+QString stepLine(const World& w, const RunReport& run) {
+    QString line = QString("dt %1 tau (scene %2").arg(run.dt, 0, 'g', 3).arg(w.params().dt, 0, 'g', 3);
+    if (run.dt < w.params().dt) line += ", lowered to stay inside the stability limit";
+    line += ")";
+    if (run.margin > 0 && std::isfinite(run.margin)) line += QString(", stability margin %1x").arg(run.margin, 0, 'f', 1);
+    if (run.rollbacks > 0) line += QString(", %1 rollbacks").arg(run.rollbacks);
+    return line;
 }
 
 /// `:default` and `:weld`, `:cut`, ... name the scenes embedded in the executable.
@@ -158,25 +181,17 @@ int cmdRun(const QStringList& args) {
     const long long limit = p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000) : -1;
     const int before = w.particles().size();
     const auto t0 = std::chrono::steady_clock::now();
-    long long done = 0;
-    int status = 0;
-    while (limit < 0 ? w.playing() : done < limit) {
-        const StepResult r = w.step();
-        if (!r.ok) {
-            std::fprintf(stderr, "surfel: %s: %s\n", qPrintable(pos[0]), r.error.c_str());
-            status = 1;   // the world is at its last good state: saved below
-            break;
-        }
-        ++done;
-    }
+    const RunReport run = runGuarded(w, limit);
+    if (run.failed) return diverged(pos[0], run);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out() << QString("%1 steps in %2 s (%3 steps/s); particles %4 -> %5 (%6 created, %7 removed); %8 connected components\n")
-                 .arg(done).arg(secs, 0, 'f', 2).arg(done / std::max(secs, 1e-9), 0, 'f', 0).arg(before)
+                 .arg(run.steps).arg(secs, 0, 'f', 2).arg(run.steps / std::max(secs, 1e-9), 0, 'f', 0).arg(before)
                  .arg(w.particles().size()).arg(w.createdCount()).arg(w.deletedCount())
                  .arg(connectedComponents(w.particles().p, 1.5 * w.params().r0));
+    out() << stepLine(w, run) << "\n";
     save(w, p.value("output"));
     out() << "wrote " << p.value("output") << "\n";
-    return status;
+    return 0;
 }
 
 int cmdRelax(const QStringList& args) {
@@ -194,22 +209,16 @@ int cmdRelax(const QStringList& args) {
         w.setParams(prm);
     }
     const auto t0 = std::chrono::steady_clock::now();
-    StepResult last;
-    for (int s = 0; s < steps; ++s) {
-        last = w.step();
-        if (!last.ok) {
-            std::fprintf(stderr, "surfel: %s: %s\n", qPrintable(pos[0]), last.error.c_str());
-            if (p.isSet("output")) save(w, p.value("output"));
-            return 1;
-        }
-    }
+    const RunReport run = runGuarded(w, steps);
+    if (run.failed) return diverged(pos[0], run);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double potential = w.potentialEnergy(), kinetic = w.kineticEnergy();
     out() << QString("%1 particles, %2 steps in %3 s: %4 steps/s\n")
                  .arg(w.particles().size()).arg(steps).arg(secs, 0, 'f', 3).arg(steps / secs, 0, 'f', 1);
     out() << QString("energy %1 (potential %2, kinetic %3), max force %4\n")
                  .arg(potential + kinetic, 0, 'g', 10).arg(potential, 0, 'g', 10)
-                 .arg(kinetic, 0, 'g', 6).arg(last.maxForce, 0, 'g', 6);
+                 .arg(kinetic, 0, 'g', 6).arg(w.lastStep().maxForce, 0, 'g', 6);
+    out() << stepLine(w, run) << "\n";
     if (p.isSet("output")) {
         save(w, p.value("output"));
         out() << "wrote " << p.value("output") << "\n";
@@ -217,16 +226,12 @@ int cmdRelax(const QStringList& args) {
     return 0;
 }
 
-/// Runs steps; a diverged step is reported and stops the run (the world
-/// stays at the last good state).
-void relaxFor(World& w, int steps, const QString& name) {
-    for (int s = 0; s < steps; ++s) {
-        const StepResult r = w.step();
-        if (!r.ok) {
-            std::fprintf(stderr, "surfel: %s: %s\n", qPrintable(name), r.error.c_str());
-            return;
-        }
-    }
+/// Relaxes for --steps before an export or a render; a run that diverges
+/// is bad input to them (nothing is written).
+void relaxFor(World& w, const QCommandLineParser& p, const QString& name) {
+    if (!p.isSet("steps")) return;
+    const RunReport run = runGuarded(w, positiveInt(p, "steps", 1, 100'000'000));
+    if (run.failed) throw Diverged{name + ": " + QString::fromStdString(run.error) + "; nothing written"};
 }
 
 /// Mean distance to the nearest neighbour, from the solver's neighbour list.
@@ -365,7 +370,7 @@ int cmdExport(const QStringList& args) {
     const QStringList pos = parse(p, args, usage, 1);
     if (!p.isSet("output")) throw UsageError{"missing -o MESH; " + usage};
     World w = load(pos[0]);
-    relaxFor(w, p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000) : 0, pos[0]);
+    relaxFor(w, p, pos[0]);
     Mesh m = triangulate(w);
     if (p.isSet("heat-colours"))
         for (double h : w.particles().heat) {
@@ -516,7 +521,7 @@ int cmdRender(const QStringList& args) {
     int w = 0, h = 0;
     parseSize(p.value("size"), w, h);
     World world = load(pos[0]);
-    relaxFor(world, p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000) : 0, pos[0]);
+    relaxFor(world, p, pos[0]);
     const ParticleSet& s = world.particles();
     const views::Camera cam = cameraFor(s, w, h, p.value("camera"));
     Mesh mesh;
@@ -572,6 +577,9 @@ int runCli(const QStringList& args) {
     } catch (const UsageError& e) {
         std::fprintf(stderr, "surfel: %s\n", qPrintable(e.message));
         return kBadInput;
+    } catch (const Diverged& e) {
+        std::fprintf(stderr, "surfel: %s\n", qPrintable(e.message));
+        return kDiverged;
     }
 }
 

@@ -10,6 +10,7 @@ add_library(surfel_model STATIC
   snapshot.cpp
   solver_host.cpp
   step_guard.cpp
+  guarded_run.cpp
   stability.cpp
   spatial_index.cpp
   triangulate.cpp

@@ -60,7 +60,7 @@ public:
             next.p[i] = s.p[i] + dp;
             next.q[i] = rotateBy(s.q[i], st.dt * s.omega[i]);
             next.v[i] = s.v[i] + st.dt * (f.f[i] - st.dampingV * s.v[i]) / s.mass[i];
-            next.omega[i] = s.omega[i] + st.dt * (f.t[i] - st.dampingW * s.omega[i]) / s.inertia[i];
+            next.omega[i] = s.omega[i] + st.dt * (f.t[i] - st.dampingW * s.omega[i]) / (st.inertiaUnit * s.inertia[i]);
         }
         return clamped;
     }
@@ -77,7 +77,7 @@ public:
 #pragma omp parallel for reduction(+ : clamped) schedule(static) num_threads(st.threads) if (st.threads > 1)
         for (int i = 0; i < s.size(); ++i) {
             if (pinned(s, i)) { keep(s, next, i); continue; }
-            const double m = s.mass[i], I = s.inertia[i];
+            const double m = s.mass[i], I = st.inertiaUnit * s.inertia[i];
             Vec3 v = (s.v[i] + st.dt * f.f[i] / m) / (1 + st.dt * st.dampingV / m);
             const Vec3 w = (s.omega[i] + st.dt * f.t[i] / I) / (1 + st.dt * st.dampingW / I);
             Vec3 dp = st.dt * v;
@@ -109,7 +109,7 @@ public:
         for (int i = 0; i < s.size(); ++i) {
             if (pinned(s, i)) { keep(s, next, i); continue; }
             Vec3 v = s.v[i] + h * (m_f.f[i] - st.dampingV * s.v[i]) / s.mass[i];
-            const Vec3 w = s.omega[i] + h * (m_f.t[i] - st.dampingW * s.omega[i]) / s.inertia[i];
+            const Vec3 w = s.omega[i] + h * (m_f.t[i] - st.dampingW * s.omega[i]) / (st.inertiaUnit * s.inertia[i]);
             Vec3 dp = st.dt * v;
             if (clampStep(dp, st.maxStep)) {
                 ++clamped;
@@ -124,7 +124,7 @@ public:
 #pragma omp parallel for schedule(static) num_threads(st.threads) if (st.threads > 1)
         for (int i = 0; i < s.size(); ++i) {
             if (pinned(s, i)) continue;
-            const double m = s.mass[i], I = s.inertia[i];
+            const double m = s.mass[i], I = st.inertiaUnit * s.inertia[i];
             next.v[i] = (next.v[i] + h * m_f.f[i] / m) / (1 + h * st.dampingV / m);
             next.omega[i] = (next.omega[i] + h * m_f.t[i] / I) / (1 + h * st.dampingW / I);
         }
@@ -165,7 +165,7 @@ public:
                 const Vec3 kp = m_stage.v[i];
                 const Vec3 kw = m_stage.omega[i];
                 const Vec3 kv = (f.f[i] - st.dampingV * kp) / s.mass[i];
-                const Vec3 kwd = (f.t[i] - st.dampingW * kw) / s.inertia[i];
+                const Vec3 kwd = (f.t[i] - st.dampingW * kw) / (st.inertiaUnit * s.inertia[i]);
                 m_dp[i] += wgt[stage] * kp;
                 m_rot[i] += wgt[stage] * kw;
                 m_dv[i] += wgt[stage] * kv;
@@ -210,7 +210,10 @@ private:
 /// system is solved by Jacobi-preconditioned conjugate gradients from the
 /// symplectic-Euler velocity; the solve stops early on negative curvature
 /// (K not negative definite: a buckling or collapsing configuration), which
-/// keeps the step a descent step of the damped system.
+/// keeps the step a descent step of the damped system. The rotational
+/// unknown is L omega and its rows are divided by L (L = StepSettings::length),
+/// a symmetric change of variables that puts both halves in the same units,
+/// so the residual, the probe and the stopping test are the same at any scale.
 class ImplicitEuler final : public Integrator {
 public:
     int advance(const ParticleSet& s, Motion& next, const ForceSource& forces,
@@ -226,8 +229,9 @@ public:
                 m_b[i].setZero();
                 continue;
             }
-            m_b[i] << s.mass[i] * s.v[i] + h * f0.f[i], s.inertia[i] * s.omega[i] + h * f0.t[i];
-            m_diag[i] << Vec3::Constant(s.mass[i] + h * st.dampingV), Vec3::Constant(s.inertia[i] + h * st.dampingW);
+            const double I = st.inertiaUnit * s.inertia[i], L = st.length;
+            m_b[i] << s.mass[i] * s.v[i] + h * f0.f[i], (I * s.omega[i] + h * f0.t[i]) / L;
+            m_diag[i] << Vec3::Constant(s.mass[i] + h * st.dampingV), Vec3::Constant((I + h * st.dampingW) / (L * L));
         }
         // start from the explicit prediction, u = P^-1 b
         for (int i = 0; i < n; ++i) m_x[i] = pinned(s, i) ? Vec6::Zero() : Vec6(m_b[i].cwiseQuotient(m_diag[i]));
@@ -240,7 +244,7 @@ public:
         for (int i = 0; i < n; ++i) {
             if (pinned(s, i)) { keep(s, next, i); continue; }
             Vec3 v = m_x[i].head<3>();
-            const Vec3 w = m_x[i].tail<3>();
+            const Vec3 w = m_x[i].tail<3>() / st.length;
             Vec3 dp = h * v;
             if (clampStep(dp, st.maxStep)) {
                 ++clamped;
@@ -318,14 +322,14 @@ private:
         for (int i = 0; i < n; ++i) {
             if (pinned(s, i)) continue;
             m_probe.p[i] += eps * u[i].head<3>();
-            m_probe.q[i] = rotateBy(s.q[i], eps * u[i].tail<3>());
+            m_probe.q[i] = rotateBy(s.q[i], eps / st.length * u[i].tail<3>());
         }
         forces(ConfigView{m_probe.p, m_probe.q, s.flags}, m_f);
         const double h = st.dt, h2 = h * h;
         for (int i = 0; i < n; ++i) {
             if (pinned(s, i)) continue;
             Vec6 ku;
-            ku << (m_f.f[i] - f0.f[i]) / eps, (m_f.t[i] - f0.t[i]) / eps;
+            ku << (m_f.f[i] - f0.f[i]) / eps, (m_f.t[i] - f0.t[i]) / (eps * st.length);
             out[i] = m_diag[i].cwiseProduct(u[i]) - h2 * ku;
         }
     }

@@ -21,11 +21,18 @@ namespace surfel::model {
 /// potential energy of that configuration.
 using ForceSource = std::function<void(const ConfigView&, ForceResult&)>;
 
+/// One step's settings, in absolute units (World::step converts the scene's).
 struct StepSettings {
     double dt = 0.01;
     double dampingV = 0, dampingW = 0;
     double maxStep = 0.1;   ///< largest displacement per step (absolute)
     int threads = 1;        ///< threads for the per-particle loops
+    /// Particle inertias are stated in units of this (mass r0^2), so that a
+    /// scaled scene turns as the original does.
+    double inertiaUnit = 1;
+    /// A length that makes a rotation comparable with a displacement (r0):
+    /// the implicit solve measures its residual with it, the same at any scale.
+    double length = 1;
 };
 
 /// The time-dependent part of the state.

@@ -23,10 +23,13 @@ KernelConstants KernelConstants::from(const Params& p) {
     k.m = p.ljM;
     k.ljScale = p.epsilon / double(p.ljN - p.ljM);
     k.morseAlpha = p.morseAlpha / p.r0;
-    k.aLJ = p.alphaLJ;
-    k.aP = p.alphaP;
-    k.aN = p.alphaN;
-    k.aC = p.alphaC;
+    k.aLJ = p.alphaLJ;   // phi is in epsilon already
+    // the orientation terms in epsilon, planarity and co-circularity of r / r0
+    // (eq. 4 and 6 square a length): the same weights hold at any scale
+    const double perArea = p.epsilon / (p.r0 * p.r0);
+    k.aP = p.alphaP * perArea;
+    k.aN = p.alphaN * p.epsilon;
+    k.aC = p.alphaC * perArea;
     k.orientation = p.alphaP != 0 || p.alphaN != 0 || p.alphaC != 0;
     k.K = p.psiK;
     const double a = p.psiA * p.r0, b = p.psiB * p.r0;

@@ -2,8 +2,10 @@
 #pragma once
 /// Parameters of an oriented-particle world: potentials (paper eq. 2-8), the
 /// cutoff, neighbour caching and the dynamics (paper eq. 9-11).
-/// Lengths marked "(r0)" are in units of the natural spacing r0, so a scene
-/// scales by changing r0 alone.
+/// Every quantity is in the scene's own units (SceneUnits below): lengths
+/// marked "(r0)" in the natural spacing r0, energies in epsilon, time in
+/// tau = r0 sqrt(mass / epsilon). A scene scaled by any factor (positions, r0,
+/// solid sizes) therefore steps exactly as the original does, up to scale.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -59,6 +61,18 @@ struct SpacingRule {
     double growGap = 130;
 };
 
+/// The units a scene's parameters are stated in. Forces are then in
+/// energy / length, torques in energy, speeds in length / time.
+struct SceneUnits {
+    double length = 1;   ///< r0
+    double energy = 1;   ///< epsilon
+    double mass = 1;     ///< Params::mass
+    double time = 1;     ///< tau = r0 sqrt(mass / epsilon): the period scale of a bond
+    double inertia() const { return mass * length * length; }
+    double speed() const { return length / time; }
+    double acceleration() const { return length / (time * time); }
+};
+
 struct Params {
     // spacing potential (paper eq. 2, note 2.1)
     SpacingKind spacing = SpacingKind::LennardJones;
@@ -68,7 +82,8 @@ struct Params {
     double morseAlpha = 6.0;   ///< Morse stiffness alpha * r0 (6 matches 12-6 curvature)
     double ljCap = 0.8;        ///< (r0) LJ continued linearly below this distance
 
-    // weights of eq. 8
+    // weights of eq. 8, each in epsilon: the planarity and co-circularity
+    // terms are taken of r / r0, so that the weights mean the same at any r0
     double alphaLJ = 1.0, alphaP = 1.0, alphaN = 1.0, alphaC = 0.0;
 
     // weighting function psi (eq. 7)
@@ -89,13 +104,13 @@ struct Params {
 
     // dynamics
     IntegratorKind integrator = IntegratorKind::SymplecticEuler;
-    double dt = 0.01;
+    double dt = 0.01;          ///< (tau)
     bool adaptiveDt = false;   ///< the editor's solver follows the estimated stability limit (GuardedStepper)
-    double dampingV = 2.0;     ///< beta_v
-    double dampingW = 0.5;     ///< beta_omega
-    double mass = 1.0;         ///< default mass of new particles
-    double inertia = 0.1;      ///< default scalar inertia of new particles
-    Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+    double dampingV = 2.0;     ///< beta_v (mass / tau)
+    double dampingW = 0.5;     ///< beta_omega (mass r0^2 / tau)
+    double mass = 1.0;         ///< default mass of new particles, and the unit of mass
+    double inertia = 0.1;      ///< default scalar inertia of new particles (mass r0^2)
+    Eigen::Vector3d gravity = Eigen::Vector3d::Zero();   ///< (r0 / tau^2)
     double maxStep = 0.1;      ///< (r0) largest displacement in one step
     int threads = 0;           ///< 0: all cores
 
@@ -110,7 +125,7 @@ struct Params {
     // heat (note 6.4-6.5): per-particle temperature, raised by tools
     bool heatGating = false;   ///< cold particles (heat < coldBelow) are frozen and do not spawn
     double coldBelow = 0.05;
-    double heatDecay = 0;      ///< time constant of the decay towards 0; 0 = heat stays
+    double heatDecay = 0;      ///< (tau) time constant of the decay towards 0; 0 = heat stays
     double meltFrom = 1.0;     ///< bonds weaken above this heat ...
     double meltFull = 1.5;     ///< ... and are gone at this heat
 
@@ -120,14 +135,17 @@ struct Params {
 
     // sleeping: particles at rest are skipped until something near them moves
     bool sleeping = false;
-    double sleepSpeed = 1e-4;  ///< (r0 per time unit) slower than this, and ...
-    double sleepForce = 1e-3;  ///< ... a net force below this (epsilon / r0), ...
+    double sleepSpeed = 1e-4;  ///< (r0 / tau) slower than this, and ...
+    double sleepForce = 1e-3;  ///< ... a net force below this (epsilon / r0) and torque below this (epsilon), ...
     int sleepSteps = 64;       ///< ... for this many steps, with the speed not growing: asleep
-    double wakeSpeed = 2e-4;   ///< (r0 per time unit) a neighbour this fast wakes a sleeper
+    double wakeSpeed = 2e-4;   ///< (r0 / tau) a neighbour this fast wakes a sleeper
 
     /// Reasons the parameters are unusable; empty when valid.
     std::vector<std::string> problems() const;
 
+    /// The units of these parameters (all 1 at the defaults, so a default
+    /// scene's numbers are the same in any units).
+    SceneUnits units() const { return {r0, epsilon, mass, r0 * std::sqrt(mass / epsilon)}; }
     double cutoffAbs() const { return cutoff * r0; }
     double listRadius() const { return (cutoff + skin) * r0; }
 };

@@ -52,8 +52,10 @@ StabilityEstimate estimateStability(World& w, int iterations) {
     std::vector<Vec6> y(n, Vec6::Zero()), ay(n);
     std::vector<Vec6> scale(n);
     std::uint32_t seed = 12345;
+    const SceneUnits units = w.params().units();
     for (int i = 0; i < n; ++i) {
-        scale[i] << Vec3::Constant(1 / std::sqrt(s.mass[i])), Vec3::Constant(1 / std::sqrt(s.inertia[i]));
+        scale[i] << Vec3::Constant(1 / std::sqrt(s.mass[i])),
+            Vec3::Constant(1 / std::sqrt(units.inertia() * s.inertia[i]));
         if (!free(s, i)) continue;
         for (int c = 0; c < 6; ++c) {
             seed = seed * 1664525u + 1013904223u;   // a fixed start: the same estimate every time
@@ -67,10 +69,12 @@ StabilityEstimate estimateStability(World& w, int iterations) {
     for (int it = 0; it < iterations; ++it) {
         const double norm = std::sqrt(dot(y, y));
         if (!(norm > 0)) break;
+        // the largest displacement, a turn counted as the arc it sweeps at r0
         double uMax = 0;
         for (int i = 0; i < n; ++i) {
             y[i] /= norm;
-            uMax = std::max(uMax, y[i].cwiseProduct(scale[i]).cwiseAbs().maxCoeff());
+            const Vec6 u = y[i].cwiseProduct(scale[i]);
+            uMax = std::max({uMax, u.head<3>().cwiseAbs().maxCoeff(), units.length * u.tail<3>().cwiseAbs().maxCoeff()});
         }
         const double eps = probe / uMax;
         for (int i = 0; i < n; ++i) {
@@ -93,7 +97,7 @@ StabilityEstimate estimateStability(World& w, int iterations) {
         y.swap(ay);
     }
     const Params& pr = w.params();
-    out.omegaMax = std::sqrt(std::max(lambda, 0.0));
+    out.omegaMax = std::sqrt(std::max(lambda, 0.0)) * units.time;   // per tau
     const double gamma = dampingRate(pr);
     out.stepLimit = stepLimit(pr.integrator, out.omegaMax, gamma);
     return out;

@@ -18,6 +18,8 @@
 
 namespace surfel::model {
 
+/// In the scene's units: frequencies per tau, steps in tau (Params::units),
+/// so a limit compares directly with Params::dt at any scale.
 struct StabilityEstimate {
     double omegaMax = 0;   ///< fastest angular frequency of the free degrees of freedom
     double stepLimit = std::numeric_limits<double>::infinity();   ///< largest stable dt of the world's integrator
@@ -37,8 +39,9 @@ StabilityEstimate estimateStability(World& w, int iterations = 20);
 /// backward Euler unbounded.
 double stepLimit(IntegratorKind k, double omega, double gamma);
 
-/// The damping rate that bounds explicit Euler: the smaller of the linear and
-/// angular rates beta / m (the limit of a mode goes with its own rate).
-inline double dampingRate(const Params& p) { return std::min(p.dampingV / p.mass, p.dampingW / p.inertia); }
+/// The damping rate that bounds explicit Euler, per tau: the smaller of the
+/// linear and angular rates beta / m (the limit of a mode goes with its own
+/// rate). The damping is stated per unit mass (Params::mass) and inertia.
+inline double dampingRate(const Params& p) { return std::min(p.dampingV, p.dampingW / p.inertia); }
 
 }  // namespace surfel::model

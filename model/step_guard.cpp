@@ -24,12 +24,15 @@ void GuardedStepper::checkpoint(const World& w, double energy) {
 // probing until the next edit.
 void GuardedStepper::adapt(World& w) {
     const bool restart = m_sinceEstimate == (1 << 30) || (m_editedSinceEstimate && m_sinceEstimate >= 10);
-    const bool periodic = m_set.estimateEvery > 0 && m_sinceEstimate >= m_set.estimateEvery;
-    if (!(periodic || (restart && (m_set.adaptive || m_set.estimateEvery > 0)))) return;
+    const bool capping = m_set.capAtLimit && !m_set.adaptive;
+    const bool periodic = (m_set.estimateEvery > 0 && m_sinceEstimate >= m_set.estimateEvery) ||
+                          (capping && m_sinceEstimate >= m_set.capEvery);
+    if (!(periodic || (restart && (m_set.adaptive || m_set.estimateEvery > 0 || capping)))) return;
     m_editedSinceEstimate = false;
     m_stability = estimateStability(w, m_set.estimateIterations);
     ++m_estimates;
     m_sinceEstimate = 0;
+    if (capping) applyCap(w);
     if (!m_set.adaptive || !restart) return;
     const Params& pr = w.params();
     const double gamma = dampingRate(pr);
@@ -54,16 +57,27 @@ void GuardedStepper::adapt(World& w) {
     m_sinceProbe = 0;
 }
 
+// The scale the step runs at is the cap over 2^halvings: halvings after a
+// divergence and the doublings back never pass the cap.
+void GuardedStepper::applyCap(World& w) {
+    const Params& pr = w.params();
+    const double safe = stepLimit(pr.integrator, m_stability.omegaMax / m_set.safety, dampingRate(pr));
+    m_cap = std::isfinite(safe) ? std::min(1.0, safe / pr.dt) : 1.0;
+    w.setDtScale(m_cap / double(1 << m_halvings));
+}
+
 void GuardedStepper::setAdaptive(World& w, bool on) {
     if (on == m_set.adaptive) return;
     m_set.adaptive = on;
     m_probing = false;
     m_halvings = 0;
+    m_cap = 1;
     w.setDtScale(1);
-    m_sinceEstimate = 1 << 30;   // on: estimate at the next step
+    m_sinceEstimate = 1 << 30;   // estimate at the next step (on: to adapt; off: to cap)
 }
 
 StepResult GuardedStepper::step(World& w) {
+    m_failed = false;
     const int before = w.particles().size();
     adapt(w);
     ++m_sinceEstimate;
@@ -99,6 +113,7 @@ StepResult GuardedStepper::step(World& w) {
         // stop where World::step refused a non-finite state
         r.error = "the simulation diverges even at dt/" + std::to_string(1 << m_halvings) +
                   " (check for overlapping particles, extreme weights or forces)";
+        m_failed = true;
         if (r.ok) {
             m_kinetic = r.kinetic;
             m_kineticKnown = true;

@@ -41,6 +41,13 @@ struct GuardSettings {
     double implicitStart = 80;     ///< adaptive, implicit: the first step, as omega_max dt (times safety); see adapt()
     int estimateEvery = 0;         ///< steps between stability estimates for display (0: never; adaptive estimates after edits)
     int estimateIterations = 12;   ///< power iterations per estimate
+
+    /// Safe by default: without the adaptive step, the step taken never
+    /// exceeds the estimated stability limit (times safety); the scene's dt is
+    /// kept where it is inside. Estimated at the first step, after edits and
+    /// every capEvery steps (12 force evaluations each: 2.4% at 500).
+    bool capAtLimit = true;
+    int capEvery = 500;
 };
 
 class GuardedStepper {
@@ -66,10 +73,16 @@ public:
     int estimates() const { return m_estimates; }
     /// Calm steps since the last clamp or rollback (a stability margin: 0 right after trouble).
     int calmSteps() const { return m_calm; }
+    /// The latest step diverged at the smallest step the guard allows (or
+    /// was refused as non-finite there): the run cannot go on safely.
+    bool failed() const { return m_failed; }
+    /// The share of the scene's dt the stability cap allows (1: not capped).
+    double cap() const { return m_cap; }
 
 private:
     void checkpoint(const World& w, double energy);
     void adapt(World& w);
+    void applyCap(World& w);
     GuardSettings m_set;
     ParticleSet m_saved;
     bool m_haveCheckpoint = false;
@@ -84,6 +97,8 @@ private:
     bool m_probing = false;     ///< adaptive: the step grows at calm checkpoints
     double m_heldScale = 0;     ///< adaptive: the largest scale that reached a calm checkpoint
     int m_sinceProbe = 0;
+    double m_cap = 1;           ///< capAtLimit: the largest dt scale the estimate allows
+    bool m_failed = false;
 };
 
 }  // namespace surfel::model

@@ -80,37 +80,42 @@ void World::touch() {
 
 void World::externalForces(const ConfigView& c, ForceResult& out) const {
     const ParticleSet& s = m_particles;
-    if (m_params.gravity.squaredNorm() > 0)
+    const SceneUnits u = m_params.units();
+    if (m_params.gravity.squaredNorm() > 0) {
+        const Vec3 g = m_params.gravity * u.acceleration();
         for (int i = 0; i < s.size(); ++i) {
-            out.f[i] += s.mass[i] * m_params.gravity;
-            out.energy -= s.mass[i] * m_params.gravity.dot(c.p[i]);
+            out.f[i] += s.mass[i] * g;
+            out.energy -= s.mass[i] * g.dot(c.p[i]);
         }
+    }
+    const double springUnit = u.energy / (u.length * u.length);
     for (const Spring& sp : m_springs) {
         const int i = s.indexOf(sp.id);
         if (i < 0) continue;
         const Vec3 d = c.p[i] - sp.anchor;
-        out.f[i] -= sp.stiffness * d;
-        out.energy += 0.5 * sp.stiffness * d.squaredNorm();
+        const double k = sp.stiffness * springUnit;
+        out.f[i] -= k * d;
+        out.energy += 0.5 * k * d.squaredNorm();
     }
     // Attractors: a spring to the closest surface point, E = k s^2 / 2, and
     // the aligning torque of E = k_n (1 - |n . g|) (note 6.2). The torque
     // treats g as constant, which is exact on planes and close elsewhere.
-    const double r0 = m_params.r0;
+    const double r0 = m_params.r0, perTime2 = 1 / (u.time * u.time);
     for (const Solid& so : m_solids) {
         if (!so.active || so.role != SolidRole::Attractor) continue;
-        const double reach = so.reach * r0;
+        const double reach = so.reach * r0, k = so.stiffness * perTime2, kn = so.align * u.energy;
         for (int i = 0; i < s.size(); ++i) {
             if ((c.p[i] - so.position).norm() > so.extent() + reach) continue;
             Vec3 g;
             const double d = so.signedDistance(c.p[i], g);
             if (std::abs(d) > reach) continue;
-            out.f[i] -= so.stiffness * s.mass[i] * d * g;
-            out.energy += 0.5 * so.stiffness * s.mass[i] * d * d;
+            out.f[i] -= k * s.mass[i] * d * g;
+            out.energy += 0.5 * k * s.mass[i] * d * d;
             if (s.flags[i] & ParticleFlag::Unoriented) continue;
             const Vec3 n = c.q[i] * Vec3::UnitZ();
             const double cosA = n.dot(g), sign = cosA < 0 ? -1 : 1;
-            out.t[i] += so.align * sign * n.cross(g);
-            out.energy += so.align * (1 - std::abs(cosA));
+            out.t[i] += kn * sign * n.cross(g);
+            out.energy += kn * (1 - std::abs(cosA));
         }
     }
 }
@@ -140,8 +145,9 @@ double World::potentialEnergy() {
 
 double World::kineticEnergy() const {
     const ParticleSet& s = m_particles;
+    const double inertiaUnit = m_params.units().inertia();
     return deterministicSum(s.size(), m_field.threadsFor(s.size()), [&](int i) {
-        return 0.5 * (s.mass[i] * s.v[i].squaredNorm() + s.inertia[i] * s.omega[i].squaredNorm());
+        return 0.5 * (s.mass[i] * s.v[i].squaredNorm() + inertiaUnit * s.inertia[i] * s.omega[i].squaredNorm());
     });
 }
 
@@ -457,7 +463,7 @@ void World::wakeByMotion(StepResult& res) {
     ParticleSet& s = m_particles;
     const NeighbourList& list = m_field.list();
     if (!list.valid() || list.order().size() != std::size_t(s.size())) return;
-    const double fast2 = std::pow(m_params.wakeSpeed * m_params.r0, 2);
+    const double fast2 = std::pow(m_params.wakeSpeed * m_params.units().speed(), 2);
     auto moving = [&](int i) { return m_mover[i] || s.v[i].squaredNorm() > fast2; };
     const auto& order = list.order();
     const auto& offset = list.offset();
@@ -494,7 +500,8 @@ void World::updateSleep(StepResult& res) {
     const int n = s.size();
     {
         const Params& p = m_params;
-        const double slow = p.sleepSpeed * p.r0, still = p.sleepForce * p.epsilon / p.r0;
+        const SceneUnits u = p.units();
+        const double slow = p.sleepSpeed * u.speed(), still = p.sleepForce * u.energy / u.length;
         std::vector<std::uint8_t> sprung(n, 0);
         for (const Spring& sp : m_springs)
             if (const int i = s.indexOf(sp.id); i >= 0) sprung[i] = 1;
@@ -508,7 +515,7 @@ void World::updateSleep(StepResult& res) {
             const float speed = float(s.v[i].norm() + s.omega[i].norm() * p.r0);
             // a pinned particle sleeps whatever holds it: it cannot move anyway
             const bool balanced = (s.flags[i] & ParticleFlag::Fixed) ||
-                                  (haveForces && m_start.f[i].norm() < still && m_start.t[i].norm() * p.r0 < still);
+                                  (haveForces && m_start.f[i].norm() < still && m_start.t[i].norm() < still * u.length);
             const bool calm = balanced && speed < slow && s.heat[i] < p.coldBelow && !sprung[i] && !m_mover[i];
             if (!calm) {
                 s.calm[i] = 0;
@@ -547,8 +554,9 @@ StepResult World::step() {
     markFrozen();
     ParticleSet& s = m_particles;
     const int threads = m_field.threadsFor(s.size());
-    const StepSettings st{effectiveDt(), m_params.dampingV, m_params.dampingW,
-                          m_params.maxStep * m_params.r0, threads};
+    const SceneUnits u = m_params.units();
+    const StepSettings st{timeStep(), m_params.dampingV * u.mass / u.time, m_params.dampingW * u.inertia() / u.time,
+                          m_params.maxStep * u.length, threads, u.inertia(), u.length};
     auto source = [this](const ConfigView& c, ForceResult& out) { evaluate(c, out); };
     res.clamped = m_integrator->advance(s, m_next, source, st, m_start);
     res.potential = m_start.energy;

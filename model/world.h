@@ -21,7 +21,7 @@ namespace surfel::model {
 struct Spring {
     ParticleId id = 0;
     Vec3 anchor = Vec3::Zero();
-    double stiffness = 1;
+    double stiffness = 1;   ///< (epsilon / r0^2)
 };
 
 struct StepResult {
@@ -60,7 +60,10 @@ public:
     /// guard lowers it; the scene's own dt stays as the user set it).
     void setDtScale(double scale) { m_dtScale = scale; }
     double dtScale() const { return m_dtScale; }
+    /// The step taken, in the scene's time unit tau (Params::units).
     double effectiveDt() const { return m_params.dt * m_dtScale; }
+    /// The same in absolute time: what the integrator advances by.
+    double timeStep() const { return effectiveDt() * m_params.units().time; }
 
     ParticleId add(const ParticleInit& init) { touch(); return m_particles.add(init); }
     bool remove(ParticleId pid);

@@ -389,6 +389,37 @@ QByteArray serializeScene(const World& w) {
     return QJsonDocument(root).toJson(QJsonDocument::Compact);
 }
 
+namespace {
+
+/// The factors that restate a version 1 file (absolute units) in the scene's
+/// own units, so it steps as it did; at r0 = epsilon = mass = 1 each is 1.
+/// The sleep test's torque bound is the one thing a version 1 file cannot
+/// keep: it was sleep_force epsilon / r0^2 and is sleep_force epsilon now.
+struct FromAbsolute {
+    double inertia = 1, spring = 1, attractor = 1, align = 1;
+};
+
+/// Restates p in place; returns the factors for what the particles and
+/// solids carry.
+FromAbsolute restateAbsolute(Params& p) {
+    const SceneUnits u = p.units();
+    const double area = u.length * u.length, t = u.time;
+    p.alphaP *= area / u.energy;
+    p.alphaN /= u.energy;
+    p.alphaC *= area / u.energy;
+    p.dt /= t;
+    p.dampingV *= t / u.mass;
+    p.dampingW *= t / u.inertia();
+    p.inertia /= u.inertia();
+    p.gravity /= u.acceleration();
+    p.heatDecay /= t;
+    p.sleepSpeed *= t;   // they were r0 per unit of absolute time
+    p.wakeSpeed *= t;
+    return {1 / u.inertia(), area / u.energy, t * t, 1 / u.energy};
+}
+
+}  // namespace
+
 World parseScene(const QByteArray& data, const QString& name) {
     Reader rd(name);
     if (data.trimmed().isEmpty()) rd.fail("file is empty");
@@ -403,7 +434,11 @@ World parseScene(const QByteArray& data, const QString& name) {
     if (version < 1 || version > kSceneVersion)
         rd.fail(QString("unsupported scene version %1 (this build reads 1 to %2)").arg(version).arg(kSceneVersion));
 
-    World w(rd.params(root["params"].toObject()));
+    Params params = rd.params(root["params"].toObject());
+    const FromAbsolute convert = version == 1 ? restateAbsolute(params) : FromAbsolute{};
+    if (const auto problems = params.problems(); version == 1 && !problems.empty())
+        rd.fail("invalid parameter in this build's units: " + QString::fromStdString(problems.front()));
+    World w(params);
     const QJsonObject po = root["particles"].toObject();
     if (!root["particles"].isObject()) rd.fail("particles is missing or not an object");
     const int n = rd.integer(po["count"], "particles.count");
@@ -435,6 +470,7 @@ World parseScene(const QByteArray& data, const QString& name) {
         init.mass = rd.number(mass[i], at + " mass");
         init.inertia = rd.number(inertia[i], at + " inertia");
         if (init.mass <= 0 || init.inertia <= 0) rd.fail(at + " mass and inertia must be positive");
+        init.inertia *= convert.inertia;
         init.heat = rd.number(heat[i], at + " heat");
         if (!scale.isEmpty()) {
             init.scale = rd.number(scale[i], at + " scale");
@@ -462,12 +498,14 @@ World parseScene(const QByteArray& data, const QString& name) {
         const QJsonArray a = o["anchor"].toArray();
         if (a.size() != 3) rd.fail("spring anchor must be [x, y, z]");
         sp.anchor = rd.vec3(a, 0, "spring anchor");
-        sp.stiffness = rd.number(o["stiffness"], "spring stiffness");
+        sp.stiffness = rd.number(o["stiffness"], "spring stiffness") * convert.spring;
         if (s.indexOf(sp.id) < 0) rd.fail("a spring names a particle that does not exist");
         w.springs().push_back(sp);
     }
     for (const QJsonValue v : root["solids"].toArray()) {
-        const Solid so = rd.solid(v.toObject(), "solid");
+        Solid so = rd.solid(v.toObject(), "solid");
+        so.stiffness *= convert.attractor;
+        so.align *= convert.align;
         if (w.solid(so.id)) rd.fail(QString("solid id %1 is used twice").arg(so.id));
         for (ParticleId pid : so.held)
             if (s.indexOf(pid) < 0) rd.fail(QString("solid %1 holds particle %2, which does not exist").arg(so.id).arg(pid));

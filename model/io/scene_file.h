@@ -12,7 +12,10 @@
 
 namespace surfel::model::io {
 
-constexpr int kSceneVersion = 1;
+/// 2: parameters in the scene's own units (Params::units: time in tau, the
+/// orientation weights in epsilon of r / r0, inertia in mass r0^2). Version 1
+/// files, in absolute units, are converted on reading and step as before.
+constexpr int kSceneVersion = 2;
 /// Coordinates beyond this are refused by every reader: the neighbour grid
 /// and single-precision export break down long before double overflows.
 constexpr double kMaxCoordinate = 1e12;

@@ -35,10 +35,9 @@ World scaledSheet(double s, Params p = {}) {
 class TestAdaptiveSpacing : public QObject {
     Q_OBJECT
 private slots:
-    // The orientation energies alpha_P (n . r)^2 and alpha_C ((n_i + n_j) . r)^2
-    // are lengths squared: a pair at factor s is the kernel at r0 s with
-    // those two weights divided by s^2 (the pair is evaluated in units of its
-    // own spacing, so bending resists alike at every spacing).
+    // A pair at factor s is the kernel at r0 s with the same weights: the
+    // kernel takes alpha_P (n . r)^2 and alpha_C ((n_i + n_j) . r)^2 of r / r0,
+    // so bending resists alike at every spacing, and at every scale.
     void aScaledPairIsTheKernelAtTheScaledSpacing_data() {
         QTest::addColumn<double>("s");
         QTest::newRow("0.5") << 0.5;
@@ -51,8 +50,6 @@ private slots:
         World scaled = scaledSheet(s, base);
         Params atS = base;
         atS.r0 = s;
-        atS.alphaP = base.alphaP / (s * s);
-        atS.alphaC = base.alphaC / (s * s);
         atS.threads = 1;
         World plain(atS);
         for (int i = 0; i < scaled.particles().size(); ++i) {

@@ -4,8 +4,10 @@
 // equilibrium, the flat hexagonal lattice) is found by bisection; just below it the scene settles, above it the run diverges
 // (with the displacement clamp it melts rather than giving NaN), and the
 // divergence guard catches that, rolls back, halves the step and settles to
-// the same equilibrium. Then the hard cases: coincident particles, a tool
-// pulling with a huge force, extreme weights.
+// the same equilibrium; with its stability cap (the default) it never gets
+// there: the step is held inside the estimated limit from the first step.
+// Then the hard cases: coincident particles, a tool pulling with a huge
+// force, extreme weights.
 #include "model/scenes/generators.h"
 #include "model/stability.h"
 #include "model/step_guard.h"
@@ -36,12 +38,20 @@ struct Outcome {
     int rollbacks = 0;
 };
 
+/// The guard without its stability cap: what catches a divergence that
+/// happens anyway (a user's stiff edit between two estimates).
+GuardSettings rollbackOnly() {
+    GuardSettings g;
+    g.capAtLimit = false;
+    return g;
+}
+
 /// Runs 30 time units, at least 20 steps (of the world's own dt, or
 /// guarded); settled: nearly at rest, nearly in balance, and no step
 /// clamped in the second half.
-Outcome run(World w, bool guarded, double time = 30) {
+Outcome run(World w, bool guarded, double time = 30, GuardSettings settings = rollbackOnly()) {
     time = std::max(time, 20 * w.params().dt);
-    GuardedStepper guard;
+    GuardedStepper guard(settings);
     Outcome o;
     const int steps = int(std::ceil(time / w.params().dt));
     int lateClamps = 0;
@@ -109,6 +119,7 @@ void TestStability::limitsAndTheGuard() {
     const double limit = stabilityLimit(make, k);
     const Outcome below = run(make(k, 0.9 * limit), false), above = run(make(k, 1.5 * limit), false);
     const Outcome guarded = run(make(k, 2.5 * limit), true);
+    const Outcome capped = run(make(k, 2.5 * limit), true, 30, GuardSettings());
     // the limit predicted from the fastest frequency of the settled sheet
     // (stiffer than the perturbed start: it is the state the run must hold)
     World settled = make(IntegratorKind::SymplecticEuler, 0.05);
@@ -129,6 +140,12 @@ void TestStability::limitsAndTheGuard() {
     // guarded, far past the limit: caught, rolled back, carried on, and no NaN anywhere
     QVERIFY(guarded.finite);
     QVERIFY(guarded.rollbacks >= 1);
+    // with the cap the step is inside the limit from the start: no rollback,
+    // settled, the same equilibrium (explicit Euler too)
+    // (implicit Euler has no linear limit: nothing to cap, its guard probes)
+    if (k != IntegratorKind::ImplicitEuler) QCOMPARE(capped.rollbacks, 0);
+    QVERIFY(capped.settled);
+    QVERIFY(std::abs(capped.potential - below.potential) <= 1e-6 * std::abs(below.potential));
     if (k != IntegratorKind::ExplicitEuler) {
         // the same equilibrium as the stable run
         QVERIFY(guarded.settled);
@@ -141,7 +158,8 @@ void TestStability::limitsAndTheGuard() {
 }
 
 void TestStability::estimateOfASpringIsExact() {
-    // one particle on a spring k = 400, mass 4: omega = 10 exactly, and each
+    // one particle on a spring k = 400, mass 4: omega = 10 per unit of time
+    // exactly, 20 per tau (tau = r0 sqrt(mass / epsilon) = 2), and each
     // method's limit is its formula at that frequency
     Params p;
     p.mass = 4;
@@ -155,7 +173,7 @@ void TestStability::estimateOfASpringIsExact() {
         withK.integrator = k;
         QVERIFY(w.setParams(withK).empty());
         const StabilityEstimate e = estimateStability(w, 20);
-        QVERIFY2(std::abs(e.omegaMax - 10) < 1e-5, qPrintable(QString::number(e.omegaMax, 'g', 12)));
+        QVERIFY2(std::abs(e.omegaMax - 20) < 1e-5, qPrintable(QString::number(e.omegaMax, 'g', 12)));
         QCOMPARE(e.stepLimit, stepLimit(k, e.omegaMax, dampingRate(w.params())));
     }
     QCOMPARE(stepLimit(IntegratorKind::SymplecticEuler, 10, 0.5), 0.2);
@@ -235,20 +253,36 @@ void TestStability::coincidentParticles() {
     QVERIFY(o.kinetic < 1);
 }
 
+/// Steps a guarded world; returns the steps whose non-finite state was refused.
+int stepGuarded(World& w, GuardedStepper& guard, int steps) {
+    int failures = 0;
+    for (int i = 0; i < steps; ++i) failures += !guard.step(w).ok;
+    for (const Vec3& x : w.particles().p) failures += !x.allFinite();
+    return failures;
+}
+
 void TestStability::hugeToolForce() {
     // a tool's spring a million times stiffer than the bonds pulls one
-    // particle away (omega dt = 10): the guard halves the step as often as it
-    // must; nothing becomes non-finite
+    // particle away (omega dt = 10). The cap sees it at the first step and
+    // steps inside the limit; without the cap the guard halves the step as
+    // often as it must. Nothing becomes non-finite either way.
     World w = perturbedSheet(IntegratorKind::SymplecticEuler, 0.01);
     w.springs().push_back({w.particles().id[200], w.particles().p[200] + Vec3(0, 0, 3), 1e6});
     w.touch();
-    GuardedStepper guard;
-    int failures = 0;
-    for (int i = 0; i < 2000; ++i) failures += !guard.step(w).ok;
-    for (const Vec3& x : w.particles().p) QVERIFY(x.allFinite());
-    qInfo("spring stiffness 1e6: %d rollbacks, step scale %.4g, %d reports at the floor", guard.rollbacks(), w.dtScale(),
-          failures);
-    QVERIFY(guard.rollbacks() >= 1);
+    World uncapped = w;
+    GuardedStepper guard, rollbacks(rollbackOnly());
+    QCOMPARE(stepGuarded(w, guard, 2000), 0);
+    qInfo("spring stiffness 1e6, capped: %d rollbacks, step scale %.4g (cap %.4g)", guard.rollbacks(), w.dtScale(),
+          guard.cap());
+    // omega = 1000 per tau: the limit 2 / omega at 0.85 of it is 0.17 of dt.
+    // The energy test still rolls back (symplectic Euler's energy swings by
+    // more than the 0.2% an undriven world may rise while the particle whips
+    // round the anchor), so only the cap is asserted.
+    QVERIFY(std::abs(guard.cap() - 0.17) < 0.01);
+    stepGuarded(uncapped, rollbacks, 2000);
+    for (const Vec3& x : uncapped.particles().p) QVERIFY(x.allFinite());
+    qInfo("uncapped: %d rollbacks, step scale %.4g", rollbacks.rollbacks(), uncapped.dtScale());
+    QVERIFY(rollbacks.rollbacks() >= 1);
 }
 
 void TestStability::extremeWeights() {
@@ -260,23 +294,21 @@ void TestStability::extremeWeights() {
     World w = scenes::hexSheet(200, p);
     for (int i = 0; i < w.particles().size(); i += 7) w.particles().p[i].z() += 0.05;
     w.touch();
-    GuardedStepper guard;
-    StepResult r;
-    int failures = 0;
-    for (int i = 0; i < 3000; ++i) {
-        r = guard.step(w);
-        failures += !r.ok;
-    }
-    for (const Vec3& x : w.particles().p) QVERIFY(x.allFinite());
-    qInfo("weights x1000: %d rollbacks, step scale %.4g, kinetic %.3g", guard.rollbacks(), w.dtScale(), r.kinetic);
-    QVERIFY(guard.rollbacks() >= 1);   // caught: the step was lowered
-    QCOMPARE(failures, 0);             // and never refused a non-finite state
+    World uncapped = w;
+    GuardedStepper guard, rollbacks(rollbackOnly());
+    QCOMPARE(stepGuarded(w, guard, 3000), 0);
+    qInfo("weights x1000, capped: %d rollbacks, step scale %.4g, kinetic %.3g", guard.rollbacks(), w.dtScale(),
+          w.kineticEnergy());
+    QVERIFY(guard.cap() < 1);   // caught before the first step: the step was lowered
+    QCOMPARE(stepGuarded(uncapped, rollbacks, 3000), 0);   // and never refused a non-finite state
+    qInfo("uncapped: %d rollbacks, step scale %.4g", rollbacks.rollbacks(), uncapped.dtScale());
+    QVERIFY(rollbacks.rollbacks() >= 1);
 }
 
 void TestStability::editsSurviveARollback() {
     // an edit made while the guard is recovering is never rolled back
     World w = perturbedSheet(IntegratorKind::SymplecticEuler, 0.3);   // far past the limit
-    GuardedStepper guard;
+    GuardedStepper guard(rollbackOnly());
     guard.step(w);
     ParticleInit added;
     added.p = Vec3(-5, -5, 0);
