@@ -62,6 +62,9 @@ QString stepLine(const World& w, const RunReport& run) {
     line += ")";
     if (run.margin > 0 && std::isfinite(run.margin)) line += QString(", stability margin %1x").arg(run.margin, 0, 'f', 1);
     if (run.rollbacks > 0) line += QString(", %1 rollbacks").arg(run.rollbacks);
+    if (w.cappedSteps() > 0)
+        line += QString(", particle creation capped in %1 steps (a step makes at most as many as the world holds)")
+                    .arg(w.cappedSteps());
     return line;
 }
 

@@ -70,7 +70,7 @@ void grade(const World& w, std::vector<double>& target) {
 
 }  // namespace
 
-SpacingUpdate adaptSpacing(World& w) {
+SpacingUpdate adaptSpacing(World& w, std::size_t limit) {
     SpacingUpdate out;
     if (!w.params().adaptiveSpacing || w.particles().empty()) return out;
     const Params& p = w.params();
@@ -95,7 +95,7 @@ SpacingUpdate adaptSpacing(World& w) {
     const double minHeat = p.heatGating ? p.coldBelow : -1;
     GrowRule growth = p.growRule;
     growth.thetaMin = p.spacingRule.growGap;
-    out.created = int(grow(w, growth, minHeat).size());
+    out.created = int(grow(w, growth, minHeat, {}, limit).size());
     if (out.largestChange > 1e-3 && out.removed == 0 && out.created == 0) w.touch();   // forces changed
     const auto [lo, hi] = std::minmax_element(s.scale.begin(), s.scale.end());
     if (lo != s.scale.end()) {

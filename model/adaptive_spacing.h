@@ -39,7 +39,8 @@ struct SpacingUpdate {
 /// crowded and growth into the gaps at the new spacing. Sleepers whose
 /// factor changed wake. World::step calls it every rule.every steps while
 /// Params::adaptiveSpacing is on.
-SpacingUpdate adaptSpacing(World& w);
+/// At most `limit` particles are created.
+SpacingUpdate adaptSpacing(World& w, std::size_t limit);
 
 /// Spacing factor of particle i: its own while adaptive spacing is on, else 1.
 inline double spacingScale(const World& w, int i) {

@@ -42,7 +42,8 @@ ParticleId addLike(World& w, int parent, const Vec3& at, const Quat& q, const Ve
 
 // Distances are in units of the local spacing: r0 times the pair's (or the
 // particle's) spacing factor, 1 without adaptive spacing.
-std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHeat, const PlacementFilter& accept) {
+std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHeat, const PlacementFilter& accept,
+                                std::size_t limit) {
     const double base = w.params().r0, most = maxSpacingScale(w);
     ParticleSet& s = w.particles();
     const int n = s.size();
@@ -50,7 +51,7 @@ std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHea
     const SpatialIndex index(s.p);
     std::vector<ParticleId> created;
     std::vector<int> near;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n && created.size() < limit; ++i) {
         if (s.heat[i] < minHeat) continue;
         index.within(s.p[i], rule.dMax * base * most, near);
         std::sort(near.begin(), near.end());
@@ -80,6 +81,7 @@ std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHea
             }
             created.push_back(addLike(w, i, mid, q, 0.5 * (s.v[i] + s.v[j])));
             occ.add(mid);
+            if (created.size() >= limit) break;
         }
     }
     if (!created.empty()) w.touch();
@@ -103,7 +105,8 @@ std::vector<double> neighbourGaps(const World& w, int i, double immediate) {
     return gaps;
 }
 
-std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat, const PlacementFilter& accept) {
+std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat, const PlacementFilter& accept,
+                             std::size_t limit) {
     const double base = w.params().r0;
     ParticleSet& s = w.particles();
     const int n = s.size();
@@ -111,7 +114,7 @@ std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat, con
     const SpatialIndex index(s.p);
     std::vector<ParticleId> created;
     std::vector<int> near;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n && created.size() < limit; ++i) {
         if (s.has(i, ParticleFlag::Unoriented) || s.heat[i] < minHeat) continue;   // no plane, or cold
         const double r0 = base * spacingScale(w, i);
         const Vec3 t1 = s.q[i] * Vec3::UnitX(), t2 = s.q[i] * Vec3::UnitY();
@@ -148,6 +151,7 @@ std::vector<ParticleId> grow(World& w, const GrowRule& rule, double minHeat, con
             if (!occ.empty(at, rule.rEmpty * r0)) continue;
             created.push_back(addLike(w, i, at, q, s.v[i]));
             occ.add(at);
+            if (created.size() >= limit) break;
         }
     }
     if (!created.empty()) w.touch();

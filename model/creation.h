@@ -8,7 +8,9 @@
 
 #include "world.h"
 
+#include <cstddef>
 #include <functional>
+#include <limits>
 
 namespace surfel::model {
 
@@ -17,15 +19,20 @@ namespace surfel::model {
 /// sampled surface, and keeps open surfaces inside their samples).
 using PlacementFilter = std::function<bool(Vec3& at, Vec3& normal)>;
 
+/// No cap on what one pass creates (the editor's tools and the fit, which
+/// bound their own rules).
+inline constexpr std::size_t kUnlimited = std::numeric_limits<std::size_t>::max();
+
 /// Applies the stretching rule once over all neighbour pairs; returns the
 /// ids of the particles created. Only particles with heat >= minHeat are
-/// parents (the heat gate of note 6.5); `accept` as for grow().
+/// parents (the heat gate of note 6.5); `accept` as for grow(). At most
+/// `limit` particles are made (World::step gives each pass a budget).
 std::vector<ParticleId> stretch(World& w, const StretchRule& rule = {}, double minHeat = -1,
-                                const PlacementFilter& accept = {});
+                                const PlacementFilter& accept = {}, std::size_t limit = kUnlimited);
 /// Applies the growing rule once over all particles; returns the new ids.
 /// Candidates that `accept` (when given) turns down are not created.
 std::vector<ParticleId> grow(World& w, const GrowRule& rule = {}, double minHeat = -1,
-                             const PlacementFilter& accept = {});
+                             const PlacementFilter& accept = {}, std::size_t limit = kUnlimited);
 /// Removes particles closer than `fraction` local spacings to another (the
 /// younger of each pair, never a pinned one); returns how many.
 int removeCrowded(World& w, double fraction = 0.5);

@@ -35,7 +35,7 @@ constexpr int kBoundaryRun = 8;
 /// Boundary loops of at most this many vertices are holes of the fit, not of the data.
 constexpr std::size_t kSmallHole = 12;
 /// A surface needing more particles than this is a mistaken spacing, not a fit.
-constexpr double kMaxParticles = 4e6;
+constexpr double kMaxFitParticles = 4e6;
 
 /// Unit normal of the best plane through the points (smallest-eigenvalue
 /// direction of their covariance).
@@ -360,7 +360,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     const double r0 = o.spacing > 0 ? o.spacing : sampleSpacing;
     if (!(r0 > 0) || !std::isfinite(r0)) throw FitError("cannot find a spacing in these points");
     const double particlesNeeded = double(pts.size()) * (sampleSpacing / r0) * (sampleSpacing / r0);
-    if (particlesNeeded > kMaxParticles)
+    if (particlesNeeded > kMaxFitParticles)
         throw FitError("a spacing of " + std::to_string(r0) + " would need about " + std::to_string(std::llround(particlesNeeded)) +
                        " particles; choose a larger spacing");
     st.r0 = r0;

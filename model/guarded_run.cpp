@@ -32,6 +32,13 @@ RunReport runGuarded(World& w, long long steps, const GuardSettings& settings,
         }
         if (progress && rep.steps % 100 == 0 && !progress(rep.steps)) break;
     }
+    // a run cut short while the guard was still halving ends on its last
+    // checkpoint; if even that is not finite (a force overflows at any
+    // step), the run has nothing to give
+    if (!rep.failed && rep.steps > 0 && !std::isfinite(w.potentialEnergy())) {
+        rep.failed = true;
+        rep.error = "step " + std::to_string(w.stepCount() + 1) + ": the energy is not finite at any step tried";
+    }
     rep.rollbacks = guard.rollbacks();
     rep.dt = w.effectiveDt();
     if (!std::isfinite(rep.smallestDt)) rep.smallestDt = rep.dt;

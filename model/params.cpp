@@ -66,12 +66,18 @@ std::vector<std::string> Params::problems() const {
          "float_kernel does not work with implicit_euler (its Jacobian products difference the forces)");
     need(stretchEvery >= 0 && growEvery >= 0 && crowdEvery >= 0, "creation intervals must be >= 0 steps");
     need(finite(crowdFraction) && crowdFraction >= 0 && crowdFraction < 1, "crowd_fraction must lie in [0, 1)");
+    // A child closer than half a spacing to another particle sits inside the
+    // repulsive wall, and a rule that may place one there fills space without
+    // limit (r_empty 0.001 made thousands of particles a step from 100).
     need(finite(stretchRule.dMin) && stretchRule.dMin > 0 && stretchRule.dMax >= stretchRule.dMin &&
-             stretchRule.dMax <= cutoff + skin && finite(stretchRule.rEmpty) && stretchRule.rEmpty > 0,
-         "the stretch rule needs 0 < d_min <= d_max <= cutoff + skin and r_empty > 0");
-    need(growRule.nMin >= 0 && growRule.nMax > growRule.nMin && finite(growRule.thetaMin) &&
-             growRule.thetaMax >= growRule.thetaMin && growRule.immediate > 0 && growRule.rEmpty > 0,
-         "the grow rule needs 0 <= n_min < n_max, theta_min <= theta_max and positive radii");
+             stretchRule.dMax <= cutoff + skin && finite(stretchRule.rEmpty) && stretchRule.rEmpty >= 0.5 &&
+             stretchRule.rEmpty <= stretchRule.dMax,
+         "the stretch rule needs 0 < d_min <= d_max <= cutoff + skin and 0.5 <= r_empty <= d_max (r0)");
+    need(growRule.nMin >= 0 && growRule.nMax > growRule.nMin && growRule.nMax <= 64 && finite(growRule.thetaMin) &&
+             growRule.thetaMax >= growRule.thetaMin && finite(growRule.immediate) && growRule.immediate > 0 &&
+             growRule.immediate <= cutoff + skin && finite(growRule.rEmpty) && growRule.rEmpty >= 0.5,
+         "the grow rule needs 0 <= n_min < n_max <= 64, theta_min <= theta_max, 0 < immediate <= cutoff + skin "
+         "and r_empty >= 0.5 (r0)");
     need(finite(coldBelow) && coldBelow >= 0, "cold_below must be non-negative");
     need(finite(heatDecay) && heatDecay >= 0, "heat_decay must be non-negative");
     need(finite(meltFrom) && finite(meltFull) && meltFrom > 0 && meltFull > meltFrom,

@@ -20,6 +20,7 @@ World::World(const World& o)
     : m_params(o.m_params), m_particles(o.m_particles), m_springs(o.m_springs),
       m_solids(o.m_solids), m_nextSolidId(o.m_nextSolidId), m_timeline(o.m_timeline),
       m_clock(o.m_clock), m_playing(o.m_playing), m_created(o.m_created), m_deleted(o.m_deleted),
+      m_cappedSteps(o.m_cappedSteps),
       m_integrator(makeIntegrator(o.m_params.integrator)), m_steps(o.m_steps),
       m_rolledBack(o.m_rolledBack), m_dtScale(o.m_dtScale) {
     m_field.setParams(m_params);
@@ -38,6 +39,7 @@ World& World::operator=(const World& o) {
         m_playing = copy.m_playing;
         m_created = copy.m_created;
         m_deleted = copy.m_deleted;
+        m_cappedSteps = copy.m_cappedSteps;
         m_field.setParams(m_params);
         m_integrator = makeIntegrator(m_params.integrator);
         m_steps = copy.m_steps;
@@ -376,18 +378,30 @@ void World::applyHeat() {
     for (double& h : m_particles.heat) h *= keep;
 }
 
+// The rules together make at most as many particles in one step as the
+// world holds (64 for a tiny one), and never take it past kMaxParticles:
+// whatever parameters a file holds, a step's allocation is bounded and the
+// growth at most doubles the world per step. A capped step says so.
 void World::applyCreation(StepResult& res) {
     const Params& p = m_params;
     const double minHeat = p.heatGating ? p.coldBelow : -1;
     auto due = [&](int every) { return every > 0 && m_steps % std::uint64_t(every) == 0; };
-    if (due(p.stretchEvery)) res.created += int(stretch(*this, p.stretchRule, minHeat).size());
-    if (due(p.growEvery)) res.created += int(grow(*this, p.growRule, minHeat).size());
+    const std::size_t n = std::size_t(m_particles.size());
+    std::size_t budget = n >= kMaxParticles ? 0 : std::min(std::max<std::size_t>(n, 64), kMaxParticles - n);
+    auto spend = [&](std::size_t made) {
+        res.created += int(made);
+        res.creationCapped = res.creationCapped || made >= budget;
+        budget -= std::min(made, budget);
+    };
+    if (due(p.stretchEvery)) spend(stretch(*this, p.stretchRule, minHeat, {}, budget).size());
+    if (due(p.growEvery)) spend(grow(*this, p.growRule, minHeat, {}, budget).size());
     if (due(p.crowdEvery)) res.deleted += removeCrowded(*this, p.crowdFraction);
     if (p.adaptiveSpacing && due(p.spacingRule.every)) {
-        const SpacingUpdate u = adaptSpacing(*this);
-        res.created += u.created;
+        const SpacingUpdate u = adaptSpacing(*this, budget);
+        spend(std::size_t(u.created));
         res.deleted += u.removed;
     }
+    if (res.creationCapped) ++m_cappedSteps;
 }
 
 // --- sleeping ------------------------------------------------------------------

@@ -35,7 +35,11 @@ struct StepResult {
     int deleted = 0;          ///< particles removed by erasers, crowding or the timeline
     int asleep = 0;           ///< particles asleep after the step (sleeping on)
     int fellAsleep = 0, woke = 0;   ///< changes this step (the potential leaves out pairs of two sleepers)
+    bool creationCapped = false;    ///< the creation rules wanted more particles than one step may make
 };
+
+/// No step makes a world larger than this (creation rules stop there).
+inline constexpr std::size_t kMaxParticles = 5'000'000;
 
 class World {
 public:
@@ -105,6 +109,8 @@ public:
     /// Particles made and removed by the world's own rules since it was made.
     std::uint64_t createdCount() const { return m_created; }
     std::uint64_t deletedCount() const { return m_deleted; }
+    /// Steps whose creation rules hit the per-step cap (see applyCreation).
+    std::uint64_t cappedSteps() const { return m_cappedSteps; }
 
     /// One time step. A step that produces a non-finite state is undone and
     /// reported (ok = false); the world is then exactly as before it.
@@ -151,7 +157,7 @@ private:
     Timeline m_timeline;
     std::uint64_t m_clock = 0;
     bool m_playing = false;
-    std::uint64_t m_created = 0, m_deleted = 0;
+    std::uint64_t m_created = 0, m_deleted = 0, m_cappedSteps = 0;
     ForceField m_field;
     std::unique_ptr<Integrator> m_integrator;
     ForceResult m_start;

@@ -2,11 +2,9 @@
 #include "generators.h"
 
 #include "../integrators.h"
-#include "../pair_kernel.h"
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <numbers>
 #include <random>
 
@@ -77,94 +75,15 @@ World perturbedSheet(int count, const Params& params, double amplitude, std::uin
     return w;
 }
 
-double sphereRadius(int count, double spacing) {
-    // area per particle of a hexagonal lattice: (sqrt 3 / 2) spacing^2
-    return spacing * std::sqrt(count * kRowHeight / (4 * kPi));
+double sphereRadius(int count, double r0) {
+    // area per particle of a hexagonal lattice: (sqrt 3 / 2) r0^2
+    return r0 * std::sqrt(count * kRowHeight / (4 * kPi));
 }
-
-double restSpacing(const Params& params) {
-    // energy per particle of the infinite flat lattice at spacing a: half
-    // the pairs of one particle with every lattice site within the cutoff
-    Params flat = params;
-    flat.alphaP = flat.alphaN = flat.alphaC = 0;
-    const KernelConstants k = KernelConstants::from(flat);
-    const Vec3 n = Vec3::UnitZ();
-    auto energy = [&](double a) {
-        double e = 0;
-        const int reach = int(std::ceil(params.cutoff / kRowHeight)) + 1;
-        PairResult r;
-        for (int row = -reach; row <= reach; ++row)
-            for (int col = -reach - 1; col <= reach + 1; ++col) {
-                const Vec3 site((col + 0.5 * (row & 1)) * a * params.r0, row * kRowHeight * a * params.r0, 0);
-                if ((row || col) && evaluatePair(k, site, n, n, true, r)) e += 0.5 * r.e;
-            }
-        return e;
-    };
-    // golden-section search: one minimum between the wall and the cutoff
-    double lo = 0.85, hi = 1.15;
-    const double g = (std::sqrt(5.0) - 1) / 2;
-    double a = hi - g * (hi - lo), b = lo + g * (hi - lo), ea = energy(a), eb = energy(b);
-    for (int it = 0; it < 60; ++it) {
-        if (ea < eb) {
-            hi = b, b = a, eb = ea;
-            a = hi - g * (hi - lo), ea = energy(a);
-        } else {
-            lo = a, a = b, ea = eb;
-            b = lo + g * (hi - lo), eb = energy(b);
-        }
-    }
-    return 0.5 * (lo + hi) * params.r0;
-}
-
-namespace {
-
-/// Evens out particles laid on a curved surface: steps under spacing forces
-/// alone, putting each particle back on the surface (`project` moves a point
-/// onto it and returns the normal there) with its frame along the normal and
-/// only tangential velocity. A lattice wrapped onto a curved surface has
-/// pairs as close as 0.8 r0 and gaps; this leaves it near its rest spacing,
-/// so the scene starts near equilibrium instead of with forces of ~100.
-void settleOnSurface(World& w, const Params& params, const std::function<Vec3(Vec3&)>& project) {
-    Params spacingOnly = params;
-    spacingOnly.alphaP = spacingOnly.alphaN = spacingOnly.alphaC = 0;
-    spacingOnly.dampingV = 5;
-    // inside the limit of the stiffest start: a pair at the 0.8 r0 wall has
-    // omega of about 55 per tau (2 / omega = 0.036)
-    spacingOnly.dt = 0.02;
-    spacingOnly.crowdEvery = spacingOnly.stretchEvery = spacingOnly.growEvery = 0;
-    spacingOnly.sleeping = spacingOnly.adaptiveSpacing = false;
-    w.setParams(spacingOnly);
-    ParticleSet& s = w.particles();
-    const int count = s.size();
-    // at least 200 steps (the spacing relaxes over about 10 tau), at most
-    // 2e7 particle-steps (a few seconds at 100,000 particles)
-    const int steps = std::clamp(int(2e7 / std::max(1, count)), 200, 400);
-    for (int k = 0; k < steps && count > 1; ++k) {
-        w.step();
-        for (int i = 0; i < s.size(); ++i) {
-            const Vec3 n = project(s.p[i]);
-            s.q[i] = frameFromNormal(n);
-            s.v[i] -= s.v[i].dot(n) * n;
-            s.omega[i].setZero();
-        }
-        w.touch();
-    }
-    for (int i = 0; i < s.size(); ++i) {
-        s.v[i].setZero();
-        s.omega[i].setZero();
-    }
-    w.setParams(params);
-}
-
-}  // namespace
 
 World sphere(int count, const Params& params) {
     // A Fibonacci lattice has the right mean density but pairs as close as
     // 0.8 r0; relax it under spacing forces while projecting onto the sphere,
     // so the scene starts near equilibrium instead of with forces of ~100.
-    // (settleOnSurface evens it out further, to a mean nearest spacing of
-    // 0.96 r0 against 0.91 here, but the triangulation of that lattice at
-    // 20,000 particles has 43 four-vertex holes; not used here yet.)
     Params spacingOnly = params;
     spacingOnly.alphaP = spacingOnly.alphaN = spacingOnly.alphaC = 0;
     spacingOnly.dampingV = 5;
@@ -214,34 +133,24 @@ World cylinder(int count, const Params& params) {
 
 World torus(int count, const Params& params) {
     World w(params);
-    const double r0 = restSpacing(params), ratio = 2.5;
-    // at the rest spacing (no tension to open holes): the area 4 pi^2 R r =
-    // count (sqrt 3 / 2) r0^2 with R about ratio r, and
-    // rings around the z axis a row height apart along the tube (so 2 pi r
-    // holds a whole even number of rows),
-    // each with as many particles as its own circumference holds (a ring on
-    // the inside is (R - r) / (R + r) as long as one on the outside)
-    const int rings = std::max(4, 2 * int(std::lround(0.5 * std::sqrt(std::max(1, count) / (ratio * kRowHeight)))));
-    const double r = rings * kRowHeight * r0 / (2 * kPi);
-    // the mean ring is 2 pi R long: R for the count asked (R / r stays near ratio)
-    const double R = std::max(1.5 * r, std::max(1, count) * r0 / (2 * kPi * rings));
-    for (int j = 0; j < rings; ++j) {
-        const double v = 2 * kPi * j / rings;
-        const double around = R + r * std::cos(v);
-        const int k = std::max(3, int(std::lround(2 * kPi * around / r0)));
-        for (int i = 0; i < k; ++i) {
-            const double u = 2 * kPi * (i + 0.5 * (j & 1)) / k;
-            const Vec3 radial(std::cos(u), std::sin(u), 0);
+    const double r0 = params.r0, ratio = 2.5;
+    // minor rings of km particles (km r0 = 2 pi r), kM rings around the
+    // centre line (kM * 0.866 r0 = 2 pi R, R = ratio r), kM even for the stagger
+    const double km0 = std::sqrt(count * kRowHeight / ratio);
+    const int km = std::max(3, int(std::lround(km0)));
+    int kM = std::max(4, int(std::lround(double(count) / km)));
+    kM += kM & 1;
+    const double r = km * r0 / (2 * kPi), R = kM * kRowHeight * r0 / (2 * kPi);
+    for (int i = 0; i < kM; ++i) {
+        const double u = 2 * kPi * i / kM;
+        const Vec3 radial(std::cos(u), std::sin(u), 0);
+        for (int j = 0; j < km; ++j) {
+            const double v = 2 * kPi * (j + 0.5 * (i & 1)) / km;
             const Vec3 n = std::cos(v) * radial + std::sin(v) * Vec3::UnitZ();
             w.particles().add(at(params, R * radial + r * n, n));
         }
     }
-    settleOnSurface(w, params, [R, r](Vec3& x) {
-        const Vec3 radial = Vec3(x.x(), x.y(), 0).normalized();
-        const Vec3 n = (x - R * radial).normalized();
-        x = R * radial + r * n;
-        return n;
-    });
+    w.touch();
     return w;
 }
 
@@ -254,6 +163,26 @@ void perturb(World& w, double amplitude, unsigned seed) {
         s.p[i] += amplitude * r0 * Vec3(u(rng), u(rng), u(rng));
         s.q[i] = rotateBy(s.q[i], amplitude / std::sqrt(3.0) * Vec3(u(rng), u(rng), u(rng)));
     }
+    w.touch();
+}
+
+void scaleScene(World& w, double s) {
+    Params p = w.params();
+    p.r0 *= s;
+    w.setParams(p);
+    ParticleSet& ps = w.particles();
+    for (Vec3& x : ps.p) x *= s;
+    for (Vec3& x : ps.restP) x *= s;
+    for (Vec3& wv : ps.omega) wv /= s;
+    for (Spring& sp : w.springs()) sp.anchor *= s;
+    std::vector<Solid> solids = w.solids();
+    for (Solid& so : solids) {
+        so.position *= s;
+        const double sweep = so.size.z();
+        so.size *= s;
+        if (so.shape == SolidShape::Torus) so.size.z() = sweep;
+    }
+    w.setSolids(std::move(solids));
     w.touch();
 }
 

@@ -28,8 +28,7 @@ World perturbedSheet(int count, const Params& params = {}, double amplitude = 0.
 World sphere(int count, const Params& params = sphereParams());
 /// Open cylinder along z, as tall as its circumference. Preset: co-circularity.
 World cylinder(int count, const Params& params = sphereParams());
-/// Torus with major radius 2.5 x minor radius, around the z axis: rings at
-/// the rest spacing, evened out on the torus.
+/// Torus with major radius 2.5 x minor radius, around the z axis.
 World torus(int count, const Params& params = sphereParams());
 
 /// A closed reference surface with flat and curved parts, for measuring
@@ -60,18 +59,16 @@ World roundedDisc(const RoundedDisc& shape, double spacing, const Params& params
 /// frames turned by up to `amplitude` rad.
 void perturb(World& w, double amplitude, unsigned seed = 1);
 
+/// The same scene s times larger: positions, r0, spring anchors, solids'
+/// positions and sizes (a torus's sweep stays), and the angular velocities
+/// 1 / s (time goes with r0: speeds stay). In the scene's own units nothing
+/// else changes, so the scaled world steps as the original does.
+void scaleScene(World& w, double s);
+
 /// Builds by name ("sheet", "sphere", "cylinder", "torus"); false if unknown.
 bool byName(const std::string& name, int count, double r0, World& out);
 
-/// Radius of a sphere holding `count` particles on a hexagonal lattice of
-/// this spacing (sphere() lays them at r0).
-double sphereRadius(int count, double spacing);
-
-/// The nearest-neighbour spacing at which an infinite flat hexagonal lattice
-/// is at rest under the spacing potential: below r0, since the neighbours
-/// beyond the first attract (0.9915 r0 for the default 12-6 potential with
-/// its cutoff). A closed surface laid at r0 would be under tension and tear
-/// open in holes; at this spacing it is at rest.
-double restSpacing(const Params& params);
+/// Radius of the sphere that `sphere(count)` produces.
+double sphereRadius(int count, double r0);
 
 }  // namespace surfel::model::scenes

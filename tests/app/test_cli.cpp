@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The headless command line, run as a user would: exit codes, JSON, errors.
 #include <QDir>
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
@@ -39,6 +40,9 @@ private slots:
     void badInputExitsTwoWithOneLine_data();
     void badInputExitsTwoWithOneLine();
     void everyCorpusFileGivesAResultOrAnError();
+    void divergingRunsExitOneNamingTheStep_data();
+    void divergingRunsExitOneNamingTheStep();
+    void aStepPastTheLimitIsLowered();
 
 private:
     QTemporaryDir m_dir;
@@ -250,6 +254,58 @@ void TestCli::everyCorpusFileGivesAResultOrAnError() {
         }
     }
     QVERIFY(errors >= 70);
+}
+
+void TestCli::divergingRunsExitOneNamingTheStep_data() {
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QString>("output");
+    const QString scene = SURFEL_TEST_DATA "/bad/spring-force-overflows.surfel";
+    QTest::newRow("relax") << QStringList{"relax", scene, "--steps", "20", "-o"} << "relaxed.surfel";
+    QTest::newRow("run") << QStringList{"run", scene, "--steps", "20", "-o"} << "run.surfel";
+    QTest::newRow("export") << QStringList{"export", scene, "--steps", "20", "-o"} << "mesh.obj";
+    QTest::newRow("render") << QStringList{"render", scene, "--steps", "20", "-o"} << "picture.png";
+}
+
+void TestCli::divergingRunsExitOneNamingTheStep() {
+    // every step of this scene overflows (a spring of stiffness 1e308): the
+    // guard halves the step to its floor, each command says so in one line
+    // naming the step, exits 1 and writes nothing
+    QFETCH(QStringList, args);
+    QFETCH(QString, output);
+    const QString out = m_dir.filePath(output);
+    QFile::remove(out);
+    const Run r = surfel(args << out);
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.startsWith("surfel: " SURFEL_TEST_DATA "/bad/spring-force-overflows.surfel: step 1: "), qPrintable(r.err));
+    QVERIFY2(r.err.contains("diverges even at dt/1024"), qPrintable(r.err));
+    QCOMPARE(r.err.count('\n'), 1);
+    QVERIFY2(!QFile::exists(out), qPrintable(out));
+}
+
+void TestCli::aStepPastTheLimitIsLowered() {
+    // a scene whose own dt is 20 times the default (2.2 times the sheet's
+    // limit): relax steps inside the limit without being asked, says so with
+    // the margin, and the sheet settles flat instead of melting
+    const QString scene = m_dir.filePath("fast.surfel"), out = m_dir.filePath("fast-relaxed.surfel");
+    QCOMPARE(surfel({"new", "sheet", "--count", "400", "--noise", "0.05", "-o", scene}).code, 0);
+    QFile f(scene);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    QJsonObject root = QJsonDocument::fromJson(f.readAll()).object();
+    f.close();
+    QJsonObject prm = root["params"].toObject();
+    prm["dt"] = 0.2;
+    root["params"] = prm;
+    QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+    f.write(QJsonDocument(root).toJson());
+    f.close();
+    const Run r = surfel({"relax", scene, "--steps", "3000", "-o", out});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.out.contains("(scene 0.2, lowered to stay inside the stability limit)"), qPrintable(r.out));
+    QVERIFY2(r.out.contains("stability margin 1.2x"), qPrintable(r.out));   // the cap: 1 / 0.85
+    const QJsonObject relaxed = QJsonDocument::fromJson(surfel({"info", out, "--json"}).out.toUtf8()).object();
+    const QJsonArray lo = relaxed["bbox_min"].toArray(), hi = relaxed["bbox_max"].toArray();
+    QVERIFY2(hi[2].toDouble() - lo[2].toDouble() < 0.01, qPrintable(QString::number(hi[2].toDouble() - lo[2].toDouble())));
+    QCOMPARE(relaxed["boundary_loops"].toInt(), 1);
 }
 
 QTEST_GUILESS_MAIN(TestCli)

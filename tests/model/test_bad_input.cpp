@@ -79,6 +79,13 @@ const std::map<QString, Expect>& expectations() {
         {"particles-not-object.surfel", error("particles is missing or not an object")},
         // found by fuzz_scene: a quaternion whose norm overflows normalised to zero
         {"orientation-overflow.surfel", error("particle 8 orientation is not a rotation")},
+        // creation rules that would fill space without limit are refused
+        {"stretch-r-empty-tiny.surfel", error("0.5 <= r_empty <= d_max")},
+        {"grow-r-empty-tiny.surfel", error("r_empty >= 0.5")},
+        {"grow-n-max-huge.surfel", error("n_max <= 64")},
+        // valid, but no step of it is finite at any dt: the commands that step
+        // it exit 1 naming the step (test_cli)
+        {"spring-force-overflows.surfel", result(2)},
         {"valid-two-particles.surfel", result(2)},
         {"valid-empty-world.surfel", result(0)},
         // PLY

@@ -37,6 +37,7 @@ double closestPair(const World& w) {
 class TestCreation : public QObject {
     Q_OBJECT
 private slots:
+    void aStepAtMostDoublesTheWorld();
     void sheetAtRestHasTheGapsOfThePaper();
     void restingSheetDoesNotGrowWithNarrowGaps();
     void edgesGrowOutward();
@@ -149,6 +150,32 @@ void TestCreation::crowdedParticlesAreRemoved() {
     QCOMPARE(w.particles().indexOf(younger), -1);
     QVERIFY(w.particles().indexOf(older) >= 0);
     QCOMPARE(removeCrowded(w), 0);
+}
+
+// A sheet laid at twice its spacing: every neighbour pair is an opening the
+// stretching rule fills (about three children a particle in one pass). The
+// step makes as many as the world holds and says it was capped; the next
+// step may double it again, no more.
+void TestCreation::aStepAtMostDoublesTheWorld() {
+    Params wide;
+    wide.r0 = 2;
+    World w = scenes::hexSheet(300, wide);
+    Params p = w.params();
+    p.r0 = 1;
+    p.stretchEvery = 1;
+    p.stretchRule.dMin = 1.5;
+    p.stretchRule.rEmpty = 0.5;
+    QVERIFY(w.setParams(p).empty());
+    World uncapped = w;
+    const std::size_t wanted = stretch(uncapped, p.stretchRule).size();
+    QVERIFY(wanted > 2 * 300);   // what one unbounded pass makes
+    const StepResult r = w.step();
+    QCOMPARE(r.created, 300);
+    QVERIFY(r.creationCapped);
+    QCOMPARE(w.cappedSteps(), std::uint64_t(1));
+    const StepResult next = w.step();
+    QVERIFY(next.created <= 600);
+    QCOMPARE(w.particles().size(), 600 + next.created);
 }
 
 QTEST_GUILESS_MAIN(TestCreation)

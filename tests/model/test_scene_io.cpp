@@ -111,6 +111,7 @@ private slots:
     void saveIsAtomicAndLoadable();
     void deletedParticlesLeaveNoDanglingReferences();
     void reloadedWorldRunsItsPassesInPhase();
+    void versionOneFilesStepAsBefore();
     void badInputNamesFileAndProblem_data();
     void badInputNamesFileAndProblem();
     void missingFile();
@@ -284,6 +285,46 @@ void TestSceneIo::missingFile() {
     } catch (const io::SceneError& e) {
         QCOMPARE(QString(e.what()), QString("/nonexistent/scene.surfel: no such file"));
     }
+}
+
+// A version 1 file held absolute units. Read now, its numbers are restated
+// in the scene's own units (tau = r0 sqrt(m / epsilon) = 4 here), and the
+// world it gives steps exactly as the file's absolute numbers say: the step
+// is 0.08 of absolute time, the bending weights what they were per length^2.
+void TestSceneIo::versionOneFilesStepAsBefore() {
+    Params p;
+    p.r0 = 2;
+    p.mass = 4;   // tau = 2 sqrt(4 / 1) = 4
+    World w = scenes::hexSheet(50, p);
+    w.springs().push_back({w.particles().id[3], Vec3(0, 0, 1), 1});
+    QJsonObject root = QJsonDocument::fromJson(io::serializeScene(w)).object();
+    QJsonObject prm = root["params"].toObject();
+    prm["dt"] = 0.08;
+    prm["alpha_p"] = 8.0;       // energy alpha_p (n . r)^2 with r in absolute length
+    prm["damping_v"] = 2.0;     // force per speed, absolute
+    prm["inertia"] = 1.6;       // absolute mass length^2
+    prm["heat_decay"] = 2.0;    // absolute time
+    root["params"] = prm;
+    QJsonObject particles = root["particles"].toObject();
+    QJsonArray inertia;
+    for (int i = 0; i < w.particles().size(); ++i) inertia.append(1.6);
+    particles["inertia"] = inertia;
+    root["particles"] = particles;
+    root["version"] = 1;
+    const World v1 = io::parseScene(QJsonDocument(root).toJson(), "v1.surfel");
+    const Params& q = v1.params();
+    QCOMPARE(q.dt, 0.02);               // 0.08 / tau
+    QCOMPARE(q.alphaP, 8.0 * 4 / 1);    // times r0^2 / epsilon
+    QCOMPARE(q.dampingV, 2.0 * 4 / 4);  // times tau / m
+    QCOMPARE(q.inertia, 1.6 / 16);      // over m r0^2
+    QCOMPARE(v1.particles().inertia[0], 0.1);
+    QCOMPARE(q.heatDecay, 0.5);
+    QCOMPARE(v1.springs()[0].stiffness, 4.0);   // times r0^2 / epsilon
+    QCOMPARE(v1.timeStep(), 0.08);
+    // and it saves as version 2 with the restated numbers, which read back the same
+    const World again = io::parseScene(io::serializeScene(v1), "v2.surfel");
+    QCOMPARE(again.params().dt, 0.02);
+    QCOMPARE(QJsonDocument::fromJson(io::serializeScene(v1)).object()["version"].toInt(), io::kSceneVersion);
 }
 
 QTEST_GUILESS_MAIN(TestSceneIo)
