@@ -44,21 +44,29 @@ struct Field {
     const char* label;
     double Params::*member;
     double lo, hi, step;
+    int decimals = 4;
 };
+
+/// The parameter an edited box stands for: the box's value where the user
+/// changed it, else the exact current value (a box shows it rounded, and
+/// reading every box back would round r0 = 0.07705 to 0.0770).
+double edited(const QDoubleSpinBox* box, double current) {
+    return box->value() == box->valueFromText(box->textFromValue(current)) ? current : box->value();
+}
 
 const std::vector<Field>& fields() {
     static const std::vector<Field> f = {
-        {"r0", "r0 (spacing)", &Params::r0, 0.001, 1e6, 0.1},
+        {"r0", "r0 (spacing)", &Params::r0, 1e-9, 1e9, 0.1, 9},   // scenes of any scale
         {"psi_a", "psi a (r0)", &Params::psiA, 0.05, 5, 0.05},
         {"psi_b", "psi b (r0)", &Params::psiB, 0.05, 5, 0.05},
         {"alpha_lj", "alpha spacing", &Params::alphaLJ, 0, 100, 0.1},
         {"alpha_p", "alpha co-planarity", &Params::alphaP, 0, 100, 0.1},
         {"alpha_n", "alpha co-normality", &Params::alphaN, 0, 100, 0.1},
         {"alpha_c", "alpha co-circularity", &Params::alphaC, 0, 100, 0.1},
-        {"damping_v", "damping (linear)", &Params::dampingV, 0, 1000, 0.1},
-        {"damping_w", "damping (angular)", &Params::dampingW, 0, 1000, 0.1},
-        {"dt", "time step", &Params::dt, 1e-5, 1, 0.001},
-        {"heat_decay", "heat decay time (0: none)", &Params::heatDecay, 0, 1e6, 0.5},
+        {"damping_v", "damping (linear, m / tau)", &Params::dampingV, 0, 1000, 0.1},
+        {"damping_w", "damping (angular, m r0^2 / tau)", &Params::dampingW, 0, 1000, 0.1},
+        {"dt", "time step (tau)", &Params::dt, 1e-5, 1, 0.001},
+        {"heat_decay", "heat decay time (tau; 0: none)", &Params::heatDecay, 0, 1e6, 0.5},
     };
     // gravity is a vector; the dock edits its z component (down is negative)
     return f;
@@ -302,7 +310,7 @@ void MainWindow::buildProperties() {
         box->setObjectName(QString("param.") + f.key);
         box->setRange(f.lo, f.hi);
         box->setSingleStep(f.step);
-        box->setDecimals(4);
+        box->setDecimals(f.decimals);
         form->addRow(f.label, box);
         m_fields[f.key] = box;
         connect(box, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
@@ -311,7 +319,7 @@ void MainWindow::buildProperties() {
     m_gravityZ->setObjectName("param.gravity_z");
     m_gravityZ->setRange(-1000, 1000);
     m_gravityZ->setDecimals(3);
-    form->addRow("gravity (z)", m_gravityZ);
+    form->addRow("gravity (z, r0 / tau^2)", m_gravityZ);
     connect(m_gravityZ, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
     m_integrator = new QComboBox(panel);
     m_integrator->setObjectName("param.integrator");
@@ -398,16 +406,16 @@ void MainWindow::loadPropertiesFromWorld() {
 void MainWindow::applyProperties() {
     if (m_loadingProperties || !m_doc) return;
     Params p = m_doc->worldNow().params();
-    for (const Field& f : fields()) p.*(f.member) = m_fields[f.key]->value();
+    for (const Field& f : fields()) p.*(f.member) = edited(m_fields[f.key], p.*(f.member));
     p.integrator = IntegratorKind(m_integrator->currentIndex());
-    p.gravity.z() = m_gravityZ->value();
+    p.gravity.z() = edited(m_gravityZ, p.gravity.z());
     p.heatGating = m_heatGating->isChecked();
     p.sleeping = m_sleeping->isChecked();
     p.adaptiveDt = m_adaptiveDt->isChecked();
     p.adaptiveSpacing = m_adaptiveSpacing->isChecked();
-    p.spacingRule.minScale = m_spacingMin->value();
-    p.spacingRule.maxScale = m_spacingMax->value();
-    p.spacingRule.tolerance = m_spacingTolerance->value();
+    p.spacingRule.minScale = edited(m_spacingMin, p.spacingRule.minScale);
+    p.spacingRule.maxScale = edited(m_spacingMax, p.spacingRule.maxScale);
+    p.spacingRule.tolerance = edited(m_spacingTolerance, p.spacingRule.tolerance);
     p.stretchEvery = m_stretchEvery->value();
     p.crowdEvery = m_crowdEvery->value();
     const auto problems = p.problems();

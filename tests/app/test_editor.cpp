@@ -27,6 +27,7 @@ class TestEditor : public QObject {
 private slots:
     void init();
     void cleanup();
+    void dockEditsKeepOtherParametersExact();
     void viewWorksWithoutGl();
     void clickAddsAtTheInferredDepth();
     void dragMovesTheSelection();
@@ -196,6 +197,27 @@ void TestEditor::badParametersAreRejected() {
     QVERIFY(m_window->lastError().contains("b < a"));
     QCOMPARE(m_window->document().worldNow().params().psiB, 0.5);
     QCOMPARE(b->value(), 0.5);   // the field shows the value in force
+}
+
+void TestEditor::dockEditsKeepOtherParametersExact() {
+    // a fitted scene at r0 = 0.07705 (shown rounded to 9 decimals): an edit
+    // of another field changes that field only; r0 = 1e-5 stays too (the
+    // dock's range used to stop at 0.001)
+    for (double r0 : {0.0770467732554842, 1e-5}) {
+        Params p;
+        p.r0 = r0;
+        const QString path = m_dir.filePath("scaled.surfel");
+        io::saveScene(scenes::hexSheet(100, p), path);
+        QVERIFY(m_window->openScene(path));
+        auto* damping = m_window->findChild<QDoubleSpinBox*>("param.damping_v");
+        QVERIFY(damping);
+        damping->setValue(3);
+        emit damping->editingFinished();
+        const Params now = m_window->document().worldNow().params();
+        QCOMPARE(now.dampingV, 3.0);
+        QCOMPARE(now.r0, r0);
+        QCOMPARE(now.dt, Params().dt);
+    }
 }
 
 void TestEditor::undoHistoryIsCapped() {

@@ -168,7 +168,8 @@ void TestCreation::aStepAtMostDoublesTheWorld() {
     QVERIFY(w.setParams(p).empty());
     World uncapped = w;
     const std::size_t wanted = stretch(uncapped, p.stretchRule).size();
-    QVERIFY(wanted > 2 * 300);   // what one unbounded pass makes
+    qInfo("one unbounded pass makes %zu from 300", wanted);
+    QVERIFY(wanted > 2 * 300);
     const StepResult r = w.step();
     QCOMPARE(r.created, 300);
     QVERIFY(r.creationCapped);
