@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// Headless runs (the command line, tests, benchmarks): steps through the
-/// divergence guard with the stability cap on, so a scene at any scale or
-/// with stiff parameters steps inside its limit without the user touching
-/// dt, and a run that diverges anyway says at which step.
+/// divergence guard with its stability cap (on by default), so a scene at
+/// any scale or with stiff parameters steps inside its limit without the
+/// user touching dt, and a run that diverges anyway says at which step.
 
 #include "step_guard.h"
 
-#include <functional>
 #include <string>
 
 namespace surfel::model {
@@ -18,17 +17,11 @@ struct RunReport {
     std::string error;            ///< "step N: why" when failed
     int rollbacks = 0;            ///< steps the guard rolled back and retook at half the step
     double dt = 0;                ///< the step in use at the end (tau)
-    double smallestDt = 0;        ///< the smallest step taken (tau)
     double margin = 0;            ///< the last estimate's limit over the step in use (0: none; infinite: implicit)
 };
 
-/// The guard headless runs use: the cap on, re-estimated every 500 steps.
-GuardSettings headlessGuard();
-
 /// Steps `w` `steps` times, or while its timeline plays when steps < 0, and
-/// stops at the first step that cannot be recovered. `progress` (when set)
-/// is called every 100 steps with the steps done; returning false stops.
-RunReport runGuarded(World& w, long long steps, const GuardSettings& settings = headlessGuard(),
-                     const std::function<bool(long long)>& progress = {});
+/// stops at the first step that cannot be recovered.
+RunReport runGuarded(World& w, long long steps, const GuardSettings& settings = {});
 
 }  // namespace surfel::model
