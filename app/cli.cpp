@@ -145,6 +145,9 @@ int cmdNew(const QStringList& args) {
     const bool figure = scenes::figureByName(pos[0].toStdString(), w);
     if (figure && (p.isSet("count") || p.isSet("r0")))
         throw UsageError{QString("'%1' is a figure scene of fixed size; --count and --r0 do not apply").arg(pos[0])};
+    if (!figure && count < scenes::minimumCount(pos[0].toStdString()))
+        throw UsageError{QString("a %1 of fewer than %2 particles does not hold together at spacing r0")
+                             .arg(pos[0]).arg(scenes::minimumCount(pos[0].toStdString()))};
     if (!figure && !scenes::byName(pos[0].toStdString(), count, r0, w))
         throw UsageError{QString("unknown shape '%1' (sheet, sphere, cylinder, torus, or a figure: %2)")
                              .arg(pos[0], figureList(", "))};

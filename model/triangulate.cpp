@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <functional>
 #include <numeric>
 #include <unordered_map>
 
@@ -47,10 +48,15 @@ int direction(const Face& f, int a, int b) {
     return 0;
 }
 
-/// Where the manifold rule dropped a triangle whose three edges each still
-/// have one face, a three-vertex hole is left: fill it, wound against its
-/// neighbours. (A lone triangle's edges all share one face and are skipped.)
-void closeTriangularHoles(Mesh& mesh);
+/// Fills the holes of three and four corners, wound against their
+/// neighbours. Where the manifold rule dropped a triangle whose edges each
+/// still have one face, a three-corner hole is left. Four corners are left
+/// where both splits of a bent, nearly co-circular quad pass the empty-sphere
+/// rule (on a curved surface each split's fourth corner lies off the other's
+/// plane, outside its sphere), so all four triangles overlap and the manifold
+/// rule drops some; or where a quad's diagonals are just past the candidate
+/// reach. A quad is split along its shorter diagonal when `spans` allows it.
+void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans);
 
 struct Candidate {
     Face face;
@@ -150,7 +156,12 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
     }
     for (std::size_t f = 0; f < found.size(); ++f)
         if (keep[f]) mesh.faces.push_back(found[f].face);
-    closeTriangularHoles(mesh);
+    // four particles whose diagonal is within a pair's reach (the candidate
+    // reach and a quarter) hold the surface between them
+    closeSmallHoles(mesh, [&](int a, int b) {
+        const double sc = scale ? 0.5 * ((*scale)[a] + (*scale)[b]) : 1.0;
+        return (p[a] - p[b]).norm() <= 1.25 * opt.candidateRadius * r0 * sc;
+    });
     return mesh;
 }
 
@@ -192,23 +203,48 @@ std::vector<std::vector<int>> boundaryLoops(const Mesh& m) {
 
 namespace {
 
-void closeTriangularHoles(Mesh& mesh) {
+void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans) {
     const auto adj = edgeFaces(mesh.faces);
+    // the hole runs each boundary edge against its one face: next[b] = a
+    // where that face runs a -> b
+    std::unordered_map<int, int> next;
+    std::unordered_map<int, int> faceOf;   // boundary edge leaving v along the hole
+    for (const auto& [key, list] : adj) {
+        if (list.size() != 1) continue;
+        const int a = int(key >> 32), b = int(key & 0xffffffffu);
+        const bool ab = direction(mesh.faces[list[0]], a, b) > 0;
+        const int from = ab ? b : a, to = ab ? a : b;
+        if (!next.emplace(from, to).second) next[from] = -1;   // pinched: two ways on
+        faceOf[from] = list[0];
+    }
     std::vector<Face> extra;
     for (const std::vector<int>& loop : boundaryLoops(mesh)) {
-        if (loop.size() != 3) continue;
-        const int a = loop[0], b = loop[1], c = loop[2];
-        const std::uint64_t keys[3] = {edgeKey(a, b), edgeKey(b, c), edgeKey(c, a)};
-        int faces[3];
-        bool ok = true;
-        for (int e = 0; e < 3 && ok; ++e) {
-            const auto it = adj.find(keys[e]);
-            ok = it != adj.end() && it->second.size() == 1;
-            if (ok) faces[e] = it->second[0];
+        if (loop.size() != 3 && loop.size() != 4) continue;
+        int v[4];
+        v[0] = loop[0];
+        bool simple = true;
+        for (std::size_t k = 1; k <= loop.size() && simple; ++k) {
+            const auto it = next.find(v[k - 1]);
+            simple = it != next.end() && it->second >= 0;
+            if (!simple) break;
+            if (k < loop.size()) v[k] = it->second;
+            else simple = it->second == v[0];
         }
-        if (!ok || faces[0] == faces[1] || faces[1] == faces[2] || faces[0] == faces[2]) continue;
-        // the neighbour across a-b runs it one way; the new face runs it the other
-        extra.push_back(direction(mesh.faces[faces[0]], a, b) > 0 ? Face{b, a, c} : Face{a, b, c});
+        if (!simple) continue;
+        if (loop.size() == 3) {
+            // a lone triangle's edges all belong to it: not a hole
+            if (faceOf[v[0]] == faceOf[v[1]] && faceOf[v[1]] == faceOf[v[2]]) continue;
+            extra.push_back({v[0], v[1], v[2]});
+            continue;
+        }
+        // four corners: split along the shorter diagonal, where it is no edge yet
+        const bool first = (mesh.vertices[v[0]] - mesh.vertices[v[2]]).squaredNorm() <=
+                           (mesh.vertices[v[1]] - mesh.vertices[v[3]]).squaredNorm();
+        const int s = first ? 0 : 1;
+        const int p = v[s], q = v[s + 1], r = v[s + 2], t = v[(s + 3) % 4];
+        if (adj.count(edgeKey(p, r)) || !spans(p, r)) continue;
+        extra.push_back({p, q, r});
+        extra.push_back({p, r, t});
     }
     mesh.faces.insert(mesh.faces.end(), extra.begin(), extra.end());
 }

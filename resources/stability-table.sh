@@ -15,7 +15,7 @@ topology() {
   "$surfel" info "$1" --json | python3 -c '
 import json, sys
 d = json.load(sys.stdin)
-print(d["components"], "/", d["boundary_loops"], "/", d["genus"])'
+print(d["components"], "/", d["boundary_loops"], "/", d["genus"], "(spacing %.3f)" % (d["mean_nearest_spacing"] / d["r0"]))'
 }
 
 row() {
@@ -30,13 +30,15 @@ row() {
   echo "| $name | $scale | $dt | ${margin}x | $before | $after |"
 }
 
-echo "| scene | r0 | dt (tau) | margin | before: components / loops / genus | after $steps steps |"
+echo "| scene | r0 | dt (tau) | margin | before: components / loops / genus (mean nearest spacing, r0) | after $steps steps |"
 echo "|---|---|---|---|---|---|"
 for shape in sheet sphere cylinder torus; do
-  for r0 in 1 0.001; do
-    "$surfel" new "$shape" --count 2000 --r0 "$r0" -o "$work/$shape.surfel" > /dev/null
-    row "$shape 2000" "$r0" "$work/$shape.surfel"
+  for count in 200 2000; do
+    "$surfel" new "$shape" --count "$count" -o "$work/$shape.surfel" > /dev/null
+    row "$shape $count" 1 "$work/$shape.surfel"
   done
+  "$surfel" new "$shape" --count 2000 --r0 0.001 -o "$work/$shape.surfel" > /dev/null
+  row "$shape 2000" 0.001 "$work/$shape.surfel"
 done
 for figure in weld cut crease stretch handle sphere-to-torus drape; do
   "$surfel" run ":$figure" -o "$work/$figure.surfel" > /dev/null

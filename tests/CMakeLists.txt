@@ -23,6 +23,7 @@ surfel_test(test_neighbours SOURCES model/test_neighbours.cpp LIBS surfel_model 
 surfel_test(test_integrators SOURCES model/test_integrators.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_stability SOURCES model/test_stability.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_scale SOURCES model/test_scale.cpp LIBS surfel_model LABELS unit)
+surfel_test(test_generators SOURCES model/test_generators.cpp LIBS surfel_model LABELS "unit;long")
 surfel_test(test_sleep SOURCES model/test_sleep.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_adaptive_spacing SOURCES model/test_adaptive_spacing.cpp LIBS surfel_model_io LABELS unit)
 surfel_test(test_relax SOURCES model/test_relax.cpp LIBS surfel_model LABELS "unit;long")

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "generators.h"
 
+#include "../analysis.h"
 #include "../integrators.h"
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <numeric>
 #include <random>
 
 namespace surfel::model::scenes {
@@ -14,6 +17,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 const double kRowHeight = std::sqrt(3.0) / 2;   // hexagonal row spacing / r0
+// Mean nearest spacing (r0) of a curved lattice after relaxation
+constexpr double kRestSpacing = 0.985;
+const double kGolden = (std::sqrt(5.0) - 1) / 2;
 
 ParticleInit at(const Params& params, const Vec3& p, const Vec3& n) {
     ParticleInit init;
@@ -28,17 +34,24 @@ ParticleInit at(const Params& params, const Vec3& p, const Vec3& n) {
 
 Params sphereParams() {
     Params p;
-    // Co-circularity alone does not resist creases (mirror-symmetric normals
-    // across a fold cost nothing), so a spherical hexagonal crystal facets at
-    // its 12 five-fold defects; co-normality supplies the bending stiffness
-    // that keeps it round. Measured on a 500-particle sphere (radius spread):
-    // (alpha_N, alpha_C) = (0.1, 1) 4.9%, (2, 1) 2.9%, (3, 5) 2.2%, (5, 5) 1.3% on
-    // some lattices but unstable on others: strong bending terms inflate the
-    // shell past the LJ inflection and it tears.
+    // Co-circularity (the paper's term for spheres) costs nothing on any
+    // sphere and keeps closed surfaces round; a little co-normality resists
+    // the creases that co-circularity alone lets through at the lattice's
+    // five-fold defects. Co-normality also pushes a closed shell outwards, and
+    // strongly it tears small ones: relaxed 5,000 steps from the generators,
+    // (alpha_N, alpha_C) = (3, 5) split a 100-particle sphere and tori of 300
+    // and 1,000 in two; (0.3, 5) kept every sphere, torus and cylinder from
+    // 200 to 5,000 particles whole (resources/stability-table.sh).
     p.alphaP = 0;
-    p.alphaN = 3;
+    p.alphaN = 0.6;
     p.alphaC = 5;
     return p;
+}
+
+int minimumCount(const std::string& name) {
+    // a torus of fewer has a tube under 3 r0 across: 150 particles folded
+    // shut in 5,000 steps, 200 kept genus 1
+    return name == "torus" ? 200 : name == "sphere" ? 12 : name == "cylinder" ? 6 : 1;
 }
 
 World hexSheet(int count, const Params& params) {
@@ -80,36 +93,68 @@ double sphereRadius(int count, double r0) {
     return r0 * std::sqrt(count * kRowHeight / (4 * kPi));
 }
 
-World sphere(int count, const Params& params) {
-    // A Fibonacci lattice has the right mean density but pairs as close as
-    // 0.8 r0; relax it under spacing forces while projecting onto the sphere,
-    // so the scene starts near equilibrium instead of with forces of ~100.
+namespace {
+
+/// Moves a point onto a surface of size 1 and returns the outward normal there.
+using UnitProjection = std::function<Vec3(Vec3& x)>;
+
+/// Evens out particles laid on a surface `size` times the unit one: spacing
+/// forces alone, strongly damped, with the surface as a hard constraint.
+/// Between rounds the surface is scaled so that the mean nearest spacing
+/// comes to r0; a lattice laid by formula is compressed where rings bunch up
+/// (a torus's inner side at 0.6 of its outer spacing) or where its pattern
+/// breaks (a Fibonacci sphere's poles), and a compressed closed surface
+/// buckles and tears as it expands.
+void settleOnSurface(World& w, const UnitProjection& onUnit, double size) {
+    const Params params = w.params();
     Params spacingOnly = params;
     spacingOnly.alphaP = spacingOnly.alphaN = spacingOnly.alphaC = 0;
     spacingOnly.dampingV = 5;
-    World w(spacingOnly);
-    const double R = sphereRadius(count, params.r0);
+    spacingOnly.dt = 0.02;   // twice the scene's: the spacing forces alone allow it
+    w.setParams(spacingOnly);
+    ParticleSet& s = w.particles();
+    auto constrain = [&] {
+        for (int i = 0; i < s.size(); ++i) {
+            Vec3 x = s.p[i] / size;
+            const Vec3 n = onUnit(x);
+            s.p[i] = size * x;
+            s.q[i] = frameFromNormal(n);
+            s.v[i] -= s.v[i].dot(n) * n;   // damped motion along the surface
+            s.omega[i].setZero();
+        }
+        w.touch();
+    };
+    constrain();
+    const int count = s.size();
+    const int steps = std::clamp(int(4e6 / std::max(1, count)), 20, 200);
+    for (int round = 0; round < 4 && count > 1; ++round) {
+        for (int k = 0; k < steps; ++k) {
+            w.step();
+            constrain();
+        }
+        const double mean = spacingStats(nearestDistances(s.p)).mean;
+        if (std::abs(mean / (kRestSpacing * params.r0) - 1) < 0.003 || round == 3) break;
+        const double grow = kRestSpacing * params.r0 / mean;
+        size *= grow;
+        for (Vec3& x : s.p) x *= grow;
+        constrain();
+    }
+    w.setParams(params);
+}
+
+}  // namespace
+
+World sphere(int count, const Params& params) {
+    // a Fibonacci lattice: the right mean density, pairs as close as 0.8 r0
+    World w(params);
     const double golden = kPi * (3 - std::sqrt(5.0));
     for (int k = 0; k < count; ++k) {
         const double z = 1 - (2 * k + 1.0) / count;
         const double rad = std::sqrt(std::max(0.0, 1 - z * z)), phi = golden * k;
         const Vec3 n(rad * std::cos(phi), rad * std::sin(phi), z);
-        w.particles().add(at(params, R * n, n));
+        w.particles().add(at(params, sphereRadius(count, params.r0) * n, n));
     }
-    const int steps = std::clamp(int(6e6 / std::max(1, count)), 30, 300);
-    ParticleSet& s = w.particles();
-    for (int k = 0; k < steps && count > 1; ++k) {
-        w.step();
-        for (int i = 0; i < s.size(); ++i) {
-            const Vec3 n = s.p[i].normalized();
-            s.p[i] = R * n;
-            s.q[i] = frameFromNormal(n);
-            s.v[i].setZero();
-            s.omega[i].setZero();
-        }
-        w.touch();
-    }
-    w.setParams(params);
+    settleOnSurface(w, [](Vec3& x) { return Vec3(x = x.normalized()); }, sphereRadius(count, params.r0));
     return w;
 }
 
@@ -133,24 +178,56 @@ World cylinder(int count, const Params& params) {
 
 World torus(int count, const Params& params) {
     World w(params);
-    const double r0 = params.r0, ratio = 2.5;
-    // minor rings of km particles (km r0 = 2 pi r), kM rings around the
-    // centre line (kM * 0.866 r0 = 2 pi R, R = ratio r), kM even for the stagger
-    const double km0 = std::sqrt(count * kRowHeight / ratio);
-    const int km = std::max(3, int(std::lround(km0)));
-    int kM = std::max(4, int(std::lround(double(count) / km)));
-    kM += kM & 1;
-    const double r = km * r0 / (2 * kPi), R = kM * kRowHeight * r0 / (2 * kPi);
-    for (int i = 0; i < kM; ++i) {
-        const double u = 2 * kPi * i / kM;
-        const Vec3 radial(std::cos(u), std::sin(u), 0);
-        for (int j = 0; j < km; ++j) {
-            const double v = 2 * kPi * (j + 0.5 * (i & 1)) / km;
-            const Vec3 n = std::cos(v) * radial + std::sin(v) * Vec3::UnitZ();
-            w.particles().add(at(params, R * radial + r * n, n));
+    count = std::max(8, count);
+    // Major radius `ratio` minor radii; a hexagonal lattice of count particles
+    // covers area count 0.866 r0^2 = 4 pi^2 ratio r^2. Below about 300
+    // particles a tube of ratio 2.5 would be under 1.6 r0 across, inside the
+    // potential's reach of its far side; a fatter torus keeps the tube and the
+    // hole alike wide.
+    const double area = count * kRowHeight * params.r0 * params.r0;
+    double ratio = 2.5;
+    if (std::sqrt(area / (4 * kPi * kPi * ratio)) < 2.0 * params.r0) ratio = 2;
+    const double r = std::sqrt(area / (4 * kPi * kPi * ratio));
+    // rings around the z axis, 0.866 r0 apart along the tube, each with
+    // particles in proportion to its length (largest remainder, so the count
+    // is exact), each turned by its own fraction of a spacing: a lattice
+    // symmetric about a plane keeps exactly co-circular quads through the
+    // settling, and those triangulate with holes
+    const int rings = std::max(3, int(std::lround(2 * kPi * r / (kRowHeight * params.r0))));
+    std::vector<double> share(rings);
+    for (int j = 0; j < rings; ++j) share[j] = ratio + std::cos(2 * kPi * j / rings);
+    const double total = std::accumulate(share.begin(), share.end(), 0.0);
+    std::vector<int> n(rings);
+    std::vector<std::pair<double, int>> remainder;
+    int placed = 0;
+    for (int j = 0; j < rings; ++j) {
+        const double exact = count * share[j] / total;
+        n[j] = int(exact);
+        placed += n[j];
+        remainder.push_back({n[j] - exact, j});
+    }
+    std::sort(remainder.begin(), remainder.end());
+    for (int k = 0; placed < count; ++k, ++placed) ++n[remainder[k % rings].second];
+    for (int j = 0; j < rings; ++j) {
+        const double v = 2 * kPi * j / rings;
+        for (int i = 0; i < n[j]; ++i) {
+            const double turn = std::fmod(j * kGolden, 1.0);
+            const double u = 2 * kPi * (i + turn) / n[j];
+            const Vec3 radial(std::cos(u), std::sin(u), 0);
+            const Vec3 normal = std::cos(v) * radial + std::sin(v) * Vec3::UnitZ();
+            w.particles().add(at(params, r * (ratio * radial + normal), normal));
         }
     }
-    w.touch();
+    const auto onUnit = [ratio](Vec3& x) {
+        Vec3 radial(x.x(), x.y(), 0);
+        radial = radial.norm() > 1e-12 ? Vec3(radial.normalized()) : Vec3::UnitX();
+        const Vec3 centre = ratio * radial;
+        const Vec3 d = x - centre;
+        const Vec3 normal = d.norm() > 1e-12 ? Vec3(d.normalized()) : radial;
+        x = centre + normal;
+        return normal;
+    };
+    settleOnSurface(w, onUnit, r);
     return w;
 }
 

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// Builders of standard particle surfaces, shared by the CLI, tests and
-/// benchmarks. Each places about `count` particles at spacing r0 on a
-/// (locally) hexagonal lattice with outward normals.
+/// benchmarks. Each places about `count` particles (the sheet, sphere and
+/// torus exactly) at spacing r0 on a (locally) hexagonal lattice with
+/// outward normals; curved ones are evened out on their surface so their mean
+/// nearest spacing is 0.985 r0, where a relaxed curved lattice settles.
 
 #include "../params.h"
 #include "../triangulate.h"
@@ -23,12 +25,13 @@ World hexSheet(int count, const Params& params = {});
 /// amplitude / 2 (a fixed pseudo-random sequence from `seed`): the reference
 /// scene of the stability tests and benchmarks, whose equilibrium is flat.
 World perturbedSheet(int count, const Params& params = {}, double amplitude = 0.1, std::uint32_t seed = 7);
-/// Sphere of radius chosen so that the hexagonal density matches r0
-/// (Fibonacci lattice), outward normals. Preset: co-circularity on.
+/// Sphere of `count` particles (a Fibonacci lattice evened out), outward
+/// normals. Preset: co-circularity on.
 World sphere(int count, const Params& params = sphereParams());
 /// Open cylinder along z, as tall as its circumference. Preset: co-circularity.
 World cylinder(int count, const Params& params = sphereParams());
-/// Torus with major radius 2.5 x minor radius, around the z axis.
+/// Torus of `count` particles around the z axis, major radius 2.5 x minor
+/// radius (2 x where the tube would be under 4 r0 across).
 World torus(int count, const Params& params = sphereParams());
 
 /// A closed reference surface with flat and curved parts, for measuring
@@ -65,10 +68,15 @@ void perturb(World& w, double amplitude, unsigned seed = 1);
 /// else changes, so the scaled world steps as the original does.
 void scaleScene(World& w, double s);
 
+/// The fewest particles a shape by name holds together with at spacing r0
+/// (a torus's tube must be wide enough not to fold shut).
+int minimumCount(const std::string& name);
+
 /// Builds by name ("sheet", "sphere", "cylinder", "torus"); false if unknown.
 bool byName(const std::string& name, int count, double r0, World& out);
 
-/// Radius of the sphere that `sphere(count)` produces.
+/// Radius of a sphere of `count` particles at hexagonal density (the one
+/// `sphere(count)` starts from before evening out).
 double sphereRadius(int count, double r0);
 
 }  // namespace surfel::model::scenes

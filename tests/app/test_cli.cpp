@@ -199,6 +199,8 @@ void TestCli::badInputExitsTwoWithOneLine_data() {
     QTest::newRow("bad mesh extension") << QStringList{"export", ":default", "-o", m_dir.filePath("x.xyz1")} << "extension";
     QTest::newRow("missing mesh") << QStringList{"info", "/no/such/mesh.obj"} << "/no/such/mesh.obj";
     QTest::newRow("run without timeline") << QStringList{"run", ":default", "-o", m_dir.filePath("x")} << "no timeline";
+    QTest::newRow("torus too small") << QStringList{"new", "torus", "--count", "150", "-o", m_dir.filePath("x")}
+                                     << "fewer than 200 particles";
     QTest::newRow("figure with count") << QStringList{"new", "weld", "--count", "9", "-o", m_dir.filePath("x")} << "fixed size";
     const QString line = m_dir.filePath("line.xyz"), few = m_dir.filePath("few.xyz");
     QFile l(line), w(few);

@@ -97,9 +97,11 @@ void TestRelax::sphereKeepsItsShape() {
     relax(w, 3000);
     const double spread = radiusSpread(w);
     qInfo("radius standard deviation %.2e of the mean (perturbed start %.2e)", spread, before);
-    // about 2% is what the model reaches at 500 particles: the hexagonal
-    // crystal facets at its 12 five-fold defects (see scenes::sphereParams)
-    QVERIFY(spread < 0.025);
+    // about 3.4% is what the model reaches at 500 particles: the hexagonal
+    // crystal facets at its 12 five-fold defects. Stronger co-normality
+    // rounds it (2% at alpha_N = 3) but splits small closed shells; see
+    // scenes::sphereParams
+    QVERIFY2(spread < 0.04, qPrintable(QString("radius spread %1").arg(spread)));
     QCOMPARE(w.particles().size(), 500);
 }
 

@@ -192,11 +192,11 @@ void TestSceneIo::reloadedWorldRunsItsPassesInPhase() {
     World w = richScene();
     QVERIFY(w.stepCount() > 0);   // the sphere generator relaxes its shell
     Solid ball;   // a still ball shaper at the origin, cutting the shell
-    ball.size = Vec3(4, 4, 4);
+    ball.size = Vec3(4.6, 4.6, 4.6);   // the shell's radius is 4.2
     w.addSolid(ball);
     World x = w, y = io::parseScene(io::serializeScene(w), "memory");
     QCOMPARE(y.stepCount(), w.stepCount());
-    for (int k = 0; k < 5; ++k) {
+    for (int k = 0; k < 7; ++k) {   // a whole period of either pass
         x.step();
         y.step();
     }

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Every scene `surfel new` makes starts at its lattice spacing and keeps its
+// topology (components, boundary loops, genus) through 5,000 steps of
+// relaxation with its own parameters, from the fewest particles a shape
+// allows up. A compressed closed lattice (a torus laid ring by ring has its
+// inner side at 0.6 of its outer spacing) buckles and tears as it expands;
+// one evened out on its surface does not.
+#include "model/analysis.h"
+#include "model/guarded_run.h"
+#include "model/scenes/generators.h"
+#include "model/triangulate.h"
+
+#include <QtTest>
+
+using namespace surfel::model;
+
+namespace {
+
+bool quick() { return qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS"); }
+
+struct Shape {
+    const char* name;
+    int components, loops, genus;
+};
+const Shape kShapes[] = {{"sheet", 1, 1, 0}, {"sphere", 1, 0, 0}, {"cylinder", 1, 2, 0}, {"torus", 1, 0, 1}};
+
+QString describe(const TopologyReport& t) {
+    return QString("%1 components, %2 loops, genus %3").arg(t.components).arg(t.boundaryLoops).arg(t.genus);
+}
+
+bool matches(const TopologyReport& t, const Shape& s) {
+    return t.components == s.components && t.boundaryLoops == s.loops && t.genus == s.genus &&
+           t.nonManifoldEdges == 0 && t.nonManifoldVertices == 0;
+}
+
+}  // namespace
+
+class TestGenerators : public QObject {
+    Q_OBJECT
+private slots:
+    void shapes_data() {
+        QTest::addColumn<int>("shape");
+        QTest::addColumn<int>("count");
+        const std::vector<int> counts = quick() ? std::vector<int>{0, 300} : std::vector<int>{0, 300, 2000};
+        for (int s = 0; s < 4; ++s)
+            for (int c : counts) {
+                const int n = c ? c : std::max(100, scenes::minimumCount(kShapes[s].name));
+                QTest::addRow("%s-%d", kShapes[s].name, n) << s << n;
+            }
+    }
+
+    void shapes() {
+        QFETCH(int, shape);
+        QFETCH(int, count);
+        const Shape& s = kShapes[shape];
+        World w;
+        QVERIFY(scenes::byName(s.name, count, 1.0, w));
+        if (std::string(s.name) != "cylinder") QCOMPARE(w.particles().size(), count);
+        const double spacing = spacingStats(nearestDistances(w.particles().p)).mean;
+        QVERIFY2(std::abs(spacing - 1) < 0.03, qPrintable(QString("mean nearest spacing %1 r0").arg(spacing)));
+        const TopologyReport before = analyze(triangulate(w));
+        QVERIFY2(matches(before, s), qPrintable("as made: " + describe(before)));
+
+        const int steps = quick() ? 1000 : 5000;
+        const RunReport run = runGuarded(w, steps);
+        QVERIFY2(!run.failed, run.error.c_str());
+        const TopologyReport after = analyze(triangulate(w));
+        QVERIFY2(matches(after, s), qPrintable(QString("after %1 steps: ").arg(steps) + describe(after)));
+        const double settled = spacingStats(nearestDistances(w.particles().p)).mean;
+        QVERIFY2(std::abs(settled - 1) < 0.03, qPrintable(QString("settled at spacing %1 r0").arg(settled)));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestGenerators)
+#include "test_generators.moc"
