@@ -48,14 +48,15 @@ int direction(const Face& f, int a, int b) {
     return 0;
 }
 
-/// Fills the holes of three and four corners, wound against their
-/// neighbours. Where the manifold rule dropped a triangle whose edges each
-/// still have one face, a three-corner hole is left. Four corners are left
+/// Fills the holes of three to six corners, wound against their neighbours.
+/// Where the manifold rule dropped a triangle whose edges each still have
+/// one face, a three-corner hole is left. Four corners are left
 /// where both splits of a bent, nearly co-circular quad pass the empty-sphere
 /// rule (on a curved surface each split's fourth corner lies off the other's
 /// plane, outside its sphere), so all four triangles overlap and the manifold
 /// rule drops some; or where a quad's diagonals are just past the candidate
-/// reach. A quad is split along its shorter diagonal when `spans` allows it.
+/// reach; five and six where such gaps meet a lattice defect. A hole is cut
+/// into triangles along its shortest diagonals when `spans` allows each.
 void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans);
 
 struct Candidate {
@@ -124,7 +125,11 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
                 const double R = (centre - p[i]).norm();
                 if (R > opt.maxCircumradius * r0 * s) continue;
                 const int corners[3] = {i, j, k};
-                if (index.anyWithin(centre, R * (1 - 1e-9), corners, 3)) continue;   // paper's rule
+                // the paper's rule, with a particle on the sphere counted in: of
+                // co-circular corners (a vacancy in a perfect lattice leaves six)
+                // every split would pass and overlap; none does, and the hole
+                // they leave is filled below
+                if (index.anyWithin(centre, R * (1 + 1e-9), corners, 3)) continue;
                 // wind along the oriented corners' normals, reject strong disagreement
                 Vec3 nAvg = Vec3::Zero();
                 for (int c : corners)
@@ -156,8 +161,8 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
     }
     for (std::size_t f = 0; f < found.size(); ++f)
         if (keep[f]) mesh.faces.push_back(found[f].face);
-    // four particles whose diagonal is within a pair's reach (the candidate
-    // reach and a quarter) hold the surface between them
+    // the corners of a hole whose diagonals are within a pair's reach (the
+    // candidate reach and a quarter) hold the surface between them
     closeSmallHoles(mesh, [&](int a, int b) {
         const double sc = scale ? 0.5 * ((*scale)[a] + (*scale)[b]) : 1.0;
         return (p[a] - p[b]).norm() <= 1.25 * opt.candidateRadius * r0 * sc;
@@ -203,6 +208,32 @@ std::vector<std::vector<int>> boundaryLoops(const Mesh& m) {
 
 namespace {
 
+constexpr std::size_t kMaxHoleCorners = 6;
+
+/// Triangulates a hole, its corners in order, by cutting off the ear of the
+/// shortest diagonal each time; false (nothing made) where a diagonal is an
+/// edge already or one `spans` refuses.
+bool clipEars(const std::vector<Vec3>& p, std::vector<int> v,
+              const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
+              const std::function<bool(int, int)>& spans, std::vector<Face>& out) {
+    while (v.size() > 3) {
+        const int n = int(v.size());
+        int best = -1;
+        double bestLength = 0;
+        for (int i = 0; i < n; ++i) {
+            const int a = v[(i + n - 1) % n], b = v[(i + 1) % n];
+            const double length = (p[a] - p[b]).squaredNorm();
+            if (best < 0 || length < bestLength) best = i, bestLength = length;
+        }
+        const int a = v[(best + n - 1) % n], c = v[best], b = v[(best + 1) % n];
+        if (adj.count(edgeKey(a, b)) || !spans(a, b)) return false;
+        out.push_back({a, c, b});
+        v.erase(v.begin() + best);
+    }
+    out.push_back({v[0], v[1], v[2]});
+    return true;
+}
+
 void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans) {
     const auto adj = edgeFaces(mesh.faces);
     // the hole runs each boundary edge against its one face: next[b] = a
@@ -219,32 +250,27 @@ void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans) {
     }
     std::vector<Face> extra;
     for (const std::vector<int>& loop : boundaryLoops(mesh)) {
-        if (loop.size() != 3 && loop.size() != 4) continue;
-        int v[4];
-        v[0] = loop[0];
+        if (loop.size() < 3 || loop.size() > kMaxHoleCorners) continue;
+        // the corners in the hole's order, when the loop is simple
+        std::vector<int> v{loop[0]};
         bool simple = true;
-        for (std::size_t k = 1; k <= loop.size() && simple; ++k) {
-            const auto it = next.find(v[k - 1]);
+        while (simple) {
+            const auto it = next.find(v.back());
             simple = it != next.end() && it->second >= 0;
-            if (!simple) break;
-            if (k < loop.size()) v[k] = it->second;
-            else simple = it->second == v[0];
+            if (!simple || it->second == v[0]) break;
+            v.push_back(it->second);
+            simple = v.size() <= loop.size();
         }
-        if (!simple) continue;
-        if (loop.size() == 3) {
-            // a lone triangle's edges all belong to it: not a hole
-            if (faceOf[v[0]] == faceOf[v[1]] && faceOf[v[1]] == faceOf[v[2]]) continue;
-            extra.push_back({v[0], v[1], v[2]});
-            continue;
-        }
-        // four corners: split along the shorter diagonal, where it is no edge yet
-        const bool first = (mesh.vertices[v[0]] - mesh.vertices[v[2]]).squaredNorm() <=
-                           (mesh.vertices[v[1]] - mesh.vertices[v[3]]).squaredNorm();
-        const int s = first ? 0 : 1;
-        const int p = v[s], q = v[s + 1], r = v[s + 2], t = v[(s + 3) % 4];
-        if (adj.count(edgeKey(p, r)) || !spans(p, r)) continue;
-        extra.push_back({p, q, r});
-        extra.push_back({p, r, t});
+        if (!simple || v.size() != loop.size()) continue;
+        // the rim of a lone patch (its faces all on the loop's corners) is
+        // no hole: filling it would close the patch on itself
+        bool lonePatch = true;
+        for (int corner : v)
+            for (int c : mesh.faces[faceOf[corner]])
+                lonePatch = lonePatch && std::find(v.begin(), v.end(), c) != v.end();
+        if (lonePatch) continue;
+        std::vector<Face> fill;
+        if (clipEars(mesh.vertices, v, adj, spans, fill)) extra.insert(extra.end(), fill.begin(), fill.end());
     }
     mesh.faces.insert(mesh.faces.end(), extra.begin(), extra.end());
 }

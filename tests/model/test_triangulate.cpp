@@ -40,6 +40,8 @@ private slots:
     void creaseParticlesTakeTheirNeighboursWinding();
     void reportCountsNonManifoldEdges();
     void sphereAreaMatches();
+    void aVacancyIsNoHoleButAGapIs();
+    void aLonePatchIsNotClosedOnItself();
 };
 
 void TestTriangulate::sphereIsClosedGenusZero() {
@@ -146,6 +148,46 @@ void TestTriangulate::sphereAreaMatches() {
     QVERIFY(std::abs(t.area / exact - 1) < 0.02);
     QCOMPARE(t.genus, 0);
     QCOMPARE(t.boundaryLoops, 0);
+}
+
+// One particle missing from a lattice leaves a six-corner gap 2 r0 across,
+// within the spacing forces' reach: the surface goes on there, and the mesh
+// must not show a pinhole. Seven missing (a gap 4 r0 across) is a hole.
+void TestTriangulate::aVacancyIsNoHoleButAGapIs() {
+    auto withoutNear = [](double radius) {
+        World w = scenes::hexSheet(400);
+        const ParticleSet& s = w.particles();
+        int middle = 0;
+        for (int i = 0; i < s.size(); ++i)
+            if (s.p[i].norm() < s.p[middle].norm()) middle = i;
+        const Vec3 centre = s.p[middle];
+        std::vector<ParticleId> gone;
+        for (int i = 0; i < s.size(); ++i)
+            if ((s.p[i] - centre).norm() < radius) gone.push_back(s.id[i]);
+        for (ParticleId id : gone) w.remove(id);
+        return std::pair{w, int(gone.size())};
+    };
+    const auto [vacancy, one] = withoutNear(0.6);
+    QCOMPARE(one, 1);
+    const TopologyReport a = topologyOf(vacancy);
+    verifyClean(a);
+    QCOMPARE(a.boundaryLoops, 1);
+    const auto [gap, seven] = withoutNear(1.1);
+    QCOMPARE(seven, 7);
+    const TopologyReport b = topologyOf(gap);
+    verifyClean(b);
+    QCOMPARE(b.boundaryLoops, 2);
+}
+
+// Four particles make two triangles whose rim is a four-corner loop; the
+// hole filling must not lay two more faces over them the other way.
+void TestTriangulate::aLonePatchIsNotClosedOnItself() {
+    const std::vector<Vec3> p{{0, 0, 0}, {1, 0, 0}, {0.5, 0.8, 0}, {1.5, 0.8, 0}};
+    const std::vector<Vec3> n(4, Vec3::UnitZ());
+    const Mesh m = triangulate(p, n, std::vector<bool>(4, true), 1.0);
+    const TopologyReport t = analyze(m);
+    QCOMPARE(t.faces, 2);
+    QCOMPARE(t.boundaryLoops, 1);
 }
 
 QTEST_GUILESS_MAIN(TestTriangulate)
