@@ -10,6 +10,7 @@
 #include <functional>
 #include <numeric>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace surfel::model {
 
@@ -248,20 +249,21 @@ void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans) {
         if (!next.emplace(from, to).second) next[from] = -1;   // pinched: two ways on
         faceOf[from] = list[0];
     }
+    // each simple hole is a cycle of `next` (a pinched corner, -1, ends a walk)
     std::vector<Face> extra;
-    for (const std::vector<int>& loop : boundaryLoops(mesh)) {
-        if (loop.size() < 3 || loop.size() > kMaxHoleCorners) continue;
-        // the corners in the hole's order, when the loop is simple
-        std::vector<int> v{loop[0]};
-        bool simple = true;
-        while (simple) {
-            const auto it = next.find(v.back());
-            simple = it != next.end() && it->second >= 0;
-            if (!simple || it->second == v[0]) break;
-            v.push_back(it->second);
-            simple = v.size() <= loop.size();
+    std::unordered_set<int> seen;
+    for (const auto& [start, first] : next) {
+        if (seen.count(start)) continue;
+        std::vector<int> v{start};
+        seen.insert(start);
+        int at = first;
+        while (at >= 0 && at != start && !seen.count(at) && v.size() <= kMaxHoleCorners) {
+            v.push_back(at);
+            seen.insert(at);
+            const auto it = next.find(at);
+            at = it == next.end() ? -1 : it->second;
         }
-        if (!simple || v.size() != loop.size()) continue;
+        if (at != start || v.size() < 3 || v.size() > kMaxHoleCorners) continue;
         // the rim of a lone patch (its faces all on the loop's corners) is
         // no hole: filling it would close the patch on itself
         bool lonePatch = true;
