@@ -179,14 +179,14 @@ void TestTriangulate::aVacancyIsNoHoleButAGapIs() {
     QCOMPARE(b.boundaryLoops, 2);
 }
 
-// Four particles make two triangles whose rim is a four-corner loop; the
-// hole filling must not lay two more faces over them the other way.
+// Three particles make one triangle whose rim is a three-corner loop; the
+// hole filling must not lay the reverse face over it and close it on itself.
 void TestTriangulate::aLonePatchIsNotClosedOnItself() {
-    const std::vector<Vec3> p{{0, 0, 0}, {1, 0, 0}, {0.5, 0.8, 0}, {1.5, 0.8, 0}};
-    const std::vector<Vec3> n(4, Vec3::UnitZ());
-    const Mesh m = triangulate(p, n, std::vector<bool>(4, true), 1.0);
+    const std::vector<Vec3> p{{0, 0, 0}, {1, 0, 0}, {0.5, 0.8, 0}};
+    const std::vector<Vec3> n(3, Vec3::UnitZ());
+    const Mesh m = triangulate(p, n, std::vector<bool>(3, true), 1.0);
     const TopologyReport t = analyze(m);
-    QCOMPARE(t.faces, 2);
+    QCOMPARE(t.faces, 1);
     QCOMPARE(t.boundaryLoops, 1);
 }
 
