@@ -8,7 +8,6 @@
 #include <QFile>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QSaveFile>
 #include <QStandardPaths>
 #include <QtConcurrent>
 #include <algorithm>
@@ -25,12 +24,9 @@ QString sessionBase(const QString& dir) {
 }
 
 void writeMeta(const QString& path, const QString& original) {
-    QSaveFile f(path);
-    if (!f.open(QIODevice::WriteOnly)) return;
-    f.write(QJsonDocument(QJsonObject{{"original", original},
-                                      {"saved", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)}})
-                .toJson(QJsonDocument::Compact));
-    f.commit();
+    model::io::writeFileAtomically(path, QJsonDocument(QJsonObject{{"original", original},
+                                                                   {"saved", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)}})
+                                             .toJson(QJsonDocument::Compact));
 }
 
 }  // namespace
@@ -67,9 +63,9 @@ bool Autosaver::save(model::World world, const QString& originalPath) {
     const QString scene = m_scene, meta = m_meta;
     m_write = QtConcurrent::run([world = std::move(world), scene, meta, originalPath] {
         try {
-            model::io::saveScene(world, scene);   // QSaveFile: the old autosave stays until the new one is whole
+            model::io::saveScene(world, scene);   // staged: the old autosave stays until the new one is whole
             writeMeta(meta, originalPath);
-        } catch (const model::io::SceneError&) {
+        } catch (const model::io::FileError&) {
             // a full disk must not stop the editor; the next interval tries again
         }
     });
@@ -90,7 +86,7 @@ namespace {
 QString sessionOf(const QString& fileName) { return fileName.section('.', 0, 0); }
 
 /// Every file of one session: its scene, meta and lock, and the temporaries
-/// of a save killed mid-write (QSaveFile names them "<file>.XXXXXX" where the
+/// of a save killed mid-write by an older version (QSaveFile named them "<file>.XXXXXX" where the
 /// file system cannot make unnamed ones).
 QStringList filesOfSession(const QDir& d, const QString& session) {
     QStringList out;

@@ -13,9 +13,10 @@
 #include "views/render/osmesa_context.h"
 #include "views/render/renderer.h"
 
+#include <QBuffer>
 #include <QCommandLineParser>
+#include <QCoreApplication>
 #include <QImage>
-#include <QSaveFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -23,7 +24,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sys/resource.h>
+#include <unistd.h>
 
 namespace surfel::app {
 
@@ -33,6 +36,10 @@ namespace {
 
 constexpr int kBadInput = 2;
 constexpr int kDiverged = 1;
+/// `run` plays at most this many steps of a timeline unless --steps asks for
+/// more: about three hours at the figures' speed, and no end for a timeline
+/// whose length comes from a mistyped or hostile file.
+constexpr std::uint64_t kLongestTimeline = 10'000'000;
 
 /// Thrown for bad input; main turns it into one stderr line and exit 2.
 struct UsageError {
@@ -90,11 +97,62 @@ void save(const World& w, const QString& path) {
     }
 }
 
+/// The output named by option `name`, checked before any work is done: its
+/// folder exists and is writable, and nothing is there that may not be
+/// replaced (a folder, a device, a FIFO, a read-only file).
+QString checkedOutput(const QCommandLineParser& p, const QString& name) {
+    const QString path = p.value(name);
+    try {
+        io::checkOutput(path);
+    } catch (const io::FileError& e) {
+        throw UsageError{QString::fromStdString(e.what())};
+    }
+    return path;
+}
+
+/// "relax: 1200 of 20000 steps (6%)" on stderr, redrawn twice a second, when
+/// stderr is a terminal and the command's output is not machine-read.
+class Progress {
+public:
+    Progress(QString what, bool quiet) : m_what(std::move(what)), m_on(!quiet && ::isatty(2)) {}
+    ~Progress() { finish(); }
+    /// Clears the line: the command's own report follows.
+    void finish() {
+        if (m_drawn) std::fputs("\r\033[K", stderr);
+        m_drawn = false;
+        m_on = false;
+    }
+    void show(const QString& text) {
+        if (!m_on) return;
+        const auto now = std::chrono::steady_clock::now();
+        if (m_drawn && now - m_last < std::chrono::milliseconds(500)) return;
+        m_last = now;
+        m_drawn = true;
+        std::fprintf(stderr, "\r\033[K%s: %s", qPrintable(m_what), qPrintable(text));
+        std::fflush(stderr);
+    }
+    void steps(long long done, long long total) {
+        if (total > 0) show(QString("%1 of %2 steps (%3%)").arg(done).arg(total).arg(100.0 * double(done) / double(total), 0, 'f', 0));
+        else show(QString("%1 steps").arg(done));
+    }
+    std::function<void(long long)> stepper(long long total) {
+        return [this, total](long long done) { steps(done, total); };
+    }
+
+private:
+    QString m_what;
+    bool m_on;
+    bool m_drawn = false;
+    std::chrono::steady_clock::time_point m_last;
+};
+
 QStringList parse(QCommandLineParser& p, const QStringList& args, const QString& usage, int positional) {
     p.addHelpOption();
     if (!p.parse(args)) throw UsageError{p.errorText()};
     if (p.isSet("help")) {
-        out() << "usage: " << usage << "\n" << p.helpText();
+        // Qt's own first line names the executable's path and "[options]": ours says more
+        const QString help = p.helpText();
+        out() << "usage: " << usage << "\n\n" << help.mid(std::max<qsizetype>(0, help.indexOf("Options:")));
         out().flush();
         std::exit(0);
     }
@@ -139,6 +197,7 @@ int cmdNew(const QStringList& args) {
                           " [--count N] [--r0 R] [--noise A] -o SCENE";
     const QStringList pos = parse(p, args, usage, 1);
     if (!p.isSet("output")) throw UsageError{"missing -o SCENE; " + usage};
+    const QString output = checkedOutput(p, "output");
     const int count = positiveInt(p, "count", 400, 5'000'000);
     const double r0 = positiveNumber(p, "r0", 1.0);
     World w;
@@ -156,8 +215,16 @@ int cmdNew(const QStringList& args) {
         if (amp > 1) throw UsageError{"--noise must be at most 1"};
         scenes::perturb(w, amp, unsigned(positiveInt(p, "seed", 1, 1 << 30)));
     }
-    save(w, p.value("output"));
-    out() << "wrote " << p.value("output") << ": " << w.particles().size() << " particles, r0 " << w.params().r0;
+    // the scene is read back as any reader will read it: a scene that its own
+    // reader refuses (r0 1e12 puts particles past the coordinate limit) is not written
+    const QByteArray data = io::serializeScene(w);
+    try {
+        io::parseScene(data, output);
+        io::saveSceneData(data, output);
+    } catch (const io::SceneError& e) {
+        throw UsageError{QString::fromStdString(e.what()) + "; nothing written"};
+    }
+    out() << "wrote " << output << ": " << w.particles().size() << " particles, r0 " << w.params().r0;
     if (!w.timeline().empty()) out() << ", " << w.solids().size() << " solids, a timeline of " << w.timeline().end() + 1 << " steps";
     out() << "\n";
     return 0;
@@ -172,6 +239,7 @@ int cmdRun(const QStringList& args) {
     const QString usage = "surfel run SCENE [--steps N] -o OUT";
     const QStringList pos = parse(p, args, usage, 1);
     if (!p.isSet("output")) throw UsageError{"missing -o OUT; " + usage};
+    const QString output = checkedOutput(p, "output");
     World w = load(pos[0]);
     if (p.isSet("threads")) {
         Params prm = w.params();
@@ -183,11 +251,18 @@ int cmdRun(const QStringList& args) {
         throw UsageError{pos[0] + ": the scene has no timeline; give --steps N to run it anyway"};
     if (hasTimeline && w.timelineDone() && !p.isSet("steps"))
         throw UsageError{pos[0] + ": the timeline has already been played to its end; give --steps N to run on"};
+    const std::uint64_t left = hasTimeline ? w.timeline().end() + 1 - w.timelineClock() : 0;
+    if (hasTimeline && !p.isSet("steps") && left > kLongestTimeline)
+        throw UsageError{QString("%1: the timeline has %2 steps to play, more than the %3 that run plays unless asked; "
+                                 "give --steps N to play its first N")
+                             .arg(pos[0]).arg(left).arg(kLongestTimeline)};
     if (hasTimeline) w.setPlaying(true);
     const long long limit = p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000) : -1;
     const int before = w.particles().size();
     const auto t0 = std::chrono::steady_clock::now();
-    const RunReport run = runGuarded(w, limit);
+    Progress progress("run", false);
+    const RunReport run = runGuarded(w, limit, {}, progress.stepper(limit > 0 ? limit : (long long)left));
+    progress.finish();
     if (run.failed) return diverged(pos[0], run);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out() << QString("%1 steps in %2 s (%3 steps/s); particles %4 -> %5 (%6 created, %7 removed); %8 connected components\n")
@@ -195,8 +270,8 @@ int cmdRun(const QStringList& args) {
                  .arg(w.particles().size()).arg(w.createdCount()).arg(w.deletedCount())
                  .arg(connectedComponents(w.particles().p, 1.5 * w.params().r0));
     out() << stepLine(w, run) << "\n";
-    save(w, p.value("output"));
-    out() << "wrote " << p.value("output") << "\n";
+    save(w, output);
+    out() << "wrote " << output << "\n";
     return 0;
 }
 
@@ -208,6 +283,7 @@ int cmdRelax(const QStringList& args) {
     const QString usage = "surfel relax SCENE --steps N [-o OUT] [--threads T]";
     const QStringList pos = parse(p, args, usage, 1);
     const int steps = positiveInt(p, "steps", 100, 100'000'000);
+    if (p.isSet("output")) checkedOutput(p, "output");
     World w = load(pos[0]);
     if (p.isSet("threads")) {
         Params prm = w.params();
@@ -215,7 +291,9 @@ int cmdRelax(const QStringList& args) {
         w.setParams(prm);
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const RunReport run = runGuarded(w, steps);
+    Progress progress("relax", false);
+    const RunReport run = runGuarded(w, steps, {}, progress.stepper(steps));
+    progress.finish();
     if (run.failed) return diverged(pos[0], run);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double potential = w.potentialEnergy(), kinetic = w.kineticEnergy();
@@ -236,7 +314,10 @@ int cmdRelax(const QStringList& args) {
 /// is bad input to them (nothing is written).
 void relaxFor(World& w, const QCommandLineParser& p, const QString& name) {
     if (!p.isSet("steps")) return;
-    const RunReport run = runGuarded(w, positiveInt(p, "steps", 1, 100'000'000));
+    const int steps = positiveInt(p, "steps", 1, 100'000'000);
+    Progress progress("relax", false);
+    const RunReport run = runGuarded(w, steps, {}, progress.stepper(steps));
+    progress.finish();
     if (run.failed) throw Diverged{name + ": " + QString::fromStdString(run.error) + "; nothing written"};
 }
 
@@ -375,6 +456,9 @@ int cmdExport(const QStringList& args) {
     const QString usage = "surfel export SCENE -o MESH [--format F] [--steps N] [--heat-colours]";
     const QStringList pos = parse(p, args, usage, 1);
     if (!p.isSet("output")) throw UsageError{"missing -o MESH; " + usage};
+    const QString output = checkedOutput(p, "output");
+    if (!p.isSet("format") && !io::formatForPath(output))
+        throw UsageError{output + ": unknown mesh extension (use .obj, .ply, .stl, .gltf, .glb, .dae or .3mf)"};
     World w = load(pos[0]);
     relaxFor(w, p, pos[0]);
     Mesh m = triangulate(w);
@@ -415,9 +499,10 @@ int cmdFit(const QStringList& args) {
     const QStringList pos = parse(p, args, usage, 1);
     if (!p.isSet("output")) throw UsageError{"missing -o MESH; " + usage};
     if (p.isSet("open") && p.isSet("closed")) throw UsageError{"--open and --closed exclude each other"};
-    const QString output = p.value("output");
+    const QString output = checkedOutput(p, "output");
     if (!output.endsWith(".surfel") && !io::formatForPath(output))
         throw UsageError{output + ": unknown mesh format (use .obj, .ply, .stl, .gltf, .glb, .dae, .3mf or .surfel)"};
+    if (p.isSet("report")) checkedOutput(p, "report");
     FitOptions fo;
     fo.topology = p.isSet("open") ? FitTopology::Open : p.isSet("closed") ? FitTopology::Closed : FitTopology::Auto;
     fo.spacing = positiveNumber(p, "spacing", 0);
@@ -431,9 +516,15 @@ int cmdFit(const QStringList& args) {
     } catch (const io::MeshError& e) {
         throw UsageError{QString::fromStdString(e.what())};
     }
+    Progress progress("fit", false);
+    fo.progress = [&progress](const std::string& stage, double fraction) {
+        progress.show(QString("%1 (%2%)").arg(QString::fromStdString(stage)).arg(100 * fraction, 0, 'f', 0));
+        return true;
+    };
     FitResult r;
     try {
         r = fit(points, fo);
+        progress.finish();
     } catch (const FitError& e) {
         throw UsageError{pos[0] + ": " + QString::fromStdString(e.what())};
     }
@@ -466,11 +557,7 @@ int cmdFit(const QStringList& args) {
                  .arg(peakMemoryMiB(), 0, 'f', 0).arg(output).arg(t.vertices).arg(t.faces).arg(t.components)
                  .arg(t.boundaryLoops).arg(t.genus).arg(t.nonManifoldEdges).arg(t.flippedFaces)
                  .arg(d.mean / diag, 0, 'e', 2).arg(d.max / diag, 0, 'e', 2);
-    if (p.isSet("report")) {
-        QSaveFile f(p.value("report"));
-        if (!f.open(QIODevice::WriteOnly) || f.write(QJsonDocument(report).toJson()) < 0 || !f.commit())
-            throw UsageError{p.value("report") + ": cannot write the report"};
-    }
+    if (p.isSet("report")) io::writeFileAtomically(p.value("report"), QJsonDocument(report).toJson());
     return 0;
 }
 
@@ -502,7 +589,10 @@ views::Camera cameraFor(const ParticleSet& s, int w, int h, const QString& spec)
     const QStringList parts = spec.split(',');
     bool ok = parts.size() == 2 || parts.size() == 3;
     double v[3] = {0, 0, 1};
-    for (int k = 0; ok && k < parts.size(); ++k) v[k] = parts[k].toDouble(&ok);
+    for (int k = 0; ok && k < parts.size(); ++k) {
+        v[k] = parts[k].toDouble(&ok);
+        ok = ok && std::isfinite(v[k]);
+    }
     if (!ok || v[2] <= 0) throw UsageError{QString("--camera must be yaw,pitch[,zoom] in degrees, got '%1'").arg(spec)};
     cam.yaw = v[0] * M_PI / 180;
     cam.pitch = std::clamp(v[1], -89.0, 89.0) * M_PI / 180;
@@ -521,15 +611,17 @@ int cmdRender(const QStringList& args) {
     const QString usage = "surfel render SCENE -o out.png [--mode M] [--size WxH] [--steps N] [--camera YAW,PITCH[,ZOOM]] [--no-solids]";
     const QStringList pos = parse(p, args, usage, 1);
     if (!p.isSet("output")) throw UsageError{"missing -o PNG; " + usage};
+    const QString output = checkedOutput(p, "output");
     render::RenderMode mode;
     if (!render::parseRenderMode(p.value("mode").toStdString(), mode))
         throw UsageError{QString("unknown --mode '%1' (points, axes, discs, wireframe, flat, smooth)").arg(p.value("mode"))};
     int w = 0, h = 0;
     parseSize(p.value("size"), w, h);
     World world = load(pos[0]);
+    views::Camera cam = cameraFor(world.particles(), w, h, p.value("camera"));   // a bad --camera fails before the steps
     relaxFor(world, p, pos[0]);
     const ParticleSet& s = world.particles();
-    const views::Camera cam = cameraFor(s, w, h, p.value("camera"));
+    cam = cameraFor(s, w, h, p.value("camera"));
     Mesh mesh;
     if (render::needsMesh(mode)) mesh = triangulate(world);
     std::vector<float> heat;
@@ -543,16 +635,46 @@ int cmdRender(const QStringList& args) {
         return 1;
     }
     const QImage image(rgba.data(), w, h, 4 * w, QImage::Format_RGBA8888);
-    QSaveFile file(p.value("output"));
-    if (!file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG") || !file.commit())
-        throw UsageError{p.value("output") + ": cannot write the image"};
-    out() << "wrote " << p.value("output") << " (" << w << "x" << h << ", " << render::toString(mode) << ")\n";
+    // encoded in memory, then staged: a full disk gives its reason in one line
+    QByteArray png;
+    QBuffer buffer(&png);
+    buffer.open(QIODevice::WriteOnly);
+    if (!image.save(&buffer, "PNG")) throw UsageError{output + ": cannot encode the image as PNG"};
+    io::writeFileAtomically(output, png);
+    out() << "wrote " << output << " (" << w << "x" << h << ", " << render::toString(mode) << ")\n";
     return 0;
 }
 
 }  // namespace
 
+namespace {
+
+struct Command {
+    const char* name;
+    int (*run)(const QStringList&);
+};
+
+/// The one list of subcommands: main decides by it whether a word is a
+/// command or a scene to open in the editor.
+const std::vector<Command>& commands() {
+    static const std::vector<Command> list = {
+        {"new", cmdNew},       {"relax", cmdRelax}, {"run", cmdRun},       {"info", cmdInfo},
+        {"export", cmdExport}, {"fit", cmdFit},     {"render", cmdRender},
+    };
+    return list;
+}
+
+}  // namespace
+
+bool isCommandWord(const QString& word) {
+    if (word == "--help" || word == "-h" || word == "--version" || word == "-v") return true;
+    for (const Command& c : commands())
+        if (word == c.name) return true;
+    return false;
+}
+
 int runCli(const QStringList& args) {
+    io::installSignalCleanup();   // Ctrl-C mid-write leaves no staging files
     const QString usage =
         "usage: surfel [SCENE]          open the editor (on the embedded default scene without SCENE)\n"
         "       surfel <command> ...    headless:\n"
@@ -565,27 +687,29 @@ int runCli(const QStringList& args) {
         "  fit POINTS -o MESH|SCENE [--open|--closed] [--spacing R] [--max-gap G] [--report REPORT.json]\n"
         "  render SCENE -o out.png [--mode points|axes|discs|wireframe|flat|smooth] [--size WxH]\n"
         "         [--steps N] [--camera YAW,PITCH[,ZOOM]] [--no-solids]\n"
-        "SCENE may be ':default' or a figure scene embedded in surfel: ':" + figureList("', ':") + "'.\n";
+        "SCENE may be ':default' or a figure scene embedded in surfel: ':" + figureList("', ':") + "'.\n"
+        "surfel COMMAND --help describes a command; surfel --version prints the version.\n";
     if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
         (args.size() < 2 ? std::fputs(qPrintable(usage), stderr) : std::fputs(qPrintable(usage), stdout));
         return args.size() < 2 ? kBadInput : 0;
     }
+    if (args[1] == "--version" || args[1] == "-v") {
+        out() << "surfel " << QCoreApplication::applicationVersion() << "\n";
+        return 0;
+    }
     try {
-        const QString cmd = args[1];
-        if (cmd == "new") return cmdNew(args);
-        if (cmd == "relax") return cmdRelax(args);
-        if (cmd == "run") return cmdRun(args);
-        if (cmd == "info") return cmdInfo(args);
-        if (cmd == "export") return cmdExport(args);
-        if (cmd == "fit") return cmdFit(args);
-        if (cmd == "render") return cmdRender(args);
-        throw UsageError{QString("'%1' is neither a command nor a scene file; run 'surfel --help'").arg(cmd)};
+        for (const Command& c : commands())
+            if (args[1] == c.name) return c.run(args);
+        throw UsageError{QString("'%1' is neither a command nor a scene file; run 'surfel --help'").arg(args[1])};
     } catch (const UsageError& e) {
         std::fprintf(stderr, "surfel: %s\n", qPrintable(e.message));
         return kBadInput;
     } catch (const Diverged& e) {
         std::fprintf(stderr, "surfel: %s\n", qPrintable(e.message));
         return kDiverged;
+    } catch (const io::FileError& e) {   // a write that failed after the work (disk full): nothing is left half-written
+        std::fprintf(stderr, "surfel: %s\n", e.what());
+        return kBadInput;
     }
 }
 

@@ -10,4 +10,8 @@ namespace surfel::app {
 
 int runCli(const QStringList& args);
 
+/// True for a subcommand or a command-line option (--help, --version):
+/// main runs the command line for these, the editor for anything else.
+bool isCommandWord(const QString& word);
+
 }  // namespace surfel::app

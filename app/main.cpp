@@ -3,8 +3,10 @@
 // the editor on the given scene or on the embedded default.
 #include "cli.h"
 #include "main_window.h"
+#include "model/io/safe_file.h"
 
 #include <QApplication>
+#include <QBuffer>
 #include <QCoreApplication>
 #include <QFile>
 #include <QFileInfo>
@@ -17,12 +19,6 @@
 #include "views/particle_view.h"
 
 namespace {
-
-bool isSubcommand(const char* arg) {
-    for (const char* c : {"new", "relax", "run", "info", "export", "render", "--help", "-h", "--version"})
-        if (!std::strcmp(arg, c)) return true;
-    return false;
-}
 
 bool haveDisplay() {
     return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY") || std::getenv("QT_QPA_PLATFORM");
@@ -37,7 +33,7 @@ bool isEmbeddedScene(const char* arg) {
 
 int main(int argc, char** argv) {
     // a subcommand, an option, or a word that names no file: the command line
-    if (argc > 1 && (isSubcommand(argv[1]) || argv[1][0] == '-' ||
+    if (argc > 1 && (surfel::app::isCommandWord(QString::fromLocal8Bit(argv[1])) || argv[1][0] == '-' ||
                      (!isEmbeddedScene(argv[1]) && !QFileInfo::exists(QString::fromLocal8Bit(argv[1]))))) {
         QCoreApplication app(argc, argv);
         QCoreApplication::setApplicationName("surfel");
@@ -54,6 +50,7 @@ int main(int argc, char** argv) {
     QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);   // views survive reparenting
     QSurfaceFormat::setDefaultFormat(surfel::views::viewFormat());
     QApplication app(argc, argv);
+    surfel::model::io::installSignalCleanup();   // a save or export cut short by Ctrl-C or a kill leaves no staging files
     QApplication::setApplicationName("surfel");
     QApplication::setOrganizationName("Surfel");
     QApplication::setApplicationVersion(SURFEL_VERSION);
@@ -66,7 +63,15 @@ int main(int argc, char** argv) {
     if (const char* shot = std::getenv("SURFEL_SCREENSHOT")) {
         const QString path = QString::fromLocal8Bit(shot);
         QTimer::singleShot(3000, &window, [&window, path] {
-            window.grab().save(path);
+            QByteArray png;   // staged like every other file the editor writes
+            QBuffer buffer(&png);
+            buffer.open(QIODevice::WriteOnly);
+            window.grab().save(&buffer, "PNG");
+            try {
+                surfel::model::io::writeFileAtomically(path, png);
+            } catch (const surfel::model::io::FileError& e) {
+                std::fprintf(stderr, "surfel: %s\n", e.what());
+            }
             std::fprintf(stderr, "surfel: screenshot %s after %llu solver steps\n", qPrintable(path),
                          (unsigned long long)window.document().host().steps());
             QApplication::quit();

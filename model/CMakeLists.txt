@@ -36,5 +36,7 @@ target_compile_options(surfel_model PRIVATE -ffp-contract=off)
 add_library(surfel_model_io STATIC
   io/scene_file.cpp
   io/mesh_io.cpp
+  io/mesh_export.cpp
+  io/safe_file.cpp
 )
 target_link_libraries(surfel_model_io PUBLIC surfel_model Qt6::Core assimp::assimp)

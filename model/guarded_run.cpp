@@ -5,7 +5,7 @@
 
 namespace surfel::model {
 
-RunReport runGuarded(World& w, long long steps, const GuardSettings& settings) {
+RunReport runGuarded(World& w, long long steps, const GuardSettings& settings, const std::function<void(long long)>& onStep) {
     GuardedStepper guard(settings);
     guard.setAdaptive(w, w.params().adaptiveDt);
     RunReport rep;
@@ -18,6 +18,7 @@ RunReport runGuarded(World& w, long long steps, const GuardSettings& settings) {
             rep.error = "step " + std::to_string(at) + ": " + r.error;
             break;
         }
+        if (onStep) onStep(rep.steps);
     }
     // a run cut short while the guard was still halving ends on its last
     // checkpoint; if even that is not finite (a force overflows at any

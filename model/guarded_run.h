@@ -7,6 +7,7 @@
 
 #include "step_guard.h"
 
+#include <functional>
 #include <string>
 
 namespace surfel::model {
@@ -21,7 +22,9 @@ struct RunReport {
 };
 
 /// Steps `w` `steps` times, or while its timeline plays when steps < 0, and
-/// stops at the first step that cannot be recovered.
-RunReport runGuarded(World& w, long long steps, const GuardSettings& settings = {});
+/// stops at the first step that cannot be recovered. `onStep`, when given,
+/// hears the number of steps taken after each one (progress displays).
+RunReport runGuarded(World& w, long long steps, const GuardSettings& settings = {},
+                     const std::function<void(long long)>& onStep = {});
 
 }  // namespace surfel::model

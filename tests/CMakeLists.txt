@@ -53,7 +53,10 @@ add_dependencies(test_recovery crash_helper)
 surfel_test(test_cli SOURCES app/test_cli.cpp LIBS Qt6::Core LABELS cli)
 target_compile_definitions(test_cli PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>"
   SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+surfel_test(test_cli_files SOURCES app/test_cli_files.cpp LIBS Qt6::Core LABELS cli)
+target_compile_definitions(test_cli_files PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>")
 add_dependencies(test_cli surfel)
+add_dependencies(test_cli_files surfel)
 
 # A clean checkout has no timing history, so ctest would start the tests in
 # the order above and the longest could start last; the costs (seconds in
@@ -63,6 +66,7 @@ add_dependencies(test_cli surfel)
 # slowing what ran beside it too. So it runs alone, first.
 set_tests_properties(test_fit PROPERTIES COST 160 PROCESSORS 2)
 set_tests_properties(test_cli PROPERTIES COST 55)
+set_tests_properties(test_cli_files PROPERTIES COST 30)
 set_tests_properties(test_stability PROPERTIES COST 32)
 set_tests_properties(test_soak test_sleep test_recovery test_figures PROPERTIES COST 15)
 

@@ -8,8 +8,6 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
-#include <QTemporaryDir>
-#include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -34,127 +32,6 @@ namespace {
 
 [[noreturn]] void fail(const QString& path, const QString& what) {
     throw MeshError((path + ": " + what).toStdString());
-}
-
-/// The mesh as written: only vertices that faces use, unit normals (the
-/// particle normal when it agrees with the faces, else the area-weighted
-/// face normal, as for unoriented particles), checked to be finite.
-Mesh compact(const Mesh& m, const QString& path) {
-    if (m.faces.empty()) fail(path, "nothing to export: the surface has no triangles");
-    std::vector<int> remap(m.vertices.size(), -1);
-    std::vector<Vec3> faceSum(m.vertices.size(), Vec3::Zero());
-    Mesh out;
-    for (const Face& f : m.faces) {
-        const Vec3 cr = (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]);
-        Face g;
-        for (int c = 0; c < 3; ++c) {
-            const int v = f[c];
-            faceSum[v] += cr;
-            if (remap[v] < 0) {
-                remap[v] = int(out.vertices.size());
-                if (!m.vertices[v].allFinite()) fail(path, "the surface has a non-finite vertex");
-                out.vertices.push_back(m.vertices[v]);
-                if (v < int(m.colours.size())) out.colours.push_back(m.colours[v]);
-            }
-            g[c] = remap[v];
-        }
-        out.faces.push_back(g);
-    }
-    out.normals.resize(out.vertices.size());
-    for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-        if (remap[v] < 0) continue;
-        Vec3 n = faceSum[v];
-        if (v < m.normals.size() && m.normals[v].dot(n) > 0) n = m.normals[v];
-        out.normals[remap[v]] = n.squaredNorm() > 0 && n.allFinite() ? n.normalized() : Vec3::UnitZ();
-    }
-    if (out.colours.size() != out.vertices.size()) out.colours.clear();
-    return out;
-}
-
-/// PLY written by us, ASCII or binary little-endian: assimp 5.2's binary PLY
-/// exporter declares colours as uchar but writes floats.
-void writePly(const Mesh& m, const QString& path, bool binary) {
-    std::FILE* f = std::fopen(path.toLocal8Bit().constData(), "wb");
-    if (!f) fail(path, "cannot write the file");
-    const bool colours = !m.colours.empty();
-    std::fprintf(f, "ply\nformat %s 1.0\ncomment written by Surfel\nelement vertex %zu\n",
-                 binary ? "binary_little_endian" : "ascii", m.vertices.size());
-    std::fputs("property float x\nproperty float y\nproperty float z\n"
-               "property float nx\nproperty float ny\nproperty float nz\n", f);
-    if (colours) std::fputs("property uchar red\nproperty uchar green\nproperty uchar blue\n", f);
-    std::fprintf(f, "element face %zu\nproperty list uchar int vertex_indices\nend_header\n", m.faces.size());
-    auto byte = [](float c) { return std::uint8_t(std::lround(std::clamp(c, 0.0f, 1.0f) * 255)); };
-    for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-        const float xyz[6] = {float(m.vertices[v].x()), float(m.vertices[v].y()), float(m.vertices[v].z()),
-                              float(m.normals[v].x()),  float(m.normals[v].y()),  float(m.normals[v].z())};
-        if (binary) {
-            std::fwrite(xyz, sizeof(float), 6, f);   // x86-64 and aarch64 are little-endian
-            if (colours) {
-                const std::uint8_t rgb[3] = {byte(m.colours[v].x()), byte(m.colours[v].y()), byte(m.colours[v].z())};
-                std::fwrite(rgb, 1, 3, f);
-            }
-        } else {
-            std::fprintf(f, "%.9g %.9g %.9g %.9g %.9g %.9g", xyz[0], xyz[1], xyz[2], xyz[3], xyz[4], xyz[5]);
-            if (colours) std::fprintf(f, " %d %d %d", byte(m.colours[v].x()), byte(m.colours[v].y()), byte(m.colours[v].z()));
-            std::fputc('\n', f);
-        }
-    }
-    for (const Face& face : m.faces) {
-        if (binary) {
-            const std::uint8_t three = 3;
-            const std::int32_t idx[3] = {face[0], face[1], face[2]};
-            std::fwrite(&three, 1, 1, f);
-            std::fwrite(idx, sizeof(std::int32_t), 3, f);
-        } else {
-            std::fprintf(f, "3 %d %d %d\n", face[0], face[1], face[2]);
-        }
-    }
-    const bool ok = std::ferror(f) == 0;
-    if (std::fclose(f) != 0 || !ok) fail(path, "writing failed (disk full?)");
-}
-
-/// An aiScene with one mesh, one material and a root node (the minimum
-/// assimp's exporters accept). Owns its arrays the way assimp frees them.
-std::unique_ptr<aiScene> buildScene(const Mesh& m) {
-
-    auto scene = std::make_unique<aiScene>();
-    // root -> one child holding the mesh: 3MF's exporter only writes child nodes
-    scene->mRootNode = new aiNode("surfel");
-    aiNode* child = new aiNode("surface");
-    child->mParent = scene->mRootNode;
-    child->mNumMeshes = 1;
-    child->mMeshes = new unsigned[1]{0};
-    scene->mRootNode->mNumChildren = 1;
-    scene->mRootNode->mChildren = new aiNode*[1]{child};
-    scene->mNumMaterials = 1;
-    scene->mMaterials = new aiMaterial*[1]{new aiMaterial};
-    aiString name("surface");
-    scene->mMaterials[0]->AddProperty(&name, AI_MATKEY_NAME);
-    scene->mNumMeshes = 1;
-    scene->mMeshes = new aiMesh*[1]{new aiMesh};
-    aiMesh* mesh = scene->mMeshes[0];
-    mesh->mName = "surface";
-    mesh->mMaterialIndex = 0;
-    mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
-    const std::size_t nv = m.vertices.size();
-    mesh->mNumVertices = unsigned(nv);
-    mesh->mVertices = new aiVector3D[nv];
-    mesh->mNormals = new aiVector3D[nv];
-    if (!m.colours.empty()) mesh->mColors[0] = new aiColor4D[nv];
-    for (std::size_t k = 0; k < nv; ++k) {
-        const Vec3 &p = m.vertices[k], &n = m.normals[k];
-        mesh->mVertices[k] = aiVector3D(ai_real(p.x()), ai_real(p.y()), ai_real(p.z()));
-        mesh->mNormals[k] = aiVector3D(ai_real(n.x()), ai_real(n.y()), ai_real(n.z()));
-        if (!m.colours.empty()) mesh->mColors[0][k] = aiColor4D(m.colours[k].x(), m.colours[k].y(), m.colours[k].z(), 1);
-    }
-    mesh->mNumFaces = unsigned(m.faces.size());
-    mesh->mFaces = new aiFace[m.faces.size()];
-    for (std::size_t f = 0; f < m.faces.size(); ++f) {
-        mesh->mFaces[f].mNumIndices = 3;
-        mesh->mFaces[f].mIndices = new unsigned[3];
-        for (int c = 0; c < 3; ++c) mesh->mFaces[f].mIndices[c] = unsigned(m.faces[f][c]);
-    }
-    return scene;
 }
 
 /// Merges vertices at exactly the same position. Formats such as STL store
@@ -190,63 +67,11 @@ Mesh weldVertices(const Mesh& in) {
 
 }  // namespace
 
-const std::vector<MeshFormat>& meshFormats() {
-    static const std::vector<MeshFormat> formats = {
-        {"objnomtl", "obj", "Wavefront OBJ"},   {"ply", "ply", "PLY (ASCII)"},
-        {"plyb", "ply", "PLY (binary)"},   {"stl", "stl", "STL (ASCII)"},
-        {"stlb", "stl", "STL (binary)"},   {"gltf2", "gltf", "glTF 2"},
-        {"glb2", "glb", "glTF 2 (binary)"}, {"collada", "dae", "COLLADA"},
-        {"3mf", "3mf", "3MF"},
-    };
-    return formats;
-}
-
-const MeshFormat* formatForPath(const QString& path) {
-    const QString ext = QFileInfo(path).suffix().toLower();
-    for (const MeshFormat& f : meshFormats())
-        if (ext == f.extension) return &f;   // the first per extension is the ASCII variant
-    return nullptr;
-}
-
 bool isMeshPath(const QString& path) {
     const QString ext = QFileInfo(path).suffix().toLower();
     if (ext.isEmpty()) return false;
     if (ext == "xyz" || ext == "txt") return true;
     return Assimp::Importer().IsExtensionSupported(("." + ext).toStdString());
-}
-
-void exportMesh(const Mesh& m, const QString& path, const QString& formatId) {
-    QString id = formatId;
-    if (id.isEmpty()) {
-        const MeshFormat* f = formatForPath(path);
-        if (!f) fail(path, "unknown mesh extension (use .obj, .ply, .stl, .gltf, .glb, .dae or .3mf)");
-        id = f->id;
-    }
-    bool known = false;
-    for (const MeshFormat& f : meshFormats()) known = known || id == f.id;
-    if (!known) fail(path, "unknown mesh format '" + id + "'");
-    const Mesh out = compact(m, path);
-
-    // Write into a fresh folder beside the target under the final name, then
-    // rename the file (and side files such as glTF's .bin) into place: a
-    // failure never leaves a half-written mesh where the old one was.
-    const QFileInfo target(path);
-    QTemporaryDir staging(target.absolutePath() + "/.surfel-export-XXXXXX");
-    if (!staging.isValid()) fail(path, "cannot write in " + target.absolutePath());
-    const QString temp = staging.filePath(target.fileName());
-    if (id == "ply" || id == "plyb") {
-        writePly(out, temp, id == "plyb");
-    } else {
-        const std::unique_ptr<aiScene> scene = buildScene(out);
-        Assimp::Exporter exporter;
-        if (exporter.Export(scene.get(), id.toStdString(), temp.toStdString()) != AI_SUCCESS)
-            fail(path, QString("export failed: ") + exporter.GetErrorString());
-    }
-    for (const QFileInfo& f : QDir(staging.path()).entryInfoList(QDir::Files | QDir::Hidden)) {
-        const QString dest = target.absolutePath() + "/" + f.fileName();
-        if (std::rename(f.filePath().toLocal8Bit().constData(), dest.toLocal8Bit().constData()) != 0)
-            fail(path, "cannot write " + dest);
-    }
 }
 
 namespace {
@@ -260,6 +85,20 @@ int plyTypeSize(const QByteArray& t) {
     return 0;
 }
 
+/// Refuses a file whose first bytes cannot begin its extension's format,
+/// before assimp reads all of it: a sparse or zero-filled file of gigabytes
+/// is named at once. Text formats hold no NUL byte; glTF binary, 3MF (a zip)
+/// and PLY begin with their magic. Binary STL may begin with anything.
+void checkSignature(const QString& path, const QByteArray& head) {
+    const QString ext = QFileInfo(path).suffix().toLower();
+    const int nul = int(head.left(1 << 16).indexOf('\0'));
+    if ((ext == "obj" || ext == "off" || ext == "dae" || ext == "gltf") && nul >= 0)
+        fail(path, QString("binary data (a NUL byte at byte %1) in a text format: not a valid %2 file").arg(nul).arg(ext.toUpper()));
+    if (ext == "glb" && !head.startsWith("glTF")) fail(path, "not a binary glTF file (it does not begin with 'glTF')");
+    if (ext == "3mf" && !head.startsWith("PK")) fail(path, "not a 3MF file (a 3MF file is a zip archive; this one does not begin with 'PK')");
+    if (ext == "ply" && !head.isEmpty() && !head.left(3).toLower().startsWith("ply")) fail(path, "the first line is not 'ply'");
+}
+
 /// Checks a PLY header before assimp sees the file. assimp 5.2 loops forever
 /// on a header without end_header, allocates whatever count a header
 /// declares, and silently returns the vertices present when a file holds
@@ -268,6 +107,7 @@ void checkPlyHeader(const QString& path) {
     QFile f(path);
     if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
     const QByteArray head = f.read(1 << 20);
+    checkSignature(path, head);
     // assimp takes "PLY" in any case as PLY (and loops on what follows "pLy")
     if (!head.left(3).toLower().startsWith("ply")) return;   // not PLY after all: assimp decides
     bool binary = false, haveFormat = false, ended = false;
@@ -467,6 +307,7 @@ Mesh readIsolated(const QString& path) {
         const int null = ::open("/dev/null", O_WRONLY);
         if (null >= 0) ::dup2(null, 2);
         for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(sig, SIG_DFL);
+        resetSignalCleanup();   // the parent's staging files are not the child's to remove
         limitMemory();
         std::string answer;
         try {
@@ -521,8 +362,13 @@ Mesh readIsolated(const QString& path) {
 }  // namespace
 
 Mesh importMesh(const QString& path) {
-    if (!QFileInfo::exists(path)) fail(path, "no such file");
-    if (QFileInfo(path).isDir()) fail(path, "is a folder, not a mesh file");
+    try {
+        // the importer's child may take half the memory (limitMemory); a file
+        // larger than that cannot be a mesh it could read
+        checkInput(path, physicalMemory() / 2, "mesh");
+    } catch (const FileError& e) {
+        throw MeshError(e.what());
+    }
     checkPlyHeader(path);
     const Mesh out = readIsolated(path);
     if (out.vertices.empty()) fail(path, "the file holds no vertices");
@@ -531,15 +377,31 @@ Mesh importMesh(const QString& path) {
 
 namespace {
 
+/// XYZ text is read a line at a time, and a line is at most this long: a
+/// file without line breaks (a sparse or binary file) is refused at once
+/// instead of being read whole as one line.
+constexpr qint64 kMaxXyzLine = 4096;
+
 Mesh readXyz(const QString& path) {
+    try {
+        // a point takes 48 bytes here (position and normal) and at least 6 in the file ("0 0 0\n")
+        checkInput(path, physicalMemory() / 16, "point set");
+    } catch (const FileError& e) {
+        throw MeshError(e.what());
+    }
     QFile f(path);
-    if (!f.open(QIODevice::ReadOnly)) fail(path, f.exists() ? "cannot open: " + f.errorString() : "no such file");
+    if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
     Mesh out;
     int line = 0;
     bool allNormals = true;
     while (!f.atEnd()) {
         ++line;
-        const QByteArray text = f.readLine().trimmed();
+        QByteArray text = f.readLine(kMaxXyzLine + 1);
+        if (!text.endsWith('\n') && !f.atEnd())
+            fail(path, QString("line %1 is longer than %2 characters: not XYZ text").arg(line).arg(kMaxXyzLine));
+        if (text.contains('\0')) fail(path, QString("line %1 holds binary data (a NUL byte): not XYZ text").arg(line));
+        if (line == 1 && text.startsWith("\xEF\xBB\xBF")) text.remove(0, 3);   // a UTF-8 byte order mark
+        text = text.trimmed();
         if (text.isEmpty() || text.startsWith('#')) continue;
         const QList<QByteArray> parts = text.simplified().split(' ');
         if (parts.size() != 3 && parts.size() != 6)

@@ -4,6 +4,7 @@
 /// surfaces, import of meshes and point sets (their vertices).
 
 #include "../triangulate.h"
+#include "safe_file.h"
 
 #include <QString>
 #include <stdexcept>
@@ -11,9 +12,9 @@
 namespace surfel::model::io {
 
 /// A mesh file that cannot be read or written; what() names the file.
-class MeshError : public std::runtime_error {
+class MeshError : public FileError {
 public:
-    using std::runtime_error::runtime_error;
+    using FileError::FileError;
 };
 
 /// Formats we write, by assimp id, with their usual file extensions.
@@ -33,7 +34,9 @@ bool isMeshPath(const QString& path);
 /// Writes the mesh (unused vertices dropped, unit normals, colours when the
 /// mesh has them) in `formatId`, or in the format of the path's extension
 /// when formatId is empty. Files are staged beside the target and renamed
-/// over it, so a failure leaves the old file.
+/// over it only when whole (see safe_file.h), so a failure leaves the old
+/// file. PLY and OBJ switch to double precision where float32 cannot hold
+/// the model to 1e-6 of its size; the other formats refuse such a model.
 void exportMesh(const Mesh& m, const QString& path, const QString& formatId = {});
 
 /// Reads every mesh of a file into one (triangulated, identical vertices

@@ -5,7 +5,6 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QSaveFile>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -517,20 +516,49 @@ World parseScene(const QByteArray& data, const QString& name) {
 }
 
 World loadScene(const QString& path) {
-    QFile f(path);
-    if (!f.exists()) throw SceneError((path + ": no such file").toStdString());
-    if (!f.open(QIODevice::ReadOnly))
-        throw SceneError((path + ": cannot open: " + f.errorString()).toStdString());
-    return parseScene(f.readAll(), path);
+    // JSON text has no NUL byte: a binary file (or a sparse one of gigabytes)
+    // is named as such from its first bytes, before it is read whole
+    auto refuseBinary = [&path](const QByteArray& data) {
+        const qsizetype nul = data.indexOf('\0');
+        if (nul >= 0)
+            throw SceneError(QString("%1: not a Surfel scene: binary data (a NUL byte at byte %2)").arg(path).arg(nul).toStdString());
+    };
+    if (path.startsWith(':')) {   // a scene embedded in the executable (Qt's resources): no file to check
+        QFile f(path);
+        if (!f.open(QIODevice::ReadOnly)) throw SceneError((path + ": no such embedded scene").toStdString());
+        return parseScene(f.readAll(), path);
+    }
+    QByteArray data;
+    try {
+        const qint64 limit = physicalMemory() / 4;
+        checkInput(path, limit, "scene");
+        QFile head(path);
+        if (head.open(QIODevice::ReadOnly)) refuseBinary(head.read(1 << 16));
+        data = readBounded(path, limit, "scene");
+    } catch (const SceneError&) {
+        throw;
+    } catch (const FileError& e) {
+        throw SceneError(e.what());
+    }
+    refuseBinary(data);
+    return parseScene(data, path);
+}
+
+void saveSceneData(const QByteArray& data, const QString& path) {
+    try {
+        writeFileAtomically(path, data);
+    } catch (const FileError& e) {
+        throw SceneError(e.what());
+    }
 }
 
 void saveScene(const World& w, const QString& path) {
-    QSaveFile f(path);
-    if (!f.open(QIODevice::WriteOnly))
-        throw SceneError((path + ": cannot write: " + f.errorString()).toStdString());
-    const QByteArray data = serializeScene(w);
-    if (f.write(data) != data.size() || !f.commit())
-        throw SceneError((path + ": saving failed: " + f.errorString()).toStdString());
+    try {
+        checkOutput(path);   // before the work of serializing
+    } catch (const FileError& e) {
+        throw SceneError(e.what());
+    }
+    saveSceneData(serializeScene(w), path);
 }
 
 }  // namespace surfel::model::io

@@ -2,9 +2,11 @@
 #pragma once
 /// Scene files: versioned JSON (format "surfel-scene") holding parameters,
 /// particles (ids, full state, flags), springs and solids. Written
-/// atomically through QSaveFile so a crash mid-save leaves the old file.
+/// through a staged write (safe_file.h) so a full disk, a crash or a kill
+/// mid-save leaves the old file.
 
 #include "../world.h"
+#include "safe_file.h"
 
 #include <QByteArray>
 #include <QString>
@@ -22,16 +24,20 @@ constexpr double kMaxCoordinate = 1e12;
 
 /// A file that cannot be read or does not hold a valid scene. what() names
 /// the file and the problem in one line.
-class SceneError : public std::runtime_error {
+class SceneError : public FileError {
 public:
-    using std::runtime_error::runtime_error;
+    using FileError::FileError;
 };
 
 QByteArray serializeScene(const World& w);
 /// Parses scene JSON; `name` is used in error messages.
 World parseScene(const QByteArray& data, const QString& name);
 
+/// Reads at most a quarter of the machine's memory, and refuses what is not
+/// a regular file (a FIFO, /dev/zero) before reading a byte.
 World loadScene(const QString& path);
 void saveScene(const World& w, const QString& path);
+/// Writes scene JSON made by serializeScene (see saveScene).
+void saveSceneData(const QByteArray& data, const QString& path);
 
 }  // namespace surfel::model::io

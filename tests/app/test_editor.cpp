@@ -16,6 +16,7 @@
 #include <QTextStream>
 #include <cmath>
 #include <QtTest>
+#include <sys/stat.h>
 
 using namespace surfel;
 using namespace surfel::model;
@@ -357,6 +358,26 @@ void TestEditor::badFilesGiveAnErrorAndKeepTheScene() {
         QVERIFY(!m_window->importPointsFrom(dir + name));
         QVERIFY2(m_window->lastError().startsWith(dir + name + ": "), qPrintable(m_window->lastError()));
     }
+    // an endless device and a FIFO are refused before a byte is read (a FIFO would block the editor)
+    const QString fifo = m_dir.filePath("pipe.surfel");
+    QCOMPARE(::mkfifo(QFile::encodeName(fifo).constData(), 0644), 0);
+    for (const QString& path : {QString("/dev/zero"), fifo}) {
+        QVERIFY(!m_window->openScene(path));
+        QVERIFY2(m_window->lastError().startsWith(path + ": is a "), qPrintable(m_window->lastError()));
+        QVERIFY(!m_window->importPointsFrom(path));
+        QVERIFY2(m_window->lastError().startsWith(path + ": is a "), qPrintable(m_window->lastError()));
+    }
+    // a read-only file is not saved over, even by root
+    const QString readOnly = m_dir.filePath("read-only.surfel");
+    QFile ro(readOnly);
+    QVERIFY(ro.open(QIODevice::WriteOnly));
+    ro.write("kept");
+    ro.close();
+    QVERIFY(QFile::setPermissions(readOnly, QFile::ReadOwner));
+    QVERIFY(!m_window->saveTo(readOnly));
+    QVERIFY2(m_window->lastError().startsWith(readOnly + ": is read-only"), qPrintable(m_window->lastError()));
+    QVERIFY(ro.open(QIODevice::ReadOnly));
+    QCOMPARE(ro.readAll(), QByteArray("kept"));
     QCOMPARE(io::serializeScene(m_window->document().worldNow()), before);   // the open scene is untouched
     QVERIFY(!m_window->document().modified());
 }

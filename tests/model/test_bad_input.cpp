@@ -53,7 +53,8 @@ const std::map<QString, Expect>& expectations() {
         // scenes
         {"empty.surfel", error("file is empty")},
         {"whitespace.surfel", error("file is empty")},
-        {"binary-garbage.surfel", error("not valid JSON at byte")},
+        {"binary-garbage.surfel", error("not a Surfel scene: binary data (a NUL byte at byte 8)")},
+        {"nul-bytes.surfel", error("not a Surfel scene: binary data (a NUL byte at byte 26)")},
         {"truncated.surfel", error("not valid JSON")},
         {"deeply-nested.surfel", error("too deeply nested")},
         {"top-level-array.surfel", error("top level is not a JSON object")},
@@ -110,7 +111,7 @@ const std::map<QString, Expect>& expectations() {
         // OBJ
         {"empty.obj", error("too small")},
         {"comments-only.obj", error("holds no vertices")},
-        {"garbage.obj", error("holds no vertices")},
+        {"garbage.obj", error("binary data (a NUL byte at byte 7) in a text format")},
         {"face-index-out-of-range.obj", error("index out of range")},
         {"negative-index-out-of-range.obj", error("index out of range")},
         {"nan-vertex.obj", error("vertex 1 is not finite")},
@@ -128,13 +129,16 @@ const std::map<QString, Expect>& expectations() {
         // XYZ
         {"empty.xyz", error("holds no points")},
         {"comments-only.xyz", error("holds no points")},
-        {"binary-garbage.xyz", error("line 1: expected 3 or 6 numbers")},
+        {"binary-garbage.xyz", error("line 1 holds binary data (a NUL byte)")},
         {"two-columns.xyz", error("line 1: expected 3 or 6 numbers, found 2")},
         {"words.xyz", error("line 1: 'x' is not a finite number")},
         {"nan.xyz", error("line 2: 'nan' is not a finite number")},
         {"inf.xyz", error("line 2: 'inf' is not a finite number")},
         {"overflow.xyz", error("line 2: '1e400' is not a finite number")},
         {"huge-coordinates.xyz", error("line 2: the point lies too far from the origin")},
+        {"byte-order-mark.xyz", pointsFitFails(3, "needs at least 4 points")},   // the mark is not a number
+        {"nul-byte.xyz", error("line 2 holds binary data (a NUL byte)")},
+        {"one-endless-line.xyz", error("line 1 is longer than 4096 characters")},
         {"normals-on-some-lines.xyz", pointsFitFails(2, "needs at least 4 points")},
         {"one-point.xyz", pointsFitFails(1, "needs at least 4 points")},
         {"two-points.xyz", pointsFitFails(2, "needs at least 4 points")},
@@ -154,6 +158,12 @@ const std::map<QString, Expect>& expectations() {
         // found by fuzz_mesh: assimp's zip reader aborts on a bad CRC; the import runs in a child process
         {"damaged-crc.3mf", error("the importer crashed on this file (assimp, signal 6)")},
         {"truncated.fbx", error("too short")},
+        // a file's first bytes must be able to begin its format: a zero-filled file is refused
+        // from them, not read whole by assimp (2 GB of zeros took it 58 s)
+        {"zeros.obj", error("binary data (a NUL byte at byte 0) in a text format")},
+        {"zeros.glb", error("does not begin with 'glTF'")},
+        {"zeros.3mf", error("does not begin with 'PK'")},
+        {"sheet-with-ply-extension.ply", error("the first line is not 'ply'")},
     };
     return expected;
 }
