@@ -209,7 +209,7 @@ StagedWrite::StagedWrite(const QString& userPath) : m_user(userPath), m_target(c
 StagedWrite::~StagedWrite() {
     for (auto& f : m_files) {
         if (f->m_fd >= 0) ::close(f->m_fd);
-        if (f->m_slot >= 0) ::unlink(local(f->m_temp).constData());
+        if (!f->m_placed) ::unlink(local(f->m_temp).constData());
         releaseSlot(f->m_slot);
     }
 }
@@ -288,6 +288,7 @@ void StagedWrite::commit() {
     for (StagedFile* f : order) {
         if (std::rename(local(f->m_temp).constData(), local(f->m_final).constData()) != 0)
             fail("cannot put the file in place: " + reason(errno));
+        f->m_placed = true;
         releaseSlot(f->m_slot);
     }
     const int dir = ::open(local(QFileInfo(m_target).absolutePath()).constData(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);

@@ -64,6 +64,7 @@ private:
     QString m_final, m_temp;
     int m_fd = -1;
     int m_slot = -1;          ///< entry in the signal handler's list of files to remove
+    bool m_placed = false;    ///< renamed into place: nothing left to remove
     int m_error = 0;          ///< errno of the first failed write
     qint64 m_position = 0, m_extent = 0;
 };
