@@ -526,6 +526,13 @@ void MainWindow::exportMeshTo(const QString& path) {
     // triangulating and writing a big scene takes seconds: off the GUI thread.
     // Cancel is honoured between the stages: once writing has begun it runs to
     // the end, and the staged write keeps any old file whole either way.
+    try {
+        io::checkOutput(path);   // a read-only file or a folder there: said now, not after the triangulation
+    } catch (const io::FileError& e) {
+        showError(QString::fromStdString(e.what()));
+        emit exportFinished(QString::fromStdString(e.what()));
+        return;
+    }
     const World w = m_doc->worldNow();
     auto cancelled = std::make_shared<std::atomic<bool>>(false);
     auto* watcher = new QFutureWatcher<QString>(this);

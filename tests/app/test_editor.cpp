@@ -277,6 +277,12 @@ void TestEditor::exportRunsInTheBackgroundAndCancels() {
     QVERIFY(f.open(QIODevice::ReadOnly));
     if (result == "cancelled") QCOMPARE(f.readAll(), before);
     else QCOMPARE(result, QString());   // it had finished before the cancel arrived
+    // a folder at the path is refused before the triangulation starts
+    const QString folder = m_dir.filePath("folder.ply");
+    QVERIFY(QDir().mkpath(folder));
+    m_window->exportMeshTo(folder);
+    QCOMPARE(done.size(), 1);
+    QVERIFY2(done.takeFirst().at(0).toString().startsWith(folder + ": is a folder"), qPrintable(m_window->lastError()));
 }
 
 void TestEditor::importPointsFitUndo() {
