@@ -511,8 +511,12 @@ int cmdFit(const QStringList& args) {
 
     const auto start = std::chrono::steady_clock::now();
     std::vector<Vec3> points;
+    QString columns;
     try {
-        for (const Vec3& v : io::importPoints(pos[0]).vertices) points.push_back(v);
+        const Mesh read = io::importPoints(pos[0]);
+        points.assign(read.vertices.begin(), read.vertices.end());
+        fo.normals.assign(read.normals.begin(), read.normals.end());   // a scan's own normals are used as given
+        columns = io::pointColumns(read);
     } catch (const io::MeshError& e) {
         throw UsageError{QString::fromStdString(e.what())};
     }
@@ -542,13 +546,15 @@ int cmdFit(const QStringList& args) {
     const TopologyReport& t = r.topology;
     const FitStats& st = r.stats;
     const QJsonObject report{
-        {"input", pos[0]}, {"output", output}, {"input_points", st.samples}, {"distinct_points", st.distinctSamples},
+        {"input", pos[0]}, {"output", output}, {"columns", columns}, {"normals_given", !fo.normals.empty()}, {"input_points", st.samples}, {"distinct_points", st.distinctSamples},
         {"topology", st.closed ? "closed" : "open"}, {"spacing", st.r0}, {"max_gap", st.maxGap},
-        {"particles", st.particles}, {"seeds", st.seeds}, {"grown", st.grown},
+        {"particles", st.particles}, {"seeds", st.seeds}, {"grown", st.grown}, {"farthest_from_samples_r0", st.farthest},
         {"vertices", t.vertices}, {"faces", t.faces}, {"seconds", seconds}, {"peak_memory_mib", peakMemoryMiB()},
         {"mean_distance", d.mean / diag}, {"max_distance", d.max / diag}, {"components", t.components},
         {"boundary_loops", t.boundaryLoops}, {"genus", t.genus}, {"non_manifold_edges", t.nonManifoldEdges},
         {"non_manifold_vertices", t.nonManifoldVertices}, {"flipped_faces", t.flippedFaces}};
+    out() << QString("read %1 points with columns %2 (%3)\n")
+                 .arg(points.size()).arg(columns, fo.normals.empty() ? "normals estimated" : "normals as given");
     out() << QString("fitted %1 points (%2 surface, spacing %3) in %4 s, peak memory %5 MiB\n"
                      "wrote %6: %7 vertices, %8 faces, %9 components, %10 boundary loops, genus %11, "
                      "%12 non-manifold edges, %13 flipped faces\n"

@@ -27,6 +27,9 @@ constexpr int kSpacingNeighbours = 10;
 constexpr int kNormalNeighbours = 12;
 constexpr int kBoundaryNeighbours = 16;
 constexpr int kSurfaceNeighbours = 40;
+/// (r0) no particle is made farther than this from the nearest sample
+/// (or half the largest gap to bridge, when one is given).
+constexpr double kContainment = 2.0;
 /// (r0) default largest gap bridged: white-noise sampling at the density of r0 leaves gaps of up to ~5 r0.
 constexpr double kDefaultGap = 5;
 constexpr int kProjectEvery = 4;
@@ -218,15 +221,25 @@ public:
             x = centroid + scale * (u * t1 + v * t2 + h * normal);
             normal = (normal - hu * t1 - hv * t2).normalized();
         }
+        if (m_contain > 0) {   // back inside the envelope round the samples (see setContainment)
+            double d = 0;
+            const int k = m_index.nearest(x, &d);
+            if (d > m_contain) x = m_p[k] + (x - m_p[k]) * (m_contain / d);
+        }
         return normal;
     }
+
+    /// Nothing the surface holds lies farther than `limit` from its nearest
+    /// sample: past the samples the quadric extrapolates, and particles
+    /// relaxing along it drift out as far as their spacing pushes them.
+    void setContainment(double limit) { m_contain = limit; }
 
 private:
     const std::vector<Vec3>& m_p;
     const std::vector<Vec3>& m_n;
     SpatialIndex m_index;
     int m_k;
-    double m_gap = 0, m_reach = 0;
+    double m_gap = 0, m_reach = 0, m_contain = 0;
 };
 
 /// Puts every particle on the sample surface, turning its frame the short way
@@ -330,6 +343,25 @@ std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points) {
     return normal;
 }
 
+namespace {
+
+/// The normals that came with the points, unit length; a zero or non-finite
+/// one is replaced by the estimate from its neighbours.
+std::vector<Vec3> givenNormals(std::vector<Vec3> given, const std::vector<Vec3>& points) {
+    std::vector<Vec3> estimate;
+    for (std::size_t i = 0; i < given.size(); ++i) {
+        if (given[i].allFinite() && given[i].norm() > 1e-12) {
+            given[i].normalize();
+            continue;
+        }
+        if (estimate.empty()) estimate = estimateNormals(points);
+        given[i] = estimate[i];
+    }
+    return given;
+}
+
+}  // namespace
+
 std::vector<bool> boundarySamples(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, double gapDegrees) {
     const SpatialIndex index(points);
     std::vector<bool> out(points.size(), false);
@@ -352,7 +384,8 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     Eigen::AlignedBox3d box;
     for (const Vec3& x : input) box.extend(x);
     const double diag = box.diagonal().norm();
-    const std::vector<Vec3> pts = pick(input, thin(input, 1e-9 * diag));
+    const std::vector<int> distinct = thin(input, 1e-9 * diag);
+    const std::vector<Vec3> pts = pick(input, distinct);
     st.distinctSamples = int(pts.size());
     if (pts.size() < 4) throw FitError("needs at least 4 distinct points, got " + std::to_string(pts.size()));
 
@@ -366,7 +399,8 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     st.r0 = r0;
     st.maxGap = o.maxGap > 0 ? o.maxGap : kDefaultGap * r0;
 
-    const std::vector<Vec3> normals = estimateNormals(pts);
+    const std::vector<Vec3> normals = o.normals.size() == input.size() ? givenNormals(pick(o.normals, distinct), pts)
+                                                                        : estimateNormals(pts);
     const std::vector<bool> onBoundary = boundarySamples(pts, normals);
     std::vector<Vec3> rim;
     for (std::size_t i = 0; i < pts.size(); ++i)
@@ -403,6 +437,9 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     const int threads = std::max(1, relaxing.threads > 0 ? relaxing.threads : omp_get_max_threads());
     SampleSurface surface(pts, normals, kSurfaceNeighbours);
     if (!st.closed) surface.setRegion(st.maxGap, 0.5 * r0);
+    // a gap the user asked to bridge has its middle half its width from the samples
+    const double containment = std::max(kContainment * r0, o.maxGap > 0 ? 0.5 * st.maxGap : 0.0);
+    surface.setContainment(containment);
     std::vector<ParticleId> rimSeeds;   // an open surface's edge stays on its boundary samples
     for (int i : thin(pts, 0.8 * r0)) {
         ParticleInit init;
@@ -419,9 +456,17 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     const SpatialIndex sampleIndex(pts);
     std::vector<int> near;
     const bool closed = st.closed;
+    // Containment, closed surfaces too: the moving-least-squares quadric
+    // extrapolates far past the samples, and growth that trusted it sent flat
+    // sheets many times a scanned bunny's size off its body.
+    const auto contained = [&](const Vec3& at) {
+        double d = 0;
+        sampleIndex.nearest(at, &d);
+        return d <= containment;
+    };
     const PlacementFilter accept = [&](Vec3& at, Vec3& n) {
         n = surface.project(at);
-        return closed || bridged(at, pts, sampleIndex, st.maxGap, 0.5 * r0, near);
+        return contained(at) && (closed || bridged(at, pts, sampleIndex, st.maxGap, 0.5 * r0, near));
     };
     // The stretching rule with a lower threshold than in editing closes the
     // tears that open where LJ bonds pass their inflection.
@@ -479,6 +524,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
             const bool narrow = extent.diagonal().norm() - r0 <= st.maxGap;
             if (!st.closed && !narrow && !bridged(at, pts, sampleIndex, st.maxGap, 0.5 * r0, near)) continue;
             const Vec3 n = surface.project(at);
+            if (!contained(at)) continue;
             // a particle there that the triangles missed sits badly: replace it
             double gap = 0;
             const int there = SpatialIndex(s.p).nearest(at, &gap);
@@ -498,6 +544,11 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     for (int i = 0; i < s.size(); ++i) s.flags[i] &= ~ParticleFlag::Fixed;
     w.touch();
     st.particles = s.size();
+    for (int i = 0; i < s.size(); ++i) {
+        double d = 0;
+        sampleIndex.nearest(s.p[i], &d);
+        st.farthest = std::max(st.farthest, d / r0);
+    }
     res.topology = analyze(res.mesh);
     if (res.mesh.faces.empty()) throw FitError("no surface came out: the points are too few or too scattered for a spacing of " + std::to_string(r0));
     report(o, "done", 1);

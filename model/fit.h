@@ -33,11 +33,15 @@ enum class FitTopology { Auto, Open, Closed };
 struct FitOptions {
     FitTopology topology = FitTopology::Auto;   ///< Auto: open where the samples have a boundary
     double spacing = 0;        ///< particle spacing r0; 0: that of a hexagonal lattice as dense as the samples
-    double maxGap = 0;         ///< (absolute) largest gap an open surface bridges; 0: 5 r0
+    double maxGap = 0;         ///< (absolute) largest gap an open surface bridges; 0: 5 r0.
+                               ///< Nothing is made farther than 2 r0 from the samples, or half of an explicit maxGap.
     int settleSteps = 40;      ///< steps relaxing grown particles after each growth round
     int maxRounds = 60;        ///< growth rounds at most
     int releaseSteps = 250;    ///< steps after the samples are released
     int threads = 0;           ///< solver threads, 0: all cores
+    /// The points' own normals (a scan's), one per point and used as they are
+    /// oriented; empty: estimated from each point's neighbours and oriented consistently.
+    std::vector<Vec3> normals;
     /// Called between stages and during relaxation with what it is doing and
     /// the fraction done; returning false cancels the fit.
     std::function<bool(const std::string& stage, double fraction)> progress;
@@ -53,6 +57,7 @@ struct FitStats {
     int boundarySamples = 0;   ///< samples on a boundary of the point set
     int boundaryChains = 0;    ///< boundaries found in the samples (connected runs of boundary samples)
     bool closed = false;       ///< the topology fitted
+    double farthest = 0;       ///< (r0) the largest distance from a particle of the result to its nearest sample
     double r0 = 0, maxGap = 0;
 };
 

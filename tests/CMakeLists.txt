@@ -32,6 +32,7 @@ surfel_test(test_solids SOURCES model/test_solids.cpp LIBS surfel_model LABELS u
 surfel_test(test_figures SOURCES model/test_figures.cpp LIBS surfel_model LABELS "unit;long")
 surfel_test(test_creation SOURCES model/test_creation.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_fit SOURCES model/test_fit.cpp LIBS surfel_model LABELS unit)
+surfel_test(test_fit_scans SOURCES model/test_fit_scans.cpp LIBS surfel_model_io LABELS "unit;long")
 surfel_test(test_triangulate SOURCES model/test_triangulate.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_mesh_io SOURCES model/test_mesh_io.cpp LIBS surfel_model_io LABELS unit)
 target_compile_definitions(test_mesh_io PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -65,6 +66,7 @@ add_dependencies(test_cli_files surfel)
 # threads and the other's share two cores, and it took 311 s instead of 81,
 # slowing what ran beside it too. So it runs alone, first.
 set_tests_properties(test_fit PROPERTIES COST 160 PROCESSORS 2)
+set_tests_properties(test_fit_scans PROPERTIES COST 60 PROCESSORS 2)
 set_tests_properties(test_cli PROPERTIES COST 55)
 set_tests_properties(test_cli_files PROPERTIES COST 30)
 set_tests_properties(test_stability PROPERTIES COST 32)

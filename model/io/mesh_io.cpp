@@ -377,6 +377,33 @@ Mesh importMesh(const QString& path) {
 
 namespace {
 
+/// Three columns after x y z are colours, not normals, when they are all
+/// integers in 0..255 beyond 1 somewhere (r g b as bytes), or all in 0..1
+/// and not of unit length (r g b as fractions). Normals of unit length in
+/// 0..1 (a surface facing one octant) stay normals.
+bool looksLikeColours(const std::vector<Vec3>& c) {
+    bool bytes = true, fractions = true, units = true, aboveOne = false;
+    for (const Vec3& v : c) {
+        for (int d = 0; d < 3; ++d) {
+            bytes = bytes && v[d] >= 0 && v[d] <= 255 && v[d] == std::floor(v[d]);
+            fractions = fractions && v[d] >= 0 && v[d] <= 1;
+            aboveOne = aboveOne || v[d] > 1;
+        }
+        units = units && std::abs(v.norm() - 1) < 0.05;
+    }
+    return (bytes && aboveOne) || (fractions && !units);
+}
+
+std::vector<Eigen::Vector3f> asColours(const std::vector<Vec3>& c) {
+    double top = 0;
+    for (const Vec3& v : c) top = std::max(top, v.maxCoeff());
+    const double scale = top > 1 ? 1.0 / 255 : 1.0;
+    std::vector<Eigen::Vector3f> out;
+    out.reserve(c.size());
+    for (const Vec3& v : c) out.push_back((v * scale).cwiseMax(0.0).cwiseMin(1.0).cast<float>());
+    return out;
+}
+
 /// XYZ text is read a line at a time, and a line is at most this long: a
 /// file without line breaks (a sparse or binary file) is refused at once
 /// instead of being read whole as one line.
@@ -392,8 +419,9 @@ Mesh readXyz(const QString& path) {
     QFile f(path);
     if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
     Mesh out;
-    int line = 0;
-    bool allNormals = true;
+    std::vector<Vec3> extra[2];   // columns 4-6 and 7-9, read as they are and named once all are seen
+    int line = 0, columns = 0;
+    bool sameColumns = true;
     while (!f.atEnd()) {
         ++line;
         QByteArray text = f.readLine(kMaxXyzLine + 1);
@@ -404,9 +432,9 @@ Mesh readXyz(const QString& path) {
         text = text.trimmed();
         if (text.isEmpty() || text.startsWith('#')) continue;
         const QList<QByteArray> parts = text.simplified().split(' ');
-        if (parts.size() != 3 && parts.size() != 6)
-            fail(path, QString("line %1: expected 3 or 6 numbers, found %2").arg(line).arg(parts.size()));
-        double v[6];
+        if (parts.size() != 3 && parts.size() != 6 && parts.size() != 9)
+            fail(path, QString("line %1: expected 3, 6 or 9 numbers (x y z, then normals or colours), found %2").arg(line).arg(parts.size()));
+        double v[9];
         for (int k = 0; k < int(parts.size()); ++k) {
             bool ok = false;
             v[k] = parts[k].toDouble(&ok);
@@ -416,15 +444,31 @@ Mesh readXyz(const QString& path) {
         if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
             fail(path, QString("line %1: the point lies too far from the origin (a coordinate beyond %2)").arg(line).arg(kMaxCoordinate));
         out.vertices.push_back(p);
-        if (parts.size() == 6) out.normals.push_back(Vec3(v[3], v[4], v[5]));
-        else allNormals = false;
+        if (columns == 0) columns = int(parts.size());
+        sameColumns = sameColumns && columns == int(parts.size());
+        for (int g = 0; g < 2 && sameColumns; ++g)
+            if (parts.size() >= 6 + 3 * g) extra[g].push_back(Vec3(v[3 + 3 * g], v[4 + 3 * g], v[5 + 3 * g]));
     }
-    if (!allNormals) out.normals.clear();
+    // lines that disagree on their columns give positions only
+    if (sameColumns && columns == 9) {
+        out.normals = extra[0];
+        out.colours = asColours(extra[1]);
+    } else if (sameColumns && columns == 6) {
+        if (looksLikeColours(extra[0])) out.colours = asColours(extra[0]);
+        else out.normals = extra[0];
+    }
     if (out.vertices.empty()) fail(path, "the file holds no points");
     return out;
 }
 
 }  // namespace
+
+QString pointColumns(const Mesh& points) {
+    QString c = "x y z";
+    if (!points.normals.empty()) c += " nx ny nz";
+    if (!points.colours.empty()) c += " r g b";
+    return c;
+}
 
 Mesh importPoints(const QString& path) {
     if (path.endsWith(".xyz", Qt::CaseInsensitive) || path.endsWith(".txt", Qt::CaseInsensitive)) return readXyz(path);

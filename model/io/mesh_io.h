@@ -46,9 +46,13 @@ void exportMesh(const Mesh& m, const QString& path, const QString& formatId = {}
 Mesh importMesh(const QString& path);
 
 /// A point set: the vertices of any mesh file assimp reads (PLY and OBJ point
-/// clouds included), or plain XYZ text (".xyz": "x y z [nx ny nz]" per line,
-/// '#' comments). Normals come along when every point has one.
+/// clouds included, with their normals and colours), or plain XYZ text
+/// (".xyz": "x y z", "x y z nx ny nz", "x y z r g b" or "x y z nx ny nz r g b"
+/// per line, '#' comments; six columns are colours when they read as colours,
+/// see looksLikeColours). Normals and colours come along when every point has them.
 Mesh importPoints(const QString& path);
+/// The columns a point set was read with, as a user would name them ("x y z nx ny nz").
+QString pointColumns(const Mesh& points);
 
 /// A closed, edge-manifold, consistently wound mesh for the solid tools
 /// (polyhedron); anything else is an error naming the defect.

@@ -130,7 +130,7 @@ const std::map<QString, Expect>& expectations() {
         {"empty.xyz", error("holds no points")},
         {"comments-only.xyz", error("holds no points")},
         {"binary-garbage.xyz", error("line 1 holds binary data (a NUL byte)")},
-        {"two-columns.xyz", error("line 1: expected 3 or 6 numbers, found 2")},
+        {"two-columns.xyz", error("line 1: expected 3, 6 or 9 numbers (x y z, then normals or colours), found 2")},
         {"words.xyz", error("line 1: 'x' is not a finite number")},
         {"nan.xyz", error("line 2: 'nan' is not a finite number")},
         {"inf.xyz", error("line 2: 'inf' is not a finite number")},

@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Fitting data that no one here made: CGAL's test models and scans, as
+// Debian's libcgal-demo ships them (data.tar.gz; extracted here, never
+// committed). What holds today is asserted; the topology of most of these
+// models is not yet right (see the README's fitting section).
+#include "model/fit.h"
+#include "model/io/mesh_io.h"
+#include "model/spatial_index.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <random>
+
+using namespace surfel::model;
+
+namespace {
+
+const char* kArchive = "/usr/share/doc/libcgal-dev/data.tar.gz";
+
+/// n points on the mesh, uniform by area, the model scaled to a bounding-box diagonal of 1.
+std::vector<Vec3> sampleMesh(const Mesh& m, int n, unsigned seed) {
+    Eigen::AlignedBox3d box;
+    for (const Vec3& v : m.vertices) box.extend(v);
+    const double diag = box.diagonal().norm();
+    std::vector<double> cumulative;
+    double total = 0;
+    for (const Face& f : m.faces) {
+        total += 0.5 * (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).norm();
+        cumulative.push_back(total);
+    }
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Vec3> out;
+    for (int k = 0; k < n; ++k) {
+        const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), u(rng) * total);
+        const Face& f = m.faces[std::size_t(std::min<std::ptrdiff_t>(it - cumulative.begin(), std::ptrdiff_t(m.faces.size()) - 1))];
+        double a = u(rng), b = u(rng);
+        if (a + b > 1) a = 1 - a, b = 1 - b;
+        const Vec3& p = m.vertices[f[0]];
+        out.push_back((p + a * (m.vertices[f[1]] - p) + b * (m.vertices[f[2]] - p)) / diag);
+    }
+    return out;
+}
+
+/// The largest distance from a particle of the fit to its nearest sample, in r0.
+double farthestFromSamples(const FitResult& r, const std::vector<Vec3>& samples) {
+    const SpatialIndex index(samples);
+    double worst = 0;
+    for (const Vec3& p : r.world.particles().p) {
+        double d = 0;
+        index.nearest(p, &d);
+        worst = std::max(worst, d / r.stats.r0);
+    }
+    return worst;
+}
+
+}  // namespace
+
+class TestFitScans : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase();
+    void realModelsStayOnTheirSamples_data();
+    void realModelsStayOnTheirSamples();
+    void aScansOwnNormalsAreUsed();
+
+private:
+    QTemporaryDir m_dir;
+    QString m_data;
+};
+
+void TestFitScans::initTestCase() {
+    if (!QFileInfo::exists(kArchive)) QSKIP("CGAL's test data is not installed (apt install libcgal-demo)");
+    const QStringList members{"data/meshes/bunny00.off", "data/meshes/double-torus-example.off", "data/meshes/camel.off",
+                              "data/meshes/elephant-with-holes.off", "data/meshes/mannequin-devil.off",
+                              "data/meshes/fandisk.off", "data/points_3/kitten.xyz"};
+    QCOMPARE(QProcess::execute("tar", QStringList{"xzf", kArchive, "-C", m_dir.path()} + members), 0);
+    m_data = m_dir.filePath("data");
+}
+
+void TestFitScans::realModelsStayOnTheirSamples_data() {
+    QTest::addColumn<QString>("model");
+    QTest::addColumn<int>("genus");   ///< asserted where the fit gets it right today; -1: not yet
+    QTest::newRow("bunny (closed, genus 0)") << "bunny00" << -1;
+    QTest::newRow("double torus (genus 2)") << "double-torus-example" << 2;
+    QTest::newRow("camel (thin legs)") << "camel" << -1;
+    QTest::newRow("elephant with holes (open)") << "elephant-with-holes" << -1;
+    QTest::newRow("mannequin (open)") << "mannequin-devil" << -1;
+    QTest::newRow("fandisk (sharp edges)") << "fandisk" << -1;
+}
+
+// 2,000 points of each model. Nothing is made farther than 2 r0 from the
+// samples, so the surface holds about as many particles as there are samples
+// (a fit that extrapolated the moving-least-squares quadric grew a bunny's
+// 2,000 points to 14,243 vertices, 19 components and genus 246 in 54 s), and
+// it lies near them.
+void TestFitScans::realModelsStayOnTheirSamples() {
+    QFETCH(QString, model);
+    QFETCH(int, genus);
+    const Mesh source = io::importMesh(m_data + "/meshes/" + model + ".off");
+    const std::vector<Vec3> samples = sampleMesh(source, 2000, 11);
+    const FitResult r = fit(samples);
+    const double farthest = farthestFromSamples(r, samples);
+    QVERIFY2(farthest <= 2.0 + 1e-9, qPrintable(QString("a particle %1 r0 from the samples").arg(farthest)));
+    QCOMPARE(r.stats.farthest, farthest);
+    QVERIFY2(r.stats.particles < 1.25 * 2000, qPrintable(QString("%1 particles").arg(r.stats.particles)));
+    const MeshDistance d = distanceToMesh(samples, r.mesh);   // the samples' diagonal is 1
+    QVERIFY2(d.mean < 5e-3, qPrintable(QString("mean distance %1").arg(d.mean)));
+    QCOMPARE(r.topology.nonManifoldEdges, 0);
+    if (genus >= 0) {
+        QCOMPARE(r.topology.components, 1);
+        QCOMPARE(r.topology.boundaryLoops, 0);
+        QCOMPARE(r.topology.genus, genus);
+    }
+}
+
+// kitten.xyz is a scan with its own normals: they are read (six columns of
+// unit vectors are normals, not colours) and the fit faces the way they do.
+void TestFitScans::aScansOwnNormalsAreUsed() {
+    const Mesh scan = io::importPoints(m_data + "/points_3/kitten.xyz");
+    QCOMPARE(io::pointColumns(scan), QString("x y z nx ny nz"));
+    QCOMPARE(scan.normals.size(), scan.vertices.size());
+    std::vector<Vec3> pts(scan.vertices.begin(), scan.vertices.end());
+    // turned inwards, so that an estimate (which the fit orients outwards as often as not) could not pass
+    FitOptions given;
+    for (const Vec3& n : scan.normals) given.normals.push_back(-n);
+    const FitResult r = fit(pts, given);
+    const SpatialIndex index(pts);
+    int agree = 0;
+    const ParticleSet& s = r.world.particles();
+    for (int i = 0; i < s.size(); ++i) agree += s.normal(i).dot(given.normals[std::size_t(index.nearest(s.p[i]))]) > 0;
+    QVERIFY2(agree > 0.95 * s.size(), qPrintable(QString("%1 of %2 particles face the scan's way").arg(agree).arg(s.size())));
+    QVERIFY(r.stats.farthest <= 2.0 + 1e-9);
+}
+
+QTEST_GUILESS_MAIN(TestFitScans)
+#include "test_fit_scans.moc"
