@@ -22,6 +22,7 @@ private slots:
     void positionsAndColoursSurvive();
     void objOfAKnownSceneIsStable();
     void pointSets();
+    void pointColumnsAreRecognised();
     void solidsMustBeClosed();
     void failedExportKeepsTheOldFile();
     void badFilesNameTheProblem();
@@ -134,6 +135,37 @@ void TestMeshIo::pointSets() {
     } catch (const io::MeshError& e) {
         QVERIFY2(QString(e.what()).contains("line 2"), e.what());
     }
+}
+
+// Six columns are normals or colours by what they hold; nine are both.
+void TestMeshIo::pointColumnsAreRecognised() {
+    const auto read = [this](const char* name, const QByteArray& text) {
+        QFile f(m_dir.filePath(name));
+        f.open(QIODevice::WriteOnly);
+        f.write(text);
+        f.close();
+        return io::importPoints(f.fileName());
+    };
+    Mesh m = read("bytes.xyz", "0 0 0 255 0 0\n1 0 0 0 128 0\n0 1 0 0 0 255\n");
+    QCOMPARE(io::pointColumns(m), QString("x y z r g b"));
+    QVERIFY((m.colours[1] - Eigen::Vector3f(0, 128 / 255.0f, 0)).norm() < 1e-6f);
+    m = read("fractions.xyz", "0 0 0 0.5 0.2 0.1\n1 0 0 0.9 0.9 0.9\n0 1 0 0 0 0\n");
+    QCOMPARE(io::pointColumns(m), QString("x y z r g b"));
+    QVERIFY((m.colours[0] - Eigen::Vector3f(0.5f, 0.2f, 0.1f)).norm() < 1e-6f);
+    // unit vectors all in the first octant are normals, though every value lies in 0..1
+    m = read("octant.xyz", "0 0 0 0 0 1\n1 0 0 0.6 0 0.8\n0 1 0 0.48 0.6 0.64\n");
+    QCOMPARE(io::pointColumns(m), QString("x y z nx ny nz"));
+    QCOMPARE(m.normals[1], Vec3(0.6, 0, 0.8));
+    m = read("nine.xyz", "0 0 0 0 0 -1 10 20 30\n1 0 0 0 0 -1 40 50 255\n");
+    QCOMPARE(io::pointColumns(m), QString("x y z nx ny nz r g b"));
+    QCOMPARE(m.normals[0], Vec3(0, 0, -1));
+    QVERIFY((m.colours[1] - Eigen::Vector3f(40 / 255.0f, 50 / 255.0f, 1)).norm() < 1e-6f);
+    // a PLY point cloud brings its normals and colours through assimp
+    Mesh cloud = triangulate(scenes::sphere(200).particles(), 1.0);
+    for (std::size_t v = 0; v < cloud.vertices.size(); ++v) cloud.colours.push_back(Eigen::Vector3f(1, 0.5f, 0));
+    io::exportMesh(cloud, m_dir.filePath("cloud.ply"), "plyb");
+    m = io::importPoints(m_dir.filePath("cloud.ply"));
+    QCOMPARE(io::pointColumns(m), QString("x y z nx ny nz r g b"));
 }
 
 void TestMeshIo::solidsMustBeClosed() {
