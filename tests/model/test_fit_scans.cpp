@@ -8,6 +8,7 @@
 #include "model/spatial_index.h"
 
 #include <QDir>
+#include <QElapsedTimer>
 #include <QFileInfo>
 #include <QProcess>
 #include <QTemporaryDir>
@@ -102,7 +103,10 @@ void TestFitScans::realModelsStayOnTheirSamples() {
     QFETCH(int, genus);
     const Mesh source = io::importMesh(m_data + "/meshes/" + model + ".off");
     const std::vector<Vec3> samples = sampleMesh(source, 2000, 11);
+    QElapsedTimer clock;
+    clock.start();
     const FitResult r = fit(samples);
+    const double seconds = clock.elapsed() / 1000.0;
     const double farthest = farthestFromSamples(r, samples);
     QVERIFY2(farthest <= 2.0 + 1e-9, qPrintable(QString("a particle %1 r0 from the samples").arg(farthest)));
     QCOMPARE(r.stats.farthest, farthest);
@@ -110,6 +114,11 @@ void TestFitScans::realModelsStayOnTheirSamples() {
     const MeshDistance d = distanceToMesh(samples, r.mesh);   // the samples' diagonal is 1
     QVERIFY2(d.mean < 5e-3, qPrintable(QString("mean distance %1").arg(d.mean)));
     QCOMPARE(r.topology.nonManifoldEdges, 0);
+    // the README's table: the source's topology against the fit's
+    const TopologyReport truth = analyze(source);
+    const TopologyReport& t = r.topology;
+    qInfo("| %s | %d, %d, %d | %d, %d, %d | %d | %.1f s | %.2f%% | %.2f |", qPrintable(model), truth.components,
+          truth.boundaryLoops, truth.genus, t.components, t.boundaryLoops, t.genus, r.stats.particles, seconds, 100 * d.mean, farthest);
     if (genus >= 0) {
         QCOMPARE(r.topology.components, 1);
         QCOMPARE(r.topology.boundaryLoops, 0);
