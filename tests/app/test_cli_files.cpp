@@ -172,24 +172,20 @@ void TestCliFiles::aFullDiskKeepsTheOldFile() {
     };
     QCOMPARE(surfel(with(small)).code, 0);
     const QStringList before = entries(disk);
-    QByteArray old = contents(target);
+    const QByteArray old = contents(target);
     QVERIFY(!old.isEmpty());
-    if (!big.isEmpty()) {
-        fillUpTo(disk + "/.filler", disk, 16 * 1024);
-        const Run r = surfel(with(big));
+    // first 16 KiB left, less than the new file needs; then nothing left
+    const std::pair<qint64, QStringList> phases[] = {{16 * 1024, big}, {0, small}};
+    for (const auto& [room, args] : phases) {
+        if (args.isEmpty()) continue;
+        fillUpTo(disk + "/.filler", disk, room);
+        const Run r = surfel(with(args));
         QVERIFY_REFUSED(r, target, "no space left on device");
         QCOMPARE(contents(target), old);
         QStringList after = entries(disk);
         after.removeAll(".filler");
         QCOMPARE(after, before);
     }
-    fillUpTo(disk + "/.filler", disk, 0);
-    const Run r = surfel(with(small));
-    QVERIFY_REFUSED(r, target, "no space left on device");
-    QCOMPARE(contents(target), old);
-    QStringList after = entries(disk);
-    after.removeAll(".filler");
-    QCOMPARE(after, before);
     QCOMPARE(QProcess::execute("umount", {disk}), 0);
 }
 
