@@ -309,7 +309,7 @@ void exportStaged(const Mesh& out, const QString& path, const QString& id) {
             StagedFile& f = *staged.staged(staged.target());
             f.external = f.extent() == 0;
             if (!archiveIsWhole(f.tempPath()))
-                fail(path, "cannot write: the 3MF archive came out incomplete (no space left on device?)");
+                fail(path, "cannot write: the 3MF archive came out incomplete (no space left on device, or past a file size limit)");
         }
     }
     staged.commit();

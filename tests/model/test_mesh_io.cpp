@@ -9,6 +9,8 @@
 
 #include <QTemporaryDir>
 #include <QtTest>
+#include <csignal>
+#include <sys/resource.h>
 
 using namespace surfel::model;
 using namespace surfel::test;
@@ -181,21 +183,44 @@ void TestMeshIo::solidsMustBeClosed() {
     }
 }
 
+// A write cut short (here by a file size limit of 8 KiB, as a full disk
+// would) fails naming the user's path and the reason, in every format, and
+// leaves the old file and no staging file.
 void TestMeshIo::failedExportKeepsTheOldFile() {
-    const QString path = m_dir.filePath("keep.obj");
-    QFile f(path);
-    QVERIFY(f.open(QIODevice::WriteOnly));
-    f.write("old");
-    f.close();
+    const Mesh m = triangulate(scenes::sphere(2000).particles(), 1.0);
+    ::signal(SIGXFSZ, SIG_IGN);
+    for (const io::MeshFormat& format : io::meshFormats()) {
+        const QString path = m_dir.filePath(QString("keep-%1.%2").arg(format.id, format.extension));
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write("old");
+        f.close();
+        rlimit before{};
+        ::getrlimit(RLIMIT_FSIZE, &before);
+        const rlimit cap{8 * 1024, before.rlim_max};   // only files: the test's log on a pipe is not limited
+        ::setrlimit(RLIMIT_FSIZE, &cap);
+        QString error;
+        try {
+            io::exportMesh(m, path, format.id);
+        } catch (const io::MeshError& e) {
+            error = e.what();
+        }
+        ::setrlimit(RLIMIT_FSIZE, &before);
+        // the 3MF zip is written by assimp by name, so its reason is not known, only that the archive is incomplete
+        const QString why = QString(format.id) == "3mf" ? "the 3MF archive came out incomplete" : "file too large";
+        QVERIFY2(error.startsWith(path + ": cannot write: " + why), qPrintable(format.id + QString(": ") + error));
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QCOMPARE(f.readAll(), QByteArray("old"));
+        f.close();
+    }
+    QCOMPARE(QDir(m_dir.path()).entryList({".*surfel-tmp*"}, QDir::Hidden | QDir::Files).size(), 0);
+    // no triangles: refused before anything is staged
     try {
-        io::exportMesh(Mesh{}, path);   // no triangles
+        io::exportMesh(Mesh{}, m_dir.filePath("keep-objnomtl.obj"));
         QFAIL("expected an error");
     } catch (const io::MeshError& e) {
-        QVERIFY(QString(e.what()).startsWith(path));
+        QVERIFY2(QString(e.what()).contains("no triangles"), e.what());
     }
-    QVERIFY(f.open(QIODevice::ReadOnly));
-    QCOMPARE(f.readAll(), QByteArray("old"));
-    QCOMPARE(QDir(m_dir.path()).entryList({".surfel-export*"}, QDir::Hidden | QDir::AllEntries).size(), 0);
 }
 
 void TestMeshIo::badFilesNameTheProblem() {
