@@ -449,11 +449,14 @@ Mesh readXyz(const QString& path) {
         for (int g = 0; g < 2 && sameColumns; ++g)
             if (parts.size() >= 6 + 3 * g) extra[g].push_back(Vec3(v[3 + 3 * g], v[4 + 3 * g], v[5 + 3 * g]));
     }
-    // lines that disagree on their columns give positions only
+    // lines that disagree on their columns give positions only, and so do
+    // columns that are zero throughout (placeholders some tools write for normals)
+    for (std::vector<Vec3>& e : extra)
+        if (std::all_of(e.begin(), e.end(), [](const Vec3& v) { return v.isZero(0); })) e.clear();
     if (sameColumns && columns == 9) {
         out.normals = extra[0];
         out.colours = asColours(extra[1]);
-    } else if (sameColumns && columns == 6) {
+    } else if (sameColumns && columns == 6 && !extra[0].empty()) {
         if (looksLikeColours(extra[0])) out.colours = asColours(extra[0]);
         else out.normals = extra[0];
     }

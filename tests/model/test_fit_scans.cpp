@@ -4,6 +4,7 @@
 // committed). What holds today is asserted; the topology of most of these
 // models is not yet right (see the README's fitting section).
 #include "model/fit.h"
+#include "model/guarded_run.h"
 #include "model/io/mesh_io.h"
 #include "model/spatial_index.h"
 
@@ -67,6 +68,8 @@ private slots:
     void realModelsStayOnTheirSamples_data();
     void realModelsStayOnTheirSamples();
     void aScansOwnNormalsAreUsed();
+    void fittedScansHoldTheirTopologyWhenRelaxed_data();
+    void fittedScansHoldTheirTopologyWhenRelaxed();
 
 private:
     QTemporaryDir m_dir;
@@ -77,7 +80,8 @@ void TestFitScans::initTestCase() {
     if (!QFileInfo::exists(kArchive)) QSKIP("CGAL's test data is not installed (apt install libcgal-demo)");
     const QStringList members{"data/meshes/bunny00.off", "data/meshes/double-torus-example.off", "data/meshes/camel.off",
                               "data/meshes/elephant-with-holes.off", "data/meshes/mannequin-devil.off",
-                              "data/meshes/fandisk.off", "data/points_3/kitten.xyz"};
+                              "data/meshes/fandisk.off", "data/points_3/kitten.xyz",
+                              "data/points_3/fin90_with_PCA_normals.xyz", "data/points_3/half.xyz"};
     QCOMPARE(QProcess::execute("tar", QStringList{"xzf", kArchive, "-C", m_dir.path()} + members), 0);
     m_data = m_dir.filePath("data");
 }
@@ -143,6 +147,34 @@ void TestFitScans::aScansOwnNormalsAreUsed() {
     for (int i = 0; i < s.size(); ++i) agree += s.normal(i).dot(given.normals[std::size_t(index.nearest(s.p[i]))]) > 0;
     QVERIFY2(agree > 0.95 * s.size(), qPrintable(QString("%1 of %2 particles face the scan's way").arg(agree).arg(s.size())));
     QVERIFY(r.stats.farthest <= 2.0 + 1e-9);
+}
+
+void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed_data() {
+    QTest::addColumn<QString>("scan");
+    QTest::newRow("kitten (closed, with normals)") << "kitten.xyz";
+    QTest::newRow("fin (open, with normals)") << "fin90_with_PCA_normals.xyz";
+    QTest::newRow("half (open)") << "half.xyz";
+}
+
+// Three real scans as they are: the fitted surface is editable, so 10,000
+// steps of relaxation (the guarded run the command line uses) keep its
+// components, boundary loops and genus.
+void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed() {
+    QFETCH(QString, scan);
+    const Mesh points = io::importPoints(m_data + "/points_3/" + scan);
+    FitOptions o;
+    o.normals.assign(points.normals.begin(), points.normals.end());
+    FitResult r = fit(std::vector<Vec3>(points.vertices.begin(), points.vertices.end()), o);
+    const TopologyReport before = r.topology;
+    const RunReport run = runGuarded(r.world, 10'000);
+    QVERIFY2(!run.failed, run.error.c_str());
+    const TopologyReport after = analyze(triangulate(r.world));
+    qInfo("%s: %d particles; components, loops, genus %d, %d, %d fitted and %d, %d, %d after 10,000 steps", qPrintable(scan),
+          r.world.particles().size(), before.components, before.boundaryLoops, before.genus, after.components,
+          after.boundaryLoops, after.genus);
+    QCOMPARE(after.components, before.components);
+    QCOMPARE(after.boundaryLoops, before.boundaryLoops);
+    QCOMPARE(after.genus, before.genus);
 }
 
 QTEST_GUILESS_MAIN(TestFitScans)

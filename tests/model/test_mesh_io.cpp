@@ -158,6 +158,8 @@ void TestMeshIo::pointColumnsAreRecognised() {
     m = read("octant.xyz", "0 0 0 0 0 1\n1 0 0 0.6 0 0.8\n0 1 0 0.48 0.6 0.64\n");
     QCOMPARE(io::pointColumns(m), QString("x y z nx ny nz"));
     QCOMPARE(m.normals[1], Vec3(0.6, 0, 0.8));
+    m = read("placeholders.xyz", "0 0 0 0 0 0\n1 0 0 0 0 0\n0 1 0 0 0 0\n");   // zeros written for missing normals
+    QCOMPARE(io::pointColumns(m), QString("x y z"));
     m = read("nine.xyz", "0 0 0 0 0 -1 10 20 30\n1 0 0 0 0 -1 40 50 255\n");
     QCOMPARE(io::pointColumns(m), QString("x y z nx ny nz r g b"));
     QCOMPARE(m.normals[0], Vec3(0, 0, -1));
