@@ -9,6 +9,32 @@
 
 namespace surfel::app {
 
+int ViewInput::pickParticle(const model::Snapshot& s, double x, double y) const {
+    return views::pickParticle(s, m_view.camera(), x, y);
+}
+
+std::vector<int> ViewInput::particlesInRect(const model::Snapshot& s, double x0, double y0, double x1, double y1) const {
+    return views::particlesInRect(s, m_view.camera(), x0, y0, x1, y1);
+}
+
+model::Vec3 ViewInput::surfacePoint(const model::Snapshot* s, double x, double y) const {
+    const views::Camera& cam = m_view.camera();
+    return views::pointAtDepth(cam, x, y, s ? views::inferDepth(*s, cam, x, y) : cam.distance);
+}
+
+model::Vec3 ViewInput::pointAtDepth(double x, double y, double depth) const {
+    return views::pointAtDepth(m_view.camera(), x, y, depth);
+}
+
+tools::ToolContext::Ray ViewInput::ray(double x, double y) const {
+    const views::Camera& cam = m_view.camera();
+    Ray r;
+    cam.ray(x, y, r.origin, r.direction);
+    r.nearT = cam.nearPlane();
+    r.farT = cam.farPlane();
+    return r;
+}
+
 ViewInput::ViewInput(Document& doc, views::SceneView& view, QObject* parent)
     : QObject(parent), m_doc(doc), m_view(view) {
     view.widget()->installEventFilter(this);

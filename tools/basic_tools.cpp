@@ -3,7 +3,6 @@
 #include "tool.h"
 
 #include "hold.h"
-#include "views/picking.h"
 
 #include <cmath>
 
@@ -22,7 +21,7 @@ public:
     void press(ToolContext& c, const Pointer& p) override {
         const model::SnapshotPtr s = c.snapshot();
         if (!s) return;
-        const int i = views::pickParticle(*s, c.camera(), p.x, p.y);
+        const int i = c.pickParticle(*s, p.x, p.y);
         if (i < 0) {   // empty space: a rubber band
             m_band = true;
             m_x0 = p.x;
@@ -42,7 +41,7 @@ public:
         m_band = false;
         const model::SnapshotPtr s = c.snapshot();
         if (!s || std::hypot(p.x - m_x0, p.y - m_y0) < 3) return;
-        for (int i : views::particlesInRect(*s, c.camera(), m_x0, m_y0, p.x, p.y)) c.selection().insert(s->id[i]);
+        for (int i : c.particlesInRect(*s, m_x0, m_y0, p.x, p.y)) c.selection().insert(s->id[i]);
         c.selectionChanged();
     }
     bool dragging() const override { return m_band; }
@@ -60,10 +59,8 @@ public:
     QString label() const override { return "Add"; }
     void press(ToolContext& c, const Pointer& p) override {
         const model::SnapshotPtr s = c.snapshot();
-        const views::Camera& cam = c.camera();
-        const double depth = s ? views::inferDepth(*s, cam, p.x, p.y) : cam.distance;
-        const Vec3 at = views::pointAtDepth(cam, p.x, p.y, depth);
-        Quat frame = model::frameFromNormal(-cam.forward());
+        const Vec3 at = c.surfacePoint(s.get(), p.x, p.y);
+        Quat frame = model::frameFromNormal(-c.viewDirection());
         const double r0 = s ? s->r0 : 1.0;
         if (s) {
             int best = -1;
@@ -96,14 +93,14 @@ public:
     void press(ToolContext& c, const Pointer& p) override {
         const model::SnapshotPtr s = c.snapshot();
         if (!s) return;
-        const int i = views::pickParticle(*s, c.camera(), p.x, p.y);
+        const int i = c.pickParticle(*s, p.x, p.y);
         if (i < 0) return;
         if (!c.selection().count(s->id[i])) {
             c.selection() = {s->id[i]};
             c.selectionChanged();
         }
-        m_depth = c.camera().project(s->p[i]).z();
-        m_last = views::pointAtDepth(c.camera(), p.x, p.y, m_depth);
+        m_depth = c.depthOf(s->p[i]);
+        m_last = c.pointAtDepth(p.x, p.y, m_depth);
         m_ids = c.selection();
         m_active = true;
         c.beginStroke("Move");
@@ -111,7 +108,7 @@ public:
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_active) return;
-        const Vec3 now = views::pointAtDepth(c.camera(), p.x, p.y, m_depth), delta = now - m_last;
+        const Vec3 now = c.pointAtDepth(p.x, p.y, m_depth), delta = now - m_last;
         m_last = now;
         c.edit([ids = m_ids, delta](World& w) {
             for (ParticleId id : ids) {
@@ -149,7 +146,7 @@ public:
     void press(ToolContext& c, const Pointer& p) override {
         if (c.selection().empty()) {
             const model::SnapshotPtr s = c.snapshot();
-            const int i = s ? views::pickParticle(*s, c.camera(), p.x, p.y) : -1;
+            const int i = s ? c.pickParticle(*s, p.x, p.y) : -1;
             if (i < 0) return;
             c.selection() = {s->id[i]};
             c.selectionChanged();
@@ -161,8 +158,7 @@ public:
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_active) return;
-        const views::Camera& cam = c.camera();
-        const Vec3 f = cam.forward();
+        const Vec3 f = c.viewDirection();
         const Vec3 right = f.cross(std::abs(f.z()) > 0.999 ? Vec3::UnitY() : Vec3::UnitZ()).normalized();
         const Vec3 up = right.cross(f);
         const Vec3 w = 0.01 * ((p.x - m_x) * up + (p.y - m_y) * right);
@@ -195,7 +191,7 @@ public:
     QString label() const override { return "Delete"; }
     void press(ToolContext& c, const Pointer& p) override {
         const model::SnapshotPtr s = c.snapshot();
-        const int i = s ? views::pickParticle(*s, c.camera(), p.x, p.y) : -1;
+        const int i = s ? c.pickParticle(*s, p.x, p.y) : -1;
         if (i < 0) return;
         const ParticleId id = s->id[i];
         c.selection().erase(id);

@@ -9,7 +9,6 @@
 #include "model/analysis.h"
 #include "model/creation.h"
 #include "model/sculpt.h"
-#include "views/picking.h"
 
 #include <algorithm>
 #include <cmath>
@@ -38,8 +37,7 @@ ToolParam choice(const QString& key, const QString& label, const QStringList& ch
 /// The point under the pointer on the surface (depth from nearby particles).
 Vec3 surfacePoint(const ToolContext& c, const Pointer& p) {
     const model::SnapshotPtr s = c.snapshot();
-    const double depth = s ? views::inferDepth(*s, c.camera(), p.x, p.y) : c.camera().distance;
-    return views::pointAtDepth(c.camera(), p.x, p.y, depth);
+    return c.surfacePoint(s.get(), p.x, p.y);
 }
 
 double r0Of(const ToolContext& c) {
@@ -52,13 +50,13 @@ double r0Of(const ToolContext& c) {
 std::uint32_t pickSolid(const ToolContext& c, const Pointer& p) {
     const model::SnapshotPtr s = c.snapshot();
     if (!s) return 0;
-    Vec3 o, d;
-    c.camera().ray(p.x, p.y, o, d);
-    const double far = c.camera().farPlane(), eps = 0.01 * s->r0;
+    const ToolContext::Ray ray = c.ray(p.x, p.y);
+    const Vec3 &o = ray.origin, &d = ray.direction;
+    const double far = ray.farT, eps = 0.01 * s->r0;
     std::uint32_t best = 0;
     double bestT = far;
     for (const Solid& so : s->solids) {
-        double t = c.camera().nearPlane();
+        double t = ray.nearT;
         for (int k = 0; k < 256 && t < bestT; ++k) {
             const Vec3 x = o + t * d;
             const double dist = so.signedDistance(x);
@@ -103,8 +101,8 @@ public:
                     m_frame = so.frame;
                 }
             m_id = hit;
-            m_depth = c.camera().project(m_at).z();
-            m_grab = views::pointAtDepth(c.camera(), p.x, p.y, m_depth) - m_at;
+            m_depth = c.depthOf(m_at);
+            m_grab = c.pointAtDepth(p.x, p.y, m_depth) - m_at;
             c.beginStroke("Move solid");
             return;
         }
@@ -112,12 +110,12 @@ public:
         so.role = SolidRole(int(param("role")));
         so.heat = param("heat");
         so.position = surfacePoint(c, p);
-        so.frame = model::frameFromNormal(-c.camera().forward());
+        so.frame = model::frameFromNormal(-c.viewDirection());
         c.commit("Add solid", [so](World& w) { w.addSolid(so); });
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
-        m_at = views::pointAtDepth(c.camera(), p.x, p.y, m_depth) - m_grab;
+        m_at = c.pointAtDepth(p.x, p.y, m_depth) - m_grab;
         c.edit([id = m_id, at = m_at, frame = m_frame](World& w) { w.placeSolid(id, at, frame); });
     }
     void release(ToolContext& c, const Pointer& p) override {
@@ -227,7 +225,7 @@ protected:
     void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer&) override {
         if ((to - from).norm() < 1e-9) return;
         const double r0 = r0Of(c);
-        c.edit([from, to, view = c.camera().forward(), w = param("width") * r0, d = param("depth") * r0,
+        c.edit([from, to, view = c.viewDirection(), w = param("width") * r0, d = param("depth") * r0,
                 h = param("heat")](World& world) { model::knifeCut(world, from, to, view, w, d, h); });
     }
 };
@@ -241,22 +239,22 @@ public:
     QString label() const override { return "Weld"; }
     void press(ToolContext& c, const Pointer& p) override {
         const model::SnapshotPtr s = c.snapshot();
-        const int i = s ? views::pickParticle(*s, c.camera(), p.x, p.y) : -1;
+        const int i = s ? c.pickParticle(*s, p.x, p.y) : -1;
         if (i < 0) return;
         std::vector<int> label;
         model::connectedComponents(s->p, 1.5 * s->r0, &label);
         m_piece.clear();
         for (int k = 0; k < s->size(); ++k)
             if (label[k] == label[i]) m_piece.push_back(s->id[k]);
-        m_depth = c.camera().project(s->p[i]).z();
-        m_last = views::pointAtDepth(c.camera(), p.x, p.y, m_depth);
+        m_depth = c.depthOf(s->p[i]);
+        m_last = c.pointAtDepth(p.x, p.y, m_depth);
         m_active = true;
         c.beginStroke("Weld");
         c.edit(m_hold.pin(m_piece));   // held still while it is carried
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_active) return;
-        const Vec3 now = views::pointAtDepth(c.camera(), p.x, p.y, m_depth), delta = now - m_last;
+        const Vec3 now = c.pointAtDepth(p.x, p.y, m_depth), delta = now - m_last;
         m_last = now;
         c.edit([piece = m_piece, delta](World& w) { model::translate(w, piece, delta); });
     }
@@ -290,17 +288,17 @@ public:
     QString label() const override { return "Stretch"; }
     void press(ToolContext& c, const Pointer& p) override {
         const model::SnapshotPtr s = c.snapshot();
-        const int i = s ? views::pickParticle(*s, c.camera(), p.x, p.y) : -1;
+        const int i = s ? c.pickParticle(*s, p.x, p.y) : -1;
         if (i < 0) return;
         m_id = s->id[i];
-        m_depth = c.camera().project(s->p[i]).z();
-        m_last = views::pointAtDepth(c.camera(), p.x, p.y, m_depth);
+        m_depth = c.depthOf(s->p[i]);
+        m_last = c.pointAtDepth(p.x, p.y, m_depth);
         c.beginStroke("Stretch");
         c.edit(m_hold.pin(std::vector{m_id}));   // held under the pointer while the simulation runs
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
-        const Vec3 now = views::pointAtDepth(c.camera(), p.x, p.y, m_depth), delta = now - m_last;
+        const Vec3 now = c.pointAtDepth(p.x, p.y, m_depth), delta = now - m_last;
         m_last = now;
         // large pointer jumps are taken in steps of a third of r0, so the rule
         // sees each opening before it is wider than it can fill

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// The tool interface: small classes that turn pointer input into model
-/// edits. A tool sees the camera, the newest snapshot, the selection and an
-/// edit sink; it never sees widgets, events or GL, so tools are driven the
-/// same way by the editor and by tests.
+/// edits. A tool sees the scene through its context (picking and depth in
+/// view pixels, the newest snapshot, the selection and an edit sink); it
+/// never sees widgets, events, cameras or GL, so tools are driven the same
+/// way by the editor and by tests.
 
 #include "model/solver_host.h"
-#include "views/camera.h"
 
 #include <QString>
 #include <QStringList>
@@ -17,6 +17,7 @@
 namespace surfel::tools {
 
 using model::ParticleId;
+using model::Vec3;
 
 /// A pointer position in view pixels (origin top-left) and its modifiers.
 struct Pointer {
@@ -28,7 +29,25 @@ struct Pointer {
 class ToolContext {
 public:
     virtual ~ToolContext() = default;
-    virtual const views::Camera& camera() const = 0;
+    // The scene as the view shows it, in view pixels (origin top-left).
+    /// The particle of `s` drawn under (x, y), or -1.
+    virtual int pickParticle(const model::Snapshot& s, double x, double y) const = 0;
+    /// The particles of `s` drawn inside the rectangle with corners (x0, y0), (x1, y1).
+    virtual std::vector<int> particlesInRect(const model::Snapshot& s, double x0, double y0, double x1, double y1) const = 0;
+    /// The point under (x, y) at the depth of the particles drawn near it
+    /// (at the view's focus when there are none, or no snapshot).
+    virtual Vec3 surfacePoint(const model::Snapshot* s, double x, double y) const = 0;
+    /// The view depth of a point, and the point under (x, y) at a depth.
+    virtual double depthOf(const Vec3& p) const = 0;
+    virtual Vec3 pointAtDepth(double x, double y, double depth) const = 0;
+    /// The direction the view looks in (unit).
+    virtual Vec3 viewDirection() const = 0;
+    /// The pick ray under (x, y): origin + t direction for t in [nearT, farT].
+    struct Ray {
+        Vec3 origin, direction;
+        double nearT = 0, farT = 0;
+    };
+    virtual Ray ray(double x, double y) const = 0;
     virtual model::SnapshotPtr snapshot() const = 0;
     virtual std::set<ParticleId>& selection() = 0;
     virtual void selectionChanged() = 0;
