@@ -285,8 +285,7 @@ bool archiveIsWhole(const QString& path) {
     return names.contains("3D/3DModel.model") && names.contains("[Content_Types].xml") && names.contains("_rels/.rels");
 }
 
-void exportStaged(const Mesh& out, const QString& path, const QString& id) {
-    StagedWrite staged(path);
+void exportStaged(const Mesh& out, StagedWrite& staged, const QString& path, const QString& id) {
     const bool doubles = !singlePrecisionHolds(out);
     if (doubles && id != "ply" && id != "plyb" && id != "objnomtl")
         fail(path, "the model lies too far from the origin for this format's single precision (an error above 1e-6 "
@@ -346,8 +345,8 @@ void exportMesh(const Mesh& m, const QString& path, const QString& formatId) {
     for (const MeshFormat& f : meshFormats()) known = known || id == f.id;
     if (!known) fail(path, "unknown mesh format '" + id + "'");
     try {
-        checkOutput(path);   // a folder or a read-only file at the path: refused before the work
-        exportStaged(compact(m, path), path, id);
+        StagedWrite staged(path);   // a folder or a read-only file at the path: refused before the work
+        exportStaged(compact(m, path), staged, path, id);
     } catch (const MeshError&) {
         throw;
     } catch (const FileError& e) {

@@ -554,11 +554,12 @@ void saveSceneData(const QByteArray& data, const QString& path) {
 
 void saveScene(const World& w, const QString& path) {
     try {
-        checkOutput(path);   // before the work of serializing
+        StagedWrite staged(path);   // the path is checked before the work of serializing
+        staged.stage(staged.target()).write(serializeScene(w));
+        staged.commit();
     } catch (const FileError& e) {
         throw SceneError(e.what());
     }
-    saveSceneData(serializeScene(w), path);
 }
 
 }  // namespace surfel::model::io
