@@ -209,7 +209,7 @@ std::vector<std::vector<int>> boundaryLoops(const Mesh& m) {
 
 namespace {
 
-constexpr std::size_t kMaxHoleCorners = 6;
+constexpr std::size_t kMaxHoleCorners = 12;
 
 /// Triangulates a hole, its corners in order, by cutting off the ear of the
 /// shortest diagonal each time; false (nothing made) where a diagonal is an

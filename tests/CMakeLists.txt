@@ -5,15 +5,24 @@
 # the sanitizer job builds only what it runs: unit tests that are not long
 add_custom_target(sanitizer_unit_tests)
 function(surfel_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS;FUNCTIONS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   if("unit" IN_LIST T_LABELS AND NOT "long" IN_LIST T_LABELS)
     add_dependencies(sanitizer_unit_tests ${name})
   endif()
   target_link_libraries(${name} PRIVATE ${T_LIBS} Qt6::Test)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  add_test(NAME ${name} COMMAND ${name})
+  add_test(NAME ${name} COMMAND ${name} ${T_FUNCTIONS})
   # recovery files of the editor tests stay in the build tree
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}"
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery")
+endfunction()
+
+# Another ctest test of an executable built by surfel_test that runs only
+# the given test functions, so that ctest runs them beside the rest.
+function(surfel_test_part name exe)
+  cmake_parse_arguments(T "" "" "FUNCTIONS;LABELS" ${ARGN})
+  add_test(NAME ${name} COMMAND ${exe} ${T_FUNCTIONS})
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}"
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery")
 endfunction()
@@ -23,7 +32,8 @@ surfel_test(test_neighbours SOURCES model/test_neighbours.cpp LIBS surfel_model 
 surfel_test(test_integrators SOURCES model/test_integrators.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_stability SOURCES model/test_stability.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_scale SOURCES model/test_scale.cpp LIBS surfel_model LABELS unit)
-surfel_test(test_generators SOURCES model/test_generators.cpp LIBS surfel_model LABELS "unit;long")
+surfel_test(test_generators SOURCES model/test_generators.cpp LIBS surfel_model LABELS "unit;long" FUNCTIONS shapes)
+surfel_test_part(test_generators_large test_generators FUNCTIONS large largest LABELS "unit;long")
 surfel_test(test_sleep SOURCES model/test_sleep.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_adaptive_spacing SOURCES model/test_adaptive_spacing.cpp LIBS surfel_model_io LABELS unit)
 surfel_test(test_relax SOURCES model/test_relax.cpp LIBS surfel_model LABELS "unit;long")

@@ -17,8 +17,12 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 const double kRowHeight = std::sqrt(3.0) / 2;   // hexagonal row spacing / r0
-// Mean nearest spacing (r0) of a curved lattice after relaxation
-constexpr double kRestSpacing = 0.985;
+// Mean nearest spacing (r0) a curved lattice is made at: a little below
+// where relaxed spheres and tori settle (0.978 to 0.981 at 2,000 and 20,000
+// particles), so that they start pressed, never stretched
+constexpr double kRestSpacing = 0.975;
+// Mean nearest spacing (r0) at which a laid lattice is evened out
+constexpr double kPressedSpacing = 0.95;
 const double kGolden = (std::sqrt(5.0) - 1) / 2;
 
 ParticleInit at(const Params& params, const Vec3& p, const Vec3& n) {
@@ -127,18 +131,29 @@ void settleOnSurface(World& w, const UnitProjection& onUnit, double size) {
     constrain();
     const int count = s.size();
     const int steps = std::clamp(int(4e6 / std::max(1, count)), 20, 200);
+    // Evened out under pressure, at a spacing a little below the rest one,
+    // where every nearest pair repels: a lattice evened out at its rest
+    // spacing is under tension wherever the laid pattern is thin, and from
+    // 20,000 particles up a Fibonacci sphere cracked open along its grain
+    // boundaries (slits 1.7 r0 wide and 8 r0 long that relaxation never
+    // closed). Scaled up to the rest spacing at the end, where a uniform
+    // stretch leaves the evened pattern as it is.
+    auto scaleTo = [&](double target) {
+        const double grow = target / spacingStats(nearestDistances(s.p)).mean;
+        size *= grow;
+        for (Vec3& x : s.p) x *= grow;
+        constrain();
+        return grow;
+    };
+    const double pressed = kPressedSpacing * params.r0;
     for (int round = 0; round < 4 && count > 1; ++round) {
+        if (std::abs(scaleTo(pressed) - 1) < 0.003 && round > 0) break;
         for (int k = 0; k < steps; ++k) {
             w.step();
             constrain();
         }
-        const double mean = spacingStats(nearestDistances(s.p)).mean;
-        if (std::abs(mean / (kRestSpacing * params.r0) - 1) < 0.003 || round == 3) break;
-        const double grow = kRestSpacing * params.r0 / mean;
-        size *= grow;
-        for (Vec3& x : s.p) x *= grow;
-        constrain();
     }
+    if (count > 1) scaleTo(kRestSpacing * params.r0);
     w.setParams(params);
 }
 

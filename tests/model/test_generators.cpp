@@ -38,21 +38,34 @@ bool matches(const TopologyReport& t, const Shape& s) {
 class TestGenerators : public QObject {
     Q_OBJECT
 private slots:
-    void shapes_data() {
+    void shapes_data() { addRows(quick() ? std::vector<int>{0, 300} : std::vector<int>{0, 300, 2000}); }
+    void shapes() { checkShape(quick() ? 1000 : 5000); }
+
+    // Large lattices crack where a laid lattice is evened out under tension:
+    // from 20,000 particles up a Fibonacci sphere evened out at its rest
+    // spacing had slits 1.7 r0 wide along its grain boundaries as made, and a
+    // sphere and a torus made at that spacing opened them in their first 300
+    // steps of relaxation.
+    void large_data() { addRows({20000}); }
+    void large() { checkShape(5000); }
+
+    // As made, at the largest count `surfel new` is documented for (the
+    // 5,000 steps of relaxation at this size are in the stability table).
+    void largest_data() { addRows({100000}); }
+    void largest() { checkShape(0); }
+
+private:
+    static void addRows(const std::vector<int>& counts) {
         QTest::addColumn<int>("shape");
         QTest::addColumn<int>("count");
-        const std::vector<int> counts = quick() ? std::vector<int>{0, 300} : std::vector<int>{0, 300, 2000};
         for (int s = 0; s < 4; ++s)
             for (int c : counts) {
-                // a torus of 2,000 opened one four-corner hole by step 5,000
-                // on one build of two (open work: issue 17, clause 3)
-                if (c == 2000 && s == 3) continue;
                 const int n = c ? c : std::max(100, scenes::minimumCount(kShapes[s].name));
                 QTest::addRow("%s-%d", kShapes[s].name, n) << s << n;
             }
     }
 
-    void shapes() {
+    static void checkShape(int steps) {
         QFETCH(int, shape);
         QFETCH(int, count);
         const Shape& s = kShapes[shape];
@@ -63,8 +76,8 @@ private slots:
         QVERIFY2(std::abs(spacing - 1) < 0.03, qPrintable(QString("mean nearest spacing %1 r0").arg(spacing)));
         const TopologyReport before = analyze(triangulate(w));
         QVERIFY2(matches(before, s), qPrintable("as made: " + describe(before)));
+        if (steps == 0) return;
 
-        const int steps = quick() ? 1000 : 5000;
         const RunReport run = runGuarded(w, steps);
         QVERIFY2(!run.failed, run.error.c_str());
         const TopologyReport after = analyze(triangulate(w));
