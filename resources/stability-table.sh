@@ -3,11 +3,14 @@
 # scale 1 and at r0 = 0.001 (the scene units make the two alike), with the
 # step the run used, its stability margin, and the topology of the
 # triangulated surface before and after `surfel relax --steps N`.
-# Usage: resources/stability-table.sh [SURFEL] [STEPS]
+# Usage: resources/stability-table.sh [SURFEL] [STEPS] [COUNTS]
+#   COUNTS: the generators' particle counts, "200 2000 20000" unless given;
+#   with COUNTS given only the generators' rows are printed, at scale 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 surfel=${1:-build/app/surfel}
 steps=${2:-10000}
+counts=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -33,13 +36,15 @@ row() {
 echo "| scene | r0 | dt (tau) | margin | before: components / loops / genus (mean nearest spacing, r0) | after $steps steps |"
 echo "|---|---|---|---|---|---|"
 for shape in sheet sphere cylinder torus; do
-  for count in 200 2000; do
+  for count in ${counts:-200 2000 20000}; do
     "$surfel" new "$shape" --count "$count" -o "$work/$shape.surfel" > /dev/null
     row "$shape $count" 1 "$work/$shape.surfel"
   done
+  [[ -n $counts ]] && continue
   "$surfel" new "$shape" --count 2000 --r0 0.001 -o "$work/$shape.surfel" > /dev/null
   row "$shape 2000" 0.001 "$work/$shape.surfel"
 done
+[[ -n $counts ]] && exit 0
 for figure in weld cut crease stretch handle sphere-to-torus drape; do
   "$surfel" run ":$figure" -o "$work/$figure.surfel" > /dev/null
   row "$figure (after its timeline)" 1 "$work/$figure.surfel"

@@ -43,6 +43,7 @@ surfel_test(test_figures SOURCES model/test_figures.cpp LIBS surfel_model LABELS
 surfel_test(test_creation SOURCES model/test_creation.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_fit SOURCES model/test_fit.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_fit_scans SOURCES model/test_fit_scans.cpp LIBS surfel_model_io LABELS "unit;long")
+target_compile_definitions(test_fit_scans PRIVATE SURFEL_SAMPLES="${PROJECT_SOURCE_DIR}/resources/samples")
 surfel_test(test_triangulate SOURCES model/test_triangulate.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_mesh_io SOURCES model/test_mesh_io.cpp LIBS surfel_model_io LABELS unit)
 target_compile_definitions(test_mesh_io PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

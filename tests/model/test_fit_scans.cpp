@@ -6,6 +6,7 @@
 #include "model/fit.h"
 #include "model/guarded_run.h"
 #include "model/io/mesh_io.h"
+#include "model/solver_host.h"
 #include "model/spatial_index.h"
 
 #include <QDir>
@@ -154,18 +155,23 @@ void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed_data() {
     QTest::newRow("kitten (closed, with normals)") << "kitten.xyz";
     QTest::newRow("fin (open, with normals)") << "fin90_with_PCA_normals.xyz";
     QTest::newRow("half (open)") << "half.xyz";
+    QTest::newRow("torus-3k (the shipped sample)") << QString(SURFEL_SAMPLES "/torus-3k.xyz");
 }
 
 // Three real scans as they are: the fitted surface is editable, so 10,000
-// steps of relaxation (the guarded run the command line uses) keep its
-// components, boundary loops and genus.
+// steps of relaxation keep its components, boundary loops and genus, both
+// in the guarded run the command line uses and on the editor's solver
+// thread, running free as it does in the editor (its guard estimates the
+// limit every 250 steps). The editor by hand makes 8,500 to 290,000 steps of
+// these fits in 60 s (README).
 void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed() {
     QFETCH(QString, scan);
-    const Mesh points = io::importPoints(m_data + "/points_3/" + scan);
+    const Mesh points = io::importPoints(QFileInfo(scan).isAbsolute() ? scan : m_data + "/points_3/" + scan);
     FitOptions o;
     o.normals.assign(points.normals.begin(), points.normals.end());
     FitResult r = fit(std::vector<Vec3>(points.vertices.begin(), points.vertices.end()), o);
     const TopologyReport before = r.topology;
+    World live = r.world;
     const RunReport run = runGuarded(r.world, 10'000);
     QVERIFY2(!run.failed, run.error.c_str());
     const TopologyReport after = analyze(triangulate(r.world));
@@ -175,6 +181,22 @@ void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed() {
     QCOMPARE(after.components, before.components);
     QCOMPARE(after.boundaryLoops, before.boundaryLoops);
     QCOMPARE(after.genus, before.genus);
+
+    SolverHost host(std::move(live));
+    host.start();
+    host.setRunning(true);
+    QVERIFY2(QTest::qWaitFor([&] { return host.steps() >= 10'000; }, 900'000), "the solver thread stopped");
+    host.setRunning(false);
+    QVERIFY2(host.lastError().empty(), host.lastError().c_str());
+    World stepped;
+    QVERIFY(host.post([&](World& w) { stepped = w; }));
+    host.sync();
+    const TopologyReport onThread = analyze(triangulate(stepped));
+    qInfo("%s: %d, %d, %d after %llu steps on the solver thread", qPrintable(scan), onThread.components,
+          onThread.boundaryLoops, onThread.genus, static_cast<unsigned long long>(stepped.stepCount()));
+    QCOMPARE(onThread.components, before.components);
+    QCOMPARE(onThread.boundaryLoops, before.boundaryLoops);
+    QCOMPARE(onThread.genus, before.genus);
 }
 
 QTEST_GUILESS_MAIN(TestFitScans)
