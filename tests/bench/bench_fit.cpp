@@ -1,16 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Fitting benchmark: time, peak memory and accuracy against point count
 // (1k, 10k, 50k samples of a torus), and accuracy against time as the
-// particle spacing varies at 10k points. Writes a CSV and a chart of
-// accuracy against time.
+// particle spacing varies at 10k points. Then real models (fit_models.h):
+// Surfel's fit beside CGAL's Poisson and advancing front reconstruction on
+// the same points. Writes CSVs and charts of accuracy against time.
 //
-// usage: bench_fit [--quick] [--csv FILE] [--chart FILE.png]
-//   --quick: 1k and 10k only, three spacings
+// usage: bench_fit [--quick] [--csv FILE] [--chart FILE.png] [--no-torus] [--no-models]
+//   --quick: 1k and 10k torus points, three spacings; models at 2,000 points,
+//            clean and with 1% noise
+//   the models' CSV and chart are FILE and FILE.png with "-models" before the extension
 
 #include "model/fit.h"
 #include "../model/samplers.h"
 
 #include "bench_common.h"
+#include "fit_models.h"
 
 #include <QApplication>
 #include <QChart>
@@ -124,6 +128,18 @@ int main(int argc, char** argv) {
     const bool quick = flags.quick;
     const QString csvPath = flags.csv, chartPath = flags.chart;
     const Shape torus = torusShape();
+    const auto withModels = [](const QString& path) {
+        const int dot = path.lastIndexOf('.');
+        return dot < 0 ? path + "-models" : path.left(dot) + "-models" + path.mid(dot);
+    };
+    if (!args.contains("--no-models")) {
+        surfel::bench::ModelBenchOptions mo;
+        mo.quick = quick;
+        mo.csv = withModels(csvPath);
+        mo.chart = withModels(chartPath);
+        surfel::bench::runModelBenchmark(mo);
+    }
+    if (args.contains("--no-torus")) return 0;
 
     std::vector<Run> byCount, sweep;
     // ascending sizes: the process's peak memory after each is that fit's peak

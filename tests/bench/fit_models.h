@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The fitting benchmark on real models (CGAL's test data, as Debian's
+/// libcgal-demo ships it): each model sampled at several sizes and noise
+/// levels, fitted by Surfel and reconstructed by CGAL's Poisson and advancing
+/// front on the same points in the same run, each result measured against
+/// the source mesh.
+
+#include <QString>
+
+namespace surfel::bench {
+
+struct ModelBenchOptions {
+    QString archive = "/usr/share/doc/libcgal-dev/data.tar.gz";
+    bool quick = false;     ///< 2,000 points, clean and 1% noise
+    QString csv, chart;     ///< where the rows and the chart go
+};
+
+/// Runs the benchmark and prints a line a run and a summary table; false
+/// (with the reason on stderr) when the data is not installed.
+bool runModelBenchmark(const ModelBenchOptions& options);
+
+}  // namespace surfel::bench
