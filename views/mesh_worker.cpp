@@ -39,6 +39,14 @@ void MeshWorker::submit(model::SnapshotPtr snapshot) {
     m_wake.notify_one();
 }
 
+void MeshWorker::reset() {
+    std::lock_guard lock(m_mutex);
+    m_pending.reset();
+    m_latest.reset();
+    m_submitted = 0;
+    ++m_generation;
+}
+
 std::shared_ptr<const SurfaceMesh> MeshWorker::latest() const {
     std::lock_guard lock(m_mutex);
     return m_latest;
@@ -54,6 +62,7 @@ void MeshWorker::loop() {
     auto lastStart = Clock::now() - kMinInterval;
     for (;;) {
         model::SnapshotPtr job;
+        std::uint64_t generation = 0;
         {
             std::unique_lock lock(m_mutex);
             m_wake.wait(lock, [&] { return m_exit || m_pending; });
@@ -61,8 +70,10 @@ void MeshWorker::loop() {
             // than the eye needs a new triangulation every frame
             m_wake.wait_until(lock, lastStart + kMinInterval, [&] { return m_exit; });
             if (m_exit) return;
+            if (!m_pending) continue;   // a reset while waiting took it
             job = std::move(m_pending);
             m_pending.reset();
+            generation = m_generation;
         }
         lastStart = Clock::now();
         auto result = std::make_shared<SurfaceMesh>();
@@ -71,7 +82,7 @@ void MeshWorker::loop() {
         result->flags = job->flags;
         {
             std::lock_guard lock(m_mutex);
-            m_latest = std::move(result);
+            if (generation == m_generation) m_latest = std::move(result);   // else: of a source reset since
         }
         m_done.notify_all();
     }

@@ -35,6 +35,10 @@ public:
 
     /// Asks for the mesh of this snapshot (ignored if not newer than the last).
     void submit(model::SnapshotPtr snapshot);
+    /// Forgets the meshes of the current source (a new document's revisions
+    /// count from 1 again): drops the latest mesh and the pending snapshot,
+    /// and discards the result of a triangulation still running.
+    void reset();
     std::shared_ptr<const SurfaceMesh> latest() const;
     /// Blocks until the mesh of `revision` (or a newer one) is ready (tests).
     void waitFor(std::uint64_t revision) const;
@@ -49,6 +53,7 @@ private:
     model::SnapshotPtr m_pending;
     std::uint64_t m_submitted = 0;
     std::shared_ptr<const SurfaceMesh> m_latest;
+    std::uint64_t m_generation = 0;   ///< counts resets
     bool m_exit = false;
     std::thread m_thread;
 };

@@ -50,8 +50,10 @@ ParticleView::ParticleView(QWidget* parent) : QOpenGLWidget(parent) {
 ParticleView::~ParticleView() { releaseGl(); }
 
 void ParticleView::setSource(SnapshotSource source) {
-    m_state.source = std::move(source);
+    m_state.setSource(std::move(source));
+    m_meshes.reset();   // a new document's revisions start again from 1
     poll();
+    update();
 }
 
 void ParticleView::setMode(render::RenderMode mode) {

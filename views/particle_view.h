@@ -44,6 +44,8 @@ public:
 
     /// Empty while OpenGL works, else the reason it does not.
     QString glStatus() const { return m_glStatus; }
+    /// The newest mesh of the current source (null before the first).
+    std::shared_ptr<const SurfaceMesh> mesh() const { return m_meshes.latest(); }
     /// Revision of the snapshot drawn last (0: none yet).
     std::uint64_t drawnRevision() const { return m_drawnRevision; }
 

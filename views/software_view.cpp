@@ -17,8 +17,10 @@ SoftwareView::SoftwareView(QWidget* parent) : QWidget(parent) {
 }
 
 void SoftwareView::setSource(SnapshotSource source) {
-    m_state.source = std::move(source);
+    m_state.setSource(std::move(source));
+    m_meshRevision = 0;   // the mesh is the old source's (revisions count from 1)
     poll();
+    refresh();
 }
 
 void SoftwareView::setMode(render::RenderMode mode) {

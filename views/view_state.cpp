@@ -3,6 +3,13 @@
 
 namespace surfel::views {
 
+void ViewState::setSource(SceneView::SnapshotSource s) {
+    source = std::move(s);
+    snapshot.reset();
+    selected.clear();
+    solidOutlines.clear();
+}
+
 bool ViewState::poll() {
     if (!source) return false;
     model::SnapshotPtr s = source();

@@ -16,6 +16,9 @@ struct ViewState {
     std::vector<char> selected;   ///< per index of `snapshot`
     std::vector<model::Mesh> solidOutlines;   ///< of `snapshot`'s solids
 
+    /// A new source: the old one's snapshot goes (the new one's revisions
+    /// may equal it) and the next poll takes the new one's.
+    void setSource(SceneView::SnapshotSource s);
     /// Takes a newer snapshot from the source; true when there was one.
     bool poll();
     void frameAll();

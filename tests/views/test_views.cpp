@@ -19,6 +19,7 @@ private slots:
     void frameAllKeepsTheBoxInView();
     void meshWorkerTriangulatesTheNewest();
     void liveViewFollowsTheSolverWithoutGl();
+    void aNewSourceDropsTheOldMesh();
 };
 
 void TestViews::cameraProjectsAndCastsRays() {
@@ -96,6 +97,24 @@ void TestViews::liveViewFollowsTheSolverWithoutGl() {
         QVERIFY(!view.glStatus().isEmpty());
     }
     host.shutdown();
+}
+
+// File > New in Smooth mode: the new document's solver counts revisions from
+// 1 again, and the view must neither keep the old snapshot (same revision)
+// nor the old mesh (its revision higher than any the new source has yet).
+void TestViews::aNewSourceDropsTheOldMesh() {
+    const World crumpled = scenes::torus(900), sheet = scenes::hexSheet(300), small = scenes::hexSheet(120);
+    views::ParticleView view;
+    view.setMode(render::RenderMode::Smooth);
+    auto show = [&](const SnapshotPtr& s) {
+        view.setSource([s] { return s; });
+        QCOMPARE(view.currentSnapshot(), s);
+        QTRY_VERIFY(view.mesh() && view.mesh()->revision == s->revision);
+        QCOMPARE(view.mesh()->mesh.vertices.size(), s->p.size());
+    };
+    show(Snapshot::of(crumpled, 40));
+    show(Snapshot::of(sheet, 40));   // the same revision of another world
+    show(Snapshot::of(small, 1));    // a lower one
 }
 
 QTEST_MAIN(TestViews)
