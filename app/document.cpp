@@ -127,6 +127,13 @@ void Document::endStroke() {
     enforceUndoBudget();
 }
 
+void Document::cancelStroke() {
+    if (!m_strokeBefore) return;
+    // posted after the stroke's edits, so it undoes all of them
+    edit([before = std::move(m_strokeBefore)](model::World& w) { before->restore(w); });
+    m_strokeBefore.reset();
+}
+
 void Document::restoreState(const WorldState& s, model::World& w) { s.restore(w); }
 std::size_t Document::stateBytes(const WorldStatePtr& s) { return s ? s->bytes.load() : 0; }
 

@@ -45,6 +45,9 @@ public:
     void beginStroke(const QString& name, bool withParams = false);
     void edit(model::Edit e);
     void endStroke();
+    /// Puts the world back as it was at beginStroke and drops the stroke
+    /// (Esc during a drag); no undo step is made.
+    void cancelStroke();
     /// A one-edit stroke.
     void commit(const QString& name, model::Edit e, bool withParams = false) {
         beginStroke(name, withParams);

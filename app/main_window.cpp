@@ -168,6 +168,9 @@ void MainWindow::buildMenus() {
         m_view->setSelection(m_doc->selection());
     });
     add(edit, "edit.delete", "&Delete", QKeySequence::Delete, [this] { deleteSelection(); });
+    add(edit, "edit.cancelStroke", "&Cancel Stroke", QKeySequence(Qt::Key_Escape), [this] {
+        if (m_input) m_input->cancelDrag();
+    });
 
     QMenu* view = menuBar()->addMenu("&View");
     m_modeGroup = new QActionGroup(this);

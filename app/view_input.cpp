@@ -70,6 +70,14 @@ void ViewInput::zoomAt(const QPointF& at, double factor) {
     c.zoom(factor);
 }
 
+bool ViewInput::cancelDrag() {
+    if (m_drag == Drag::None) return false;
+    if (m_drag == Drag::Tool && m_tool) m_tool->cancel(*this);
+    m_drag = Drag::None;   // the rest of the drag, release included, is ignored
+    m_view.refresh();
+    return true;
+}
+
 bool ViewInput::eventFilter(QObject* watched, QEvent* event) {
     if (watched != m_view.widget()) return false;
     switch (event->type()) {

@@ -35,6 +35,11 @@ public:
     void beginStroke(const QString& name) override { m_doc.beginStroke(name); }
     void edit(model::Edit e) override { m_doc.edit(std::move(e)); }
     void endStroke() override { m_doc.endStroke(); }
+    void cancelStroke() override { m_doc.cancelStroke(); }
+
+    /// Ends the drag in progress as if it had not begun (Esc): a tool's
+    /// stroke is cancelled, a camera drag just stops. False when none.
+    bool cancelDrag();
 
 signals:
     void selectionEdited();

@@ -45,6 +45,7 @@ public:
         c.selectionChanged();
     }
     bool dragging() const override { return m_band; }
+    void cancel(ToolContext&) override { m_band = false; }
 
 private:
     bool m_band = false;
@@ -128,6 +129,10 @@ public:
         m_active = false;
     }
     bool dragging() const override { return m_active; }
+    void cancel(ToolContext& c) override {
+        if (m_active) c.cancelStroke();   // the pins go with the rest of the stroke
+        m_active = false;
+    }
 
 private:
     bool m_active = false;
@@ -179,6 +184,10 @@ public:
         m_active = false;
     }
     bool dragging() const override { return m_active; }
+    void cancel(ToolContext& c) override {
+        if (m_active) c.cancelStroke();
+        m_active = false;
+    }
 
 private:
     bool m_active = false;

@@ -126,6 +126,10 @@ public:
         m_id = 0;
     }
     bool dragging() const override { return m_id != 0; }
+    void cancel(ToolContext& c) override {
+        if (m_id) c.cancelStroke();   // the solid's pose and what it held come back with the stroke's start
+        m_id = 0;
+    }
 
 private:
     /// The palette's shape and its sizes in model units. The choice's index
@@ -175,6 +179,10 @@ public:
         m_active = false;
     }
     bool dragging() const override { return m_active; }
+    void cancel(ToolContext& c) override {
+        if (m_active) c.cancelStroke();
+        m_active = false;
+    }
 
 protected:
     virtual void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer& p) = 0;
@@ -267,6 +275,10 @@ public:
         m_active = false;
     }
     bool dragging() const override { return m_active; }
+    void cancel(ToolContext& c) override {
+        if (m_active) c.cancelStroke();   // the pins go with the rest of the stroke
+        m_active = false;
+    }
 
 private:
     bool m_active = false;
@@ -325,6 +337,10 @@ public:
         m_id = 0;
     }
     bool dragging() const override { return m_id != 0; }
+    void cancel(ToolContext& c) override {
+        if (m_id) c.cancelStroke();   // the pin goes with the rest of the stroke
+        m_id = 0;
+    }
 
 private:
     model::ParticleId m_id = 0;

@@ -56,6 +56,9 @@ public:
     virtual void beginStroke(const QString& name) = 0;
     virtual void edit(model::Edit e) = 0;
     virtual void endStroke() = 0;
+    /// Drops the open stroke: the world goes back to how it was at begin,
+    /// and no undo step is made.
+    virtual void cancelStroke() = 0;
     /// A one-edit stroke.
     void commit(const QString& name, model::Edit e) {
         beginStroke(name);
@@ -98,6 +101,9 @@ public:
     virtual void release(ToolContext&, const Pointer&) {}
     /// True while a drag is in progress (the view then sends moves).
     virtual bool dragging() const { return false; }
+    /// Esc during a drag: the drag ends as if it had not begun (its stroke
+    /// cancelled); no release follows.
+    virtual void cancel(ToolContext&) {}
 
 protected:
     std::vector<ToolParam> m_params;
