@@ -37,6 +37,8 @@ using namespace surfel::model;
 namespace {
 
 const QString kDefaultScene = ":/scenes/default.surfel";
+/// The embedded examples of File > Open Example: the paper's figures, each with a timeline.
+const char* const kExamples[] = {"weld", "cut", "crease", "stretch", "handle", "sphere-to-torus", "drape"};
 
 /// The numeric world properties in the dock: key, label, accessor, range.
 struct Field {
@@ -128,7 +130,7 @@ void MainWindow::buildMenus() {
     m_recentMenu = file->addMenu("Open &Recent");
     // the paper's figures, each with a timeline (Simulation > Play Timeline)
     QMenu* examples = file->addMenu("Open E&xample");
-    for (const char* name : {"weld", "cut", "crease", "stretch", "sphere-to-torus", "drape"})
+    for (const char* name : kExamples)
         add(examples, QString("file.example.") + name, name, QKeySequence(), [this, name] {
             if (maybeSave()) openScene(QString(":/scenes/%1.surfel").arg(name));
         });
@@ -231,7 +233,9 @@ void MainWindow::buildMenus() {
     });
     play->setCheckable(true);
     add(sim, "sim.reset", "Reset to &Last Saved", QKeySequence(), [this] {
-        const QString p = m_doc->path().isEmpty() ? kDefaultScene : m_doc->path();
+        const QString p = !m_doc->path().isEmpty() ? m_doc->path()
+                          : !m_example.isEmpty()   ? ":/scenes/" + m_example + ".surfel"
+                                                   : kDefaultScene;
         openScene(p);
     });
 }
@@ -430,7 +434,8 @@ void MainWindow::applyProperties() {
     m_doc->commit("Change parameters", [p](World& w) { w.setParams(p); }, true);   // undo restores them
 }
 
-void MainWindow::setDocument(std::unique_ptr<Document> doc) {
+void MainWindow::setDocument(std::unique_ptr<Document> doc, const QString& example) {
+    m_example = example;
     m_input.reset();
     m_view->setSource({});
     m_doc = std::move(doc);
@@ -456,7 +461,10 @@ bool MainWindow::openScene(const QString& name) {
     const QString path = name.startsWith(':') && !name.startsWith(":/") ? ":/scenes/" + name.mid(1) + ".surfel" : name;
     try {
         World w = io::loadScene(path);
-        setDocument(std::make_unique<Document>(std::move(w), path.startsWith(":") ? QString() : path));
+        // an example keeps no path (saving it asks for one) but is titled by its name
+        const bool example = path.startsWith(":/scenes/") && path != kDefaultScene;
+        setDocument(std::make_unique<Document>(std::move(w), path.startsWith(":") ? QString() : path),
+                    example ? QFileInfo(path).completeBaseName() : QString());
         if (!path.startsWith(":")) rememberRecent(path);
         return true;
     } catch (const io::SceneError& e) {
@@ -484,7 +492,9 @@ void MainWindow::showError(const QString& message) {
 }
 
 void MainWindow::updateTitle() {
-    const QString name = m_doc->path().isEmpty() ? "untitled" : QFileInfo(m_doc->path()).fileName();
+    const QString name = !m_doc->path().isEmpty() ? QFileInfo(m_doc->path()).fileName()
+                         : !m_example.isEmpty()   ? m_example + " (example)"
+                                                  : QString("untitled");
     setWindowTitle(name + "[*] — Surfel");
     setWindowModified(m_doc->modified());
 }

@@ -92,7 +92,8 @@ private:
     void buildSolverPanel();
     void showToolParams(tools::Tool* tool);
     void importSolid();
-    void setDocument(std::unique_ptr<Document> doc);
+    /// `example`: the name of the embedded example it was opened from, if any.
+    void setDocument(std::unique_ptr<Document> doc, const QString& example = {});
     void updateTitle();
     void updateStatus();
     void loadPropertiesFromWorld();
@@ -130,6 +131,7 @@ private:
     bool m_askBeforeClosing = true;
     bool m_loadingProperties = false;
     QString m_lastError;
+    QString m_example;   ///< the open embedded example's name (title, Reset), else empty
     std::shared_ptr<std::atomic<bool>> m_cancelExport, m_cancelFit;
     // the imported point set: its samples and the marker particles showing them
     std::vector<model::Vec3> m_points;
