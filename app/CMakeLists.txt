@@ -13,8 +13,10 @@ target_include_directories(surfel_document PUBLIC ${PROJECT_SOURCE_DIR})
 add_library(surfel_editor STATIC
   autosave.cpp
   view_input.cpp
+  keys_dialog.cpp
   main_window.cpp
   solver_panel.cpp
+  window_settings.cpp
 )
 find_package(Qt6 6.4 REQUIRED COMPONENTS Charts)
 target_link_libraries(surfel_editor PUBLIC surfel_document surfel_views surfel_tools surfel_model_io Qt6::Widgets Qt6::Concurrent Qt6::Charts)

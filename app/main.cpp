@@ -10,6 +10,7 @@
 #include <QCoreApplication>
 #include <QFile>
 #include <QFileInfo>
+#include <QScreen>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
@@ -55,6 +56,9 @@ int main(int argc, char** argv) {
     QApplication::setOrganizationName("Surfel");
     QApplication::setApplicationVersion(SURFEL_VERSION);
     surfel::app::MainWindow window(argc > 1 ? QString::fromLocal8Bit(argv[1]) : QString());
+    // the default size on a small screen, e.g. 1366x768: the whole window on it
+    // (a size restored from the last session was fitted already)
+    if (const QScreen* screen = window.screen()) window.resize(window.size().boundedTo(screen->availableSize()));
     window.show();
     // a session that crashed left its unsaved work: offer it once the window is up
     if (!std::getenv("SURFEL_SCREENSHOT")) QTimer::singleShot(0, &window, [&window] { window.offerRecovery(); });

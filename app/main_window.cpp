@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "main_window.h"
 
+#include "keys_dialog.h"
 #include "solver_panel.h"
+#include "window_settings.h"
 
 #include "model/fit.h"
 #include "model/io/mesh_io.h"
@@ -23,6 +25,8 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressDialog>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QSpinBox>
 #include <QStatusBar>
@@ -39,6 +43,31 @@ namespace {
 const QString kDefaultScene = ":/scenes/default.surfel";
 /// The embedded examples of File > Open Example: the paper's figures, each with a timeline.
 const char* const kExamples[] = {"weld", "cut", "crease", "stretch", "handle", "sphere-to-torus", "drape"};
+
+/// Palette shortcuts: single keys, clear of the render modes (1-6), F (frame
+/// selected), Space (run) and the Ctrl combinations of the menus.
+const std::map<QString, QString>& toolKeys() {
+    static const std::map<QString, QString> keys = {
+        {"select", "S"}, {"add", "A"},  {"move", "G"},  {"orient", "R"},  {"delete", "X"}, {"solid", "O"},
+        {"weld", "W"},   {"cut", "C"},  {"crease", "E"}, {"stretch", "T"}, {"heat", "H"},
+    };
+    return keys;
+}
+
+/// A dock's contents in a scroll area: on a short screen a long panel
+/// scrolls instead of pushing the window's minimum size past the screen.
+QScrollArea* scrolled(QWidget* content, QWidget* parent) {
+    auto* area = new QScrollArea(parent);
+    area->setWidgetResizable(true);
+    area->setFrameShape(QFrame::NoFrame);
+    area->setWidget(content);
+    return area;
+}
+
+/// Wide enough for the contents, so that only the height scrolls.
+void fitWidth(QScrollArea* area) {
+    area->setMinimumWidth(area->widget()->minimumSizeHint().width() + area->verticalScrollBar()->sizeHint().width());
+}
 
 /// The numeric world properties in the dock: key, label, accessor, range.
 struct Field {
@@ -81,9 +110,17 @@ MainWindow::MainWindow(const QString& path, QWidget* parent) : QMainWindow(paren
     setCentralWidget(m_view->widget());
     buildMenus();
     buildPalette();
-    buildProperties();
     buildToolPanel();
+    buildProperties();
     buildSolverPanel();
+    // the long World dock and the Solver's plots share the space below the
+    // Tool dock, which gets about what the longest tool's settings need
+    auto* tool = findChild<QDockWidget*>("toolProperties");
+    auto* world = findChild<QDockWidget*>("properties");
+    tabifyDockWidget(world, findChild<QDockWidget*>("solver"));
+    world->raise();
+    resizeDocks({tool, world}, {250, 450}, Qt::Vertical);   // shares: the window is sized to the screen after
+    buildWindowMenus();
     m_countLabel = new QLabel(this);
     m_rateLabel = new QLabel(this);
     m_energyLabel = new QLabel(this);
@@ -98,6 +135,8 @@ MainWindow::MainWindow(const QString& path, QWidget* parent) : QMainWindow(paren
     connect(&m_autosaveTimer, &QTimer::timeout, this, &MainWindow::autosaveNow);
     m_autosaveTimer.start(Autosaver::defaultIntervalMs());
     resize(1200, 800);
+    if (const QString mode = window_settings::restore(*this, m_tools); !mode.isEmpty())
+        if (QAction* a = action("view." + mode)) a->trigger();
     if (path.isEmpty() || !openScene(path))
         if (!openScene(kDefaultScene)) setDocument(std::make_unique<Document>(World()));   // never without a document
     selectTool("select");
@@ -174,7 +213,7 @@ void MainWindow::buildMenus() {
         if (m_input) m_input->cancelDrag();
     });
 
-    QMenu* view = menuBar()->addMenu("&View");
+    QMenu* view = m_viewMenu = menuBar()->addMenu("&View");
     m_modeGroup = new QActionGroup(this);
     const char* labels[] = {"&Points", "&Axes", "&Discs", "&Wireframe", "&Flat", "&Smooth"};
     for (int m = 0; m < 6; ++m) {
@@ -246,11 +285,16 @@ void MainWindow::buildPalette() {
     bar->setToolButtonStyle(Qt::ToolButtonTextUnderIcon);
     bar->setIconSize(QSize(32, 32));
     m_toolGroup = new QActionGroup(this);
+    QMenu* menu = menuBar()->addMenu("&Tools");   // the same actions: the keys work with the bar hidden
     for (const auto& t : m_tools) {
         QAction* a = bar->addAction(QIcon(":/icons/" + t->name() + ".png"), t->label());
         a->setObjectName("tool." + t->name());
         a->setCheckable(true);
-        a->setToolTip(t->label() + " tool");
+        const auto key = toolKeys().find(t->name());
+        if (key != toolKeys().end()) a->setShortcut(QKeySequence(key->second));
+        a->setToolTip(t->label() + " tool" +
+                      (a->shortcut().isEmpty() ? QString() : " (" + a->shortcut().toString(QKeySequence::NativeText) + ")"));
+        menu->addAction(a);
         m_toolGroup->addAction(a);
         connect(a, &QAction::triggered, this, [this, name = t->name()] { selectTool(name); });
     }
@@ -272,7 +316,8 @@ void MainWindow::buildToolPanel() {
     dock->setObjectName("toolProperties");
     m_toolPanel = new QWidget(dock);
     m_toolForm = new QFormLayout(m_toolPanel);
-    dock->setWidget(m_toolPanel);
+    m_toolArea = scrolled(m_toolPanel, dock);
+    dock->setWidget(m_toolArea);
     addDockWidget(Qt::RightDockWidgetArea, dock);
 }
 
@@ -303,6 +348,24 @@ void MainWindow::showToolParams(tools::Tool* tool) {
             m_toolForm->addRow(p.label, box);
         }
     }
+    fitWidth(m_toolArea);
+}
+
+void MainWindow::buildWindowMenus() {
+    // every dock and tool bar can be hidden and shown again, even when
+    // closed from its title bar
+    QMenu* panels = m_viewMenu->addMenu("&Panels");
+    auto addPanel = [panels](QAction* toggle, const QString& name) {
+        toggle->setObjectName("view.panel." + name);
+        panels->addAction(toggle);
+    };
+    for (QDockWidget* d : findChildren<QDockWidget*>()) addPanel(d->toggleViewAction(), d->objectName());
+    for (QToolBar* b : findChildren<QToolBar*>()) addPanel(b->toggleViewAction(), b->objectName());
+    QMenu* help = menuBar()->addMenu("&Help");
+    QAction* keys = help->addAction("&Keys and Mouse…");
+    keys->setObjectName("help.keys");
+    keys->setShortcut(QKeySequence::HelpContents);
+    connect(keys, &QAction::triggered, this, [this] { showKeysAndMouse(*this); });
 }
 
 tools::Tool* MainWindow::currentTool() const { return m_input ? m_input->tool() : nullptr; }
@@ -378,7 +441,9 @@ void MainWindow::buildProperties() {
     };
     m_stretchEvery = steps("param.stretch_every", "stretch rule every (steps)");
     m_crowdEvery = steps("param.crowd_every", "merge crowded every (steps)");
-    dock->setWidget(panel);
+    QScrollArea* area = scrolled(panel, dock);
+    fitWidth(area);
+    dock->setWidget(area);
     addDockWidget(Qt::RightDockWidgetArea, dock);
 }
 
@@ -386,7 +451,7 @@ void MainWindow::buildSolverPanel() {
     auto* dock = new QDockWidget("Solver", this);
     dock->setObjectName("solver");
     m_solverPanel = new SolverPanel([this] { return m_doc ? m_doc->host().snapshot() : nullptr; }, dock);
-    dock->setWidget(m_solverPanel);
+    dock->setWidget(scrolled(m_solverPanel, dock));
     addDockWidget(Qt::RightDockWidgetArea, dock);
     connect(&m_solverTimer, &QTimer::timeout, m_solverPanel, &SolverPanel::sample);
     m_solverTimer.start(100);
@@ -792,8 +857,9 @@ void MainWindow::offerRecovery() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
-    if (maybeSave()) e->accept();
-    else e->ignore();
+    if (!maybeSave()) return e->ignore();
+    window_settings::save(*this, render::toString(m_view->mode()), m_tools);
+    e->accept();
 }
 
 }  // namespace surfel::app

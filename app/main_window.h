@@ -21,6 +21,7 @@ class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QFormLayout;
+class QScrollArea;
 class QSpinBox;
 
 namespace surfel::app {
@@ -90,6 +91,8 @@ private:
     void buildProperties();
     void buildToolPanel();
     void buildSolverPanel();
+    /// View > Panels, the Help menu: after the docks, which they list.
+    void buildWindowMenus();
     void showToolParams(tools::Tool* tool);
     void importSolid();
     /// `example`: the name of the embedded example it was opened from, if any.
@@ -125,6 +128,8 @@ private:
     QTimer m_solverTimer;
     QSpinBox *m_stretchEvery = nullptr, *m_crowdEvery = nullptr;
     QWidget* m_toolPanel = nullptr;
+    QScrollArea* m_toolArea = nullptr;
+    QMenu* m_viewMenu = nullptr;
     QFormLayout* m_toolForm = nullptr;
     std::uint64_t m_lastSteps = 0;
     qint64 m_lastStatusMs = 0;

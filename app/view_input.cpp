@@ -78,6 +78,18 @@ bool ViewInput::cancelDrag() {
     return true;
 }
 
+std::vector<std::pair<QString, QString>> ViewInput::mouseBindings() {
+    // the modifiers the tools read from their Pointer are listed with them
+    return {{"Left drag / click", "the current tool"},
+            {"Shift+click or Shift+drag (Select)", "add to the selection, or toggle a particle in it"},
+            {"Shift+stroke (Crease)", "unmark the crease"},
+            {"Ctrl+click a solid (Solid)", "remove it"},
+            {"Middle drag, or Alt+left drag", "orbit"},
+            {"Shift+middle drag, or Alt+Shift+left drag", "pan"},
+            {"Wheel", "zoom towards the cursor"},
+            {"Esc during a drag", "cancel it: the world is as before the stroke"}};
+}
+
 bool ViewInput::eventFilter(QObject* watched, QEvent* event) {
     if (watched != m_view.widget()) return false;
     switch (event->type()) {

@@ -41,6 +41,10 @@ public:
     /// stroke is cancelled, a camera drag just stops. False when none.
     bool cancelDrag();
 
+    /// The mouse bindings, as (gesture, what it does), for Help > Keys and
+    /// Mouse; kept here beside the code that implements them.
+    static std::vector<std::pair<QString, QString>> mouseBindings();
+
 signals:
     void selectionEdited();
 

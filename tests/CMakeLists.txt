@@ -13,9 +13,10 @@ function(surfel_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} Qt6::Test)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME ${name} COMMAND ${name} ${T_FUNCTIONS})
-  # recovery files of the editor tests stay in the build tree
+  # recovery files and settings (recent files, window layout) of the editor
+  # tests stay in the build tree
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery")
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 endfunction()
 
 # Another ctest test of an executable built by surfel_test that runs only
@@ -24,7 +25,7 @@ function(surfel_test_part name exe)
   cmake_parse_arguments(T "" "" "FUNCTIONS;LABELS" ${ARGN})
   add_test(NAME ${name} COMMAND ${exe} ${T_FUNCTIONS})
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery")
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 endfunction()
 
 surfel_test(test_potentials SOURCES model/test_potentials.cpp LIBS surfel_model LABELS unit)
@@ -56,6 +57,7 @@ surfel_test(test_views SOURCES views/test_views.cpp LIBS surfel_views LABELS gui
 surfel_test(test_editor SOURCES app/test_editor.cpp LIBS surfel_editor LABELS gui)
 target_compile_definitions(test_editor PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 surfel_test(test_tools SOURCES app/test_tools.cpp LIBS surfel_editor LABELS gui)
+surfel_test(test_window SOURCES app/test_window.cpp LIBS surfel_editor LABELS gui)
 surfel_test(test_soak SOURCES app/test_soak.cpp LIBS surfel_document LABELS stress)
 add_executable(crash_helper app/crash_helper.cpp)
 target_link_libraries(crash_helper PRIVATE surfel_editor)
