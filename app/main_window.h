@@ -21,6 +21,7 @@ class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QFormLayout;
+class QScrollArea;
 class QSpinBox;
 
 namespace surfel::app {
@@ -90,9 +91,12 @@ private:
     void buildProperties();
     void buildToolPanel();
     void buildSolverPanel();
+    /// View > Panels, the Help menu: after the docks, which they list.
+    void buildWindowMenus();
     void showToolParams(tools::Tool* tool);
     void importSolid();
-    void setDocument(std::unique_ptr<Document> doc);
+    /// `example`: the name of the embedded example it was opened from, if any.
+    void setDocument(std::unique_ptr<Document> doc, const QString& example = {});
     void updateTitle();
     void updateStatus();
     void loadPropertiesFromWorld();
@@ -124,12 +128,15 @@ private:
     QTimer m_solverTimer;
     QSpinBox *m_stretchEvery = nullptr, *m_crowdEvery = nullptr;
     QWidget* m_toolPanel = nullptr;
+    QScrollArea* m_toolArea = nullptr;
+    QMenu* m_viewMenu = nullptr;
     QFormLayout* m_toolForm = nullptr;
     std::uint64_t m_lastSteps = 0;
     qint64 m_lastStatusMs = 0;
     bool m_askBeforeClosing = true;
     bool m_loadingProperties = false;
     QString m_lastError;
+    QString m_example;   ///< the open embedded example's name (title, Reset), else empty
     std::shared_ptr<std::atomic<bool>> m_cancelExport, m_cancelFit;
     // the imported point set: its samples and the marker particles showing them
     std::vector<model::Vec3> m_points;
