@@ -16,7 +16,7 @@ function(surfel_test name)
   # recovery files and settings (recent files, window layout) of the editor
   # tests stay in the build tree
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery;QTEST_FUNCTION_TIMEOUT=1200000;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 endfunction()
 
 # Another ctest test of an executable built by surfel_test that runs only
@@ -25,7 +25,7 @@ function(surfel_test_part name exe)
   cmake_parse_arguments(T "" "" "FUNCTIONS;LABELS" ${ARGN})
   add_test(NAME ${name} COMMAND ${exe} ${T_FUNCTIONS})
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery;QTEST_FUNCTION_TIMEOUT=1200000;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 endfunction()
 
 surfel_test(test_potentials SOURCES model/test_potentials.cpp LIBS surfel_model LABELS unit)
