@@ -8,6 +8,7 @@
 #include "model/io/mesh_io.h"
 #include "model/solver_host.h"
 #include "model/spatial_index.h"
+#include "mesh_samples.h"
 
 #include <QDir>
 #include <QElapsedTimer>
@@ -69,6 +70,8 @@ private slots:
     void realModelsStayOnTheirSamples_data();
     void realModelsStayOnTheirSamples();
     void aScansOwnNormalsAreUsed();
+    void accuracyIsNoWorseThanPoisson_data();
+    void accuracyIsNoWorseThanPoisson();
     void fittedScansHoldTheirTopologyWhenRelaxed_data();
     void fittedScansHoldTheirTopologyWhenRelaxed();
 
@@ -81,7 +84,7 @@ void TestFitScans::initTestCase() {
     if (!QFileInfo::exists(kArchive)) QSKIP("CGAL's test data is not installed (apt install libcgal-demo)");
     const QStringList members{"data/meshes/bunny00.off", "data/meshes/double-torus-example.off", "data/meshes/camel.off",
                               "data/meshes/elephant-with-holes.off", "data/meshes/mannequin-devil.off",
-                              "data/meshes/fandisk.off", "data/points_3/kitten.xyz",
+                              "data/meshes/fandisk.off", "data/meshes/knot1.off", "data/points_3/kitten.xyz",
                               "data/points_3/fin90_with_PCA_normals.xyz", "data/points_3/half.xyz"};
     QCOMPARE(QProcess::execute("tar", QStringList{"xzf", kArchive, "-C", m_dir.path()} + members), 0);
     m_data = m_dir.filePath("data");
@@ -148,6 +151,45 @@ void TestFitScans::aScansOwnNormalsAreUsed() {
     for (int i = 0; i < s.size(); ++i) agree += s.normal(i).dot(given.normals[std::size_t(index.nearest(s.p[i]))]) > 0;
     QVERIFY2(agree > 0.95 * s.size(), qPrintable(QString("%1 of %2 particles face the scan's way").arg(agree).arg(s.size())));
     QVERIFY(r.stats.farthest <= 2.0 + 1e-9);
+}
+
+void TestFitScans::accuracyIsNoWorseThanPoisson_data() {
+    QTest::addColumn<double>("noise");
+    QTest::newRow("clean") << 0.0;
+    QTest::newRow("noise 1% of the diagonal") << 0.01;
+}
+
+// The median chamfer distance to the source mesh over four models, against
+// CGAL 5.5's Poisson reconstruction of the same points: the same samples
+// (tests/model/mesh_samples.h, seed 1000 + n) as bench_fit's, whose run
+// printed these Poisson figures (CGAL is a benchmark-only dependency).
+void TestFitScans::accuracyIsNoWorseThanPoisson() {
+    QFETCH(double, noise);
+    struct Model {
+        const char* name;
+        double poisson[2];   // chamfer, clean and 1% noise
+    };
+    const Model models[] = {{"bunny00", {7.07e-3, 6.00e-3}},
+                            {"camel", {7.68e-3, 2.17e-2}},
+                            {"fandisk", {6.90e-2, 9.56e-2}},
+                            {"knot1", {3.55e-3, 4.12e-3}}};
+    std::vector<double> ours, theirs;
+    for (const Model& m : models) {
+        using namespace surfel::testing;
+        const Mesh source = normalised(io::importMesh(m_data + "/meshes/" + m.name + ".off"));
+        const std::vector<Vec3> points = sampleSurface(source, 2000, 1000u + 2000u, noise).points;
+        const FitResult r = fit(points);
+        const double chamfer = compareSurfaces(r.mesh, source).chamfer;
+        qInfo("%s: chamfer %.2e (Poisson %.2e)", m.name, chamfer, m.poisson[noise > 0]);
+        ours.push_back(chamfer);
+        theirs.push_back(m.poisson[noise > 0]);
+    }
+    const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    };
+    QVERIFY2(median(ours) <= median(theirs),
+             qPrintable(QString("median chamfer %1 against Poisson's %2").arg(median(ours)).arg(median(theirs))));
 }
 
 void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed_data() {
