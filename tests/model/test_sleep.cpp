@@ -68,6 +68,13 @@ int asleep(const World& w) {
     return n;
 }
 
+/// Sleeping particles that are free to move (pinned ones always sleep).
+int asleepFree(const World& w) {
+    int n = 0;
+    for (std::uint8_t f : w.particles().flags) n += (f & ParticleFlag::Asleep) && !(f & ParticleFlag::Fixed);
+    return n;
+}
+
 /// Index of the particle nearest the sheet's centre.
 int central(const World& w) {
     Vec3 c = Vec3::Zero();
@@ -120,12 +127,14 @@ void TestSleep::settledResultMatchesTheRunWithout() {
 void TestSleep::anEditWakesItsNeighbourhoodOnly_data() {
     QTest::addColumn<double>("wakeSpeed");
     QTest::addColumn<double>("tolerance");
-    QTest::addColumn<double>("wokenShare");
+    QTest::addColumn<double>("minWoken");
+    QTest::addColumn<double>("maxWoken");
     // the default wakes the whole sheet: at 2e-4 r0 per time unit the lift is
     // felt at the rim; a coarser threshold keeps the far side asleep for a
-    // few thousandths of r0 (measured 2.3e-4 and 2.3e-3 RMS, 100% and 39% woken)
-    QTest::newRow("default 2e-4") << 2e-4 << kRmsTolerance << 1.01;
-    QTest::newRow("coarse 3e-3") << 3e-3 << 5e-3 << 0.5;
+    // few thousandths of r0 (measured 2.3e-4 and 2.3e-3 RMS; all 1,600 and
+    // 631 woken, 39%: the bounds are half and 1.5x that)
+    QTest::newRow("default 2e-4") << 2e-4 << kRmsTolerance << 0.95 << 1.0;
+    QTest::newRow("coarse 3e-3") << 3e-3 << 5e-3 << 0.2 << 0.6;
 }
 
 void TestSleep::anEditWakesItsNeighbourhoodOnly() {
@@ -137,7 +146,8 @@ void TestSleep::anEditWakesItsNeighbourhoodOnly() {
     if (quick()) QSKIP("Release builds only");
     QFETCH(double, wakeSpeed);
     QFETCH(double, tolerance);
-    QFETCH(double, wokenShare);
+    QFETCH(double, minWoken);
+    QFETCH(double, maxWoken);
     World awake = perturbedSheet(false, 1600, true), sleepy = perturbedSheet(true, 1600, true);
     Params p = sleepy.params();
     p.wakeSpeed = wakeSpeed;
@@ -161,10 +171,11 @@ void TestSleep::anEditWakesItsNeighbourhoodOnly() {
     }
     run(awake, 3000);
     const double rms = rmsBetween(sleepy, awake);
-    qInfo("lifted one particle, wake speed %.0e: %zu of %d woke; RMS %.2e r0 from the run without sleeping", wakeSpeed,
-          everWoke.size(), sleepy.particles().size(), rms);
-    QVERIFY(everWoke.size() > 20);
-    QVERIFY(everWoke.size() < wokenShare * sleepy.particles().size());
+    const int count = sleepy.particles().size();
+    const double share = double(everWoke.size()) / count;
+    qInfo("lifted one particle, wake speed %.0e: %zu of %d particles woke (%.3f); RMS %.2e r0 from the run without "
+          "sleeping", wakeSpeed, everWoke.size(), count, share, rms);
+    QVERIFY2(share >= minWoken && share <= maxWoken, qPrintable(QString("woken share %1").arg(share)));
     QVERIFY(rms < tolerance);
 }
 
@@ -185,10 +196,10 @@ void TestSleep::aSolidWakesWhatItReaches() {
         w.step();
     }
     const int i = w.particles().indexOf(top);
-    qInfo("a ball rose 1 r0 under the sleeping sheet: the particle above it is at %.3f, %d asleep", w.particles().p[i].z() - c.z(),
-          asleep(w));
+    qInfo("a ball rose 1 r0 under the sleeping sheet: the particle above it is at %.3f, %d free particles asleep",
+          w.particles().p[i].z() - c.z(), asleepFree(w));
     QVERIFY(w.particles().p[i].z() - c.z() > 0.3);   // pushed up, not frozen
-    QVERIFY(asleep(w) > 0);                           // the far rim slept on
+    QVERIFY(asleepFree(w) > 0);                       // the far side slept on
 }
 
 void TestSleep::removalAndParametersWake() {
