@@ -114,24 +114,31 @@ void TestNeighbours::blocksTouchOnlyTheirNeighbour() {
             }
 }
 
+// Any thread count, not only the machine's: 3 and 7 split the slabs unevenly
+// and oversubscribe a 2-core machine.
 void TestNeighbours::resultsIndependentOfThreadCount() {
-    World one = noisySheet(6000, 11), two = one;
-    Params p = one.params();
-    p.threads = 1;
-    one.setParams(p);
-    p.threads = 2;
-    two.setParams(p);
-    for (int step = 0; step < 60; ++step) {
-        QVERIFY(one.step().ok);
-        QVERIFY(two.step().ok);
+    const World start = noisySheet(6000, 11);
+    auto stepped = [&](int threads) {
+        World w = start;
+        Params p = w.params();
+        p.threads = threads;
+        w.setParams(p);
+        for (int step = 0; step < 60; ++step)
+            if (!w.step().ok) return World();
+        return w;
+    };
+    const World one = stepped(1);
+    QCOMPARE(one.particles().size(), start.particles().size());
+    for (int threads : {2, 3, 7}) {
+        const World other = stepped(threads);
+        const ParticleSet &a = one.particles(), &b = other.particles();
+        QCOMPARE(a.id, b.id);
+        for (int i = 0; i < a.size(); ++i) {
+            QVERIFY2(a.p[i] == b.p[i], qPrintable(QString("%1 threads: position %2 differs").arg(threads).arg(i)));
+            QVERIFY(a.q[i].coeffs() == b.q[i].coeffs());
+        }
+        QCOMPARE(one.lastStep().potential, other.lastStep().potential);
     }
-    const ParticleSet &a = one.particles(), &b = two.particles();
-    QCOMPARE(a.id, b.id);
-    for (int i = 0; i < a.size(); ++i) {
-        QVERIFY(a.p[i] == b.p[i]);   // bitwise
-        QVERIFY(a.q[i].coeffs() == b.q[i].coeffs());
-    }
-    QCOMPARE(one.lastStep().potential, two.lastStep().potential);
 }
 
 QTEST_GUILESS_MAIN(TestNeighbours)
