@@ -17,6 +17,7 @@ add_library(surfel_editor STATIC
   main_window.cpp
   solver_panel.cpp
   window_settings.cpp
+  world_panel.cpp
 )
 find_package(Qt6 6.4 REQUIRED COMPONENTS Charts)
 target_link_libraries(surfel_editor PUBLIC surfel_document surfel_views surfel_tools surfel_model_io Qt6::Widgets Qt6::Concurrent Qt6::Charts)

@@ -4,6 +4,7 @@
 #include "keys_dialog.h"
 #include "solver_panel.h"
 #include "window_settings.h"
+#include "world_panel.h"
 
 #include "model/fit.h"
 #include "model/io/mesh_io.h"
@@ -11,7 +12,6 @@
 #include "model/triangulate.h"
 
 #include <QApplication>
-#include <QCheckBox>
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDateTime>
@@ -28,7 +28,6 @@
 #include <QScrollArea>
 #include <QScrollBar>
 #include <QSettings>
-#include <QSpinBox>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QtConcurrent>
@@ -67,40 +66,6 @@ QScrollArea* scrolled(QWidget* content, QWidget* parent) {
 /// Wide enough for the contents, so that only the height scrolls.
 void fitWidth(QScrollArea* area) {
     area->setMinimumWidth(area->widget()->minimumSizeHint().width() + area->verticalScrollBar()->sizeHint().width());
-}
-
-/// The numeric world properties in the dock: key, label, accessor, range.
-struct Field {
-    const char* key;
-    const char* label;
-    double Params::*member;
-    double lo, hi, step;
-    int decimals = 4;
-};
-
-/// The parameter an edited box stands for: the box's value where the user
-/// changed it, else the exact current value (a box shows it rounded, and
-/// reading every box back would round r0 = 0.07705 to 0.0770).
-double edited(const QDoubleSpinBox* box, double current) {
-    return box->value() == box->valueFromText(box->textFromValue(current)) ? current : box->value();
-}
-
-const std::vector<Field>& fields() {
-    static const std::vector<Field> f = {
-        {"r0", "r0 (spacing)", &Params::r0, 1e-9, 1e9, 0.1, 9},   // scenes of any scale
-        {"psi_a", "psi a (r0)", &Params::psiA, 0.05, 5, 0.05},
-        {"psi_b", "psi b (r0)", &Params::psiB, 0.05, 5, 0.05},
-        {"alpha_lj", "alpha spacing", &Params::alphaLJ, 0, 100, 0.1},
-        {"alpha_p", "alpha co-planarity", &Params::alphaP, 0, 100, 0.1},
-        {"alpha_n", "alpha co-normality", &Params::alphaN, 0, 100, 0.1},
-        {"alpha_c", "alpha co-circularity", &Params::alphaC, 0, 100, 0.1},
-        {"damping_v", "damping (linear, m / tau)", &Params::dampingV, 0, 1000, 0.1},
-        {"damping_w", "damping (angular, m r0^2 / tau)", &Params::dampingW, 0, 1000, 0.1},
-        {"dt", "time step (tau)", &Params::dt, 1e-5, 1, 0.001},
-        {"heat_decay", "heat decay time (tau; 0: none)", &Params::heatDecay, 0, 1e6, 0.5},
-    };
-    // gravity is a vector; the dock edits its z component (down is negative)
-    return f;
 }
 
 }  // namespace
@@ -373,75 +338,9 @@ tools::Tool* MainWindow::currentTool() const { return m_input ? m_input->tool() 
 void MainWindow::buildProperties() {
     auto* dock = new QDockWidget("World", this);
     dock->setObjectName("properties");
-    auto* panel = new QWidget(dock);
-    auto* form = new QFormLayout(panel);
-    for (const Field& f : fields()) {
-        auto* box = new QDoubleSpinBox(panel);
-        box->setObjectName(QString("param.") + f.key);
-        box->setRange(f.lo, f.hi);
-        box->setSingleStep(f.step);
-        box->setDecimals(f.decimals);
-        form->addRow(f.label, box);
-        m_fields[f.key] = box;
-        connect(box, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
-    }
-    m_gravityZ = new QDoubleSpinBox(panel);
-    m_gravityZ->setObjectName("param.gravity_z");
-    m_gravityZ->setRange(-1000, 1000);
-    m_gravityZ->setDecimals(3);
-    form->addRow("gravity (z, r0 / tau^2)", m_gravityZ);
-    connect(m_gravityZ, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
-    m_integrator = new QComboBox(panel);
-    m_integrator->setObjectName("param.integrator");
-    for (auto k : kIntegrators)
-        m_integrator->addItem(toString(k));
-    form->addRow("integrator", m_integrator);
-    connect(m_integrator, &QComboBox::currentIndexChanged, this, &MainWindow::applyProperties);
-    m_heatGating = new QCheckBox("only hot particles move", panel);
-    m_heatGating->setObjectName("param.heat_gating");
-    form->addRow("heat gating", m_heatGating);
-    connect(m_heatGating, &QCheckBox::toggled, this, &MainWindow::applyProperties);
-    m_sleeping = new QCheckBox("skip settled particles", panel);
-    m_sleeping->setObjectName("param.sleeping");
-    m_sleeping->setToolTip("particles at rest sleep until something near them moves");
-    form->addRow("sleeping", m_sleeping);
-    connect(m_sleeping, &QCheckBox::toggled, this, &MainWindow::applyProperties);
-    m_adaptiveDt = new QCheckBox("follow the stability limit", panel);
-    m_adaptiveDt->setObjectName("param.adaptive_dt");
-    m_adaptiveDt->setToolTip("the step becomes 0.85 of the estimated stable step (implicit: grows while calm)");
-    form->addRow("adaptive step", m_adaptiveDt);
-    connect(m_adaptiveDt, &QCheckBox::toggled, this, &MainWindow::applyProperties);
-    m_adaptiveSpacing = new QCheckBox("spacing follows curvature", panel);
-    m_adaptiveSpacing->setObjectName("param.adaptive_spacing");
-    m_adaptiveSpacing->setToolTip("each particle's r0 follows the local curvature within the bounds below: "
-                                  "flat regions get fewer particles for the same geometric error");
-    form->addRow("adaptive spacing", m_adaptiveSpacing);
-    connect(m_adaptiveSpacing, &QCheckBox::toggled, this, &MainWindow::applyProperties);
-    auto spacing = [&](const char* name, const char* label, double lo, double hi, double step) {
-        auto* box = new QDoubleSpinBox(panel);
-        box->setObjectName(name);
-        box->setRange(lo, hi);
-        box->setSingleStep(step);
-        box->setDecimals(3);
-        form->addRow(label, box);
-        connect(box, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
-        return box;
-    };
-    m_spacingMin = spacing("param.spacing_min_scale", "finest spacing (r0)", 0.05, 20, 0.05);
-    m_spacingMax = spacing("param.spacing_max_scale", "coarsest spacing (r0)", 0.05, 20, 0.05);
-    m_spacingTolerance = spacing("param.spacing_tolerance", "chord tolerance (r0)", 0.001, 10, 0.005);
-    auto steps = [&](const char* name, const char* label) {
-        auto* box = new QSpinBox(panel);
-        box->setObjectName(name);
-        box->setRange(0, 100000);
-        box->setSpecialValueText("off");
-        form->addRow(label, box);
-        connect(box, &QSpinBox::editingFinished, this, &MainWindow::applyProperties);
-        return box;
-    };
-    m_stretchEvery = steps("param.stretch_every", "stretch rule every (steps)");
-    m_crowdEvery = steps("param.crowd_every", "merge crowded every (steps)");
-    QScrollArea* area = scrolled(panel, dock);
+    m_worldPanel = new WorldPanel([this] { return m_doc ? m_doc->worldNow().params() : Params(); }, dock);
+    connect(m_worldPanel, &WorldPanel::edited, this, &MainWindow::applyProperties);
+    QScrollArea* area = scrolled(m_worldPanel, dock);
     fitWidth(area);
     dock->setWidget(area);
     addDockWidget(Qt::RightDockWidgetArea, dock);
@@ -457,39 +356,10 @@ void MainWindow::buildSolverPanel() {
     m_solverTimer.start(100);
 }
 
-void MainWindow::loadPropertiesFromWorld() {
-    const Params p = m_doc->worldNow().params();
-    m_loadingProperties = true;
-    for (const Field& f : fields()) m_fields[f.key]->setValue(p.*(f.member));
-    m_integrator->setCurrentIndex(int(p.integrator));
-    m_gravityZ->setValue(p.gravity.z());
-    m_heatGating->setChecked(p.heatGating);
-    m_sleeping->setChecked(p.sleeping);
-    m_adaptiveDt->setChecked(p.adaptiveDt);
-    m_adaptiveSpacing->setChecked(p.adaptiveSpacing);
-    m_spacingMin->setValue(p.spacingRule.minScale);
-    m_spacingMax->setValue(p.spacingRule.maxScale);
-    m_spacingTolerance->setValue(p.spacingRule.tolerance);
-    m_stretchEvery->setValue(p.stretchEvery);
-    m_crowdEvery->setValue(p.crowdEvery);
-    m_loadingProperties = false;
-}
+void MainWindow::loadPropertiesFromWorld() { m_worldPanel->load(m_doc->worldNow().params()); }
 
-void MainWindow::applyProperties() {
-    if (m_loadingProperties || !m_doc) return;
-    Params p = m_doc->worldNow().params();
-    for (const Field& f : fields()) p.*(f.member) = edited(m_fields[f.key], p.*(f.member));
-    p.integrator = IntegratorKind(m_integrator->currentIndex());
-    p.gravity.z() = edited(m_gravityZ, p.gravity.z());
-    p.heatGating = m_heatGating->isChecked();
-    p.sleeping = m_sleeping->isChecked();
-    p.adaptiveDt = m_adaptiveDt->isChecked();
-    p.adaptiveSpacing = m_adaptiveSpacing->isChecked();
-    p.spacingRule.minScale = edited(m_spacingMin, p.spacingRule.minScale);
-    p.spacingRule.maxScale = edited(m_spacingMax, p.spacingRule.maxScale);
-    p.spacingRule.tolerance = edited(m_spacingTolerance, p.spacingRule.tolerance);
-    p.stretchEvery = m_stretchEvery->value();
-    p.crowdEvery = m_crowdEvery->value();
+void MainWindow::applyProperties(const Params& p) {
+    if (!m_doc) return;
     const auto problems = p.problems();
     if (!problems.empty()) {   // rejected where it is set, with the reason
         showError("Parameters not applied: " + QString::fromStdString(problems.front()));

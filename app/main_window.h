@@ -17,14 +17,12 @@
 #include <map>
 #include <memory>
 
-class QCheckBox;
-class QComboBox;
-class QDoubleSpinBox;
 class QFormLayout;
 class QScrollArea;
-class QSpinBox;
 
 namespace surfel::app {
+
+class WorldPanel;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -100,7 +98,8 @@ private:
     void updateTitle();
     void updateStatus();
     void loadPropertiesFromWorld();
-    void applyProperties();
+    /// Validates the World dock's edit and commits it, or shows why not.
+    void applyProperties(const model::Params& p);
     void showError(const QString& message);
     void rememberRecent(const QString& path);
     void rebuildRecentMenu();
@@ -119,14 +118,9 @@ private:
     QTimer m_statusTimer, m_autosaveTimer;
     std::unique_ptr<Autosaver> m_autosave;
     QLabel *m_countLabel, *m_rateLabel, *m_energyLabel, *m_timelineLabel;
-    std::map<QString, QDoubleSpinBox*> m_fields;
-    QComboBox* m_integrator = nullptr;
-    QDoubleSpinBox* m_gravityZ = nullptr;
-    QCheckBox *m_heatGating = nullptr, *m_sleeping = nullptr, *m_adaptiveDt = nullptr, *m_adaptiveSpacing = nullptr;
-    QDoubleSpinBox *m_spacingMin = nullptr, *m_spacingMax = nullptr, *m_spacingTolerance = nullptr;
     class SolverPanel* m_solverPanel = nullptr;
+    WorldPanel* m_worldPanel = nullptr;
     QTimer m_solverTimer;
-    QSpinBox *m_stretchEvery = nullptr, *m_crowdEvery = nullptr;
     QWidget* m_toolPanel = nullptr;
     QScrollArea* m_toolArea = nullptr;
     QMenu* m_viewMenu = nullptr;
@@ -134,7 +128,6 @@ private:
     std::uint64_t m_lastSteps = 0;
     qint64 m_lastStatusMs = 0;
     bool m_askBeforeClosing = true;
-    bool m_loadingProperties = false;
     QString m_lastError;
     QString m_example;   ///< the open embedded example's name (title, Reset), else empty
     std::shared_ptr<std::atomic<bool>> m_cancelExport, m_cancelFit;

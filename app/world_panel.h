@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The World dock: the world's parameters (spacing, potentials, damping, the
+/// step, gravity, the integrator and the solver's rules) as editable boxes.
+/// Each box is named param.<key> (tests and scripts find them by name).
+
+#include "model/params.h"
+
+#include <QWidget>
+#include <functional>
+#include <map>
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QFormLayout;
+class QSpinBox;
+
+namespace surfel::app {
+
+class WorldPanel : public QWidget {
+    Q_OBJECT
+public:
+    /// `current` gives the world's parameters as they are when the user edits
+    /// a box: the edit applies to them, not to those last loaded (a fit or a
+    /// timeline may have changed them since).
+    using Source = std::function<model::Params()>;
+    explicit WorldPanel(Source current, QWidget* parent = nullptr);
+
+    /// Shows `p` without reporting it as an edit.
+    void load(const model::Params& p);
+
+signals:
+    /// After the user changed a box: the parameters with that change, not yet
+    /// checked (the receiver validates and applies them, or loads the old ones back).
+    void edited(const model::Params& p);
+
+private:
+    void addFields(QFormLayout* form);
+    void addSwitches(QFormLayout* form);
+    void addRules(QFormLayout* form);
+    QCheckBox* addSwitch(QFormLayout* form, const char* name, const char* label, const char* text);
+    void report();
+
+    Source m_current;
+    bool m_loading = false;
+    std::map<QString, QDoubleSpinBox*> m_fields;
+    QComboBox* m_integrator = nullptr;
+    QDoubleSpinBox* m_gravityZ = nullptr;
+    QCheckBox *m_heatGating = nullptr, *m_sleeping = nullptr, *m_adaptiveDt = nullptr, *m_adaptiveSpacing = nullptr;
+    QDoubleSpinBox *m_spacingMin = nullptr, *m_spacingMax = nullptr, *m_spacingTolerance = nullptr;
+    QSpinBox *m_stretchEvery = nullptr, *m_crowdEvery = nullptr;
+};
+
+}  // namespace surfel::app
