@@ -12,6 +12,7 @@ target_include_directories(surfel_document PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_library(surfel_editor STATIC
   autosave.cpp
+  jobs.cpp
   view_input.cpp
   keys_dialog.cpp
   main_window.cpp

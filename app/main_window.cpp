@@ -1,17 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "main_window.h"
 
+#include "jobs.h"
 #include "keys_dialog.h"
 #include "solver_panel.h"
 #include "window_settings.h"
 #include "world_panel.h"
 
-#include "model/fit.h"
-#include "model/io/mesh_io.h"
 #include "model/io/scene_file.h"
-#include "model/triangulate.h"
 
-#include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDateTime>
@@ -20,18 +17,13 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
-#include <QFutureWatcher>
-#include <QPointer>
 #include <QMenuBar>
 #include <QMessageBox>
-#include <QProgressDialog>
 #include <QScrollArea>
 #include <QScrollBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
-#include <QtConcurrent>
-#include <atomic>
 
 namespace surfel::app {
 
@@ -71,6 +63,10 @@ void fitWidth(QScrollArea* area) {
 }  // namespace
 
 MainWindow::MainWindow(const QString& path, QWidget* parent) : QMainWindow(parent), m_tools(tools::makeTools()) {
+    m_jobs = new Jobs({[this] { return m_doc.get(); }, this,
+                       [this](const QString& message, int ms) { statusBar()->showMessage(message, ms); },
+                       [this](const QString& message) { showError(message); }},
+                      this);
     m_view = views::createSceneView(this);
     setCentralWidget(m_view->widget());
     buildMenus();
@@ -147,11 +143,11 @@ void MainWindow::buildMenus() {
         if (!p.isEmpty()) saveTo(p);
     });
     file->addSeparator();
-    add(file, "file.importPoints", "Import &Points…", QKeySequence(), [this] { importPoints(); });
-    add(file, "file.importSolid", "Import &Solid…", QKeySequence(), [this] { importSolid(); });
-    add(file, "file.exportMesh", "&Export Mesh…", QKeySequence("Ctrl+E"), [this] { exportMesh(); });
+    add(file, "file.importPoints", "Import &Points…", QKeySequence(), [this] { m_jobs->importPoints(); });
+    add(file, "file.importSolid", "Import &Solid…", QKeySequence(), [this] { m_jobs->importSolid(); });
+    add(file, "file.exportMesh", "&Export Mesh…", QKeySequence("Ctrl+E"), [this] { m_jobs->exportMesh(); });
     QMenu* surface = menuBar()->addMenu("S&urface");
-    add(surface, "surface.fit", "&Fit to Points", QKeySequence("Ctrl+Shift+F"), [this] { fitPoints(); });
+    add(surface, "surface.fit", "&Fit to Points", QKeySequence("Ctrl+Shift+F"), [this] { m_jobs->fitPoints(); });
     file->addSeparator();
     add(file, "file.quit", "&Quit", QKeySequence::Quit, [this] { close(); });
     rebuildRecentMenu();
@@ -463,197 +459,6 @@ void MainWindow::deleteSelection() {
     m_doc->commit(QString("Delete %1 particles").arg(ids.size()), [ids](World& w) {
         for (ParticleId id : ids) w.remove(id);
     });
-}
-
-void MainWindow::exportMesh() {
-    const QString path = QFileDialog::getSaveFileName(this, "Export mesh", {}, "Meshes (*.obj *.ply *.stl *.glb *.gltf *.dae *.3mf)");
-    if (!path.isEmpty()) exportMeshTo(path);
-}
-
-void MainWindow::exportMeshTo(const QString& path) {
-    // triangulating and writing a big scene takes seconds: off the GUI thread.
-    // Cancel is honoured between the stages: once writing has begun it runs to
-    // the end, and the staged write keeps any old file whole either way.
-    try {
-        io::checkOutput(path);   // a read-only file or a folder there: said now, not after the triangulation
-    } catch (const io::FileError& e) {
-        showError(QString::fromStdString(e.what()));
-        emit exportFinished(QString::fromStdString(e.what()));
-        return;
-    }
-    const World w = m_doc->worldNow();
-    auto cancelled = std::make_shared<std::atomic<bool>>(false);
-    auto* watcher = new QFutureWatcher<QString>(this);
-    auto* progress = new QProgressDialog("Exporting " + QFileInfo(path).fileName() + "…", "Cancel", 0, 0, this);
-    progress->setObjectName("exportProgress");
-    progress->setMinimumDuration(500);
-    connect(progress, &QProgressDialog::canceled, this, [cancelled] { *cancelled = true; });
-    connect(watcher, &QFutureWatcher<QString>::finished, this, [this, watcher, progress, path] {
-        progress->deleteLater();
-        const QString error = watcher->result();
-        watcher->deleteLater();
-        if (error.isEmpty()) statusBar()->showMessage("Exported " + path, 4000);
-        else if (error == "cancelled") statusBar()->showMessage("Export of " + path + " cancelled", 4000);
-        else showError(error);
-        emit exportFinished(error);
-    });
-    m_cancelExport = cancelled;
-    watcher->setFuture(QtConcurrent::run([w, path, cancelled]() -> QString {
-        try {
-            if (*cancelled) return "cancelled";
-            const Mesh m = triangulate(w);
-            if (*cancelled) return "cancelled";
-            io::exportMesh(m, path);
-            return {};
-        } catch (const io::MeshError& e) {
-            return QString::fromStdString(e.what());
-        }
-    }));
-}
-
-void MainWindow::importPoints() {
-    const QString path = QFileDialog::getOpenFileName(this, "Import points", {}, "Point sets (*.xyz *.ply *.obj *.stl *.off)");
-    if (!path.isEmpty()) importPointsFrom(path);
-}
-
-bool MainWindow::importPointsFrom(const QString& path) {
-    Mesh pts;
-    try {
-        pts = io::importPoints(path);
-    } catch (const io::MeshError& e) {
-        showError(QString::fromStdString(e.what()));
-        return false;
-    }
-    if (pts.vertices.empty()) {
-        showError(path + ": the file holds no points");
-        return false;
-    }
-    // markers: fixed, unoriented particles, so the points show and stay put
-    auto ids = std::make_shared<std::vector<ParticleId>>();
-    m_doc->commit("Import points", [pts, ids](World& w) {
-        for (const Vec3& v : pts.vertices) {
-            ParticleInit init;
-            init.p = v;
-            init.flags = ParticleFlag::Fixed | ParticleFlag::Unoriented;
-            ids->push_back(w.add(init));
-        }
-    });
-    m_doc->sync();
-    m_points = pts.vertices;
-    m_pointMarkers = *ids;
-    m_pointsPath = path;
-    statusBar()->showMessage(QString("Imported %1 points from %2; Surface > Fit to Points makes a surface of them")
-                                 .arg(pts.vertices.size()).arg(path), 6000);
-    return true;
-}
-
-void MainWindow::fitPoints() {
-    if (m_points.empty()) {
-        showError("Fit to Points: import a point set first (File > Import Points)");
-        emit fitFinished("no points");
-        return;
-    }
-    // fitting 10k points takes seconds: off the GUI thread, reporting its
-    // stage; Cancel is checked at every report and leaves the world alone
-    FitOptions fo;
-    const World now = m_doc->worldNow();
-    // the markers show what will be fitted: gone (Import Points undone, or
-    // the markers deleted) means nothing to fit
-    const bool markersShown = std::any_of(m_pointMarkers.begin(), m_pointMarkers.end(),
-                                          [&](ParticleId id) { return now.particles().indexOf(id) >= 0; });
-    if (!markersShown) {
-        showError("Fit to Points: the imported points are no longer in the scene; import them again (File > Import Points)");
-        emit fitFinished("no points");
-        return;
-    }
-    auto cancelled = std::make_shared<std::atomic<bool>>(false);
-    auto result = std::make_shared<FitResult>();
-    auto* watcher = new QFutureWatcher<QString>(this);
-    auto* progress = new QProgressDialog("Fitting " + QString::number(m_points.size()) + " points…", "Cancel", 0, 100, this);
-    progress->setObjectName("fitProgress");
-    progress->setMinimumDuration(300);
-    connect(progress, &QProgressDialog::canceled, this, [cancelled] { *cancelled = true; });
-    QPointer<QProgressDialog> guard(progress);
-    // A world has one spacing: beside other particles the fit takes theirs;
-    // on its own it takes the points' (and the world adopts it).
-    const bool alone = now.particles().size() <= int(m_pointMarkers.size());
-    if (!alone) fo.spacing = now.params().r0;
-    fo.progress = [cancelled, guard](const std::string& stage, double fraction) {
-        QMetaObject::invokeMethod(qApp, [guard, stage, fraction] {
-            if (!guard) return;
-            guard->setLabelText(QString::fromStdString("Fit: " + stage + "…"));
-            guard->setValue(int(100 * std::clamp(fraction, 0.0, 0.99)));
-        }, Qt::QueuedConnection);
-        return !*cancelled;
-    };
-    connect(watcher, &QFutureWatcher<QString>::finished, this, [this, watcher, progress, result, alone] {
-        progress->deleteLater();
-        const QString error = watcher->result();
-        watcher->deleteLater();
-        m_cancelFit.reset();
-        if (error.isEmpty()) {
-            const std::vector<ParticleId> markers = m_pointMarkers;
-            const World fitted = result->world;
-            m_doc->commit("Fit to points", [markers, fitted, alone](World& w) {
-                for (ParticleId id : markers) w.remove(id);
-                if (alone) {
-                    Params p = fitted.params();
-                    p.threads = w.params().threads;   // the editor's thread choice stays
-                    w.setParams(p);
-                }
-                const ParticleSet& s = fitted.particles();
-                for (int i = 0; i < s.size(); ++i) w.add(s.get(i));
-            }, true);
-            m_pointMarkers.clear();
-            m_points.clear();
-            const TopologyReport& t = result->topology;
-            statusBar()->showMessage(QString("Fitted %1 particles: %2 components, %3 boundary loops, genus %4")
-                                         .arg(result->stats.particles).arg(t.components).arg(t.boundaryLoops).arg(t.genus),
-                                     6000);
-        } else if (error == "cancelled") {
-            statusBar()->showMessage("Fit cancelled", 4000);
-        } else {
-            showError(error);
-        }
-        emit fitFinished(error);
-    });
-    m_cancelFit = cancelled;
-    const std::vector<Vec3> points = m_points;
-    const QString path = m_pointsPath;
-    watcher->setFuture(QtConcurrent::run([points, path, fo, result]() -> QString {
-        try {
-            *result = fit(points, fo);
-            return result->cancelled ? QString("cancelled") : QString();
-        } catch (const FitError& e) {
-            return path + ": " + QString::fromStdString(e.what());
-        }
-    }));
-}
-
-void MainWindow::importSolid() {
-    const QString path = QFileDialog::getOpenFileName(this, "Import solid", {}, "Closed meshes (*.obj *.ply *.stl *.off *.glb *.gltf)");
-    if (path.isEmpty()) return;
-    try {
-        const Mesh m = io::importSolid(path);
-        Vec3 centre = Vec3::Zero();
-        for (const Vec3& v : m.vertices) centre += v / double(m.vertices.size());
-        std::vector<Vec3> local;
-        for (const Vec3& v : m.vertices) local.push_back(v - centre);   // the solid's frame at its centroid
-        std::vector<Eigen::Vector3i> tris;
-        for (const Face& f : m.faces) tris.emplace_back(f[0], f[1], f[2]);
-        Solid so;
-        so.shape = SolidShape::Mesh;
-        so.mesh = std::make_shared<TriangleMesh>(std::move(local), std::move(tris));
-        so.position = centre;
-        so.size = Vec3::Ones();
-        so.name = QFileInfo(path).completeBaseName().toStdString();
-        m_doc->commit("Import solid", [so](World& w) { w.addSolid(so); });
-        statusBar()->showMessage(QString("Imported %1 (%2 triangles) as a shaper").arg(path).arg(m.faces.size()), 4000);
-    } catch (const io::MeshError& e) {
-        showError(QString::fromStdString(e.what()));
-    } catch (const std::invalid_argument& e) {
-        showError(path + ": " + e.what());
-    }
 }
 
 void MainWindow::rememberRecent(const QString& path) {

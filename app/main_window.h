@@ -13,7 +13,6 @@
 #include <QLabel>
 #include <QMainWindow>
 #include <QTimer>
-#include <atomic>
 #include <map>
 #include <memory>
 
@@ -22,6 +21,7 @@ class QScrollArea;
 
 namespace surfel::app {
 
+class Jobs;
 class WorldPanel;
 
 class MainWindow : public QMainWindow {
@@ -46,19 +46,8 @@ public:
     /// Tests answer the unsaved-changes question themselves.
     void setAskBeforeClosing(bool ask) { m_askBeforeClosing = ask; }
     QString lastError() const { return m_lastError; }
-    /// Exports the current scene in the background (File > Export Mesh without the dialog).
-    void exportMeshTo(const QString& path);
-    /// File > Import Points without the dialog: the points appear as fixed
-    /// markers (an undoable step) and become the input of Fit; false on error.
-    bool importPointsFrom(const QString& path);
-    /// Fits a surface to the imported points in the background, with a
-    /// progress dialog and Cancel; the result replaces the markers in one
-    /// undoable step (Surface > Fit to Points).
-    void fitPoints();
-    /// Cancels a running fit; the world stays as it was.
-    void cancelFit() {
-        if (m_cancelFit) *m_cancelFit = true;
-    }
+    /// Export, Import Points, Fit to Points and Import Solid (tests run them directly).
+    Jobs& jobs() { return *m_jobs; }
     /// Writes the recovery file now when the scene has unsaved changes, or
     /// removes it when it has none (the autosave timer calls this).
     void autosaveNow();
@@ -69,16 +58,6 @@ public:
     bool recover(const Recovery& r);
     /// Asks about each recoverable session (at start, when interactive).
     void offerRecovery();
-    /// Cancels a running export before its write begins.
-    void cancelExport() {
-        if (m_cancelExport) *m_cancelExport = true;
-    }
-
-signals:
-    /// After a background export: empty on success, "cancelled", or the error.
-    void exportFinished(const QString& error);
-    /// After a fit: empty on success, "cancelled", or the error.
-    void fitFinished(const QString& error);
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -92,7 +71,6 @@ private:
     /// View > Panels, the Help menu: after the docks, which they list.
     void buildWindowMenus();
     void showToolParams(tools::Tool* tool);
-    void importSolid();
     /// `example`: the name of the embedded example it was opened from, if any.
     void setDocument(std::unique_ptr<Document> doc, const QString& example = {});
     void updateTitle();
@@ -105,8 +83,6 @@ private:
     void rebuildRecentMenu();
     bool maybeSave();
     void deleteSelection();
-    void exportMesh();
-    void importPoints();
 
     std::unique_ptr<Document> m_doc;
     views::SceneView* m_view = nullptr;
@@ -120,6 +96,7 @@ private:
     QLabel *m_countLabel, *m_rateLabel, *m_energyLabel, *m_timelineLabel;
     class SolverPanel* m_solverPanel = nullptr;
     WorldPanel* m_worldPanel = nullptr;
+    Jobs* m_jobs = nullptr;   ///< a child: its dialogs and futures end with the window
     QTimer m_solverTimer;
     QWidget* m_toolPanel = nullptr;
     QScrollArea* m_toolArea = nullptr;
@@ -130,11 +107,6 @@ private:
     bool m_askBeforeClosing = true;
     QString m_lastError;
     QString m_example;   ///< the open embedded example's name (title, Reset), else empty
-    std::shared_ptr<std::atomic<bool>> m_cancelExport, m_cancelFit;
-    // the imported point set: its samples and the marker particles showing them
-    std::vector<model::Vec3> m_points;
-    std::vector<model::ParticleId> m_pointMarkers;
-    QString m_pointsPath;
 };
 
 }  // namespace surfel::app

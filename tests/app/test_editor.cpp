@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The editor driven as a person drives it, offscreen: mouse events on the
 // real view (the software view draws OSMesa images there), menus by name.
+#include "app/jobs.h"
 #include "app/main_window.h"
 #include "app/solver_panel.h"
 #include "editor_harness.h"
@@ -261,16 +262,16 @@ void TestEditor::undoHistoryIsCapped() {
 
 void TestEditor::exportRunsInTheBackgroundAndCancels() {
     const QString path = m_dir.filePath("sheet.ply");
-    QSignalSpy done(m_window.get(), &app::MainWindow::exportFinished);
-    m_window->exportMeshTo(path);
+    QSignalSpy done(&m_window->jobs(), &app::Jobs::exportFinished);
+    m_window->jobs().exportMeshTo(path);
     QVERIFY(done.wait(30000));
     QCOMPARE(done.takeFirst().at(0).toString(), QString());
     QVERIFY(QFileInfo(path).size() > 1000);
     // cancelled before it could write: the old file stays as it was
     const QByteArray before = [&] { QFile f(path); f.open(QIODevice::ReadOnly); return f.readAll(); }();
     m_window->document().commit("nudge", [](World& w) { w.particles().p[0].z() += 0.5; });
-    m_window->exportMeshTo(path);
-    m_window->cancelExport();
+    m_window->jobs().exportMeshTo(path);
+    m_window->jobs().cancelExport();
     QVERIFY(done.wait(30000));
     const QString result = done.takeFirst().at(0).toString();
     QFile f(path);
@@ -280,7 +281,7 @@ void TestEditor::exportRunsInTheBackgroundAndCancels() {
     // a folder at the path is refused before the triangulation starts
     const QString folder = m_dir.filePath("folder.ply");
     QVERIFY(QDir().mkpath(folder));
-    m_window->exportMeshTo(folder);
+    m_window->jobs().exportMeshTo(folder);
     QCOMPARE(done.size(), 1);
     QVERIFY2(done.takeFirst().at(0).toString().startsWith(folder + ": is a folder"), qPrintable(m_window->lastError()));
 }
@@ -304,7 +305,7 @@ void TestEditor::importPointsFitUndo() {
         w.touch();
     });
     const int before = 0;
-    QVERIFY(m_window->importPointsFrom(path));
+    QVERIFY(m_window->jobs().importPointsFrom(path));
     const World imported = doc.worldNow();
     QCOMPARE(imported.particles().size(), before + 1200);
     int markers = 0;
@@ -312,15 +313,15 @@ void TestEditor::importPointsFitUndo() {
     QCOMPARE(markers, 1200);
 
     // cancelled: the world is left as it was
-    QSignalSpy done(m_window.get(), &app::MainWindow::fitFinished);
-    m_window->fitPoints();
-    m_window->cancelFit();
+    QSignalSpy done(&m_window->jobs(), &app::Jobs::fitFinished);
+    m_window->jobs().fitPoints();
+    m_window->jobs().cancelFit();
     QVERIFY(done.wait(60000));
     QCOMPARE(done.takeFirst().at(0).toString(), QString("cancelled"));
     QCOMPARE(doc.worldNow().particles().size(), imported.particles().size());
 
     // fitted: the markers give way to one closed surface near radius 3
-    m_window->fitPoints();
+    m_window->jobs().fitPoints();
     QVERIFY(done.wait(120000));
     QCOMPARE(done.takeFirst().at(0).toString(), QString());
     const World fitted = doc.worldNow();
@@ -346,7 +347,7 @@ void TestEditor::importPointsFitUndo() {
     // Import Points undone too: nothing is left to fit, and Fit says so
     doc.undoStack().undo();
     QCOMPARE(doc.worldNow().particles().size(), 0);
-    m_window->fitPoints();
+    m_window->jobs().fitPoints();
     QCOMPARE(done.takeFirst().at(0).toString(), QString("no points"));
     QVERIFY(m_window->lastError().contains("File > Import Points"));
 }
@@ -361,7 +362,7 @@ void TestEditor::badFilesGiveAnErrorAndKeepTheScene() {
         QVERIFY2(m_window->lastError().startsWith(dir + name + ": "), qPrintable(m_window->lastError()));
     }
     for (const char* name : {"nan.xyz", "binary-truncated.ply", "damaged-crc.3mf", "header-unknown-keyword.ply"}) {
-        QVERIFY(!m_window->importPointsFrom(dir + name));
+        QVERIFY(!m_window->jobs().importPointsFrom(dir + name));
         QVERIFY2(m_window->lastError().startsWith(dir + name + ": "), qPrintable(m_window->lastError()));
     }
     // an endless device and a FIFO are refused before a byte is read (a FIFO would block the editor)
@@ -370,7 +371,7 @@ void TestEditor::badFilesGiveAnErrorAndKeepTheScene() {
     for (const QString& path : {QString("/dev/zero"), fifo}) {
         QVERIFY(!m_window->openScene(path));
         QVERIFY2(m_window->lastError().startsWith(path + ": is a "), qPrintable(m_window->lastError()));
-        QVERIFY(!m_window->importPointsFrom(path));
+        QVERIFY(!m_window->jobs().importPointsFrom(path));
         QVERIFY2(m_window->lastError().startsWith(path + ": is a "), qPrintable(m_window->lastError()));
     }
     // a read-only file is not saved over, even by root
