@@ -17,6 +17,7 @@ add_library(surfel_editor STATIC
   keys_dialog.cpp
   main_window.cpp
   solver_panel.cpp
+  tool_panel.cpp
   window_settings.cpp
   world_panel.cpp
 )

@@ -4,19 +4,17 @@
 #include "jobs.h"
 #include "keys_dialog.h"
 #include "solver_panel.h"
+#include "tool_panel.h"
 #include "window_settings.h"
 #include "world_panel.h"
 
 #include "model/io/scene_file.h"
 
 #include <QCloseEvent>
-#include <QComboBox>
 #include <QDateTime>
 #include <QDockWidget>
-#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QFormLayout>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QScrollArea>
@@ -275,41 +273,16 @@ bool MainWindow::selectTool(const QString& name) {
 void MainWindow::buildToolPanel() {
     auto* dock = new QDockWidget("Tool", this);
     dock->setObjectName("toolProperties");
-    m_toolPanel = new QWidget(dock);
-    m_toolForm = new QFormLayout(m_toolPanel);
+    m_toolPanel = new ToolPanel(dock);
     m_toolArea = scrolled(m_toolPanel, dock);
     dock->setWidget(m_toolArea);
     addDockWidget(Qt::RightDockWidgetArea, dock);
 }
 
-// The current tool's settings, edited in place (the tool reads them at its
-// next stroke). Widgets are named tool.<tool>.<key> for tests and scripts.
 void MainWindow::showToolParams(tools::Tool* tool) {
-    if (!m_toolForm) return;
-    while (m_toolForm->rowCount() > 0) m_toolForm->removeRow(0);
-    if (!tool) return;
-    if (tool->params().empty()) m_toolForm->addRow(new QLabel(tool->label() + " has no settings.", m_toolPanel));
-    for (const tools::ToolParam& p : tool->params()) {
-        const QString name = "tool." + tool->name() + "." + p.key;
-        if (!p.choices.isEmpty()) {
-            auto* box = new QComboBox(m_toolPanel);
-            box->setObjectName(name);
-            box->addItems(p.choices);
-            box->setCurrentIndex(int(p.value));
-            connect(box, &QComboBox::currentIndexChanged, this, [tool, key = p.key](int i) { tool->setParam(key, i); });
-            m_toolForm->addRow(p.label, box);
-        } else {
-            auto* box = new QDoubleSpinBox(m_toolPanel);
-            box->setObjectName(name);
-            box->setRange(p.lo, p.hi);
-            box->setSingleStep(p.step);
-            box->setDecimals(3);
-            box->setValue(p.value);
-            connect(box, &QDoubleSpinBox::valueChanged, this, [tool, key = p.key](double v) { tool->setParam(key, v); });
-            m_toolForm->addRow(p.label, box);
-        }
-    }
-    fitWidth(m_toolArea);
+    if (!m_toolPanel) return;
+    m_toolPanel->setTool(tool);
+    fitWidth(m_toolArea);   // each tool's rows want their own width
 }
 
 void MainWindow::buildWindowMenus() {

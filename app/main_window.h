@@ -16,12 +16,12 @@
 #include <map>
 #include <memory>
 
-class QFormLayout;
 class QScrollArea;
 
 namespace surfel::app {
 
 class Jobs;
+class ToolPanel;
 class WorldPanel;
 
 class MainWindow : public QMainWindow {
@@ -98,10 +98,9 @@ private:
     WorldPanel* m_worldPanel = nullptr;
     Jobs* m_jobs = nullptr;   ///< a child: its dialogs and futures end with the window
     QTimer m_solverTimer;
-    QWidget* m_toolPanel = nullptr;
+    ToolPanel* m_toolPanel = nullptr;
     QScrollArea* m_toolArea = nullptr;
     QMenu* m_viewMenu = nullptr;
-    QFormLayout* m_toolForm = nullptr;
     std::uint64_t m_lastSteps = 0;
     qint64 m_lastStatusMs = 0;
     bool m_askBeforeClosing = true;
