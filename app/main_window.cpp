@@ -1,38 +1,27 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "main_window.h"
 
+#include "jobs.h"
 #include "keys_dialog.h"
 #include "solver_panel.h"
+#include "tool_panel.h"
 #include "window_settings.h"
+#include "world_panel.h"
 
-#include "model/fit.h"
-#include "model/io/mesh_io.h"
 #include "model/io/scene_file.h"
-#include "model/triangulate.h"
 
-#include <QApplication>
-#include <QCheckBox>
 #include <QCloseEvent>
-#include <QComboBox>
 #include <QDateTime>
 #include <QDockWidget>
-#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QFormLayout>
-#include <QFutureWatcher>
-#include <QPointer>
 #include <QMenuBar>
 #include <QMessageBox>
-#include <QProgressDialog>
 #include <QScrollArea>
 #include <QScrollBar>
 #include <QSettings>
-#include <QSpinBox>
 #include <QStatusBar>
 #include <QToolBar>
-#include <QtConcurrent>
-#include <atomic>
 
 namespace surfel::app {
 
@@ -69,43 +58,13 @@ void fitWidth(QScrollArea* area) {
     area->setMinimumWidth(area->widget()->minimumSizeHint().width() + area->verticalScrollBar()->sizeHint().width());
 }
 
-/// The numeric world properties in the dock: key, label, accessor, range.
-struct Field {
-    const char* key;
-    const char* label;
-    double Params::*member;
-    double lo, hi, step;
-    int decimals = 4;
-};
-
-/// The parameter an edited box stands for: the box's value where the user
-/// changed it, else the exact current value (a box shows it rounded, and
-/// reading every box back would round r0 = 0.07705 to 0.0770).
-double edited(const QDoubleSpinBox* box, double current) {
-    return box->value() == box->valueFromText(box->textFromValue(current)) ? current : box->value();
-}
-
-const std::vector<Field>& fields() {
-    static const std::vector<Field> f = {
-        {"r0", "r0 (spacing)", &Params::r0, 1e-9, 1e9, 0.1, 9},   // scenes of any scale
-        {"psi_a", "psi a (r0)", &Params::psiA, 0.05, 5, 0.05},
-        {"psi_b", "psi b (r0)", &Params::psiB, 0.05, 5, 0.05},
-        {"alpha_lj", "alpha spacing", &Params::alphaLJ, 0, 100, 0.1},
-        {"alpha_p", "alpha co-planarity", &Params::alphaP, 0, 100, 0.1},
-        {"alpha_n", "alpha co-normality", &Params::alphaN, 0, 100, 0.1},
-        {"alpha_c", "alpha co-circularity", &Params::alphaC, 0, 100, 0.1},
-        {"damping_v", "damping (linear, m / tau)", &Params::dampingV, 0, 1000, 0.1},
-        {"damping_w", "damping (angular, m r0^2 / tau)", &Params::dampingW, 0, 1000, 0.1},
-        {"dt", "time step (tau)", &Params::dt, 1e-5, 1, 0.001},
-        {"heat_decay", "heat decay time (tau; 0: none)", &Params::heatDecay, 0, 1e6, 0.5},
-    };
-    // gravity is a vector; the dock edits its z component (down is negative)
-    return f;
-}
-
 }  // namespace
 
 MainWindow::MainWindow(const QString& path, QWidget* parent) : QMainWindow(parent), m_tools(tools::makeTools()) {
+    m_jobs = new Jobs({[this] { return m_doc.get(); }, this,
+                       [this](const QString& message, int ms) { statusBar()->showMessage(message, ms); },
+                       [this](const QString& message) { showError(message); }},
+                      this);
     m_view = views::createSceneView(this);
     setCentralWidget(m_view->widget());
     buildMenus();
@@ -182,11 +141,11 @@ void MainWindow::buildMenus() {
         if (!p.isEmpty()) saveTo(p);
     });
     file->addSeparator();
-    add(file, "file.importPoints", "Import &Points…", QKeySequence(), [this] { importPoints(); });
-    add(file, "file.importSolid", "Import &Solid…", QKeySequence(), [this] { importSolid(); });
-    add(file, "file.exportMesh", "&Export Mesh…", QKeySequence("Ctrl+E"), [this] { exportMesh(); });
+    add(file, "file.importPoints", "Import &Points…", QKeySequence(), [this] { m_jobs->importPoints(); });
+    add(file, "file.importSolid", "Import &Solid…", QKeySequence(), [this] { m_jobs->importSolid(); });
+    add(file, "file.exportMesh", "&Export Mesh…", QKeySequence("Ctrl+E"), [this] { m_jobs->exportMesh(); });
     QMenu* surface = menuBar()->addMenu("S&urface");
-    add(surface, "surface.fit", "&Fit to Points", QKeySequence("Ctrl+Shift+F"), [this] { fitPoints(); });
+    add(surface, "surface.fit", "&Fit to Points", QKeySequence("Ctrl+Shift+F"), [this] { m_jobs->fitPoints(); });
     file->addSeparator();
     add(file, "file.quit", "&Quit", QKeySequence::Quit, [this] { close(); });
     rebuildRecentMenu();
@@ -314,41 +273,16 @@ bool MainWindow::selectTool(const QString& name) {
 void MainWindow::buildToolPanel() {
     auto* dock = new QDockWidget("Tool", this);
     dock->setObjectName("toolProperties");
-    m_toolPanel = new QWidget(dock);
-    m_toolForm = new QFormLayout(m_toolPanel);
+    m_toolPanel = new ToolPanel(dock);
     m_toolArea = scrolled(m_toolPanel, dock);
     dock->setWidget(m_toolArea);
     addDockWidget(Qt::RightDockWidgetArea, dock);
 }
 
-// The current tool's settings, edited in place (the tool reads them at its
-// next stroke). Widgets are named tool.<tool>.<key> for tests and scripts.
 void MainWindow::showToolParams(tools::Tool* tool) {
-    if (!m_toolForm) return;
-    while (m_toolForm->rowCount() > 0) m_toolForm->removeRow(0);
-    if (!tool) return;
-    if (tool->params().empty()) m_toolForm->addRow(new QLabel(tool->label() + " has no settings.", m_toolPanel));
-    for (const tools::ToolParam& p : tool->params()) {
-        const QString name = "tool." + tool->name() + "." + p.key;
-        if (!p.choices.isEmpty()) {
-            auto* box = new QComboBox(m_toolPanel);
-            box->setObjectName(name);
-            box->addItems(p.choices);
-            box->setCurrentIndex(int(p.value));
-            connect(box, &QComboBox::currentIndexChanged, this, [tool, key = p.key](int i) { tool->setParam(key, i); });
-            m_toolForm->addRow(p.label, box);
-        } else {
-            auto* box = new QDoubleSpinBox(m_toolPanel);
-            box->setObjectName(name);
-            box->setRange(p.lo, p.hi);
-            box->setSingleStep(p.step);
-            box->setDecimals(3);
-            box->setValue(p.value);
-            connect(box, &QDoubleSpinBox::valueChanged, this, [tool, key = p.key](double v) { tool->setParam(key, v); });
-            m_toolForm->addRow(p.label, box);
-        }
-    }
-    fitWidth(m_toolArea);
+    if (!m_toolPanel) return;
+    m_toolPanel->setTool(tool);
+    fitWidth(m_toolArea);   // each tool's rows want their own width
 }
 
 void MainWindow::buildWindowMenus() {
@@ -373,75 +307,9 @@ tools::Tool* MainWindow::currentTool() const { return m_input ? m_input->tool() 
 void MainWindow::buildProperties() {
     auto* dock = new QDockWidget("World", this);
     dock->setObjectName("properties");
-    auto* panel = new QWidget(dock);
-    auto* form = new QFormLayout(panel);
-    for (const Field& f : fields()) {
-        auto* box = new QDoubleSpinBox(panel);
-        box->setObjectName(QString("param.") + f.key);
-        box->setRange(f.lo, f.hi);
-        box->setSingleStep(f.step);
-        box->setDecimals(f.decimals);
-        form->addRow(f.label, box);
-        m_fields[f.key] = box;
-        connect(box, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
-    }
-    m_gravityZ = new QDoubleSpinBox(panel);
-    m_gravityZ->setObjectName("param.gravity_z");
-    m_gravityZ->setRange(-1000, 1000);
-    m_gravityZ->setDecimals(3);
-    form->addRow("gravity (z, r0 / tau^2)", m_gravityZ);
-    connect(m_gravityZ, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
-    m_integrator = new QComboBox(panel);
-    m_integrator->setObjectName("param.integrator");
-    for (auto k : kIntegrators)
-        m_integrator->addItem(toString(k));
-    form->addRow("integrator", m_integrator);
-    connect(m_integrator, &QComboBox::currentIndexChanged, this, &MainWindow::applyProperties);
-    m_heatGating = new QCheckBox("only hot particles move", panel);
-    m_heatGating->setObjectName("param.heat_gating");
-    form->addRow("heat gating", m_heatGating);
-    connect(m_heatGating, &QCheckBox::toggled, this, &MainWindow::applyProperties);
-    m_sleeping = new QCheckBox("skip settled particles", panel);
-    m_sleeping->setObjectName("param.sleeping");
-    m_sleeping->setToolTip("particles at rest sleep until something near them moves");
-    form->addRow("sleeping", m_sleeping);
-    connect(m_sleeping, &QCheckBox::toggled, this, &MainWindow::applyProperties);
-    m_adaptiveDt = new QCheckBox("follow the stability limit", panel);
-    m_adaptiveDt->setObjectName("param.adaptive_dt");
-    m_adaptiveDt->setToolTip("the step becomes 0.85 of the estimated stable step (implicit: grows while calm)");
-    form->addRow("adaptive step", m_adaptiveDt);
-    connect(m_adaptiveDt, &QCheckBox::toggled, this, &MainWindow::applyProperties);
-    m_adaptiveSpacing = new QCheckBox("spacing follows curvature", panel);
-    m_adaptiveSpacing->setObjectName("param.adaptive_spacing");
-    m_adaptiveSpacing->setToolTip("each particle's r0 follows the local curvature within the bounds below: "
-                                  "flat regions get fewer particles for the same geometric error");
-    form->addRow("adaptive spacing", m_adaptiveSpacing);
-    connect(m_adaptiveSpacing, &QCheckBox::toggled, this, &MainWindow::applyProperties);
-    auto spacing = [&](const char* name, const char* label, double lo, double hi, double step) {
-        auto* box = new QDoubleSpinBox(panel);
-        box->setObjectName(name);
-        box->setRange(lo, hi);
-        box->setSingleStep(step);
-        box->setDecimals(3);
-        form->addRow(label, box);
-        connect(box, &QDoubleSpinBox::editingFinished, this, &MainWindow::applyProperties);
-        return box;
-    };
-    m_spacingMin = spacing("param.spacing_min_scale", "finest spacing (r0)", 0.05, 20, 0.05);
-    m_spacingMax = spacing("param.spacing_max_scale", "coarsest spacing (r0)", 0.05, 20, 0.05);
-    m_spacingTolerance = spacing("param.spacing_tolerance", "chord tolerance (r0)", 0.001, 10, 0.005);
-    auto steps = [&](const char* name, const char* label) {
-        auto* box = new QSpinBox(panel);
-        box->setObjectName(name);
-        box->setRange(0, 100000);
-        box->setSpecialValueText("off");
-        form->addRow(label, box);
-        connect(box, &QSpinBox::editingFinished, this, &MainWindow::applyProperties);
-        return box;
-    };
-    m_stretchEvery = steps("param.stretch_every", "stretch rule every (steps)");
-    m_crowdEvery = steps("param.crowd_every", "merge crowded every (steps)");
-    QScrollArea* area = scrolled(panel, dock);
+    m_worldPanel = new WorldPanel([this] { return m_doc ? m_doc->worldNow().params() : Params(); }, dock);
+    connect(m_worldPanel, &WorldPanel::edited, this, &MainWindow::applyProperties);
+    QScrollArea* area = scrolled(m_worldPanel, dock);
     fitWidth(area);
     dock->setWidget(area);
     addDockWidget(Qt::RightDockWidgetArea, dock);
@@ -457,39 +325,10 @@ void MainWindow::buildSolverPanel() {
     m_solverTimer.start(100);
 }
 
-void MainWindow::loadPropertiesFromWorld() {
-    const Params p = m_doc->worldNow().params();
-    m_loadingProperties = true;
-    for (const Field& f : fields()) m_fields[f.key]->setValue(p.*(f.member));
-    m_integrator->setCurrentIndex(int(p.integrator));
-    m_gravityZ->setValue(p.gravity.z());
-    m_heatGating->setChecked(p.heatGating);
-    m_sleeping->setChecked(p.sleeping);
-    m_adaptiveDt->setChecked(p.adaptiveDt);
-    m_adaptiveSpacing->setChecked(p.adaptiveSpacing);
-    m_spacingMin->setValue(p.spacingRule.minScale);
-    m_spacingMax->setValue(p.spacingRule.maxScale);
-    m_spacingTolerance->setValue(p.spacingRule.tolerance);
-    m_stretchEvery->setValue(p.stretchEvery);
-    m_crowdEvery->setValue(p.crowdEvery);
-    m_loadingProperties = false;
-}
+void MainWindow::loadPropertiesFromWorld() { m_worldPanel->load(m_doc->worldNow().params()); }
 
-void MainWindow::applyProperties() {
-    if (m_loadingProperties || !m_doc) return;
-    Params p = m_doc->worldNow().params();
-    for (const Field& f : fields()) p.*(f.member) = edited(m_fields[f.key], p.*(f.member));
-    p.integrator = IntegratorKind(m_integrator->currentIndex());
-    p.gravity.z() = edited(m_gravityZ, p.gravity.z());
-    p.heatGating = m_heatGating->isChecked();
-    p.sleeping = m_sleeping->isChecked();
-    p.adaptiveDt = m_adaptiveDt->isChecked();
-    p.adaptiveSpacing = m_adaptiveSpacing->isChecked();
-    p.spacingRule.minScale = edited(m_spacingMin, p.spacingRule.minScale);
-    p.spacingRule.maxScale = edited(m_spacingMax, p.spacingRule.maxScale);
-    p.spacingRule.tolerance = edited(m_spacingTolerance, p.spacingRule.tolerance);
-    p.stretchEvery = m_stretchEvery->value();
-    p.crowdEvery = m_crowdEvery->value();
+void MainWindow::applyProperties(const Params& p) {
+    if (!m_doc) return;
     const auto problems = p.problems();
     if (!problems.empty()) {   // rejected where it is set, with the reason
         showError("Parameters not applied: " + QString::fromStdString(problems.front()));
@@ -593,197 +432,6 @@ void MainWindow::deleteSelection() {
     m_doc->commit(QString("Delete %1 particles").arg(ids.size()), [ids](World& w) {
         for (ParticleId id : ids) w.remove(id);
     });
-}
-
-void MainWindow::exportMesh() {
-    const QString path = QFileDialog::getSaveFileName(this, "Export mesh", {}, "Meshes (*.obj *.ply *.stl *.glb *.gltf *.dae *.3mf)");
-    if (!path.isEmpty()) exportMeshTo(path);
-}
-
-void MainWindow::exportMeshTo(const QString& path) {
-    // triangulating and writing a big scene takes seconds: off the GUI thread.
-    // Cancel is honoured between the stages: once writing has begun it runs to
-    // the end, and the staged write keeps any old file whole either way.
-    try {
-        io::checkOutput(path);   // a read-only file or a folder there: said now, not after the triangulation
-    } catch (const io::FileError& e) {
-        showError(QString::fromStdString(e.what()));
-        emit exportFinished(QString::fromStdString(e.what()));
-        return;
-    }
-    const World w = m_doc->worldNow();
-    auto cancelled = std::make_shared<std::atomic<bool>>(false);
-    auto* watcher = new QFutureWatcher<QString>(this);
-    auto* progress = new QProgressDialog("Exporting " + QFileInfo(path).fileName() + "…", "Cancel", 0, 0, this);
-    progress->setObjectName("exportProgress");
-    progress->setMinimumDuration(500);
-    connect(progress, &QProgressDialog::canceled, this, [cancelled] { *cancelled = true; });
-    connect(watcher, &QFutureWatcher<QString>::finished, this, [this, watcher, progress, path] {
-        progress->deleteLater();
-        const QString error = watcher->result();
-        watcher->deleteLater();
-        if (error.isEmpty()) statusBar()->showMessage("Exported " + path, 4000);
-        else if (error == "cancelled") statusBar()->showMessage("Export of " + path + " cancelled", 4000);
-        else showError(error);
-        emit exportFinished(error);
-    });
-    m_cancelExport = cancelled;
-    watcher->setFuture(QtConcurrent::run([w, path, cancelled]() -> QString {
-        try {
-            if (*cancelled) return "cancelled";
-            const Mesh m = triangulate(w);
-            if (*cancelled) return "cancelled";
-            io::exportMesh(m, path);
-            return {};
-        } catch (const io::MeshError& e) {
-            return QString::fromStdString(e.what());
-        }
-    }));
-}
-
-void MainWindow::importPoints() {
-    const QString path = QFileDialog::getOpenFileName(this, "Import points", {}, "Point sets (*.xyz *.ply *.obj *.stl *.off)");
-    if (!path.isEmpty()) importPointsFrom(path);
-}
-
-bool MainWindow::importPointsFrom(const QString& path) {
-    Mesh pts;
-    try {
-        pts = io::importPoints(path);
-    } catch (const io::MeshError& e) {
-        showError(QString::fromStdString(e.what()));
-        return false;
-    }
-    if (pts.vertices.empty()) {
-        showError(path + ": the file holds no points");
-        return false;
-    }
-    // markers: fixed, unoriented particles, so the points show and stay put
-    auto ids = std::make_shared<std::vector<ParticleId>>();
-    m_doc->commit("Import points", [pts, ids](World& w) {
-        for (const Vec3& v : pts.vertices) {
-            ParticleInit init;
-            init.p = v;
-            init.flags = ParticleFlag::Fixed | ParticleFlag::Unoriented;
-            ids->push_back(w.add(init));
-        }
-    });
-    m_doc->sync();
-    m_points = pts.vertices;
-    m_pointMarkers = *ids;
-    m_pointsPath = path;
-    statusBar()->showMessage(QString("Imported %1 points from %2; Surface > Fit to Points makes a surface of them")
-                                 .arg(pts.vertices.size()).arg(path), 6000);
-    return true;
-}
-
-void MainWindow::fitPoints() {
-    if (m_points.empty()) {
-        showError("Fit to Points: import a point set first (File > Import Points)");
-        emit fitFinished("no points");
-        return;
-    }
-    // fitting 10k points takes seconds: off the GUI thread, reporting its
-    // stage; Cancel is checked at every report and leaves the world alone
-    FitOptions fo;
-    const World now = m_doc->worldNow();
-    // the markers show what will be fitted: gone (Import Points undone, or
-    // the markers deleted) means nothing to fit
-    const bool markersShown = std::any_of(m_pointMarkers.begin(), m_pointMarkers.end(),
-                                          [&](ParticleId id) { return now.particles().indexOf(id) >= 0; });
-    if (!markersShown) {
-        showError("Fit to Points: the imported points are no longer in the scene; import them again (File > Import Points)");
-        emit fitFinished("no points");
-        return;
-    }
-    auto cancelled = std::make_shared<std::atomic<bool>>(false);
-    auto result = std::make_shared<FitResult>();
-    auto* watcher = new QFutureWatcher<QString>(this);
-    auto* progress = new QProgressDialog("Fitting " + QString::number(m_points.size()) + " points…", "Cancel", 0, 100, this);
-    progress->setObjectName("fitProgress");
-    progress->setMinimumDuration(300);
-    connect(progress, &QProgressDialog::canceled, this, [cancelled] { *cancelled = true; });
-    QPointer<QProgressDialog> guard(progress);
-    // A world has one spacing: beside other particles the fit takes theirs;
-    // on its own it takes the points' (and the world adopts it).
-    const bool alone = now.particles().size() <= int(m_pointMarkers.size());
-    if (!alone) fo.spacing = now.params().r0;
-    fo.progress = [cancelled, guard](const std::string& stage, double fraction) {
-        QMetaObject::invokeMethod(qApp, [guard, stage, fraction] {
-            if (!guard) return;
-            guard->setLabelText(QString::fromStdString("Fit: " + stage + "…"));
-            guard->setValue(int(100 * std::clamp(fraction, 0.0, 0.99)));
-        }, Qt::QueuedConnection);
-        return !*cancelled;
-    };
-    connect(watcher, &QFutureWatcher<QString>::finished, this, [this, watcher, progress, result, alone] {
-        progress->deleteLater();
-        const QString error = watcher->result();
-        watcher->deleteLater();
-        m_cancelFit.reset();
-        if (error.isEmpty()) {
-            const std::vector<ParticleId> markers = m_pointMarkers;
-            const World fitted = result->world;
-            m_doc->commit("Fit to points", [markers, fitted, alone](World& w) {
-                for (ParticleId id : markers) w.remove(id);
-                if (alone) {
-                    Params p = fitted.params();
-                    p.threads = w.params().threads;   // the editor's thread choice stays
-                    w.setParams(p);
-                }
-                const ParticleSet& s = fitted.particles();
-                for (int i = 0; i < s.size(); ++i) w.add(s.get(i));
-            }, true);
-            m_pointMarkers.clear();
-            m_points.clear();
-            const TopologyReport& t = result->topology;
-            statusBar()->showMessage(QString("Fitted %1 particles: %2 components, %3 boundary loops, genus %4")
-                                         .arg(result->stats.particles).arg(t.components).arg(t.boundaryLoops).arg(t.genus),
-                                     6000);
-        } else if (error == "cancelled") {
-            statusBar()->showMessage("Fit cancelled", 4000);
-        } else {
-            showError(error);
-        }
-        emit fitFinished(error);
-    });
-    m_cancelFit = cancelled;
-    const std::vector<Vec3> points = m_points;
-    const QString path = m_pointsPath;
-    watcher->setFuture(QtConcurrent::run([points, path, fo, result]() -> QString {
-        try {
-            *result = fit(points, fo);
-            return result->cancelled ? QString("cancelled") : QString();
-        } catch (const FitError& e) {
-            return path + ": " + QString::fromStdString(e.what());
-        }
-    }));
-}
-
-void MainWindow::importSolid() {
-    const QString path = QFileDialog::getOpenFileName(this, "Import solid", {}, "Closed meshes (*.obj *.ply *.stl *.off *.glb *.gltf)");
-    if (path.isEmpty()) return;
-    try {
-        const Mesh m = io::importSolid(path);
-        Vec3 centre = Vec3::Zero();
-        for (const Vec3& v : m.vertices) centre += v / double(m.vertices.size());
-        std::vector<Vec3> local;
-        for (const Vec3& v : m.vertices) local.push_back(v - centre);   // the solid's frame at its centroid
-        std::vector<Eigen::Vector3i> tris;
-        for (const Face& f : m.faces) tris.emplace_back(f[0], f[1], f[2]);
-        Solid so;
-        so.shape = SolidShape::Mesh;
-        so.mesh = std::make_shared<TriangleMesh>(std::move(local), std::move(tris));
-        so.position = centre;
-        so.size = Vec3::Ones();
-        so.name = QFileInfo(path).completeBaseName().toStdString();
-        m_doc->commit("Import solid", [so](World& w) { w.addSolid(so); });
-        statusBar()->showMessage(QString("Imported %1 (%2 triangles) as a shaper").arg(path).arg(m.faces.size()), 4000);
-    } catch (const io::MeshError& e) {
-        showError(QString::fromStdString(e.what()));
-    } catch (const std::invalid_argument& e) {
-        showError(path + ": " + e.what());
-    }
 }
 
 void MainWindow::rememberRecent(const QString& path) {
