@@ -3,14 +3,16 @@
 # scale 1 and at r0 = 0.001 (the scene units make the two alike), with the
 # step the run used, its stability margin, and the topology of the
 # triangulated surface before and after `surfel relax --steps N`.
-# Usage: resources/stability-table.sh [SURFEL] [STEPS] [COUNTS]
+# Usage: resources/stability-table.sh [SURFEL] [STEPS] [COUNTS] [SHAPES]
 #   COUNTS: the generators' particle counts, "200 2000 20000" unless given;
-#   with COUNTS given only the generators' rows are printed, at scale 1.
+#   with COUNTS given only the generators' rows are printed, at scale 1, for
+#   SHAPES ("sheet sphere cylinder torus" unless given).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 surfel=${1:-build/app/surfel}
 steps=${2:-10000}
 counts=${3:-}
+shapes=${4:-sheet sphere cylinder torus}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -35,7 +37,7 @@ row() {
 
 echo "| scene | r0 | dt (tau) | margin | before: components / loops / genus (mean nearest spacing, r0) | after $steps steps |"
 echo "|---|---|---|---|---|---|"
-for shape in sheet sphere cylinder torus; do
+for shape in $shapes; do
   for count in ${counts:-200 2000 20000}; do
     "$surfel" new "$shape" --count "$count" -o "$work/$shape.surfel" > /dev/null
     row "$shape $count" 1 "$work/$shape.surfel"

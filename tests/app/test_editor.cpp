@@ -168,9 +168,14 @@ void TestEditor::saveOpenRoundTrip() {
     QVERIFY(m_window->saveTo(path));
     QVERIFY(!m_window->isWindowModified());
     QVERIFY(m_window->windowTitle().startsWith("edited.surfel"));
-    const QByteArray saved = io::serializeScene(m_window->document().worldNow());
+    // compared with what the file holds (read on its own), not with a world
+    // the solver may have stepped since the save; paused (init), the
+    // reopened world is the one read
+    const QByteArray saved = io::serializeScene(io::loadScene(path));
+    QVERIFY(!m_window->document().host().running());
     QVERIFY(m_window->openScene(path));
-    QCOMPARE(io::serializeScene(m_window->document().worldNow()), saved);
+    QVERIFY(!m_window->document().host().running());   // the run state carries over
+    QCOMPARE(io::serializeScene(m_window->document().worldForFile()), saved);
     QCOMPARE(settle()->size(), 401);
     QVERIFY(!m_window->openScene(m_dir.filePath("missing.surfel")));   // a clear error, the scene stays
     QVERIFY(m_window->lastError().contains("missing.surfel"));
