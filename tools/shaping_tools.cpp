@@ -87,9 +87,13 @@ public:
     }
     QString name() const override { return "solid"; }
     QString label() const override { return "Solid"; }
+    // Drag a solid to move it in the view plane; Shift+drag turns it about
+    // the view direction by the angle the pointer sweeps round its centre;
+    // Ctrl+Shift+drag resizes it by the ratio of the pointer's distances from
+    // its centre; Ctrl+click removes it. Each is one undo step.
     void press(ToolContext& c, const Pointer& p) override {
         const std::uint32_t hit = pickSolid(c, p);
-        if (hit && p.ctrl) {
+        if (hit && p.ctrl && !p.shift) {
             c.commit("Remove solid", [hit](World& w) { w.removeSolid(hit); });
             return;
         }
@@ -99,11 +103,14 @@ public:
                 if (so.id == hit) {
                     m_at = so.position;
                     m_frame = so.frame;
+                    m_size = so.size;
+                    m_shape = so.shape;
                 }
             m_id = hit;
+            m_mode = !p.shift ? Drag::Move : p.ctrl ? Drag::Resize : Drag::Turn;
             m_depth = c.depthOf(m_at);
             m_grab = c.pointAtDepth(p.x, p.y, m_depth) - m_at;
-            c.beginStroke("Move solid");
+            c.beginStroke(m_mode == Drag::Move ? "Move solid" : m_mode == Drag::Turn ? "Turn solid" : "Resize solid");
             return;
         }
         Solid so = paletteSolid(r0Of(c));
@@ -115,8 +122,29 @@ public:
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
-        m_at = c.pointAtDepth(p.x, p.y, m_depth) - m_grab;
-        c.edit([id = m_id, at = m_at, frame = m_frame](World& w) { w.placeSolid(id, at, frame); });
+        const Vec3 from = m_grab, to = c.pointAtDepth(p.x, p.y, m_depth) - m_at;
+        const std::uint32_t id = m_id;
+        switch (m_mode) {
+        case Drag::Move:
+            c.edit([id, at = Vec3(m_at + to - from), frame = m_frame](World& w) { w.placeSolid(id, at, frame); });
+            break;
+        case Drag::Turn: {
+            if (from.norm() < 1e-12 || to.norm() < 1e-12) return;   // at the centre the angle is undefined
+            const Quat frame = (Quat::FromTwoVectors(from, to) * m_frame).normalized();
+            c.edit([id, at = m_at, frame](World& w) { w.placeSolid(id, at, frame); });
+            break;
+        }
+        case Drag::Resize: {
+            if (from.norm() < 1e-12) return;
+            const double factor = std::clamp(to.norm() / from.norm(), 0.05, 20.0);
+            Vec3 size = m_size * factor;
+            if (m_shape == SolidShape::Torus) size.z() = m_size.z();   // the sweep is an angle
+            c.edit([id, size](World& w) {
+                if (Solid* so = w.solid(id)) so->size = size;
+            });
+            break;
+        }
+        }
     }
     void release(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
@@ -150,10 +178,13 @@ private:
         return so;
     }
 
+    enum class Drag { Move, Turn, Resize };
     std::uint32_t m_id = 0;
+    Drag m_mode = Drag::Move;
     double m_depth = 0;
-    Vec3 m_at = Vec3::Zero(), m_grab = Vec3::Zero();
+    Vec3 m_at = Vec3::Zero(), m_grab = Vec3::Zero(), m_size = Vec3::Ones();
     Quat m_frame = Quat::Identity();
+    SolidShape m_shape = SolidShape::Sphere;
 };
 
 /// Base of the brush strokes: press, moves and release become one undo step

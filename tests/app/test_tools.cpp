@@ -27,6 +27,7 @@ private slots:
     void cleanup();
     void everyToolHasAnIconAndSettings();
     void solidToolPlacesMovesAndRemoves();
+    void solidToolTurnsAndResizes();
     void torusFromThePalette();
     void moverSolidCarriesParticles();
     void weldJoinsTwoSheets();
@@ -124,6 +125,44 @@ void TestTools::everyToolHasAnIconAndSettings() {
     QVERIFY(radius);
     radius->setValue(4.5);
     QCOMPARE(m_window->currentTool()->param("radius"), 4.5);
+}
+
+// Shift+drag turns a solid about the view direction by the angle the
+// pointer sweeps round its centre; Ctrl+Shift+drag scales it by the ratio of
+// the pointer's distances from the centre; each is one undo step.
+void TestTools::solidToolTurnsAndResizes() {
+    open(scenes::hexSheet(400));
+    const QByteArray start = worldBytes();
+    m_window->selectTool("solid");
+    m_window->findChild<QComboBox*>("tool.solid.shape")->setCurrentIndex(3);   // box
+    m_window->findChild<QDoubleSpinBox*>("tool.solid.size")->setValue(2);
+    click(view(), pixelOf(Vec3(0, 0, 0)));
+    const Solid placed = settle()->solids.front();
+    const views::Camera& cam = m_window->view().camera();
+    const double dpr = view()->devicePixelRatioF(), depth = cam.project(placed.position).z();
+    auto onPlane = [&](QPointF px) -> Vec3 { return views::pointAtDepth(cam, px.x() * dpr, px.y() * dpr, depth) - placed.position; };
+    // grab a point of the box off its centre and sweep it a quarter turn
+    const QPointF centre = pixelOf(placed.position), from = centre + QPointF(12, 0), to = centre + QPointF(0, -12);
+    drag(view(), from, to, 8, Qt::ShiftModifier);
+    const Solid turned = settle()->solids.front();
+    const Quat expected = (Quat::FromTwoVectors(onPlane(from), onPlane(to)) * placed.frame).normalized();
+    QVERIFY2(turned.frame.angularDistance(expected) < 1e-9, qPrintable(QString("off by %1 rad").arg(turned.frame.angularDistance(expected))));
+    QVERIFY(turned.frame.angularDistance(placed.frame) > 1.0);   // about a quarter turn
+    QVERIFY((turned.position - placed.position).norm() < 1e-12);
+    QCOMPARE(turned.size, placed.size);
+    // drag away from the centre to twice the distance
+    const QPointF near = centre + QPointF(10, 0), far = centre + QPointF(20, 0);
+    drag(view(), near, far, 8, Qt::ShiftModifier | Qt::ControlModifier);
+    const Solid resized = settle()->solids.front();
+    const double factor = onPlane(far).norm() / onPlane(near).norm();
+    QVERIFY((resized.size - factor * placed.size).norm() < 1e-9);
+    QVERIFY(factor > 1.9 && factor < 2.1);
+    QVERIFY(resized.frame.angularDistance(turned.frame) < 1e-12);
+    QVERIFY((resized.position - placed.position).norm() < 1e-12);
+    QCOMPARE(m_window->document().undoStack().count(), 3);   // add, turn, resize
+    m_window->action("edit.undo")->trigger();
+    QCOMPARE(settle()->solids.front().size, placed.size);
+    undoAllRestores(start);
 }
 
 void TestTools::solidToolPlacesMovesAndRemoves() {
