@@ -90,6 +90,9 @@ std::vector<bool> boundarySamples(const std::vector<Vec3>& points, const std::ve
 /// an absurd number of particles).
 FitResult fit(const std::vector<Vec3>& points, const FitOptions& options = {});
 
+/// The point of triangle abc nearest to q.
+Vec3 closestPointOnTriangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c);
+
 struct MeshDistance {
     double mean = 0, max = 0;   ///< absolute
 };

@@ -5,6 +5,7 @@
 /// two surfaces (chamfer, Hausdorff, normal consistency) measured on samples
 /// of each against the other's faces.
 
+#include "model/fit.h"
 #include "model/spatial_index.h"
 #include "model/triangulate.h"
 
@@ -61,28 +62,6 @@ inline SurfaceSample sampleSurface(const Mesh& m, int n, unsigned seed, double n
     return out;
 }
 
-/// The point of triangle abc nearest to p (by the Voronoi regions of its
-/// corners, edges and face).
-inline Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-    const Vec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    if (d1 <= 0 && d2 <= 0) return a;
-    const Vec3 bp = p - b;
-    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-    if (d3 >= 0 && d4 <= d3) return b;
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-    const Vec3 cp = p - c;
-    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-    if (d6 >= 0 && d5 <= d6) return c;
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-    const double denom = 1 / (va + vb + vc);
-    return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
 /// Nearest faces of a mesh: the faces around a query's nearest vertices
 /// (exact where the query is nearer the mesh than its edges are long, as
 /// for every sample of a surface fitted to the same shape).
@@ -100,7 +79,7 @@ public:
             for (int f : m_faces[v]) {
                 const Face& t = m_mesh.faces[f];
                 const Vec3 &a = m_mesh.vertices[t[0]], &b = m_mesh.vertices[t[1]], &c = m_mesh.vertices[t[2]];
-                const double d = (closestOnTriangle(p, a, b, c) - p).norm();
+                const double d = (model::closestPointOnTriangle(p, a, b, c) - p).norm();
                 if (d < best) {
                     best = d;
                     if (normal) *normal = (b - a).cross(c - a).normalized();
