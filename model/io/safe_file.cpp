@@ -226,11 +226,16 @@ StagedFile& StagedWrite::stage(const QString& finalPath) {
     for (int attempt = 0; f->m_fd < 0; ++attempt) {
         f->m_temp = QString("%1/.%2%3%4-%5").arg(fin.absolutePath(), fin.fileName().left(160), kTempTag)
                         .arg(::getpid()).arg(counter++);
+        // named to the signal handler before the file exists: a signal
+        // between the two finds a name with no file, never a file it does
+        // not know (under load a kill there left the staging file behind)
+        f->m_slot = claimSlot(local(f->m_temp));
         f->m_fd = ::open(local(f->m_temp).constData(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);   // umask applies
-        if (f->m_fd < 0 && (errno != EEXIST || attempt > 100))
-            fail("cannot write in " + fin.absolutePath() + ": " + reason(errno));
+        if (f->m_fd >= 0) break;
+        const int err = errno;
+        releaseSlot(f->m_slot);
+        if (err != EEXIST || attempt > 100) fail("cannot write in " + fin.absolutePath() + ": " + reason(err));
     }
-    f->m_slot = claimSlot(local(f->m_temp));
     m_files.push_back(std::move(f));
     return *m_files.back();
 }
