@@ -10,6 +10,7 @@
 #include <functional>
 #include <numeric>
 #include <unordered_map>
+#include <numbers>
 #include <unordered_set>
 
 namespace surfel::model {
@@ -235,41 +236,78 @@ bool clipEars(const std::vector<Vec3>& p, std::vector<int> v,
     return true;
 }
 
-void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans) {
-    const auto adj = edgeFaces(mesh.faces);
-    // the hole runs each boundary edge against its one face: next[b] = a
-    // where that face runs a -> b
-    std::unordered_map<int, int> next;
-    std::unordered_map<int, int> faceOf;   // boundary edge leaving v along the hole
+/// The walks round the holes of a mesh, each hole's corners in order. A
+/// hole runs each of its edges against the one face on it, with the hole on
+/// its left. Where holes meet at a corner (two vacancies in a row of a
+/// lattice pinch the corner between them) the walk goes on along the edge
+/// that turns least to the right, the hole's own, so that each hole is one
+/// walk rather than the two a dead end.
+std::vector<std::vector<int>> holeWalks(const Mesh& mesh, const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
+                                        std::size_t maxCorners) {
+    const std::vector<Face>& faces = mesh.faces;
+    const std::vector<Vec3>& p = mesh.vertices;
+    auto directed = [](int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); };
+    struct Out {
+        int to, face;
+    };
+    std::unordered_map<int, std::vector<Out>> leaving;   // hole edges from each corner
     for (const auto& [key, list] : adj) {
         if (list.size() != 1) continue;
         const int a = int(key >> 32), b = int(key & 0xffffffffu);
-        const bool ab = direction(mesh.faces[list[0]], a, b) > 0;
-        const int from = ab ? b : a, to = ab ? a : b;
-        if (!next.emplace(from, to).second) next[from] = -1;   // pinched: two ways on
-        faceOf[from] = list[0];
+        const bool ab = direction(faces[list[0]], a, b) > 0;
+        leaving[ab ? b : a].push_back({ab ? a : b, list[0]});
     }
-    // each simple hole is a cycle of `next` (a pinched corner, -1, ends a walk)
-    std::vector<Face> extra;
-    std::unordered_set<int> seen;
-    for (const auto& [start, first] : next) {
-        if (seen.count(start)) continue;
-        std::vector<int> v{start};
-        seen.insert(start);
-        int at = first;
-        while (at >= 0 && at != start && !seen.count(at) && v.size() <= kMaxHoleCorners) {
-            v.push_back(at);
-            seen.insert(at);
-            const auto it = next.find(at);
-            at = it == next.end() ? -1 : it->second;
+    auto after = [&](int from, int to, int face) -> const Out* {
+        const std::vector<Out>& out = leaving[to];
+        if (out.size() == 1) return &out[0];
+        const Face& f = faces[face];
+        const Vec3 n = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);
+        const Vec3 u = p[from] - p[to];
+        const Out* best = nullptr;
+        double bestTurn = 0;
+        for (const Out& o : out) {
+            const Vec3 w = p[o.to] - p[to];
+            double ccw = std::atan2(n.dot(u.cross(w)) / std::max(n.norm(), 1e-300), u.dot(w));
+            const double cw = ccw <= 0 ? -ccw : 2 * std::numbers::pi - ccw;   // clockwise from u
+            if (!best || cw < bestTurn) best = &o, bestTurn = cw;
         }
-        if (at != start || v.size() < 3 || v.size() > kMaxHoleCorners) continue;
+        return best;
+    };
+    std::vector<std::vector<int>> walks;
+    std::unordered_set<std::uint64_t> walked;
+    for (const auto& [start, out] : leaving)
+        for (const Out& o : out) {
+            if (walked.count(directed(start, o.to))) continue;
+            std::vector<int> v{start};
+            int from = start;
+            const Out* at = &o;
+            bool closed = false;
+            while (v.size() <= maxCorners && walked.insert(directed(from, at->to)).second) {
+                if (at->to == start) {
+                    closed = true;
+                    break;
+                }
+                v.push_back(at->to);
+                const Out* next = after(from, at->to, at->face);
+                from = at->to;
+                at = next;
+            }
+            if (closed && v.size() >= 3) walks.push_back(std::move(v));
+        }
+    return walks;
+}
+
+void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans) {
+    const auto adj = edgeFaces(mesh.faces);
+    std::vector<Face> extra;
+    for (const std::vector<int>& v : holeWalks(mesh, adj, kMaxHoleCorners)) {
         // the rim of a lone patch (its faces all on the loop's corners) is
         // no hole: filling it would close the patch on itself
         bool lonePatch = true;
-        for (int corner : v)
-            for (int c : mesh.faces[faceOf[corner]])
-                lonePatch = lonePatch && std::find(v.begin(), v.end(), c) != v.end();
+        for (std::size_t i = 0; i < v.size(); ++i)
+            for (int f : adj.at(edgeKey(v[i], v[(i + 1) % v.size()])))
+                for (int c : mesh.faces[f])
+                    lonePatch = lonePatch && std::find(v.begin(), v.end(), c) != v.end();
         if (lonePatch) continue;
         std::vector<Face> fill;
         if (clipEars(mesh.vertices, v, adj, spans, fill)) extra.insert(extra.end(), fill.begin(), fill.end());

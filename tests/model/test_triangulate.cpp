@@ -42,6 +42,7 @@ private slots:
     void sphereAreaMatches();
     void aVacancyIsNoHoleButAGapIs();
     void aLonePatchIsNotClosedOnItself();
+    void vacanciesMeetingAtACornerAreNoHoles();
 };
 
 void TestTriangulate::sphereIsClosedGenusZero() {
@@ -188,6 +189,33 @@ void TestTriangulate::aLonePatchIsNotClosedOnItself() {
     const TopologyReport t = analyze(m);
     QCOMPARE(t.faces, 1);
     QCOMPARE(t.boundaryLoops, 1);
+}
+
+// Two vacancies in a row, one particle between them: the two six-corner
+// gaps meet at that particle, which the surface's faces then touch in two
+// separate fans. The walk round each gap must turn there onto its own rim
+// (a walk that stopped at the shared corner left both open, a figure-eight
+// loop and a non-manifold vertex: 5 of them on a 100,000-particle sphere as
+// made, rectangles 1 r0 by 1.65 r0 meeting at a corner).
+void TestTriangulate::vacanciesMeetingAtACornerAreNoHoles() {
+    World w = scenes::hexSheet(400);
+    const ParticleSet& s = w.particles();
+    auto nearestTo = [&](const Vec3& x) {
+        int best = 0;
+        for (int i = 0; i < s.size(); ++i)
+            if ((s.p[i] - x).norm() < (s.p[best] - x).norm()) best = i;
+        return best;
+    };
+    const Vec3 middle = s.p[nearestTo(Vec3::Zero())];
+    const int left = nearestTo(middle - Vec3::UnitX()), right = nearestTo(middle + Vec3::UnitX());
+    QVERIFY(std::abs((s.p[left] - middle).norm() - 1) < 1e-9 && std::abs((s.p[right] - middle).norm() - 1) < 1e-9);
+    const ParticleId a = s.id[left], b = s.id[right];
+    w.remove(a);
+    w.remove(b);
+    const TopologyReport t = topologyOf(w);
+    verifyClean(t);
+    QCOMPARE(t.boundaryLoops, 1);   // the sheet's rim only
+    QCOMPARE(t.genus, 0);
 }
 
 QTEST_GUILESS_MAIN(TestTriangulate)
