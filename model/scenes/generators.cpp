@@ -130,7 +130,13 @@ void settleOnSurface(World& w, const UnitProjection& onUnit, double size) {
     };
     constrain();
     const int count = s.size();
-    const int steps = std::clamp(int(4e6 / std::max(1, count)), 20, 200);
+    // The steps a round do not shrink with the count: the laid pattern's
+    // flaws are local (a few r0 across) and take as many steps to even out
+    // in a large lattice as in a small one. With fewer steps for larger counts
+    // (40 at 100,000), a 100,000-particle sphere came out with its mean
+    // nearest spacing at 0.89 of the spacing its area implies (0.97 at 2,000),
+    // full of gaps that opened into 971 holes in its first 1,000 steps.
+    const int steps = 200;
     // Evened out under pressure, at a spacing a little below the rest one,
     // where every nearest pair repels: a lattice evened out at its rest
     // spacing is under tension wherever the laid pattern is thin, and from
@@ -154,6 +160,9 @@ void settleOnSurface(World& w, const UnitProjection& onUnit, double size) {
         }
     }
     if (count > 1) scaleTo(kRestSpacing * params.r0);
+    // made at rest: the evening's last velocities are not the scene's
+    for (int i = 0; i < s.size(); ++i) s.v[i].setZero();
+    w.touch();
     w.setParams(params);
 }
 

@@ -76,6 +76,11 @@ private:
         QVERIFY2(std::abs(spacing - 1) < 0.03, qPrintable(QString("mean nearest spacing %1 r0").arg(spacing)));
         const TopologyReport before = analyze(triangulate(w));
         QVERIFY2(matches(before, s), qPrintable("as made: " + describe(before)));
+        // evenly: the nearest spacing near the one the area implies (gaps
+        // and bunches between them lower it; a 100,000-particle sphere
+        // evened out too briefly was at 0.89, its gaps opening into 971 holes)
+        const double even = spacing / std::sqrt(before.area / (w.particles().size() * std::sqrt(3.0) / 2));
+        QVERIFY2(even > 0.95, qPrintable(QString("nearest spacing %1 of the area's").arg(even)));
         if (steps == 0) return;
 
         const RunReport run = runGuarded(w, steps);
