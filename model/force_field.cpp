@@ -23,7 +23,9 @@ void ForceField::setParams(const Params& p) {
 
 int ForceField::threadCount() const {
 #ifdef _OPENMP
-    return m_params.threads > 0 ? m_params.threads : omp_get_num_procs();
+    // omp_get_max_threads, not the processor count: it honours
+    // OMP_NUM_THREADS (and the affinity mask), so a user can lower it
+    return m_params.threads > 0 ? m_params.threads : omp_get_max_threads();
 #else
     return 1;
 #endif

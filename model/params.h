@@ -112,7 +112,7 @@ struct Params {
     double inertia = 0.1;      ///< default scalar inertia of new particles (mass r0^2)
     Eigen::Vector3d gravity = Eigen::Vector3d::Zero();   ///< (r0 / tau^2)
     double maxStep = 0.1;      ///< (r0) largest displacement in one step
-    int threads = 0;           ///< 0: all cores
+    int threads = 0;           ///< 0: OMP_NUM_THREADS, else every core the process may use
 
     // particle creation during the run (paper section 7): every N steps, 0 = off
     int stretchEvery = 0;

@@ -16,7 +16,7 @@ function(surfel_test name)
   # recovery files and settings (recent files, window layout) of the editor
   # tests stay in the build tree
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery;QTEST_FUNCTION_TIMEOUT=1200000;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
+    ENVIRONMENT "OMP_NUM_THREADS=1;QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery;QTEST_FUNCTION_TIMEOUT=1200000;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 endfunction()
 
 # Another ctest test of an executable built by surfel_test that runs only
@@ -25,7 +25,7 @@ function(surfel_test_part name exe)
   cmake_parse_arguments(T "" "" "FUNCTIONS;LABELS" ${ARGN})
   add_test(NAME ${name} COMMAND ${exe} ${T_FUNCTIONS})
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery;QTEST_FUNCTION_TIMEOUT=1200000;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
+    ENVIRONMENT "OMP_NUM_THREADS=1;QT_QPA_PLATFORM=offscreen;SURFEL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery;QTEST_FUNCTION_TIMEOUT=1200000;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/config")
 endfunction()
 
 surfel_test(test_potentials SOURCES model/test_potentials.cpp LIBS surfel_model LABELS unit)
@@ -34,7 +34,12 @@ surfel_test(test_integrators SOURCES model/test_integrators.cpp LIBS surfel_mode
 surfel_test(test_stability SOURCES model/test_stability.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_scale SOURCES model/test_scale.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_generators SOURCES model/test_generators.cpp LIBS surfel_model LABELS "unit;long" FUNCTIONS shapes)
-surfel_test_part(test_generators_large test_generators FUNCTIONS large largest LABELS "unit;long")
+# the large lattices in two halves of a few minutes each, which ctest starts
+# first (COST) so that they run beside the rest instead of after it
+surfel_test_part(test_generators_large test_generators FUNCTIONS large:sheet-20000 large:sphere-20000 LABELS "unit;long")
+surfel_test_part(test_generators_largest test_generators FUNCTIONS large:cylinder-20000 large:torus-20000 largest LABELS "unit;long")
+set_tests_properties(test_generators_large test_generators_largest PROPERTIES COST 400)
+set_tests_properties(test_generators PROPERTIES COST 200)
 surfel_test(test_sleep SOURCES model/test_sleep.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_adaptive_spacing SOURCES model/test_adaptive_spacing.cpp LIBS surfel_model_io LABELS unit)
 surfel_test(test_relax SOURCES model/test_relax.cpp LIBS surfel_model LABELS "unit;long")
@@ -75,11 +80,13 @@ add_dependencies(test_cli_files surfel)
 # A clean checkout has no timing history, so ctest would start the tests in
 # the order above and the longest could start last; the costs (seconds in
 # Release on a 2-core machine) let it start them first and pack the cores.
-# The fit runs on all cores (OpenMP): beside another test its spinning
-# threads and the other's share two cores, and it took 311 s instead of 81,
-# slowing what ran beside it too. So it runs alone, first.
-set_tests_properties(test_fit PROPERTIES COST 160 PROCESSORS 2)
-set_tests_properties(test_fit_scans PROPERTIES COST 60 PROCESSORS 2)
+# Each test runs its solver on one thread unless it asks for more
+# (OMP_NUM_THREADS=1 above): ctest runs them side by side, and two tests of
+# two OpenMP threads each on two cores wait on each other's spinning threads
+# at every barrier (the fit took 311 s instead of 81 beside another test).
+# Tests of the thread count set it themselves.
+set_tests_properties(test_fit PROPERTIES COST 160)
+set_tests_properties(test_fit_scans PROPERTIES COST 150)
 set_tests_properties(test_cli PROPERTIES COST 55)
 set_tests_properties(test_cli_files PROPERTIES COST 30)
 set_tests_properties(test_stability PROPERTIES COST 32)
