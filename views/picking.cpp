@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "picking.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
@@ -27,8 +28,14 @@ std::vector<OnScreen> frontLayer(const model::Snapshot& s, const Camera& c, doub
     }
     if (near.empty()) return near;
     std::sort(near.begin(), near.end(), [](const OnScreen& a, const OnScreen& b) { return a.screen2 < b.screen2; });
+    // The reference is the front-most of those within twice the third
+    // nearest's screen distance (about a dozen), not of the nearest three: a
+    // closed surface's front and back layers interleave on screen, and on a
+    // sphere of 400 the nearest three were at times all at the back (a crease
+    // stroke's point, and so its mark, landed on the far side).
+    const double reach2 = 4 * near[std::min<std::size_t>(2, near.size() - 1)].screen2;
     double ref = INFINITY;
-    for (std::size_t k = 0; k < near.size() && k < 3; ++k) ref = std::min(ref, near[k].depth);
+    for (std::size_t k = 0; k < near.size() && (k < 3 || near[k].screen2 <= reach2); ++k) ref = std::min(ref, near[k].depth);
     std::erase_if(near, [&](const OnScreen& n) { return std::abs(n.depth - ref) > 2.5 * s.r0; });
     return near;
 }
@@ -36,8 +43,13 @@ std::vector<OnScreen> frontLayer(const model::Snapshot& s, const Camera& c, doub
 }  // namespace
 
 int pickParticle(const model::Snapshot& s, const Camera& c, double x, double y, double radiusPx) {
-    const std::vector<OnScreen> near = frontLayer(s, c, x, y, radiusPx);
-    return near.empty() ? -1 : near.front().index;
+    // The layer is found among the particles within 40 px (as inferDepth's),
+    // not only within the pick radius: on a sphere of 400 seen at 25 px per
+    // r0 the front particles near the cursor were at times all just beyond
+    // the 10 px, and the back one under it was picked (a Stretch from the top
+    // pulled the far side).
+    const std::vector<OnScreen> near = frontLayer(s, c, x, y, std::max(radiusPx, 40.0));
+    return near.empty() || near.front().screen2 > radiusPx * radiusPx ? -1 : near.front().index;
 }
 
 std::vector<int> particlesInRect(const model::Snapshot& s, const Camera& c, double x0, double y0, double x1, double y1) {
@@ -54,12 +66,40 @@ std::vector<int> particlesInRect(const model::Snapshot& s, const Camera& c, doub
 double inferDepth(const model::Snapshot& s, const Camera& c, double x, double y, double radiusPx) {
     const std::vector<OnScreen> near = frontLayer(s, c, x, y, radiusPx);
     if (near.empty()) return c.distance;   // nothing near: the focus plane
-    // the mean depth of the nearest few on screen: on a surface they surround
-    // the cursor, so a tilt cancels to first order
+    // The surface through the nearest few on screen, evaluated under the
+    // cursor: on a plane the reciprocal of the view depth is affine in the
+    // pixel coordinates, so a least-squares fit of 1/depth over the six
+    // nearest is exact for any tilt, also at a sheet's edge, where the mean
+    // depth of the six (used before, right only when they surround the
+    // cursor) put the point up to 0.3 r0 off an oblique sheet. When they lie
+    // on a line on screen (a sheet seen edge on) the fit is undetermined and
+    // their mean depth is used; the fit is kept within 1 r0 of their depths.
     const std::size_t k = std::min<std::size_t>(6, near.size());
-    double sum = 0;
-    for (std::size_t i = 0; i < k; ++i) sum += near[i].depth;
-    return sum / double(k);
+    double sum = 0, lo = INFINITY, hi = -INFINITY;
+    for (std::size_t i = 0; i < k; ++i) {
+        sum += near[i].depth;
+        lo = std::min(lo, near[i].depth);
+        hi = std::max(hi, near[i].depth);
+    }
+    const double mean = sum / double(k);
+    if (k < 4) return mean;
+    double scale = 0;
+    for (std::size_t i = 0; i < k; ++i) scale += near[i].screen2;
+    scale = std::sqrt(scale / double(k));
+    if (scale <= 0) return mean;
+    Eigen::MatrixX3d a(k, 3);
+    Eigen::VectorXd b(k);
+    for (std::size_t i = 0; i < k; ++i) {
+        const Vec3 q = c.project(s.p[near[i].index]);
+        a.row(Eigen::Index(i)) << 1, (q.x() - x) / scale, (q.y() - y) / scale;
+        b(Eigen::Index(i)) = 1 / near[i].depth;
+    }
+    const Eigen::JacobiSVD<Eigen::MatrixX3d> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::Vector3d sv = svd.singularValues();
+    if (sv(2) < 0.1 * sv(0)) return mean;
+    const double inverse = svd.solve(b)(0);
+    if (!(inverse > 0)) return mean;
+    return std::clamp(1 / inverse, lo - s.r0, hi + s.r0);
 }
 
 Vec3 pointAtDepth(const Camera& c, double x, double y, double depth) {

@@ -15,6 +15,7 @@
 #include <QLabel>
 #include <QTemporaryDir>
 #include <QTextStream>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <QtTest>
 #include <sys/stat.h>
@@ -107,7 +108,21 @@ void TestEditor::clickAddsAtTheInferredDepth() {
           a.z(), mean, a.x(), a.y(), at.x() * dpr, at.y() * dpr,
           views::inferDepth(*before, cam, at.x() * dpr, at.y() * dpr), cam.width, cam.height,
           m_window->view().widget()->width(), m_window->view().widget()->height());
-    QVERIFY(std::abs(a.z() - mean) < 0.1 * after->r0);
+    // it lies on the surface: within 0.05 r0 of the plane through the six
+    // particles nearest to it (the depth is fitted through the six nearest
+    // on screen; their mean depth, used before, put it 0.11 r0 off this
+    // oblique view's sheet when they did not surround the click)
+    std::vector<std::pair<double, Vec3>> around;
+    for (const Vec3& p : before->p) around.push_back({(p - after->p[added]).norm(), p});
+    std::sort(around.begin(), around.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    Vec3 centre = Vec3::Zero();
+    for (int k = 0; k < 6; ++k) centre += around[k].second / 6;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int k = 0; k < 6; ++k) cov += (around[k].second - centre) * (around[k].second - centre).transpose();
+    const Vec3 normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+    const double off = std::abs((after->p[added] - centre).dot(normal));
+    qInfo("added %.4f r0 off the plane of its six nearest", off);
+    QVERIFY(off < 0.05 * after->r0);
     QVERIFY(m_window->isWindowModified());
 }
 
