@@ -250,6 +250,24 @@ protected:
     }
 };
 
+/// The normal of the surface along the segment ab: the mean of the frames'
+/// normals within 1.5 r0 of it, each turned to face the viewer (so the two
+/// sides of a fold do not cancel); the view direction where there are none.
+Vec3 surfaceNormalAlong(const World& w, const Vec3& a, const Vec3& b, const Vec3& view) {
+    const model::ParticleSet& s = w.particles();
+    const double reach = 1.5 * w.params().r0;
+    const Vec3 ab = b - a;
+    Vec3 sum = Vec3::Zero();
+    for (int i = 0; i < s.size(); ++i) {
+        if (s.has(i, model::ParticleFlag::Unoriented)) continue;   // a crease has no normal
+        const double t = ab.squaredNorm() > 0 ? std::clamp((s.p[i] - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+        if ((s.p[i] - a - t * ab).norm() > reach) continue;
+        const Vec3 n = s.normal(i);
+        sum += n.dot(view) > 0 ? Vec3(-n) : n;
+    }
+    return sum.norm() > 1e-9 ? Vec3(sum.normalized()) : view;
+}
+
 /// A hot knife: the stroke's blade pushes the surface apart and warms it.
 class CutTool final : public StrokeTool {
 public:
@@ -264,8 +282,16 @@ protected:
     void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer&) override {
         if ((to - from).norm() < 1e-9) return;
         const double r0 = r0Of(c);
+        // The blade stands on the surface: it holds the stroke and the
+        // surface's normal under it, not the view direction. Seen obliquely,
+        // a blade along the view lies almost flat on a sheet and pushes its
+        // particles out of it instead of apart (from an orbited view, 26
+        // degrees above the sheet, the sheet was left whole); seen from
+        // straight above the two blades are the same.
         c.edit([from, to, view = c.viewDirection(), w = param("width") * r0, d = param("depth") * r0,
-                h = param("heat")](World& world) { model::knifeCut(world, from, to, view, w, d, h); });
+                h = param("heat")](World& world) {
+            model::knifeCut(world, from, to, surfaceNormalAlong(world, from, to, view), w, d, h);
+        });
     }
 };
 
