@@ -1,5 +1,6 @@
 # Tests: one Qt Test executable per area, driven by ctest.
-# Labels: unit (model), image (headless rendering), gui (widgets, offscreen), cli,
+# Labels: unit (model), image (headless rendering), gui (widgets, offscreen), tools
+# (the tools through a fake view, solver running; also run beside a busy process), cli,
 # stress (the thread-sanitizer job runs these), long (whole scene runs of
 # minutes under the sanitizers: Release only, to keep CI short).
 # the sanitizer job builds only what it runs: unit tests that are not long
@@ -58,6 +59,12 @@ surfel_test(test_editor SOURCES app/test_editor.cpp LIBS surfel_editor LABELS gu
 target_compile_definitions(test_editor PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 surfel_test(test_tools SOURCES app/test_tools.cpp LIBS surfel_editor LABELS gui)
 surfel_test(test_window SOURCES app/test_window.cpp LIBS surfel_editor LABELS gui)
+# the tools' outcomes through a fake context (no widgets): label tools, run
+# by the release ctest with the rest
+surfel_test(test_tool_outcomes SOURCES tools/test_tool_outcomes.cpp LIBS surfel_document surfel_tools surfel_camera
+  LABELS tools)
+surfel_test(test_tool_drags SOURCES tools/test_tool_drags.cpp LIBS surfel_document surfel_tools surfel_camera
+  LABELS tools)
 surfel_test(test_soak SOURCES app/test_soak.cpp LIBS surfel_document LABELS stress)
 add_executable(crash_helper app/crash_helper.cpp)
 target_link_libraries(crash_helper PRIVATE surfel_editor)

@@ -1,0 +1,412 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The outcome each tool promises (issue 20), driven by pointer presses,
+// moves and releases in view pixels through a fake context (fake_context.h)
+// in the Top, Front and an orbited view, on a settled sheet and a sphere,
+// with the solver running. Each test also undoes everything and checks the
+// world is the one the first stroke started from. Measurements are taken
+// either on particles the tool holds pinned, or on the solver paused, or on
+// the record of what a tool's edit did (taken around the edit itself), never
+// on a world the solver keeps stepping.
+#include "outcome_bench.h"
+#include "model/scenes/figures.h"
+
+#include <QtTest>
+
+using namespace surfel;
+using namespace surfel::model;
+using namespace surfel::test;
+
+class TestToolOutcomes : public QObject {
+    Q_OBJECT
+private slots:
+    void creaseMarksTheRowOnly_data() { addCases(kStrokeCases); }
+    void creaseMarksTheRowOnly();
+    void creasedSheetFoldsSharply();
+    void heatOnlyUnderTheBrush_data() { addCases(kStrokeCases); }
+    void heatOnlyUnderTheBrush();
+    void cutLeavesTwoCleanPieces_data();
+    void cutLeavesTwoCleanPieces();
+    void stretchFollowsTheCursor_data() { addCases(kAllCases); }
+    void stretchFollowsTheCursor();
+};
+
+namespace {
+
+/// What an edit changed beyond what it may: positions, frames, velocities,
+/// heat or flags (outside `flagMask`), or the particles themselves. Empty
+/// when nothing else changed.
+QString changedBeyond(const EditRecord& r, bool heatMay, std::uint8_t flagMask) {
+    const ParticleSet &a = r.before, &b = r.after;
+    if (a.id != b.id) return "the particles";
+    for (int i = 0; i < a.size(); ++i) {
+        if (a.p[i] != b.p[i]) return "a position";
+        if (a.q[i].coeffs() != b.q[i].coeffs()) return "a frame";
+        if (a.v[i] != b.v[i] || a.omega[i] != b.omega[i]) return "a velocity";
+        if (!heatMay && a.heat[i] != b.heat[i]) return "a heat";
+        if ((a.flags[i] ^ b.flags[i]) & ~flagMask) return "a flag";
+    }
+    return {};
+}
+
+/// The particles an edit changed in `f` (by id).
+template <class F>
+std::set<ParticleId> changedBy(const std::vector<EditRecord>& rs, F&& differs) {
+    std::set<ParticleId> out;
+    for (const EditRecord& r : rs)
+        for (int i = 0; i < r.before.size(); ++i)
+            if (differs(r.before, r.after, i)) out.insert(r.before.id[i]);
+    return out;
+}
+
+/// The aimed path of a stroke (Bench::aimed at each pointer sample).
+std::vector<Vec3> aimedPath(const Bench& b, const tools::Pointer& from, const tools::Pointer& to, int moves) {
+    std::vector<Vec3> out;
+    for (const tools::Pointer& p : samples(from, to, moves)) out.push_back(b.aimed(p.x, p.y));
+    return out;
+}
+
+/// The angle (degrees) between the mean normals of two sets of particles.
+double angleBetween(const ParticleSet& s, auto&& inFirst, auto&& inSecond) {
+    Vec3 a = Vec3::Zero(), c = Vec3::Zero();
+    for (int i = 0; i < s.size(); ++i) {
+        if (inFirst(i)) a += s.normal(i);
+        if (inSecond(i)) c += s.normal(i);
+    }
+    return std::acos(std::clamp(a.normalized().dot(c.normalized()), -1.0, 1.0)) * 180 / M_PI;
+}
+
+/// The crease figure's sheet (15 rows of 14, row 7 on the x axis, bending
+/// between nearest neighbours only) with its timeline stopped: flat, and
+/// folded only when the timeline is played.
+World creaseSheet() {
+    World w = scenes::creaseScene(false);
+    w.setPlaying(false);
+    return w;
+}
+int rowOf(ParticleId id) { return int((id - 1) / 14); }
+
+}  // namespace
+
+// The stroke marks its row and changes nothing else. On the crease
+// figure's sheet (rows sqrt(3)/2 r0 apart, half width 0.6 r0) a stroke
+// along row 7 must mark exactly that row; on the sphere the marked
+// particles must be those within the half width of the aimed path, give or
+// take 0.25 r0 (the tool infers the depth from the six nearest particles on
+// screen, which on a sphere of radius 5.5 r0 lie up to ~0.1 r0 behind the
+// surface under the pointer).
+void TestToolOutcomes::creaseMarksTheRowOnly() {
+    QFETCH(int, shape);
+    QFETCH(int, view);
+    auto b = open(Shape(shape) == Shape::Sheet ? creaseSheet() : sphereWorld(), Shape(shape), ViewKind(view));
+    tools::Tool& crease = b->tool("crease");
+    const double width = crease.param("width");
+    const auto [from, to] = strokeAcross(*b);
+    const int moves = 20;
+    b->ctx->record(true);
+    b->ctx->drag(crease, from, to, moves);
+    b->ctx->record(false);
+    const std::vector<EditRecord> rs = b->ctx->records();
+    QVERIFY(!rs.empty());
+    for (const EditRecord& r : rs) {
+        const QString other = changedBeyond(r, false, ParticleFlag::Unoriented);
+        QVERIFY2(other.isEmpty(), qPrintable("the crease changed " + other));
+    }
+    const std::set<ParticleId> marked = changedBy(rs, [](const ParticleSet& a, const ParticleSet& c, int i) {
+        return !(a.flags[i] & ParticleFlag::Unoriented) && (c.flags[i] & ParticleFlag::Unoriented);
+    });
+    const ParticleSet& at = rs.front().before;
+    int rowCount = 0, inside = 0, missed = 0, stray = 0;
+    double farthest = 0;
+    const std::vector<Vec3> path = aimedPath(*b, from, to, moves);
+    for (int i = 0; i < at.size(); ++i) {
+        const bool m = marked.count(at.id[i]);
+        if (Shape(shape) == Shape::Sheet) {
+            const bool inRow = rowOf(at.id[i]) == 7;
+            rowCount += inRow;
+            missed += inRow && !m;
+            stray += m && !inRow;
+        } else {
+            const double d = distanceToPolyline(at.p[i], path);
+            if (m) farthest = std::max(farthest, d);
+            inside += d < width - 0.25;
+            missed += d < width - 0.25 && !m;
+            stray += m && d > width + 0.25;
+        }
+    }
+    qInfo("crease %s: %d marked (row of %d / %d within the half width less 0.25 r0), %d missed, %d astray, "
+          "farthest marked %.3f r0 from the aimed path", QTest::currentDataTag(), int(marked.size()), rowCount, inside,
+          missed, stray, farthest);
+    QCOMPARE(missed, 0);
+    QCOMPARE(stray, 0);
+    // not vacuous: on the sheet the row is 14; on the sphere the band of
+    // 2 x 0.6 r0 along the 6.5 r0 of the stroke holds about 9
+    QVERIFY(marked.size() >= (Shape(shape) == Shape::Sheet ? 14u : 5u));
+    QCOMPARE(b->ctx->strokes(), 1);
+    QCOMPARE(b->doc->undoStack().count(), 1);
+    if (Shape(shape) == Shape::Sheet) {
+        // flat until folded: the creased row has no bending terms, but the
+        // forces of a flat sheet stay in its plane
+        QVERIFY(b->run(300));
+        const World w = b->pause();
+        double top = 0;
+        for (const Vec3& p : w.particles().p) top = std::max(top, std::abs(p.z()));
+        qInfo("crease %s: flat after 300 steps to max |z| = %.2e r0", QTest::currentDataTag(), top);
+        QVERIFY(top < 1e-3);
+    }
+    QVERIFY(b->undoAllRestores());
+}
+
+// Then the fold is sharp as in the crease figure (test_figures): with the
+// figure's hand folding the far half 60 degrees, the rows either side of
+// the crease drawn by the tool (from the top, the solver running) are bent
+// by more than 45 degrees, where without the crease they bend by under 30.
+void TestToolOutcomes::creasedSheetFoldsSharply() {
+    auto b = open(creaseSheet(), Shape::Sheet, ViewKind::Top);
+    const auto [from, to] = strokeAcross(*b);
+    b->ctx->drag(b->tool("crease"), from, to, 20);
+    b->doc->edit([](World& w) { w.setPlaying(true); });   // the figure's pin and folding hand
+    b->doc->sync();
+    QElapsedTimer t;
+    t.start();
+    while (b->doc->host().snapshot()->playing && t.elapsed() < 120000) QThread::msleep(5);
+    const World w = b->pause();
+    QVERIFY(!w.playing());
+    const ParticleSet& s = w.particles();
+    auto rows = [&](auto&& in) { return [&s, in](int i) { return in(rowOf(s.id[i])); }; };
+    const double across = angleBetween(s, rows([](int r) { return r == 6; }), rows([](int r) { return r == 8; }));
+    const double fold = angleBetween(s, rows([](int r) { return r <= 5; }), rows([](int r) { return r >= 9; }));
+    qInfo("crease fold: %.1f deg between the halves, %.1f deg between the rows flanking the crease", fold, across);
+    QVERIFY(std::abs(fold - 60) < 3);
+    QVERIFY(across > 45);
+}
+
+// Heat only under the brush: each heat edit changes heat alone; the heated
+// particles lie within the brush radius of the aimed path (plus 0.25 r0,
+// the depth inference as above) and every particle within the radius less
+// 0.25 r0 is heated, to the brush's amount.
+void TestToolOutcomes::heatOnlyUnderTheBrush() {
+    QFETCH(int, shape);
+    QFETCH(int, view);
+    auto b = open(Shape(shape) == Shape::Sheet ? sheetWorld() : sphereWorld(), Shape(shape), ViewKind(view));
+    tools::Tool& heat = b->tool("heat");
+    QVERIFY(heat.setParam("radius", 1.5) && heat.setParam("amount", 0.8));
+    const auto [from, to] = strokeAcross(*b);
+    const int moves = 20;
+    b->ctx->record(true);
+    b->ctx->drag(heat, from, to, moves);
+    b->ctx->record(false);
+    const std::vector<EditRecord> rs = b->ctx->records();
+    QVERIFY(!rs.empty());
+    for (const EditRecord& r : rs) {
+        const QString other = changedBeyond(r, true, 0);
+        QVERIFY2(other.isEmpty(), qPrintable("the heat brush changed " + other));
+    }
+    // the solver may reorder the particles between edits: matched by id
+    const ParticleSet &at = rs.front().before, &after = rs.back().after;
+    const std::vector<Vec3> path = aimedPath(*b, from, to, moves);
+    int hot = 0, missed = 0, stray = 0, wrong = 0;
+    double farthest = 0;
+    for (int i = 0; i < at.size(); ++i) {
+        const int k = after.indexOf(at.id[i]);
+        QVERIFY2(k >= 0, "the heat brush removed a particle");
+        const bool h = after.heat[k] > at.heat[i];
+        const double d = distanceToPolyline(at.p[i], path);
+        hot += h;
+        if (h) farthest = std::max(farthest, d);
+        missed += d < 1.5 - 0.25 && !h;
+        stray += h && d > 1.5 + 0.25;
+        wrong += h && after.heat[k] != 0.8;
+    }
+    qInfo("heat %s: %d heated, %d missed, %d astray, farthest heated %.3f r0 from the aimed path (radius 1.5)",
+          QTest::currentDataTag(), hot, missed, stray, farthest);
+    QCOMPARE(missed, 0);
+    QCOMPARE(stray, 0);
+    QCOMPARE(wrong, 0);
+    QVERIFY(hot > 20);
+    QCOMPARE(b->doc->undoStack().count(), 1);
+    QVERIFY(b->undoAllRestores());
+}
+
+void TestToolOutcomes::cutLeavesTwoCleanPieces_data() {
+    addCases({{Shape::Sheet, ViewKind::Top}, {Shape::Sheet, ViewKind::Orbit}});
+}
+
+// Cut: a stroke across the sheet along x = 0.3 leaves two pieces (apart by
+// more than 1.5 r0), one each side; it loses no more
+// particles than lay within the blade's half width of the stroke; the rims
+// are clean: every particle is in the triangulated surface, which is two
+// discs (two components, two boundary loops, no non-manifold edge), and
+// none is left within 0.5 r0 of the path.
+void TestToolOutcomes::cutLeavesTwoCleanPieces() {
+    QFETCH(int, shape);
+    QFETCH(int, view);
+    auto b = open(sheetWorld(), Shape(shape), ViewKind(view));
+    tools::Tool& cut = b->tool("cut");
+    const double halfWidth = cut.param("width"), xCut = 0.3;
+    double ylo = 1e9, yhi = -1e9;
+    for (const Vec3& p : b->doc->host().snapshot()->p) ylo = std::min(ylo, p.y()), yhi = std::max(yhi, p.y());
+    b->ctx->record(true);
+    b->ctx->drag(cut, b->ctx->at(Vec3(xCut, ylo - 0.5, 0)), b->ctx->at(Vec3(xCut, yhi + 0.5, 0)), 30);
+    b->ctx->record(false);
+    const std::vector<EditRecord> rs = b->ctx->records();
+    QVERIFY(!rs.empty());
+    const ParticleSet& at = rs.front().before;
+    int covered = 0;
+    for (const Vec3& p : at.p) covered += std::abs(p.x() - xCut) < halfWidth;
+    QVERIFY(b->run(400));
+    const World w = b->pause();
+    const ParticleSet& s = w.particles();
+    std::vector<int> label;
+    const int pieces = connectedComponents(s.p, 1.5, &label);
+    int side[2] = {0, 0};
+    double closest = 1e9, gap = 1e9;
+    for (int i = 0; i < s.size(); ++i) {
+        const double x = s.p[i].x() - xCut;
+        closest = std::min(closest, std::abs(x));
+        if (pieces == 2) side[label[i]] |= x < 0 ? 1 : 2;
+        for (int j = 0; j < i; ++j)
+            if (label[i] != label[j]) gap = std::min(gap, (s.p[i] - s.p[j]).norm());
+    }
+    const TopologyReport t = analyze(triangulate(w));
+    const int lost = at.size() - s.size();
+    qInfo("cut %s: %d pieces, %d -> %d particles: %d lost, the blade's width covered %d; gap %.3f r0 (cutoff %.3f), "
+          "nearest to the path %.3f r0; mesh: %d of %d particles, %d components, %d loops, %d non-manifold edges",
+          QTest::currentDataTag(), pieces, at.size(), s.size(), lost, covered, gap, w.params().cutoffAbs(), closest,
+          t.vertices, s.size(), t.components, t.boundaryLoops, t.nonManifoldEdges);
+    QCOMPARE(pieces, 2);
+    QVERIFY(side[0] == 1 || side[0] == 2);
+    QVERIFY(side[1] == 1 || side[1] == 2);
+    QVERIFY(side[0] != side[1]);
+    // the gap is reported, not bounded by the cutoff: in about one run in
+    // six a heated rim particle wanders back to within it (1.8-2.4 r0
+    // against 2.75-2.8 otherwise); two components is the outcome promised
+    QVERIFY(lost >= 0 && lost <= covered);
+    QVERIFY(closest > 0.5);
+    QCOMPARE(t.vertices, s.size());
+    QCOMPARE(t.components, 2);
+    QCOMPARE(t.boundaryLoops, 2);
+    QCOMPARE(t.nonManifoldEdges, 0);
+    QCOMPARE(b->doc->undoStack().count(), 1);
+    QVERIFY(b->undoAllRestores());
+}
+
+// Stretch: grab a particle and drag it 4 r0 (on the sheet: sideways from
+// the top, up from the front and the orbit; on the sphere: outwards on
+// screen). The grabbed particle moves with the cursor at its depth; each
+// other particle is moved by the tool's edits by the stated falloff,
+// delta (1 - (d/R)^2)^2 with d its distance across the pull; as the stroke
+// leaves it (the solver paused before the release) the surface is one
+// piece with no hole wider than 2 r0 (widestHole: the largest empty circle
+// through three particles around its centre; 1.15 r0 on the settled
+// lattice) and the rule has added particles.
+void TestToolOutcomes::stretchFollowsTheCursor() {
+    QFETCH(int, shape);
+    QFETCH(int, view);
+    const bool sheet = Shape(shape) == Shape::Sheet;
+    auto b = open(sheet ? sheetWorld() : sphereWorld(), Shape(shape), ViewKind(view));
+    tools::Tool& stretch = b->tool("stretch");
+    const double radius = stretch.param("radius");
+    const views::Camera& cam = b->ctx->camera();
+    const Vec3 right = cam.view().block<1, 3>(0, 0).transpose(), up = cam.view().block<1, 3>(1, 0).transpose();
+    const SnapshotPtr s0 = b->doc->host().snapshot();
+    Vec3 grab, dir;
+    if (sheet) {
+        grab = s0->p[Bench::nearest(s0->p, Vec3(0.3, 0.2, 0))];
+        dir = ViewKind(view) == ViewKind::Top ? right : up;
+    } else {
+        // a front particle half way out on the drawn disc, pulled outwards
+        const Vec3 c = cam.project(b->centre);
+        const double r = (cam.project(b->centre + b->radius * right) - c).head<2>().norm();
+        grab = s0->p[Bench::nearest(s0->p, b->aimed(c.x() + 0.45 * r, c.y() - 0.2 * r))];
+        const Vec3 out = grab - b->centre;
+        dir = (out - out.dot(cam.forward()) * cam.forward()).normalized();
+    }
+    const tools::Pointer from = b->ctx->at(grab), to = b->ctx->at(grab + 4 * dir);
+    b->ctx->record(true);
+    double cursorError = -1, openingAtRelease = 360, holeAtRelease = 1e9;
+    int piecesAtRelease = 0, countAtRelease = 0;
+    double closestAtRelease = 0;
+    ParticleId grabbed = 0;
+    Vec3 pinnedAt = Vec3::Zero();
+    b->ctx->drag(stretch, from, to, 24, [&] {
+        // the grabbed particle is the one the press pinned
+        const std::vector<EditRecord> rs = b->ctx->records();
+        for (int i = 0; !rs.empty() && i < rs.front().before.size(); ++i)
+            if (!(rs.front().before.flags[i] & ParticleFlag::Fixed) && (rs.front().after.flags[i] & ParticleFlag::Fixed)) {
+                grabbed = rs.front().before.id[i];
+                pinnedAt = rs.front().before.p[i];
+            }
+        const SnapshotPtr s = b->doc->host().snapshot(), read = b->ctx->pressSnapshot();
+        const auto k = std::find(s->id.begin(), s->id.end(), grabbed) - s->id.begin();
+        const auto j = std::find(read->id.begin(), read->id.end(), grabbed) - read->id.begin();
+        if (!grabbed || k == std::ptrdiff_t(s->id.size()) || j == std::ptrdiff_t(read->id.size())) return;
+        // at the depth the press read it at
+        const double depth = cam.project(read->p[j]).z();
+        const Vec3 cursor = views::pointAtDepth(cam, to.x, to.y, depth) - views::pointAtDepth(cam, from.x, from.y, depth);
+        cursorError = (s->p[k] - pinnedAt - cursor).norm();
+        // the surface as the stroke leaves it
+        const World w = b->pause();
+        openingAtRelease = widestOpening(w, pinnedAt, sheet ? 7 : 0);
+        holeAtRelease = widestHole(w.particles().p);
+        piecesAtRelease = connectedComponents(w.particles().p, 1.5);
+        countAtRelease = w.particles().size();
+        closestAtRelease = spacingStats(nearestDistances(w.particles().p)).min;
+        b->resume();
+    });
+    b->ctx->record(false);
+    QVERIFY(grabbed);
+    // the falloff, edit by edit, over the particles that were there before each
+    double worst = 0;
+    int pulled = 0;
+    const std::vector<EditRecord> rs = b->ctx->records();
+    const int before = rs.front().before.size();
+    for (const EditRecord& r : rs) {
+        const int c = r.before.indexOf(grabbed), cAfter = r.after.indexOf(grabbed);
+        if (c < 0 || cAfter < 0) continue;
+        const Vec3 delta = r.after.p[cAfter] - r.before.p[c];
+        if (delta.norm() == 0) continue;
+        const Vec3 along = delta.normalized();
+        for (int i = 0; i < r.before.size(); ++i) {
+            const int k = r.after.indexOf(r.before.id[i]);
+            if (i == c || k < 0 || (r.before.flags[i] & ParticleFlag::Fixed)) continue;
+            Vec3 across = r.before.p[i] - r.before.p[c];
+            across -= across.dot(along) * along;
+            const double u = std::min(1.0, across.norm() / radius), fall = (1 - u * u) * (1 - u * u);
+            worst = std::max(worst, (r.after.p[k] - r.before.p[i] - fall * delta).norm() / delta.norm());
+            pulled += u < 0.5;
+        }
+    }
+    QVERIFY(b->run(400));
+    const World w = b->pause();
+    const int pieces = connectedComponents(w.particles().p, 1.5);
+    const double opening = widestOpening(w, pinnedAt, sheet ? 7 : 0), hole = widestHole(w.particles().p);
+    qInfo("stretch %s: cursor error %.2e r0; falloff: worst deviation %.2e of the step over %d pulls within R/2",
+          QTest::currentDataTag(), cursorError, worst, pulled);
+    qInfo("stretch %s: at release %d -> %d particles, %d piece(s), widest opening %.0f deg, widest hole %.2f r0, "
+          "closest pair %.3f r0", QTest::currentDataTag(), before, countAtRelease, piecesAtRelease, openingAtRelease,
+          holeAtRelease, closestAtRelease);
+    qInfo("stretch %s: 400 steps on %d particles, %d piece(s), widest opening %.0f deg, widest hole %.2f r0",
+          QTest::currentDataTag(), w.particles().size(), pieces, opening, hole);
+    // the particle grabbed is the one under the pointer, in front (the sheet
+    // edge on shows all its rows under the pointer)
+    const double grabOff = (pinnedAt - grab).norm();
+    qInfo("stretch %s: grabbed %.3f r0 from the particle under the pointer", QTest::currentDataTag(), grabOff);
+    if (!(sheet && ViewKind(view) == ViewKind::Front)) QVERIFY(grabOff < 0.5);
+    QVERIFY(cursorError >= 0 && cursorError < 1e-9);
+    QVERIFY(worst < 1e-9);
+    QVERIFY(pulled > 10);
+    QCOMPARE(piecesAtRelease, 1);
+    QVERIFY(holeAtRelease < 2);
+    QVERIFY(countAtRelease > before);
+    // Not asserted: once let go, the tent the pull left snaps back and often
+    // tears (widest hole after 400 more steps, three runs: sphere top
+    // 2.44-2.54 r0, sphere front 2.35-2.81, sphere orbit 1.90-2.55, sheet
+    // front 1.96-2.35, sheet orbit 1.39-2.09 with once a second piece; sheet
+    // top 1.15). The stroke's own outcome is the one above; this is open.
+    if (pieces != 1 || hole >= 2) qWarning("stretch %s: the surface tore after the stroke", QTest::currentDataTag());
+    QCOMPARE(b->doc->undoStack().count(), 1);
+    QVERIFY(b->undoAllRestores());
+}
+
+QTEST_GUILESS_MAIN(TestToolOutcomes)
+#include "test_tool_outcomes.moc"
