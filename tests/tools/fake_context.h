@@ -12,6 +12,7 @@
 #include "views/camera.h"
 #include "views/picking.h"
 
+#include <QThread>
 #include <QtTest>
 #include <mutex>
 
@@ -142,18 +143,23 @@ public:
         m_read.reset();
         t.press(*this, from);
         m_pressRead = m_read;
-        m_doc.sync();
+        between();
         for (int k = 1; k <= moves; ++k) {
             tools::Pointer p = from;
             p.x += (to.x - from.x) * k / moves;
             p.y += (to.y - from.y) * k / moves;
             t.move(*this, p);
-            m_doc.sync();
+            between();
         }
         beforeRelease();
         t.release(*this, to);
-        m_doc.sync();
+        between();
     }
+    /// In lockstep the solver is paused and takes exactly `steps` steps
+    /// after each pointer event (on its own thread, as when running), so a
+    /// stroke's interleaving with the simulation does not depend on how fast
+    /// the machine is; 0 (the default): the solver runs freely.
+    void setLockstep(int steps) { m_lockstep = steps; }
     void drag(tools::Tool& t, tools::Pointer from, tools::Pointer to, int moves = 12) {
         drag(t, from, to, moves, [] {});
     }
@@ -162,10 +168,20 @@ public:
         t.press(*this, p);
         m_pressRead = m_read;
         t.release(*this, p);
-        m_doc.sync();
+        between();
     }
 
 private:
+    /// The view takes the newest snapshot after each event.
+    void between() {
+        m_doc.sync();
+        if (m_lockstep <= 0) return;
+        model::SolverHost& h = m_doc.host();
+        const std::uint64_t target = h.steps() + std::uint64_t(m_lockstep);
+        h.stepOnce(m_lockstep);
+        while (h.steps() < target && h.lastError().empty()) QThread::msleep(1);
+        m_doc.sync();
+    }
     struct Log {
         std::mutex mutex;
         std::vector<EditRecord> records;
@@ -174,7 +190,7 @@ private:
     views::Camera m_camera;
     std::shared_ptr<Log> m_log = std::make_shared<Log>();
     bool m_recording = false;
-    int m_strokes = 0;
+    int m_strokes = 0, m_lockstep = 0;
     QByteArray m_start;
     mutable model::SnapshotPtr m_read;
     model::SnapshotPtr m_pressRead;

@@ -37,6 +37,7 @@ struct Bench {
     bool run(int n) {
         SolverHost& h = doc->host();
         const std::uint64_t target = h.steps() + std::uint64_t(n);
+        if (!h.running()) h.stepOnce(n);   // in lockstep
         QElapsedTimer t;
         t.start();
         while (h.steps() < target && t.elapsed() < 120000) QThread::msleep(2);
@@ -48,7 +49,8 @@ struct Bench {
         doc->sync();
         return doc->worldNow();
     }
-    void resume() { doc->host().setRunning(true); }
+    void resume() { doc->host().setRunning(!lockstep); }
+    bool lockstep = false;
     /// The point of the surface under a pixel, from the shape as built (the
     /// sheet's plane z = 0, the sphere's centre and radius): what the user
     /// aims at, worked out without the tools' depth inference.
@@ -83,8 +85,11 @@ inline World sheetWorld() { return scenes::hexSheet(400); }
 inline World sphereWorld() { return scenes::sphere(400); }
 
 /// Opens a world in a document, the solver running, and lets it settle.
-inline std::unique_ptr<Bench> open(World w, Shape shape, ViewKind v, int settle = 200) {
+/// With `lockstep` the solver steps only between pointer events, a fixed
+/// number each (FakeContext::setLockstep), and in Bench::run.
+inline std::unique_ptr<Bench> open(World w, Shape shape, ViewKind v, int settle = 200, int lockstep = 0) {
     auto b = std::make_unique<Bench>();
+    b->lockstep = lockstep > 0;
     b->shape = shape;
     Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
     for (const Vec3& p : w.particles().p) {
@@ -98,6 +103,7 @@ inline std::unique_ptr<Bench> open(World w, Shape shape, ViewKind v, int settle 
     b->hi = hi;
     b->doc = std::make_unique<app::Document>(std::move(w));
     b->ctx = std::make_unique<FakeContext>(*b->doc, cameraFor(v, lo, hi));
+    b->ctx->setLockstep(lockstep);
     b->resume();
     if (!b->run(settle)) qWarning("the solver did not settle the scene in time");
     return b;
