@@ -257,8 +257,11 @@ std::vector<std::vector<int>> holeWalks(const Mesh& mesh, const std::unordered_m
         const bool ab = direction(faces[list[0]], a, b) > 0;
         leaving[ab ? b : a].push_back({ab ? a : b, list[0]});
     }
+    // nullptr where no hole edge leaves `to` (the faces' winding flips there)
     auto after = [&](int from, int to, int face) -> const Out* {
-        const std::vector<Out>& out = leaving[to];
+        const auto found = leaving.find(to);
+        if (found == leaving.end()) return nullptr;
+        const std::vector<Out>& out = found->second;
         if (out.size() == 1) return &out[0];
         const Face& f = faces[face];
         const Vec3 n = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);
@@ -282,7 +285,7 @@ std::vector<std::vector<int>> holeWalks(const Mesh& mesh, const std::unordered_m
             int from = start;
             const Out* at = &o;
             bool closed = false;
-            while (v.size() <= maxCorners && walked.insert(directed(from, at->to)).second) {
+            while (at && v.size() <= maxCorners && walked.insert(directed(from, at->to)).second) {
                 if (at->to == start) {
                     closed = true;
                     break;
