@@ -64,6 +64,11 @@ surfel_test(test_editor SOURCES app/test_editor.cpp LIBS surfel_editor LABELS gu
 target_compile_definitions(test_editor PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 surfel_test(test_tools SOURCES app/test_tools.cpp LIBS surfel_editor LABELS gui)
 surfel_test(test_window SOURCES app/test_window.cpp LIBS surfel_editor LABELS gui)
+# a minute of the live editor on each fit: in the release run only (label
+# live), not again beside the busy process
+surfel_test(test_live_fit SOURCES app/test_live_fit.cpp LIBS surfel_editor LABELS live)
+target_compile_definitions(test_live_fit PRIVATE SURFEL_SAMPLES="${PROJECT_SOURCE_DIR}/resources/samples")
+set_tests_properties(test_live_fit PROPERTIES COST 150)
 # the tools' outcomes through a fake context (no widgets): label tools, run
 # by the release ctest with the rest
 surfel_test(test_tool_outcomes SOURCES tools/test_tool_outcomes.cpp LIBS surfel_document surfel_tools surfel_camera

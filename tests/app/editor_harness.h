@@ -35,8 +35,10 @@ inline model::SnapshotPtr settle(app::MainWindow& window) {
     window.document().sync();
     const std::uint64_t want = window.document().host().snapshot()->revision;
     auto current = [&] { return window.view().currentSnapshot(); };
-    if (!QTest::qWaitFor([&] { return current() && current()->revision >= want; }, 5000))
-        qWarning("the view did not take the newest snapshot in time");
+    // a timeout fails the test: what follows would check a stale snapshot
+    // (20 s: beside a busy process the view's timer and the solver share a core)
+    if (!QTest::qWaitFor([&] { return current() && current()->revision >= want; }, 20000))
+        QTest::qFail("the view did not take the newest snapshot within 20 s", __FILE__, __LINE__);
     return current();
 }
 
