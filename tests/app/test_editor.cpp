@@ -287,17 +287,19 @@ void TestEditor::exportRunsInTheBackgroundAndCancels() {
     QVERIFY(done.wait(30000));
     QCOMPARE(done.takeFirst().at(0).toString(), QString());
     QVERIFY(QFileInfo(path).size() > 1000);
-    // cancelled before it could write: the old file stays as it was
+    // cancelled before it could write: the old file stays as it was. The
+    // world is 40,000 particles, so that its triangulation (a few hundred ms)
+    // is still running when the cancel comes right after the start: an
+    // export that ignored the cancel would write the new mesh.
     const QByteArray before = [&] { QFile f(path); f.open(QIODevice::ReadOnly); return f.readAll(); }();
-    m_window->document().commit("nudge", [](World& w) { w.particles().p[0].z() += 0.5; });
+    m_window->document().commit("grow", [](World& w) { w = scenes::hexSheet(40000); });
     m_window->jobs().exportMeshTo(path);
     m_window->jobs().cancelExport();
     QVERIFY(done.wait(30000));
-    const QString result = done.takeFirst().at(0).toString();
+    QCOMPARE(done.takeFirst().at(0).toString(), QString("cancelled"));
     QFile f(path);
     QVERIFY(f.open(QIODevice::ReadOnly));
-    if (result == "cancelled") QCOMPARE(f.readAll(), before);
-    else QCOMPARE(result, QString());   // it had finished before the cancel arrived
+    QCOMPARE(f.readAll(), before);
     // a folder at the path is refused before the triangulation starts
     const QString folder = m_dir.filePath("folder.ply");
     QVERIFY(QDir().mkpath(folder));

@@ -64,8 +64,14 @@ void TestViews::meshWorkerTriangulatesTheNewest() {
     const TopologyReport t = analyze(mesh->mesh);
     QCOMPARE(t.genus, 1);
     QCOMPARE(t.components, 1);
-    worker.submit(Snapshot::of(w, 2));   // stale: ignored
+    // stale: ignored. The worker starts a job no sooner than kMinInterval
+    // after the last, so the check waits ten of those (and a triangulation
+    // of these 900 particles takes a few ms): a worker that took the stale
+    // snapshot would have replaced the mesh by then.
+    worker.submit(Snapshot::of(scenes::sphere(300), 2));
+    QTest::qWait(int(10 * views::MeshWorker::kMinInterval.count()));
     QCOMPARE(worker.latest()->revision, revision);
+    QCOMPARE(int(worker.latest()->mesh.vertices.size()), w.particles().size());
 }
 
 void TestViews::liveViewFollowsTheSolverWithoutGl() {
