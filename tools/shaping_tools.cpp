@@ -11,6 +11,7 @@
 #include "model/sculpt.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <iterator>
 #include <numbers>
@@ -90,7 +91,8 @@ public:
     // Drag a solid to move it in the view plane; Shift+drag turns it about
     // the view direction by the angle the pointer sweeps round its centre;
     // Ctrl+Shift+drag resizes it by the ratio of the pointer's distances from
-    // its centre; Ctrl+click removes it. Each is one undo step.
+    // its centre; Ctrl+click removes it. Each is one undo step. A click on a
+    // solid that does not move the pointer only chooses it (no undo step).
     void press(ToolContext& c, const Pointer& p) override {
         const std::uint32_t hit = pickSolid(c, p);
         if (hit && p.ctrl && !p.shift) {
@@ -98,6 +100,7 @@ public:
             return;
         }
         if (hit) {
+            *m_chosen = hit;
             const model::SnapshotPtr s = c.snapshot();
             for (const Solid& so : s->solids)
                 if (so.id == hit) {
@@ -110,7 +113,9 @@ public:
             m_mode = !p.shift ? Drag::Move : p.ctrl ? Drag::Resize : Drag::Turn;
             m_depth = c.depthOf(m_at);
             m_grab = c.pointAtDepth(p.x, p.y, m_depth) - m_at;
-            c.beginStroke(m_mode == Drag::Move ? "Move solid" : m_mode == Drag::Turn ? "Turn solid" : "Resize solid");
+            m_pressX = p.x;
+            m_pressY = p.y;
+            m_started = false;   // the stroke begins when the pointer first moves
             return;
         }
         Solid so = paletteSolid(r0Of(c));
@@ -118,10 +123,15 @@ public:
         so.heat = param("heat");
         so.position = surfacePoint(c, p);
         so.frame = model::frameFromNormal(-c.viewDirection());
-        c.commit("Add solid", [so](World& w) { w.addSolid(so); });
+        c.commit("Add solid", [so, chosen = m_chosen](World& w) { *chosen = w.addSolid(so); });
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
+        if (!m_started) {
+            if (p.x == m_pressX && p.y == m_pressY) return;
+            c.beginStroke(m_mode == Drag::Move ? "Move solid" : m_mode == Drag::Turn ? "Turn solid" : "Resize solid");
+            m_started = true;
+        }
         const Vec3 from = m_grab, to = c.pointAtDepth(p.x, p.y, m_depth) - m_at;
         const std::uint32_t id = m_id;
         switch (m_mode) {
@@ -149,15 +159,22 @@ public:
     void release(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
         move(c, p);
-        c.edit([id = m_id](World& w) { w.releaseSolid(id); });   // a mover lets go with the mouse
-        c.endStroke();
+        if (m_started) {
+            c.edit([id = m_id](World& w) { w.releaseSolid(id); });   // a mover lets go with the mouse
+            c.endStroke();
+        }
         m_id = 0;
+        m_started = false;
     }
     bool dragging() const override { return m_id != 0; }
     void cancel(ToolContext& c) override {
-        if (m_id) c.cancelStroke();   // the solid's pose and what it held come back with the stroke's start
+        if (m_id && m_started) c.cancelStroke();   // the solid's pose and what it held come back with the stroke's start
         m_id = 0;
+        m_started = false;
     }
+    bool choosesSolids() const override { return true; }
+    std::uint32_t chosenSolid() const override { return *m_chosen; }
+    void chooseSolid(std::uint32_t id) override { *m_chosen = id; }
 
 private:
     /// The palette's shape and its sizes in model units. The choice's index
@@ -179,7 +196,11 @@ private:
     }
 
     enum class Drag { Move, Turn, Resize };
-    std::uint32_t m_id = 0;
+    std::uint32_t m_id = 0;   ///< the solid being dragged
+    bool m_started = false;   ///< whether the drag has moved (and begun its stroke)
+    double m_pressX = 0, m_pressY = 0;
+    /// Written by the placing edit on the solver thread, read by the interface.
+    std::shared_ptr<std::atomic<std::uint32_t>> m_chosen = std::make_shared<std::atomic<std::uint32_t>>(0u);
     Drag m_mode = Drag::Move;
     double m_depth = 0;
     Vec3 m_at = Vec3::Zero(), m_grab = Vec3::Zero(), m_size = Vec3::Ones();

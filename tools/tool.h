@@ -11,6 +11,7 @@
 #include <QString>
 #include <QStringList>
 #include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <set>
 
@@ -104,6 +105,15 @@ public:
     /// Esc during a drag: the drag ends as if it had not begun (its stroke
     /// cancelled); no release follows.
     virtual void cancel(ToolContext&) {}
+    /// Whether the tool chooses solids (the dock then shows the chosen one's
+    /// pose and size and edits them).
+    virtual bool choosesSolids() const { return false; }
+    /// The solid last placed, moved, turned, resized or clicked, or 0. A
+    /// placed solid's id is set by the placing edit: read it after the
+    /// pending edits are applied.
+    virtual std::uint32_t chosenSolid() const { return 0; }
+    /// Chooses a solid by id (0: none), e.g. when another scene is opened.
+    virtual void chooseSolid(std::uint32_t) {}
 
 protected:
     std::vector<ToolParam> m_params;
