@@ -16,6 +16,7 @@ add_library(surfel_editor STATIC
   view_input.cpp
   keys_dialog.cpp
   main_window.cpp
+  solid_panel.cpp
   solver_panel.cpp
   tool_panel.cpp
   window_settings.cpp

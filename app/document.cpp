@@ -169,6 +169,13 @@ model::World Document::worldNow() {
     return *copy;
 }
 
+std::vector<model::Solid> Document::solidsNow() {
+    auto copy = std::make_shared<std::vector<model::Solid>>();
+    edit([copy](model::World& w) { *copy = w.solids(); });
+    sync();
+    return *copy;
+}
+
 model::World Document::worldForFile() {
     model::World w = worldNow();
     model::Params p = w.params();

@@ -36,6 +36,9 @@ public:
     void save(const QString& path);
     /// The world as it is now (waits for pending edits).
     model::World worldNow();
+    /// The world's solids as they are now (waits for pending edits; cheaper
+    /// than worldNow: no particles are copied).
+    std::vector<model::Solid> solidsNow();
     /// The world as a file should hold it (the scene's own thread count,
     /// not the editor's).
     model::World worldForFile();

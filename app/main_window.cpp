@@ -3,6 +3,7 @@
 
 #include "jobs.h"
 #include "keys_dialog.h"
+#include "solid_panel.h"
 #include "solver_panel.h"
 #include "tool_panel.h"
 #include "window_settings.h"
@@ -22,6 +23,7 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QVBoxLayout>
 
 namespace surfel::app {
 
@@ -102,6 +104,7 @@ MainWindow::MainWindow(const QString& path, QWidget* parent) : QMainWindow(paren
 }
 
 MainWindow::~MainWindow() {
+    m_solidPanel->setDocument(nullptr);   // the document's undo stack signals as it goes
     m_input.reset();
     m_view->setSource({});
 }
@@ -273,8 +276,16 @@ bool MainWindow::selectTool(const QString& name) {
 void MainWindow::buildToolPanel() {
     auto* dock = new QDockWidget("Tool", this);
     dock->setObjectName("toolProperties");
-    m_toolPanel = new ToolPanel(dock);
-    m_toolArea = scrolled(m_toolPanel, dock);
+    auto* content = new QWidget(dock);
+    auto* layout = new QVBoxLayout(content);
+    layout->setContentsMargins(0, 0, 0, 0);
+    m_toolPanel = new ToolPanel(content);
+    m_solidPanel = new SolidPanel(content);
+    connect(m_solidPanel, &SolidPanel::refused, this, [this](const QString& why) { statusBar()->showMessage(why, 8000); });
+    layout->addWidget(m_toolPanel);
+    layout->addWidget(m_solidPanel);
+    layout->addStretch();
+    m_toolArea = scrolled(content, dock);
     dock->setWidget(m_toolArea);
     addDockWidget(Qt::RightDockWidgetArea, dock);
 }
@@ -282,6 +293,7 @@ void MainWindow::buildToolPanel() {
 void MainWindow::showToolParams(tools::Tool* tool) {
     if (!m_toolPanel) return;
     m_toolPanel->setTool(tool);
+    m_solidPanel->setTool(tool);
     fitWidth(m_toolArea);   // each tool's rows want their own width
 }
 
@@ -340,6 +352,8 @@ void MainWindow::applyProperties(const Params& p) {
 
 void MainWindow::setDocument(std::unique_ptr<Document> doc, const QString& example) {
     m_example = example;
+    if (m_solidPanel) m_solidPanel->setDocument(nullptr);   // before the old document goes
+    for (const auto& t : m_tools) t->chooseSolid(0);           // its ids name nothing in the new one
     m_input.reset();
     m_view->setSource({});
     m_doc = std::move(doc);
@@ -354,6 +368,10 @@ void MainWindow::setDocument(std::unique_ptr<Document> doc, const QString& examp
     m_input = std::make_unique<ViewInput>(*d, *m_view);
     m_input->setTool(tool);
     connect(d, &Document::changed, this, &MainWindow::updateTitle);
+    // strokes, undo and redo change the chosen solid; a click may choose another
+    connect(d, &Document::changed, m_solidPanel, &SolidPanel::refresh);
+    connect(m_input.get(), &ViewInput::toolReleased, m_solidPanel, &SolidPanel::refresh);
+    m_solidPanel->setDocument(d);
     d->host().setRunning(action("sim.run")->isChecked());   // the run state carries over
     loadPropertiesFromWorld();
     if (m_solverPanel) m_solverPanel->clear();
@@ -415,6 +433,7 @@ void MainWindow::updateStatus() {
     m_lastStatusMs = now;
     m_countLabel->setText(QString("%1 particles, %2 awake").arg(s->size()).arg(s->size() - asleep));
     m_rateLabel->setText(QString("%1 steps/s, frame %2 ms").arg(rate, 0, 'f', 0).arg(m_view->frameMs(), 0, 'f', 1));
+    m_solidPanel->follow(s);   // a timeline moving the chosen solid
     m_energyLabel->setText(QString("energy %1").arg(s->potential + s->kinetic, 0, 'g', 6));
     m_timelineLabel->setText(s->timelineEnd > 0 ? QString("timeline %1 / %2%3").arg(std::min(s->timelineClock, s->timelineEnd + 1))
                                                        .arg(s->timelineEnd + 1).arg(s->playing ? " playing" : "")

@@ -21,6 +21,7 @@ class QScrollArea;
 namespace surfel::app {
 
 class Jobs;
+class SolidPanel;
 class ToolPanel;
 class WorldPanel;
 
@@ -99,6 +100,7 @@ private:
     Jobs* m_jobs = nullptr;   ///< a child: its dialogs and futures end with the window
     QTimer m_solverTimer;
     ToolPanel* m_toolPanel = nullptr;
+    SolidPanel* m_solidPanel = nullptr;   ///< below the tool's settings: the chosen solid's numbers
     QScrollArea* m_toolArea = nullptr;
     QMenu* m_viewMenu = nullptr;
     std::uint64_t m_lastSteps = 0;

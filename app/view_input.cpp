@@ -117,9 +117,11 @@ bool ViewInput::eventFilter(QObject* watched, QEvent* event) {
     }
     case QEvent::MouseButtonRelease: {
         auto* e = static_cast<QMouseEvent*>(event);
-        if (m_drag == Drag::Tool && m_tool) m_tool->release(*this, pointer(e->position(), e->modifiers()));
+        const bool tool = m_drag == Drag::Tool && m_tool;
+        if (tool) m_tool->release(*this, pointer(e->position(), e->modifiers()));
         m_drag = Drag::None;
         m_view.refresh();
+        if (tool) emit toolReleased();
         return true;
     }
     case QEvent::Wheel: {

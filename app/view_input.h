@@ -47,6 +47,8 @@ public:
 
 signals:
     void selectionEdited();
+    /// The mouse let go of a tool's press or drag (a click may have chosen something).
+    void toolReleased();
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
