@@ -63,6 +63,7 @@ surfel_test(test_views SOURCES views/test_views.cpp LIBS surfel_views LABELS gui
 surfel_test(test_editor SOURCES app/test_editor.cpp LIBS surfel_editor LABELS gui)
 target_compile_definitions(test_editor PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 surfel_test(test_tools SOURCES app/test_tools.cpp LIBS surfel_editor LABELS gui)
+surfel_test(test_solid_panel SOURCES app/test_solid_panel.cpp LIBS surfel_editor LABELS gui)
 surfel_test(test_window SOURCES app/test_window.cpp LIBS surfel_editor LABELS gui)
 # the tools' outcomes through a fake context (no widgets): label tools, run
 # by the release ctest with the rest
