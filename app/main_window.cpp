@@ -281,6 +281,7 @@ void MainWindow::buildToolPanel() {
     layout->setContentsMargins(0, 0, 0, 0);
     m_toolPanel = new ToolPanel(content);
     m_solidPanel = new SolidPanel(content);
+    connect(m_solidPanel, &SolidPanel::rowsChanged, this, &MainWindow::fitToolDock);
     connect(m_solidPanel, &SolidPanel::refused, this, [this](const QString& why) { statusBar()->showMessage(why, 8000); });
     layout->addWidget(m_toolPanel);
     layout->addWidget(m_solidPanel);
@@ -294,7 +295,31 @@ void MainWindow::showToolParams(tools::Tool* tool) {
     if (!m_toolPanel) return;
     m_toolPanel->setTool(tool);
     m_solidPanel->setTool(tool);
+    fitToolDock();
+}
+
+void MainWindow::fitToolDock() {
     fitWidth(m_toolArea);   // each tool's rows want their own width
+    QTimer::singleShot(0, this, &MainWindow::growToolDock);   // once the rows are laid out
+}
+
+void MainWindow::growToolDock() {
+    // the dock grows (never shrinks, so a height the user chose for it
+    // stays) until its rows need no scrolling, up to two thirds of the
+    // window's height, taken from the World and Solver docks below it
+    auto* dock = findChild<QDockWidget*>("toolProperties");
+    if (!dock || !dock->isVisible() || dock->isFloating() || dockWidgetArea(dock) != Qt::RightDockWidgetArea) return;
+    QWidget* content = m_toolArea->widget();
+    const int want = content->sizeHint().height() + dock->height() - m_toolArea->viewport()->height();
+    const int most = 2 * height() / 3;
+    // both docks named, so the World dock gives exactly what the Tool dock takes
+    if (dock->height() >= want || dock->height() >= most) return;
+    const int to = std::min(want, most);
+    QDockWidget* below = findChild<QDockWidget*>("properties");
+    if (below && !below->isFloating() && dockWidgetArea(below) == Qt::RightDockWidgetArea)
+        resizeDocks({dock, below}, {to, dock->height() + below->height() - to}, Qt::Vertical);
+    else
+        resizeDocks({dock}, {to}, Qt::Vertical);
 }
 
 void MainWindow::buildWindowMenus() {

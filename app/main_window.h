@@ -72,6 +72,9 @@ private:
     /// View > Panels, the Help menu: after the docks, which they list.
     void buildWindowMenus();
     void showToolParams(tools::Tool* tool);
+    /// Fits the Tool dock to its rows (wider always; taller, within limits).
+    void fitToolDock();
+    void growToolDock();
     /// `example`: the name of the embedded example it was opened from, if any.
     void setDocument(std::unique_ptr<Document> doc, const QString& example = {});
     void updateTitle();

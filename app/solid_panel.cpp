@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
+#include <QKeyEvent>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QSignalBlocker>
@@ -155,7 +156,17 @@ QDoubleSpinBox* SolidPanel::number(const QString& name, double lo, double hi, co
     box->setKeyboardTracking(false);   // a value is committed by Enter, leaving the box, or a step
     box->setCorrectionMode(QAbstractSpinBox::CorrectToPreviousValue);
     box->setToolTip(tip);
+    box->installEventFilter(this);   // the box, not its line edit, has the keyboard focus
     return box;
+}
+
+bool SolidPanel::eventFilter(QObject* watched, QEvent* event) {
+    if (event->type() != QEvent::ShortcutOverride) return false;
+    auto* key = static_cast<QKeyEvent*>(event);
+    if (!key->matches(QKeySequence::Undo) && !key->matches(QKeySequence::Redo)) return false;
+    auto* box = qobject_cast<QDoubleSpinBox*>(watched);
+    if (!box || box->text() != box->textFromValue(box->property("shown").toDouble())) return false;
+    return true;   // not taken by the box: the Edit menu's shortcut has it
 }
 
 void SolidPanel::setDocument(Document* doc) {
@@ -202,12 +213,14 @@ Vec3 SolidPanel::anglesOf(const Solid& so) const {
 
 void SolidPanel::show(const Solid* so, bool skipFocused) {
     if (!so) {
+        const bool hid = !m_fields->isHidden();
         m_shown = 0;
         m_what->setText("No solid chosen: place one, or click one to choose it.");
         m_fields->setVisible(false);
+        if (hid) emit rowsChanged();
         return;
     }
-    const bool shapeChanged = m_shown != so->id || m_shape != so->shape;
+    const bool shapeChanged = m_shown != so->id || m_shape != so->shape || m_fields->isHidden();
     m_shown = so->id;
     m_shape = so->shape;
     m_what->setText(QString("%1: %2, %3").arg(QString::fromStdString(so->name), model::toString(so->shape),
@@ -232,6 +245,7 @@ void SolidPanel::show(const Solid* so, bool skipFocused) {
         const double v = so->size[fields[f].index];
         setBox(m_size[f], fields[f].degrees ? v / kDegree : v, skipFocused);
     }
+    if (shapeChanged) emit rowsChanged();
 }
 
 void SolidPanel::commitPosition(int axis, double value) {

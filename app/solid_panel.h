@@ -43,9 +43,16 @@ public:
     /// The id of the solid shown, or 0.
     std::uint32_t shownSolid() const { return m_shown; }
 
+protected:
+    /// Ctrl+Z in a box whose value is committed undoes the document's last
+    /// step (the box's own text undo is only for a value being typed).
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
 signals:
     /// A value was not applied, and why.
     void refused(const QString& why);
+    /// Rows were shown or hidden (another solid or shape, or none).
+    void rowsChanged();
 
 private:
     void show(const model::Solid* so, bool skipFocused);

@@ -30,6 +30,7 @@ private slots:
     void typedTransformIsTheSolids();
     void fieldsFollowTheMouseAndUndo();
     void sizeFieldsFitTheShape();
+    void undoKeyInABoxUndoesTheDocument();
 
 private:
     void open(const World& w);
@@ -331,6 +332,28 @@ void TestSolidPanel::sizeFieldsFitTheShape() {
     place(0, Vec3(0, 5, 0));
     QVERIFY(label(0).isEmpty() && label(1).isEmpty() && label(2).isEmpty());
     QVERIFY(box("solid.position.x")->isVisible());
+}
+
+void TestSolidPanel::undoKeyInABoxUndoesTheDocument() {
+    open(scenes::hexSheet(400));
+    m_window->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(m_window.get()));   // the Edit menu's shortcuts need it
+    m_window->selectTool("solid");
+    const Solid placed = place(1, Vec3(0, 0, 0));
+    QDoubleSpinBox* x = box("solid.position.x");
+    type(x, "2.5");
+    QCOMPARE(worldSolid(placed.id).position.x(), 2.5);
+    QCOMPARE(m_window->document().undoStack().index(), 2);
+    // the value is committed: Ctrl+Z in the box undoes the move, the field with it
+    QTest::keyClick(x, Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(m_window->document().undoStack().index(), 1);
+    QCOMPARE(worldSolid(placed.id).position, placed.position);
+    QVERIFY(shows(x, placed.position.x()));
+    // while a value is being typed, Ctrl+Z is the box's own
+    x->selectAll();
+    QTest::keyClicks(x, "7");
+    QTest::keyClick(x, Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(m_window->document().undoStack().index(), 1);
 }
 
 QTEST_MAIN(TestSolidPanel)
