@@ -6,11 +6,13 @@
 #include "app/main_window.h"
 #include "editor_harness.h"
 
+#include <QComboBox>
 #include <QDialog>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QMenu>
+#include <QScrollArea>
 #include <QMenuBar>
 #include <QSettings>
 #include <QStatusBar>
@@ -32,6 +34,7 @@ private slots:
     void cleanup();
     void fitsASmallScreen();
     void everyPanelCanBeHiddenAndShown();
+    void chosenSolidFitsTheToolDock();
     void settingsSurviveARestart();
     void escCancelsAStroke();
     void toolShortcutsAreShownAndUnique();
@@ -100,6 +103,31 @@ void TestWindow::fitsASmallScreen() {
         for (QDockWidget* b : docks)
             if (a != b && shown(b)) QVERIFY2(!a->geometry().intersects(b->geometry()), qPrintable(a->objectName() + " " + b->objectName()));
     }
+}
+
+// On a 1366x768 screen the Tool dock grows (out of the World dock) to show
+// the Solid tool's settings and the chosen solid's numbers without scrolling.
+void TestWindow::chosenSolidFitsTheToolDock() {
+    m_window->resize(1366, 768 - 40);   // a laptop screen less a panel
+    QTRY_COMPARE(m_window->size(), QSize(1366, 728));
+    QVERIFY(m_window->selectTool("solid"));
+    m_window->findChild<QComboBox*>("tool.solid.shape")->setCurrentIndex(3);   // a box: three size rows
+    QWidget* view = m_window->view().widget();
+    settle(*m_window);
+    click(view, QPointF(view->width() / 2.0, view->height() / 2.0));
+    settle(*m_window);
+    auto* last = m_window->findChild<QDoubleSpinBox*>("solid.size.2");
+    QVERIFY(last && last->isVisible());
+    auto* area = qobject_cast<QScrollArea*>(m_window->findChild<QDockWidget*>("toolProperties")->widget());
+    QVERIFY(area);
+    auto fits = [&] {
+        const QRect shown = QRect(last->mapTo(area->viewport(), QPoint(0, 0)), last->size());
+        return area->viewport()->rect().contains(shown);
+    };
+    QTRY_VERIFY(fits());   // the dock grows once the rows are laid out
+    QVERIFY(m_window->findChild<QDockWidget*>("properties")->height() > 150);   // the World dock is left room
+    const QSize least = m_window->minimumSize();
+    QVERIFY(least.width() <= 1024 && least.height() <= 700);
 }
 
 void TestWindow::everyPanelCanBeHiddenAndShown() {
