@@ -21,6 +21,7 @@ class QScrollArea;
 namespace surfel::app {
 
 class Jobs;
+class SolidPanel;
 class ToolPanel;
 class WorldPanel;
 
@@ -71,6 +72,9 @@ private:
     /// View > Panels, the Help menu: after the docks, which they list.
     void buildWindowMenus();
     void showToolParams(tools::Tool* tool);
+    /// Fits the Tool dock to its rows (wider always; taller, within limits).
+    void fitToolDock();
+    void growToolDock();
     /// `example`: the name of the embedded example it was opened from, if any.
     void setDocument(std::unique_ptr<Document> doc, const QString& example = {});
     void updateTitle();
@@ -99,6 +103,7 @@ private:
     Jobs* m_jobs = nullptr;   ///< a child: its dialogs and futures end with the window
     QTimer m_solverTimer;
     ToolPanel* m_toolPanel = nullptr;
+    SolidPanel* m_solidPanel = nullptr;   ///< below the tool's settings: the chosen solid's numbers
     QScrollArea* m_toolArea = nullptr;
     QMenu* m_viewMenu = nullptr;
     std::uint64_t m_lastSteps = 0;
