@@ -8,9 +8,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <functional>
+#include <numbers>
 #include <numeric>
 #include <unordered_map>
-#include <numbers>
 #include <unordered_set>
 
 namespace surfel::model {

@@ -2,7 +2,8 @@
 # Labels: unit (model), image (headless rendering), gui (widgets, offscreen), tools
 # (the tools through a fake view, solver running; also run beside a busy process), cli,
 # stress (the thread-sanitizer job runs these), long (whole scene runs of
-# minutes under the sanitizers: Release only, to keep CI short).
+# minutes under the sanitizers: Release only, to keep CI short), live (a
+# minute of the live editor on each fit: Release only, once).
 # the sanitizer job builds only what it runs: unit tests that are not long
 add_custom_target(sanitizer_unit_tests)
 function(surfel_test name)
