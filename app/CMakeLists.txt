@@ -1,6 +1,9 @@
 # surfel: the editor and the headless command line in one executable.
 add_library(surfel_cli STATIC
   cli.cpp
+  cli_support.cpp
+  cli_scene.cpp
+  cli_output.cpp
 )
 target_link_libraries(surfel_cli PUBLIC surfel_model surfel_model_io surfel_render_osmesa Qt6::Gui)
 
