@@ -3,6 +3,8 @@
 
 #include "../analysis.h"
 #include "../integrators.h"
+#include "../spatial_index.h"
+#include "../triangulate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -102,6 +104,42 @@ namespace {
 /// Moves a point onto a surface of size 1 and returns the outward normal there.
 using UnitProjection = std::function<Vec3(Vec3& x)>;
 
+/// Puts a particle into each vacancy of a lattice evened out at `spacing` on
+/// a surface `size` times the unit one, and returns how many it put. A
+/// vacancy shows in the triangulation as the faces that bridge it: a hexagon
+/// of neighbours without its centre is cut into triangles whose circumcircle
+/// is the hexagon's own (radius one spacing), where a lattice's own
+/// triangles have radius 0.58 and the quads of its dislocations 0.71. The
+/// shared circumcentre is where the missing particle belongs.
+int fillVacancies(World& w, const UnitProjection& onUnit, double size, double spacing) {
+    ParticleSet& s = w.particles();
+    const Mesh mesh = triangulate(s, w.params().r0);
+    const SpatialIndex taken(s.p);
+    const double apart = 0.75 * spacing;
+    std::vector<Vec3> added;
+    auto free = [&](const Vec3& x) {
+        if (taken.anyWithin(x, apart, nullptr, 0)) return false;
+        return std::none_of(added.begin(), added.end(), [&](const Vec3& a) { return (a - x).norm() < apart; });
+    };
+    for (const Face& f : mesh.faces) {
+        const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+        const Vec3 ab = b - a, ac = c - a, n = ab.cross(ac);
+        if (n.squaredNorm() == 0) continue;
+        const Vec3 centre = a + (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2 * n.squaredNorm());
+        if ((centre - a).norm() < 0.85 * spacing) continue;
+        Vec3 x = centre / size;
+        onUnit(x);
+        if (free(size * x)) added.push_back(size * x);
+    }
+    for (const Vec3& x : added) {
+        Vec3 u = x / size;
+        const Vec3 normal = onUnit(u);
+        s.add(at(w.params(), size * u, normal));
+    }
+    if (!added.empty()) w.touch();
+    return int(added.size());
+}
+
 /// Evens out particles laid on a surface `size` times the unit one: spacing
 /// forces alone, strongly damped, with the surface as a hard constraint.
 /// Between rounds the surface is scaled so that the mean nearest spacing
@@ -152,12 +190,24 @@ void settleOnSurface(World& w, const UnitProjection& onUnit, double size) {
         return grow;
     };
     const double pressed = kPressedSpacing * params.r0;
-    for (int round = 0; round < 4 && count > 1; ++round) {
-        if (std::abs(scaleTo(pressed) - 1) < 0.003 && round > 0) break;
+    auto even = [&] {
         for (int k = 0; k < steps; ++k) {
             w.step();
             constrain();
         }
+    };
+    for (int round = 0; round < 4 && count > 1; ++round) {
+        if (std::abs(scaleTo(pressed) - 1) < 0.003 && round > 0) break;
+        even();
+    }
+    // Evening out moves particles but never makes one: where the laid
+    // pattern's grains meet it leaves vacancies (a 100,000-particle sphere
+    // had about 1,300), which the triangulation bridges as made and which
+    // relaxation opened into slits two vacancies long.
+    for (int pass = 0; pass < 3 && count > 1; ++pass) {
+        if (fillVacancies(w, onUnit, size, pressed) == 0) break;
+        scaleTo(pressed);
+        even();
     }
     if (count > 1) scaleTo(kRestSpacing * params.r0);
     // made at rest: the evening's last velocities are not the scene's

@@ -28,6 +28,17 @@ QString describe(const TopologyReport& t) {
     return QString("%1 components, %2 loops, genus %3").arg(t.components).arg(t.boundaryLoops).arg(t.genus);
 }
 
+int vacancyFaces(const Mesh& m, double spacing) {
+    int n = 0;
+    for (const Face& f : m.faces) {
+        const Vec3 &a = m.vertices[f[0]], &b = m.vertices[f[1]], &c = m.vertices[f[2]];
+        const double ab = (b - a).norm(), bc = (c - b).norm(), ca = (a - c).norm();
+        const double area2 = (b - a).cross(c - a).norm();   // twice the area
+        n += area2 > 0 && ab * bc * ca / (2 * area2) > 0.85 * spacing;   // circumradius abc / 4A
+    }
+    return n;
+}
+
 bool matches(const TopologyReport& t, const Shape& s) {
     return t.components == s.components && t.boundaryLoops == s.loops && t.genus == s.genus &&
            t.nonManifoldEdges == 0 && t.nonManifoldVertices == 0;
@@ -71,7 +82,10 @@ private:
         const Shape& s = kShapes[shape];
         World w;
         QVERIFY(scenes::byName(s.name, count, 1.0, w));
-        if (std::string(s.name) != "cylinder") QCOMPARE(w.particles().size(), count);
+        // the lattice as laid, and one particle in each vacancy its evening out left
+        const int made = w.particles().size();
+        if (std::string(s.name) != "cylinder")
+            QVERIFY2(made >= count && made <= count + count / 100, qPrintable(QString("%1 particles").arg(made)));
         const double spacing = spacingStats(nearestDistances(w.particles().p)).mean;
         QVERIFY2(std::abs(spacing - 1) < 0.03, qPrintable(QString("mean nearest spacing %1 r0").arg(spacing)));
         const TopologyReport before = analyze(triangulate(w));
@@ -81,6 +95,14 @@ private:
         // evened out too briefly was at 0.89, its gaps opening into 971 holes)
         const double even = spacing / std::sqrt(before.area / (w.particles().size() * std::sqrt(3.0) / 2));
         QVERIFY2(even > 0.95, qPrintable(QString("nearest spacing %1 of the area's").arg(even)));
+        // no vacancy bridged by the triangulation (a missing particle's
+        // neighbours make faces of circumradius one spacing; the lattice's
+        // own are 0.58 and its dislocations' quads 0.71): a 100,000-particle
+        // sphere had about 1,300, and relaxation opened some into slits. The
+        // sheet is laid exactly; its faces of that size close the notches of
+        // its ragged sides.
+        const int bridged = std::string(s.name) == "sheet" ? 0 : vacancyFaces(triangulate(w), spacing);
+        QVERIFY2(bridged == 0, qPrintable(QString("%1 faces bridge vacancies").arg(bridged)));
         if (steps == 0) return;
 
         const RunReport run = runGuarded(w, steps);

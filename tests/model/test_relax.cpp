@@ -94,6 +94,7 @@ void TestRelax::sphereKeepsItsShape() {
     World w = scenes::sphere(500);
     perturb(w, 9, 0.02, 0.02, 0.05);
     const double before = radiusSpread(w);
+    const int made = w.particles().size();
     relax(w, 3000);
     const double spread = radiusSpread(w);
     qInfo("radius standard deviation %.2e of the mean (perturbed start %.2e)", spread, before);
@@ -102,7 +103,7 @@ void TestRelax::sphereKeepsItsShape() {
     // rounds it (2% at alpha_N = 3) but splits small closed shells; see
     // scenes::sphereParams
     QVERIFY2(spread < 0.04, qPrintable(QString("radius spread %1").arg(spread)));
-    QCOMPARE(w.particles().size(), 500);
+    QCOMPARE(w.particles().size(), made);   // relaxing makes and removes none
 }
 
 // Spacing forces alone give no resistance to bending: a crumpled sheet stays

@@ -53,7 +53,7 @@ void TestTriangulate::sphereIsClosedGenusZero() {
     QCOMPARE(t.boundaryLoops, 0);
     QCOMPARE(t.eulerCharacteristic, 2);
     QCOMPARE(t.genus, 0);
-    QCOMPARE(t.vertices, 500);
+    QCOMPARE(t.vertices, w.particles().size());   // every particle is on the surface
     verifyClean(t);
 }
 
