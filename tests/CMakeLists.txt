@@ -88,8 +88,11 @@ target_compile_definitions(test_cli PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>"
   SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 surfel_test(test_cli_files SOURCES app/test_cli_files.cpp LIBS Qt6::Core LABELS cli)
 target_compile_definitions(test_cli_files PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>")
+surfel_test(test_cli_options SOURCES app/test_cli_options.cpp LIBS Qt6::Gui LABELS cli)
+target_compile_definitions(test_cli_options PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>")
 add_dependencies(test_cli surfel)
 add_dependencies(test_cli_files surfel)
+add_dependencies(test_cli_options surfel)
 
 # A clean checkout has no timing history, so ctest would start the tests in
 # the order above and the longest could start last; the costs (seconds in
