@@ -68,9 +68,13 @@ surfel_test(test_solid_panel SOURCES app/test_solid_panel.cpp LIBS surfel_editor
 surfel_test(test_window SOURCES app/test_window.cpp LIBS surfel_editor LABELS gui)
 # a minute of the live editor on each fit: in the release run only (label
 # live), not again beside the busy process
-surfel_test(test_live_fit SOURCES app/test_live_fit.cpp LIBS surfel_editor LABELS live)
+# four fits a minute each, in two halves that run beside the other tests
+surfel_test(test_live_fit SOURCES app/test_live_fit.cpp LIBS surfel_editor LABELS live
+  FUNCTIONS fitsHoldTheirTopologyForAMinuteLive:torus-3k fitsHoldTheirTopologyForAMinuteLive:kitten)
+surfel_test_part(test_live_fit_open test_live_fit
+  FUNCTIONS fitsHoldTheirTopologyForAMinuteLive:fin fitsHoldTheirTopologyForAMinuteLive:half LABELS live)
 target_compile_definitions(test_live_fit PRIVATE SURFEL_SAMPLES="${PROJECT_SOURCE_DIR}/resources/samples")
-set_tests_properties(test_live_fit PROPERTIES COST 150)
+set_tests_properties(test_live_fit test_live_fit_open PROPERTIES COST 150)
 # the tools' outcomes through a fake context (no widgets): label tools, run
 # by the release ctest with the rest
 surfel_test(test_tool_outcomes SOURCES tools/test_tool_outcomes.cpp LIBS surfel_document surfel_tools surfel_camera

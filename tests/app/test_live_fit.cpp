@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // A fitted surface is there to be edited: opened in the editor and left to
 // the live simulation for a minute (the solver on its thread, the view
-// drawing it), the fit of the shipped torus sample and of a real scan keep
+// drawing it), the fit of the shipped torus sample and of three real scans keep
 // their components, boundary loops and genus. A minute, not a number of
 // steps: that is what a user sees, and how many steps it holds depends on
 // the machine (the fits make 8,500 to 290,000 steps a minute by hand).
@@ -36,8 +36,13 @@ private:
 
 void TestLiveFit::fitsHoldTheirTopologyForAMinuteLive_data() {
     QTest::addColumn<QString>("points");
-    QTest::newRow("torus-3k (the shipped sample)") << QString(SURFEL_SAMPLES "/torus-3k.xyz");
-    QTest::newRow("kitten (a real scan, with normals)") << QString("cgal:data/points_3/kitten.xyz");
+    // the shipped sample, then three of CGAL's real scans as they are: the
+    // kitten (5,210 points with normals, closed, genus 1), the fin (757
+    // points with normals, open) and half a face (325 points, open)
+    QTest::newRow("torus-3k") << QString(SURFEL_SAMPLES "/torus-3k.xyz");
+    QTest::newRow("kitten") << QString("cgal:data/points_3/kitten.xyz");
+    QTest::newRow("fin") << QString("cgal:data/points_3/fin90_with_PCA_normals.xyz");
+    QTest::newRow("half") << QString("cgal:data/points_3/half.xyz");
 }
 
 void TestLiveFit::fitsHoldTheirTopologyForAMinuteLive() {
