@@ -91,15 +91,23 @@ void TestIntegrators::quaternionUpdateComposes() {
 
 void TestIntegrators::symplecticEnergyStaysInBand_data() {
     QTest::addColumn<int>("kind");
-    QTest::newRow("symplectic Euler") << int(IntegratorKind::SymplecticEuler);
-    QTest::newRow("velocity Verlet") << int(IntegratorKind::VelocityVerlet);
-    QTest::newRow("RK4") << int(IntegratorKind::RK4);
+    QTest::addColumn<double>("maxBand");
+    QTest::addColumn<double>("maxDrift");
+    // bounds twice the measured band and drift (of |E0|): symplectic Euler
+    // 3.5e-3 and 1.2e-7, velocity Verlet 3.8e-4 and 1.2e-5 (second order:
+    // a band ten times narrower), RK4 1.9e-4 and 1.7e-4 (not symplectic: its
+    // error is a slow loss, so its drift is near its band)
+    QTest::newRow("symplectic Euler") << int(IntegratorKind::SymplecticEuler) << 7e-3 << 2.5e-7;
+    QTest::newRow("velocity Verlet") << int(IntegratorKind::VelocityVerlet) << 7.5e-4 << 2.5e-5;
+    QTest::newRow("RK4") << int(IntegratorKind::RK4) << 4e-4 << 3.5e-4;
 }
 
 // Without damping the energy of a symplectic method oscillates in a band of
 // width O(dt) and does not drift.
 void TestIntegrators::symplecticEnergyStaysInBand() {
     QFETCH(int, kind);
+    QFETCH(double, maxBand);
+    QFETCH(double, maxDrift);
     World w = perturbedPatch(IntegratorKind(kind), false);
     const EnergyTrace t = run(w, 10000, 10);
     QCOMPARE(int(t.e.size()), 1001);
@@ -107,8 +115,8 @@ void TestIntegrators::symplecticEnergyStaysInBand() {
     const double band = (t.max() - t.min()) / scale;
     const double drift = std::abs(t.mean(900, 1001) - t.mean(0, 100)) / scale;
     qInfo("energy band %.2e, drift %.2e of |E0| = %.3f", band, drift, scale);
-    QVERIFY(band < 1e-2);
-    QVERIFY(drift < 5e-4);
+    QVERIFY2(band < maxBand, qPrintable(QString("band %1").arg(band)));
+    QVERIFY2(drift < maxDrift, qPrintable(QString("drift %1").arg(drift)));
 }
 
 // Where the paper's method fails: undamped forward Euler pumps energy into
@@ -122,27 +130,39 @@ void TestIntegrators::explicitEulerGainsEnergy() {
     const double bandSympl = (ts.max() - ts.min()) / scale;
     qInfo("explicit Euler energy gain %.2e vs symplectic band %.2e", gainEuler, bandSympl);
     QVERIFY(gainEuler > 10 * bandSympl);
+    // measured 2.65 |E0| in 3,000 steps: at least half of that
+    QVERIFY(gainEuler > 1.3);
 }
 
 void TestIntegrators::dampedEnergyDecreasesMonotonically_data() {
     QTest::addColumn<int>("kind");
-    QTest::newRow("symplectic Euler") << int(IntegratorKind::SymplecticEuler);
-    QTest::newRow("velocity Verlet") << int(IntegratorKind::VelocityVerlet);
-    QTest::newRow("implicit Euler") << int(IntegratorKind::ImplicitEuler);
+    QTest::addColumn<int>("seeds");
+    QTest::newRow("symplectic Euler") << int(IntegratorKind::SymplecticEuler) << 5;
+    QTest::newRow("velocity Verlet") << int(IntegratorKind::VelocityVerlet) << 5;
+    QTest::newRow("implicit Euler") << int(IntegratorKind::ImplicitEuler) << 5;
+    // four force evaluations a step: two seeds keep the test's time
+    QTest::newRow("RK4") << int(IntegratorKind::RK4) << 2;
 }
 
 void TestIntegrators::dampedEnergyDecreasesMonotonically() {
     QFETCH(int, kind);
-    for (unsigned seed = 1; seed <= 5; ++seed) {
+    QFETCH(int, seeds);
+    for (unsigned seed = 1; seed <= unsigned(seeds); ++seed) {
         World w = perturbedPatch(IntegratorKind(kind), true, seed);
         const EnergyTrace t = run(w, 3000);
         double worstRise = 0;
         for (std::size_t i = 1; i < t.e.size(); ++i) worstRise = std::max(worstRise, t.e[i] - t.e[i - 1]);
         worstRise /= std::abs(t.e.front());
-        QVERIFY2(worstRise <= 1e-12, qPrintable(QString("energy rose by %1 of |E0|").arg(worstRise)));
-        // ... down to the minimum: a flat sheet at rest
-        QVERIFY(w.lastStep().maxForce < 1e-5);
-        QVERIFY(planeRms(w.particles().p) < 1e-4);
+        qInfo("seed %u: worst rise %.2e of |E0|, final max force %.2e, plane RMS %.2e", seed, worstRise,
+              w.lastStep().maxForce, planeRms(w.particles().p));
+        // never rises: what is allowed is the rounding of the energy, a sum
+        // of a few hundred terms of |E0| at most (1e-16 each): 1e-14; measured
+        // up to 1.3e-15
+        QVERIFY2(worstRise <= 1e-14, qPrintable(QString("energy rose by %1 of |E0|").arg(worstRise)));
+        // ... down to the minimum: a flat sheet at rest (measured at most
+        // 1.8e-12 and 3.2e-8 over the seeds and integrators: twice that)
+        QVERIFY(w.lastStep().maxForce < 4e-12);
+        QVERIFY(planeRms(w.particles().p) < 7e-8);
     }
 }
 
