@@ -77,6 +77,22 @@ Outcome run(World w, bool guarded, double time = 30, GuardSettings settings = ro
 
 bool quick() { return qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS"); }
 
+/// The potential at the sheet's equilibrium, independently of the methods
+/// under test: symplectic Euler at dt 0.05 (inside its limit of about 0.09)
+/// run until the largest force is 1e-6, a hundred times closer to balance
+/// than the runs compared with it. Those stop at a largest force of 1e-4
+/// and lie 1.0e-5 to 1.5e-5 above it (measured): they must be within 3e-5.
+constexpr double kPotentialTolerance = 3e-5;
+double equilibriumPotential() {
+    static const double potential = [] {
+        World w = perturbedSheet(IntegratorKind::SymplecticEuler, 0.05);
+        StepResult r;
+        for (int steps = 0; steps < 20000 && !(steps > 0 && r.maxForce < 1e-6); ++steps) r = w.step();
+        return r.maxForce < 1e-6 ? r.potential : std::nan("");
+    }();
+    return potential;
+}
+
 /// The largest dt at which the scene settles, to 3%, bisecting in log dt.
 double stabilityLimit(SceneMaker make, IntegratorKind k) {
     double lo = k == IntegratorKind::ExplicitEuler ? 1e-4 : 1e-2, hi = k == IntegratorKind::ImplicitEuler ? 20.0 : 1.0;
@@ -200,7 +216,8 @@ void TestStability::implicitEulerDissipatesFarPastTheExplicitLimits() {
               steps, r.potential, worstRise);
         QVERIFY(worstRise <= 1e-9 * std::abs(last));
         QVERIFY(r.maxForce < 1e-4);
-        QVERIFY(std::abs(r.potential - -1233.3135) < 1e-3);
+        qInfo("  %.2e from the equilibrium potential %.6f", r.potential - equilibriumPotential(), equilibriumPotential());
+        QVERIFY(std::abs(r.potential - equilibriumPotential()) < kPotentialTolerance);
     }
 }
 
@@ -227,12 +244,19 @@ void TestStability::adaptiveStepFollowsTheLimit() {
               w.effectiveDt(), guard.stability().margin(w.effectiveDt()), steps, fixedSteps, guard.rollbacks(), r.potential);
         QVERIFY(steps < fixedSteps / 4);
         QVERIFY(r.maxForce < 1e-4);
-        QVERIFY(std::abs(r.potential - -1233.3135) < 1e-3);
+        qInfo("  %.2e from the equilibrium potential %.6f", r.potential - equilibriumPotential(), equilibriumPotential());
+        QVERIFY(std::abs(r.potential - equilibriumPotential()) < kPotentialTolerance);
         // the explicit step sits below its limit; the implicit probe ends
         // with the one rollback that finds where the Newton step stops holding
         QVERIFY(guard.rollbacks() <= (k == IntegratorKind::ImplicitEuler ? 1 : 0));
         if (k == IntegratorKind::SymplecticEuler) {
-            QVERIFY(w.effectiveDt() > 0.07 && w.effectiveDt() < 0.0914);   // near, and below, the bisected limit
+            const double limit = estimateStability(w, 40).stepLimit;
+            qInfo("  limit of the settled sheet %.4f: the step is %.3f of it", limit, w.effectiveDt() / limit);
+            // near, and below, the limit: the guard steps at 0.85 of its own
+            // estimate, which power iteration makes no lower than the true
+            // limit (its omega_max grows towards the largest from below);
+            // measured 0.952
+            QVERIFY(w.effectiveDt() > 0.85 * limit && w.effectiveDt() < limit);
             QVERIFY(guard.stability().margin(w.effectiveDt()) > 1);
         } else {
             QVERIFY(w.effectiveDt() > 1);
