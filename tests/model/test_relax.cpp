@@ -66,6 +66,35 @@ double radiusSpread(const World& w) {
     return std::sqrt(sq / double(p.size())) / mean;
 }
 
+/// Ratio of the smallest to the largest principal spread of the particles
+/// about their centre: 1 for a round shell, less for a flattened one.
+double roundness(const World& w) {
+    const auto& p = w.particles().p;
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& x : p) c += x;
+    c /= double(p.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const Vec3& x : p) cov += (x - c) * (x - c).transpose();
+    const Vec3 e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();
+    return std::sqrt(e[0] / e[2]);
+}
+
+/// RMS distance (r0) of the particles from the best-fitting quadric height
+/// z = a + b x + c y + d x^2 + e x y + f y^2: what a smooth bow leaves over,
+/// the crumples.
+double quadricRms(const World& w) {
+    const auto& p = w.particles().p;
+    Eigen::MatrixXd a(p.size(), 6);
+    Eigen::VectorXd z(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double x = p[i].x(), y = p[i].y();
+        a.row(Eigen::Index(i)) << 1, x, y, x * x, x * y, y * y;
+        z[Eigen::Index(i)] = p[i].z();
+    }
+    const Eigen::VectorXd coef = a.colPivHouseholderQr().solve(z);
+    return (a * coef - z).norm() / std::sqrt(double(p.size())) / w.params().r0;
+}
+
 }  // namespace
 
 class TestRelax : public QObject {
@@ -87,22 +116,38 @@ void TestRelax::perturbedSheetRelaxesToPlane() {
     qInfo("plane RMS %.2e r0 (was %.2e), mean nearest spacing %.4f r0", rms / r0, before / r0, spacing / r0);
     QVERIFY(before > 0.05 * r0);
     QVERIFY(rms < 0.01 * r0);
-    QVERIFY(std::abs(spacing - r0) < 0.02 * r0);
+    // the relaxed lattice sits a little inside r0 (the attraction of the
+    // farther neighbours); measured 0.0082 r0 inside: twice that
+    QVERIFY(std::abs(spacing - r0) < 0.016 * r0);
 }
 
 void TestRelax::sphereKeepsItsShape() {
-    World w = scenes::sphere(500);
+    // The relaxed 500-particle sphere is not perfectly round: the hexagonal
+    // crystal facets at its 12 five-fold defects (a radius spread of 3.7%
+    // from a start at 0.2%; stronger co-normality rounds it, to 2% at
+    // alpha_N = 3, but splits small closed shells; see scenes::sphereParams).
+    // So the perturbed start must reach the shape the unperturbed one
+    // reaches, stay there, and stay round in the large.
+    World w = scenes::sphere(500), plain = scenes::sphere(500);
     perturb(w, 9, 0.02, 0.02, 0.05);
-    const double before = radiusSpread(w);
-    relax(w, 3000);
-    const double spread = radiusSpread(w);
-    qInfo("radius standard deviation %.2e of the mean (perturbed start %.2e)", spread, before);
-    // about 3.4% is what the model reaches at 500 particles: the hexagonal
-    // crystal facets at its 12 five-fold defects. Stronger co-normality
-    // rounds it (2% at alpha_N = 3) but splits small closed shells; see
-    // scenes::sphereParams
-    QVERIFY2(spread < 0.04, qPrintable(QString("radius spread %1").arg(spread)));
+    const double before = radiusSpread(w), roundBefore = roundness(plain);
+    relax(w, 2000);
+    const double spreadAt2000 = radiusSpread(w);
+    relax(w, 1000);
+    relax(plain, 3000);
+    const double spread = radiusSpread(w), plainSpread = radiusSpread(plain), round = roundness(w);
+    qInfo("radius standard deviation %.4e of the mean (perturbed start %.2e; %.4e at step 2000; unperturbed start "
+          "%.4e); principal spreads' ratio %.4f (start %.4f)", spread, before, spreadAt2000, plainSpread, round, roundBefore);
     QCOMPARE(w.particles().size(), 500);
+    // the facets: measured 3.70e-2, well below twice that
+    QVERIFY2(spread < 0.045, qPrintable(QString("radius spread %1").arg(spread)));
+    // the same shape as from the unperturbed start, and settled: measured
+    // equal to 1e-6 of each other and of step 2000's; bounded at 1e-4
+    QVERIFY2(std::abs(spread - plainSpread) < 1e-4 * plainSpread, qPrintable(QString("unperturbed %1").arg(plainSpread)));
+    QVERIFY2(std::abs(spread - spreadAt2000) < 1e-4 * spread, qPrintable(QString("at step 2000 %1").arg(spreadAt2000)));
+    // not squashed: the ratio of the smallest to the largest principal
+    // spread fell from 0.995 to 0.942 (measured): no more than twice that
+    QVERIFY2(round > 0.89, qPrintable(QString("roundness %1").arg(round)));
 }
 
 // Spacing forces alone give no resistance to bending: a crumpled sheet stays
@@ -116,16 +161,36 @@ void TestRelax::orientationGivesBendingStiffness() {
     spacingOnly.setParams(p);
     const double start = planeRms(oriented.particles().p);
     relax(spacingOnly, 10000);
-    relax(oriented, 10000);
-    const double rmsSpacing = planeRms(spacingOnly.particles().p), rmsOriented = planeRms(oriented.particles().p);
+    // the oriented sheet sampled every 1,000 steps: its height from the
+    // best plane must fall at every sample
+    std::vector<double> rms{start};
+    for (int k = 1; k <= 10; ++k) {
+        relax(oriented, 1000);
+        rms.push_back(planeRms(oriented.particles().p));
+    }
+    const double rmsSpacing = planeRms(spacingOnly.particles().p), rmsOriented = rms.back();
+    const double crumplesSpacing = quadricRms(spacingOnly), crumplesOriented = quadricRms(oriented);
     const double bendOriented = maxNeighbourNormalAngle(oriented), bendSpacing = maxNeighbourNormalAngle(spacingOnly);
-    qInfo("crumpled RMS %.3f r0 -> spacing only %.3f r0 (normals up to %.0f deg apart), with orientation "
-          "%.2e r0 (%.2f deg)", start, rmsSpacing, bendSpacing, rmsOriented, bendOriented);
-    QVERIFY(rmsSpacing > 0.5 * start);
-    // the crumples are gone; what is left is one gentle bow whose stiffness
-    // is so low that it relaxes with a time constant of ~15,000 steps
-    QVERIFY(rmsOriented < 0.05 * start);
-    QVERIFY(bendOriented < 2);
+    // the bow's decay time from the last 5,000 steps
+    const double tau = 5000 / std::log(rms[5] / rms[10]);
+    qInfo("crumpled RMS %.3f r0 -> spacing only %.3f r0 (%.3f from a quadric; normals up to %.0f deg apart), with "
+          "orientation %.2e r0 (%.2e from a quadric; %.3f deg), decaying with a time constant of %.0f steps",
+          start, rmsSpacing, crumplesSpacing, bendSpacing, rmsOriented, crumplesOriented, bendOriented, tau);
+    // spacing only: still crumpled (measured 0.955 r0 off a quadric, normals
+    // 92 degrees apart: at least half of each)
+    QVERIFY(crumplesSpacing > 0.48);
+    QVERIFY(bendSpacing > 46);
+    // oriented: the crumples are gone (1.9e-3 r0 off a quadric, normals
+    // 0.080 degrees apart, measured: twice that); what is left is one gentle
+    // bow (3.5e-2 r0: twice that) whose stiffness is so low that it relaxes
+    // with a time constant of ~15,000 steps (measured 15,250: within 25%;
+    // 30% less co-normality made it 19,500)
+    QVERIFY2(crumplesOriented < 4e-3, qPrintable(QString("%1 off a quadric").arg(crumplesOriented)));
+    QVERIFY2(bendOriented < 0.16, qPrintable(QString("normals %1 deg apart").arg(bendOriented)));
+    QVERIFY(rmsOriented < 0.07);
+    for (std::size_t k = 1; k < rms.size(); ++k)
+        QVERIFY2(rms[k] < rms[k - 1], qPrintable(QString("plane RMS rose at step %1").arg(1000 * k)));
+    QVERIFY2(tau > 11250 && tau < 18750, qPrintable(QString("time constant %1 steps").arg(tau)));
 }
 
 QTEST_GUILESS_MAIN(TestRelax)
