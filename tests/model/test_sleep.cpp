@@ -15,10 +15,11 @@ using namespace surfel::model;
 
 namespace {
 
-// tolerances stated in the README: a settled sheet with sleeping lies within
-// 2e-3 r0 RMS of the run without, with the energy within 1e-6 of it
-constexpr double kRmsTolerance = 2e-3;
-constexpr double kEnergyTolerance = 1e-6;
+// a settled sheet with sleeping lies within 1.6e-3 r0 RMS of the run
+// without, with the energy within 7e-8 of it: twice the measured 7.9e-4 and
+// 3.3e-8 (7.4e-4 and 2.6e-8 on the 400-particle sheet of the quick builds)
+constexpr double kRmsTolerance = 1.6e-3;
+constexpr double kEnergyTolerance = 7e-8;
 
 /// Set in the sanitizer jobs of CI, where a step costs about 20 times more:
 /// the sheets of the tests that hold at any size are smaller there.
@@ -111,9 +112,11 @@ void TestSleep::settledResultMatchesTheRunWithout() {
     const double ea = awake.potentialEnergy(), es = sleepy.potentialEnergy();
     qInfo("all asleep after %d of 3000 steps; RMS %.2e r0 from the run without, energy %.9f vs %.9f", allAsleepAt, rms, es,
           ea);
-    QVERIFY(allAsleepAt > 0);
-    QVERIFY(rms < kRmsTolerance);
-    QVERIFY(std::abs(es - ea) < kEnergyTolerance * std::abs(ea));
+    // no particle can sleep before it has been calm for sleepSteps steps
+    QVERIFY(allAsleepAt >= sleepy.params().sleepSteps);
+    QVERIFY2(rms < kRmsTolerance, qPrintable(QString("RMS %1").arg(rms)));
+    QVERIFY2(std::abs(es - ea) < kEnergyTolerance * std::abs(ea),
+             qPrintable(QString("energy %1 of |E|").arg(std::abs(es - ea) / std::abs(ea))));
     // once all sleep a step evaluates no pair: its potential is empty
     QCOMPARE(sleepy.step().potential, 0.0);
     // and the stability limit is the configuration's, asleep or not
@@ -130,11 +133,12 @@ void TestSleep::anEditWakesItsNeighbourhoodOnly_data() {
     QTest::addColumn<double>("minWoken");
     QTest::addColumn<double>("maxWoken");
     // the default wakes the whole sheet: at 2e-4 r0 per time unit the lift is
-    // felt at the rim; a coarser threshold keeps the far side asleep for a
-    // few thousandths of r0 (measured 2.3e-4 and 2.3e-3 RMS; all 1,600 and
-    // 631 woken, 39%: the bounds are half and 1.5x that)
-    QTest::newRow("default 2e-4") << 2e-4 << kRmsTolerance << 0.95 << 1.0;
-    QTest::newRow("coarse 3e-3") << 3e-3 << 5e-3 << 0.2 << 0.6;
+    // felt at the rim (all 1,600 woken: that is the check); a coarser
+    // threshold keeps the far side asleep for a few thousandths of r0 (631
+    // woken, 39%: the bounds are half and 1.5x that). The RMS bounds are
+    // twice the measured 2.3e-4 and 2.3e-3.
+    QTest::newRow("default 2e-4") << 2e-4 << 4.5e-4 << 1.0 << 1.0;
+    QTest::newRow("coarse 3e-3") << 3e-3 << 4.5e-3 << 0.2 << 0.6;
 }
 
 void TestSleep::anEditWakesItsNeighbourhoodOnly() {
@@ -176,7 +180,7 @@ void TestSleep::anEditWakesItsNeighbourhoodOnly() {
     qInfo("lifted one particle, wake speed %.0e: %zu of %d particles woke (%.3f); RMS %.2e r0 from the run without "
           "sleeping", wakeSpeed, everWoke.size(), count, share, rms);
     QVERIFY2(share >= minWoken && share <= maxWoken, qPrintable(QString("woken share %1").arg(share)));
-    QVERIFY(rms < tolerance);
+    QVERIFY2(rms < tolerance, qPrintable(QString("RMS %1").arg(rms)));
 }
 
 void TestSleep::aSolidWakesWhatItReaches() {
@@ -198,18 +202,38 @@ void TestSleep::aSolidWakesWhatItReaches() {
     const int i = w.particles().indexOf(top);
     qInfo("a ball rose 1 r0 under the sleeping sheet: the particle above it is at %.3f, %d free particles asleep",
           w.particles().p[i].z() - c.z(), asleepFree(w));
-    QVERIFY(w.particles().p[i].z() - c.z() > 0.3);   // pushed up, not frozen
-    QVERIFY(asleepFree(w) > 0);                       // the far side slept on
+    // pushed up with the ball, which rose 1 r0, not frozen (measured 0.995)
+    QVERIFY(w.particles().p[i].z() - c.z() > 0.5);
+    // the far side slept on: measured 119 free particles, at least half that
+    QVERIFY(asleepFree(w) > 60);
 }
 
 void TestSleep::removalAndParametersWake() {
     World w = perturbedSheet(true, sheetSize(900));
     run(w, 3000);
     QCOMPARE(asleep(w), w.particles().size());
+    // a removal wakes the particles within the neighbour list's radius of
+    // the hole, which lost a bond to it; those that then move wake their own
+    // list partners in the same step, so after one step the awake lie within
+    // twice that radius, and the rest of the sheet sleeps on
+    const Vec3 hole = w.particles().p[central(w)];
+    const double reach = w.params().listRadius();
     w.remove(w.particles().id[central(w)]);
     const StepResult r = w.step();
-    QVERIFY(r.woke >= 6);   // the ring around the hole
-    QVERIFY(r.woke < w.particles().size() / 4);
+    int nearAsleep = 0, farAwake = 0, withinReach = 0;
+    for (int i = 0; i < w.particles().size(); ++i) {
+        const double d = (w.particles().p[i] - hole).norm();
+        const bool awake = !w.particles().has(i, ParticleFlag::Asleep);
+        withinReach += d <= reach;
+        nearAsleep += d <= reach && !awake;
+        farAwake += d > 2 * reach && awake;
+    }
+    qInfo("removal woke %d of %d particles; %d lie within %.1f r0 of the hole, %d of them asleep, %d awake beyond %.1f r0",
+          r.woke, w.particles().size(), withinReach, reach, nearAsleep, farAwake, 2 * reach);
+    QVERIFY(withinReach >= 6);   // at least the ring around the hole
+    QCOMPARE(nearAsleep, 0);
+    QCOMPARE(farAwake, 0);
+    QVERIFY(r.woke >= withinReach);
     run(w, 3000);
     Params p = w.params();
     p.alphaP = 2;
