@@ -7,6 +7,7 @@
 #include "model/analysis.h"
 #include "model/creation.h"
 #include "model/scenes/figures.h"
+#include "model/spatial_index.h"
 #include "model/triangulate.h"
 
 #include <QtTest>
@@ -38,13 +39,41 @@ double angleBetween(const World& w, auto&& inFirst, auto&& inSecond) {
 
 /// The widest angular opening (degrees) around any free particle among its
 /// neighbours within 2 r0: above ~150 degrees the particle borders a hole
-/// more than 2 r0 across.
-double widestOpening(const World& w) {
+/// more than 2 r0 across. By creation's neighbourGaps, over all particles.
+double widestOpeningByGaps(const World& w) {
     double worst = 0;
     for (int i = 0; i < w.particles().size(); ++i) {
         if (w.particles().has(i, ParticleFlag::Fixed)) continue;
         const std::vector<double> gaps = neighbourGaps(w, i, 2.0);
         worst = std::max(worst, gaps.empty() ? 360.0 : *std::max_element(gaps.begin(), gaps.end()));
+    }
+    return worst;
+}
+
+/// The same measure with the neighbours found through a spatial index, fast
+/// enough to be taken at every step.
+double widestOpening(const World& w) {
+    const ParticleSet& s = w.particles();
+    const double reach = 2.0 * w.params().r0;
+    const SpatialIndex index(s.p);
+    std::vector<int> near;
+    std::vector<double> angles;
+    double worst = 0;
+    for (int i = 0; i < s.size(); ++i) {
+        if (s.has(i, ParticleFlag::Fixed)) continue;
+        const Vec3 t1 = s.q[i] * Vec3::UnitX(), t2 = s.q[i] * Vec3::UnitY();
+        index.within(s.p[i], reach, near);
+        angles.clear();
+        for (int j : near) {
+            const Vec3 r = s.p[j] - s.p[i];
+            if (j != i && r.squaredNorm() < reach * reach)
+                angles.push_back(std::atan2(r.dot(t2), r.dot(t1)) * 180 / std::numbers::pi);
+        }
+        if (angles.empty()) return 360;
+        std::sort(angles.begin(), angles.end());
+        double widest = angles.front() + 360 - angles.back();
+        for (std::size_t k = 1; k < angles.size(); ++k) widest = std::max(widest, angles[k] - angles[k - 1]);
+        worst = std::max(worst, widest);
     }
     return worst;
 }
@@ -100,7 +129,7 @@ void TestFigures::loopedSheetGrowsAHandle() {
     QCOMPARE(t.genus, 1);           // the loop is now a handle
     QCOMPARE(t.boundaryLoops, 1);   // the strip's rim, and no hole left open
     QCOMPARE(t.nonManifoldEdges, 0);
-    QVERIFY(nearestToAxis > r0);
+    QVERIFY(nearestToAxis > 1.53 * r0);   // measured 3.06 r0: at least half
 }
 
 void TestFigures::clothDrapesOverTheBar() {
@@ -131,8 +160,11 @@ void TestFigures::weldMakesOneUniformSurface() {
     const SpacingStats st = spacingStats(nearestDistances(w.particles().p));
     qInfo("welded: %d particles, nearest-neighbour spacing %.4f +- %.4f r0, widest %.4f", w.particles().size(),
           st.mean, st.stddev, st.max);
-    QVERIFY(st.max < 1.5 * r0);
-    QVERIFY(st.stddev < 0.1 * r0);
+    // uniform: the widest nearest-neighbour gap 0.0038 r0 above the mean and
+    // the spread 0.0009 r0 (measured; a seam left open would show as a
+    // wider gap): twice each
+    QVERIFY2(st.max < st.mean + 0.008 * r0, qPrintable(QString("widest %1").arg(st.max)));
+    QVERIFY2(st.stddev < 0.002 * r0, qPrintable(QString("spread %1").arg(st.stddev)));
     const TopologyReport t = analyze(triangulate(w.particles(), r0));
     QCOMPARE(t.components, 1);
     QCOMPARE(t.boundaryLoops, 1);   // one rim, no seam left open
@@ -159,7 +191,7 @@ void TestFigures::cutMakesTwoSurfaces() {
     QVERIFY(side[0] == 1 || side[0] == 2);
     QVERIFY(side[1] == 1 || side[1] == 2);
     QVERIFY(side[0] != side[1]);
-    QVERIFY(closest > 0.5 * r0);
+    QVERIFY(closest > 0.57 * r0);   // measured 1.14 r0: at least half
     // and the pieces stay apart: beyond the interaction range after settling
     for (int k = 0; k < 500; ++k) w.step();
     QCOMPARE(connectedComponents(w.particles().p, w.params().cutoffAbs()), 2);
@@ -187,21 +219,41 @@ void TestFigures::stretchGrowsWithoutTearing() {
     World w = scenes::stretchScene();
     const Solid& ball = w.solids().front();
     const int before = w.particles().size();
-    double worstWhilePushing = 0;
+    // at every step until the ball's lowest point has passed the rim's plane
+    // (particles move at every step, so the opening may change at any): the
+    // widest opening, and the longest run of steps with a hole of 2 r0 open
+    constexpr double kHole = 150;
+    double worstWhilePushing = 0, openingAtEnd = 0;
+    int worstAt = 0, pushing = 0, holeOpenFor = 0, longestHole = 0;
     while (w.playing()) {
         QVERIFY(w.step().ok);
-        // until the ball's lowest point has passed the rim's plane
-        if (w.stepCount() % 100 == 0 && ball.position.z() < ball.size.x())
-            worstWhilePushing = std::max(worstWhilePushing, widestOpening(w));
+        if (ball.position.z() >= ball.size.x()) continue;
+        ++pushing;
+        const double opening = widestOpening(w);
+        if (opening > worstWhilePushing) worstAt = int(w.stepCount());
+        worstWhilePushing = std::max(worstWhilePushing, opening);
+        holeOpenFor = opening > kHole ? holeOpenFor + 1 : 0;
+        longestHole = std::max(longestHole, holeOpenFor);
+        openingAtEnd = opening;
     }
-    qInfo("stretch: %d -> %d particles (%llu created, %llu removed), widest opening while pushing %.0f deg",
+    const double spacingMin = spacingStats(nearestDistances(w.particles().p)).min;
+    qInfo("stretch: %d -> %d particles (%llu created, %llu removed); while pushing (%d steps) the widest opening "
+          "%.1f deg at step %d, above %.0f deg for at most %d steps in a row, %.1f deg at the end; closest pair %.3f r0",
           before, w.particles().size(), (unsigned long long)w.createdCount(), (unsigned long long)w.deletedCount(),
-          worstWhilePushing);
+          pushing, worstWhilePushing, worstAt, kHole, longestHole, openingAtEnd, spacingMin / w.params().r0);
+    QCOMPARE(widestOpening(w), widestOpeningByGaps(w));   // the fast measure is creation's
+    // measured 62 created: at least half
     QVERIFY(w.particles().size() > before + 30);
-    QVERIFY(worstWhilePushing < 150);
+    // The stretching rule (every 2 steps) fills an opening within a few
+    // steps, not at once: sampled at every step, a hole of 2 r0 opened once,
+    // for 5 steps (157 degrees at its widest); the bounds are twice that
+    // time and 165 degrees. No tear: no hole stays open, none at the end.
+    QVERIFY2(longestHole <= 10, qPrintable(QString("a hole open for %1 steps").arg(longestHole)));
+    QVERIFY2(worstWhilePushing < 165, qPrintable(QString("widest opening %1").arg(worstWhilePushing)));
+    QVERIFY2(openingAtEnd < kHole, qPrintable(QString("opening at the end %1").arg(openingAtEnd)));
     QCOMPARE(connectedComponents(w.particles().p, 1.5 * w.params().r0), 1);
     // no two particles crowd each other
-    QVERIFY(spacingStats(nearestDistances(w.particles().p)).min > 0.8 * w.params().r0);
+    QVERIFY(spacingMin > 0.8 * w.params().r0);
 }
 
 void TestFigures::everyFigureSceneBuilds() {
