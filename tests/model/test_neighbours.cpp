@@ -114,8 +114,8 @@ void TestNeighbours::blocksTouchOnlyTheirNeighbour() {
             }
 }
 
-// Any thread count, not only the machine's: 3 and 7 split the slabs unevenly
-// and oversubscribe a 2-core machine.
+// Any thread count, not only the machine's: 2 and 4 split the slabs evenly,
+// 3 and 7 unevenly, and 3, 4 and 7 oversubscribe a 2-core machine.
 void TestNeighbours::resultsIndependentOfThreadCount() {
     const World start = noisySheet(6000, 11);
     auto stepped = [&](int threads) {
@@ -129,13 +129,14 @@ void TestNeighbours::resultsIndependentOfThreadCount() {
     };
     const World one = stepped(1);
     QCOMPARE(one.particles().size(), start.particles().size());
-    for (int threads : {2, 3, 7}) {
+    for (int threads : {2, 3, 4, 7}) {
         const World other = stepped(threads);
         const ParticleSet &a = one.particles(), &b = other.particles();
         QCOMPARE(a.id, b.id);
         for (int i = 0; i < a.size(); ++i) {
             QVERIFY2(a.p[i] == b.p[i], qPrintable(QString("%1 threads: position %2 differs").arg(threads).arg(i)));
-            QVERIFY(a.q[i].coeffs() == b.q[i].coeffs());
+            QVERIFY2(a.q[i].coeffs() == b.q[i].coeffs(),
+                     qPrintable(QString("%1 threads: frame %2 differs").arg(threads).arg(i)));
         }
         QCOMPARE(one.lastStep().potential, other.lastStep().potential);
     }
