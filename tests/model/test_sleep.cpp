@@ -200,8 +200,16 @@ void TestSleep::aSolidWakesWhatItReaches() {
         w.step();
     }
     const int i = w.particles().indexOf(top);
-    qInfo("a ball rose 1 r0 under the sleeping sheet: the particle above it is at %.3f, %d free particles asleep",
-          w.particles().p[i].z() - c.z(), asleepFree(w));
+    // what the moving ball reaches (within the neighbour list's radius of
+    // its surface) is awake
+    const Solid& placed = *w.solid(id);
+    int asleepInReach = 0;
+    for (int k = 0; k < w.particles().size(); ++k)
+        asleepInReach += w.particles().has(k, ParticleFlag::Asleep) && !w.particles().has(k, ParticleFlag::Fixed) &&
+                         placed.signedDistance(w.particles().p[k]) <= w.params().listRadius();
+    qInfo("a ball rose 1 r0 under the sleeping sheet: the particle above it is at %.3f, %d free particles asleep, "
+          "%d of them within reach of the ball", w.particles().p[i].z() - c.z(), asleepFree(w), asleepInReach);
+    QCOMPARE(asleepInReach, 0);
     // pushed up with the ball, which rose 1 r0, not frozen (measured 0.995)
     QVERIFY(w.particles().p[i].z() - c.z() > 0.5);
     // the far side slept on: measured 119 free particles, at least half that
