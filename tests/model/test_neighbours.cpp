@@ -125,6 +125,8 @@ void TestNeighbours::resultsIndependentOfThreadCount() {
         w.setParams(p);
         for (int step = 0; step < 60; ++step)
             if (!w.step().ok) return World();
+        // the list is rebuilt (and the particles reordered) within the run
+        qInfo("%d threads: %d neighbour list builds in 60 steps", threads, w.forceField().list().builds());
         return w;
     };
     const World one = stepped(1);
