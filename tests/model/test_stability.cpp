@@ -8,6 +8,8 @@
 // there: the step is held inside the estimated limit from the first step.
 // Then the hard cases: coincident particles, a tool pulling with a huge
 // force, extreme weights.
+#include "test_util.h"
+
 #include "model/scenes/generators.h"
 #include "model/stability.h"
 #include "model/step_guard.h"
@@ -16,6 +18,7 @@
 #include <cmath>
 
 using namespace surfel::model;
+using namespace surfel::test;
 
 namespace {
 
@@ -76,6 +79,18 @@ Outcome run(World w, bool guarded, double time = 30, GuardSettings settings = ro
 }
 
 bool quick() { return qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS"); }
+
+/// The largest angle (degrees) between a particle's normal and the mean normal.
+double normalSpread(const World& w) {
+    const ParticleSet& s = w.particles();
+    Vec3 mean = Vec3::Zero();
+    for (int i = 0; i < s.size(); ++i) mean += s.normal(i);
+    mean.normalize();
+    double worst = 0;
+    for (int i = 0; i < s.size(); ++i)
+        worst = std::max(worst, std::acos(std::clamp(s.normal(i).dot(mean), -1.0, 1.0)) * 180 / std::numbers::pi);
+    return worst;
+}
 
 /// The potential at the sheet's equilibrium, independently of the methods
 /// under test: symplectic Euler at dt 0.05 (inside its limit of about 0.09)
@@ -212,10 +227,16 @@ void TestStability::implicitEulerDissipatesFarPastTheExplicitLimits() {
             worstRise = std::max(worstRise, e - last);
             last = e;
         }
-        qInfo("implicit Euler, dt = %.1f: balanced to 1e-4 after %d steps, potential %.6f, worst energy rise %.2g", dt,
-              steps, r.potential, worstRise);
+        const double height = planeRms(w.particles().p), tilt = normalSpread(w);
+        qInfo("implicit Euler, dt = %.1f: balanced to 1e-4 after %d steps, potential %.6f, worst energy rise %.2g; "
+              "plane RMS %.2e r0, normals within %.2e deg", dt, steps, r.potential, worstRise, height, tilt);
         QVERIFY(worstRise <= 1e-9 * std::abs(last));
         QVERIFY(r.maxForce < 1e-4);
+        // the analytic equilibrium is the flat lattice, all normals along the
+        // plane's; stopped at a force of 1e-4 a gentle bow is left (measured
+        // 2.0e-3 r0 and 0.047 degrees at most: twice that)
+        QVERIFY2(height < 4.1e-3, qPrintable(QString("plane RMS %1").arg(height)));
+        QVERIFY2(tilt < 0.094, qPrintable(QString("normals %1 deg apart").arg(tilt)));
         qInfo("  %.2e from the equilibrium potential %.6f", r.potential - equilibriumPotential(), equilibriumPotential());
         QVERIFY(std::abs(r.potential - equilibriumPotential()) < kPotentialTolerance);
     }
