@@ -200,7 +200,7 @@ void TestFigures::cutMakesTwoSurfaces() {
 void TestFigures::creaseKeepsTheFoldSharp() {
     // rows 6 and 8 flank the creased row 7; the hand holds the far half at 60 degrees
     auto row = [](const World& w, int i) { return int((w.particles().id[i] - 1) / 14); };
-    double across[2];
+    double across[2], folds[2];
     for (int creased = 0; creased < 2; ++creased) {
         World w = scenes::creaseScene(creased);
         play(w);
@@ -208,9 +208,13 @@ void TestFigures::creaseKeepsTheFoldSharp() {
             w, [&](int i) { return row(w, i) == 6; }, [&](int i) { return row(w, i) == 8; });
         const double fold = angleBetween(
             w, [&](int i) { return row(w, i) <= 5; }, [&](int i) { return row(w, i) >= 9; });
-        QVERIFY(std::abs(fold - 60) < 3);   // both are folded by the same hand
+        folds[creased] = fold;
+        // both are folded by the same hand, which holds the far half at 60
+        // degrees (measured 60.0000 both times)
+        QVERIFY(std::abs(fold - 60) < 0.01);
     }
-    qInfo("bend between the rows flanking the fold: creased %.1f deg, uncreased %.1f deg", across[1], across[0]);
+    qInfo("bend between the rows flanking the fold: creased %.1f deg, uncreased %.1f deg (folded by %.4f and %.4f deg)",
+          across[1], across[0], folds[1], folds[0]);
     QVERIFY(across[1] > 45);   // sharp: almost all of the 60 degrees at the crease
     QVERIFY(across[0] < 30);   // smooth: spread over several rows
 }
