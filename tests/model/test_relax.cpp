@@ -123,7 +123,7 @@ void TestRelax::perturbedSheetRelaxesToPlane() {
 
 void TestRelax::sphereKeepsItsShape() {
     // The relaxed 500-particle sphere is not perfectly round: the hexagonal
-    // crystal facets at its 12 five-fold defects (a radius spread of 3.7%
+    // crystal facets at its 12 five-fold defects (a radius spread of 3.2%
     // from a start at 0.2%; stronger co-normality rounds it, to 2% at
     // alpha_N = 3, but splits small closed shells; see scenes::sphereParams).
     // So the perturbed start must reach the shape the unperturbed one
@@ -140,14 +140,16 @@ void TestRelax::sphereKeepsItsShape() {
     qInfo("radius standard deviation %.4e of the mean (perturbed start %.2e; %.4e at step 2000; unperturbed start "
           "%.4e); principal spreads' ratio %.4f (start %.4f)", spread, before, spreadAt2000, plainSpread, round, roundBefore);
     QCOMPARE(w.particles().size(), made);   // relaxing makes and removes none
-    // the facets: measured 3.70e-2, well below twice that
+    // the facets: measured 3.21e-2 (3.70e-2 before the generator filled the
+    // sphere's 6 vacancies), well below twice that
     QVERIFY2(spread < 0.045, qPrintable(QString("radius spread %1").arg(spread)));
     // the same shape as from the unperturbed start, and settled: measured
     // equal to 1e-6 of each other and of step 2000's; bounded at 1e-4
     QVERIFY2(std::abs(spread - plainSpread) < 1e-4 * plainSpread, qPrintable(QString("unperturbed %1").arg(plainSpread)));
     QVERIFY2(std::abs(spread - spreadAt2000) < 1e-4 * spread, qPrintable(QString("at step 2000 %1").arg(spreadAt2000)));
     // not squashed: the ratio of the smallest to the largest principal
-    // spread fell from 0.995 to 0.942 (measured): no more than twice that
+    // spread fell from 0.995 to 0.947 (measured; 0.942 before the vacancies
+    // were filled): no more than twice that
     QVERIFY2(round > 0.89, qPrintable(QString("roundness %1").arg(round)));
 }
 
