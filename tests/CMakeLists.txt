@@ -97,6 +97,10 @@ target_compile_definitions(test_cli_options PRIVATE SURFEL_EXE="$<TARGET_FILE:su
 add_dependencies(test_cli surfel)
 add_dependencies(test_cli_files surfel)
 add_dependencies(test_cli_options surfel)
+# the README's figures against the commands beside them
+surfel_test(test_readme SOURCES app/test_readme.cpp LIBS Qt6::Core LABELS cli)
+target_compile_definitions(test_readme PRIVATE SURFEL_EXE="$<TARGET_FILE:surfel>" SURFEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_readme surfel)
 
 # A clean checkout has no timing history, so ctest would start the tests in
 # the order above and the longest could start last; the costs (seconds in
