@@ -65,12 +65,19 @@ private slots:
     void largest_data() { addRows({100000}); }
     void largest() { checkShape(0); }
 
+    // The closed shapes relaxed at that count (the sphere opened 5 slits
+    // there before its vacancies were filled): minutes each, so two parts
+    // that ctest starts first. The open ones are in the stability table.
+    void largestRelaxed_data() { addRows({100000}, {"sphere", "torus"}); }
+    void largestRelaxed() { checkShape(5000); }
+
 private:
-    static void addRows(const std::vector<int>& counts) {
+    static void addRows(const std::vector<int>& counts, const QStringList& only = {}) {
         QTest::addColumn<int>("shape");
         QTest::addColumn<int>("count");
         for (int s = 0; s < 4; ++s)
             for (int c : counts) {
+                if (!only.isEmpty() && !only.contains(kShapes[s].name)) continue;
                 const int n = c ? c : std::max(100, scenes::minimumCount(kShapes[s].name));
                 QTest::addRow("%s-%d", kShapes[s].name, n) << s << n;
             }
