@@ -40,10 +40,10 @@ surfel_test(test_generators SOURCES model/test_generators.cpp LIBS surfel_model 
 # first (COST) so that they run beside the rest instead of after it
 surfel_test_part(test_generators_large test_generators FUNCTIONS large:sheet-20000 large:sphere-20000 LABELS "unit;long")
 surfel_test_part(test_generators_largest test_generators FUNCTIONS large:cylinder-20000 large:torus-20000 largest LABELS "unit;long")
-surfel_test_part(test_generators_sphere_100k test_generators FUNCTIONS largestRelaxed:sphere-100000 LABELS "unit;long")
-surfel_test_part(test_generators_torus_100k test_generators FUNCTIONS largestRelaxed:torus-100000 LABELS "unit;long")
+surfel_test_part(test_generators_100k_closed test_generators FUNCTIONS largestRelaxed:sphere-100000 largestRelaxed:torus-100000 LABELS "unit;long")
+surfel_test_part(test_generators_100k_open test_generators FUNCTIONS largestRelaxed:sheet-100000 largestRelaxed:cylinder-100000 LABELS "unit;long")
 set_tests_properties(test_generators_large test_generators_largest PROPERTIES COST 400)
-set_tests_properties(test_generators_sphere_100k test_generators_torus_100k PROPERTIES COST 600)
+set_tests_properties(test_generators_100k_closed test_generators_100k_open PROPERTIES COST 600)
 set_tests_properties(test_generators PROPERTIES COST 200)
 surfel_test(test_sleep SOURCES model/test_sleep.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_adaptive_spacing SOURCES model/test_adaptive_spacing.cpp LIBS surfel_model_io LABELS unit)

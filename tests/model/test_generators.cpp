@@ -65,10 +65,10 @@ private slots:
     void largest_data() { addRows({100000}); }
     void largest() { checkShape(0); }
 
-    // The closed shapes relaxed at that count (the sphere opened 5 slits
-    // there before its vacancies were filled): minutes each, so two parts
-    // that ctest starts first. The open ones are in the stability table.
-    void largestRelaxed_data() { addRows({100000}, {"sphere", "torus"}); }
+    // And relaxed at that count (the sphere opened 5 slits there before its
+    // vacancies were filled): minutes a shape, so two parts that ctest
+    // starts first.
+    void largestRelaxed_data() { addRows({100000}); }
     void largestRelaxed() { checkShape(5000); }
 
 private:
