@@ -5,6 +5,7 @@ add_library(surfel_model STATIC
   particles.cpp
   neighbours.cpp
   force_field.cpp
+  thread_governor.cpp
   integrators.cpp
   world.cpp
   snapshot.cpp

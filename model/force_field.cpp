@@ -14,8 +14,21 @@
 
 namespace surfel::model {
 
+namespace {
+int availableThreads() {
+#ifdef _OPENMP
+    // omp_get_max_threads, not the processor count: it honours
+    // OMP_NUM_THREADS (and the affinity mask), so a user can lower it
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
+}  // namespace
+
 void ForceField::setParams(const Params& p) {
     m_params = p;
+    if (p.threads == 0 && m_governor.most() != availableThreads()) m_governor.reset(availableThreads());
     m_k = KernelConstants::from(p);
     m_kf = m_k.as<float>();
     m_list.invalidate();
@@ -23,12 +36,14 @@ void ForceField::setParams(const Params& p) {
 
 int ForceField::threadCount() const {
 #ifdef _OPENMP
-    // omp_get_max_threads, not the processor count: it honours
-    // OMP_NUM_THREADS (and the affinity mask), so a user can lower it
-    return m_params.threads > 0 ? m_params.threads : omp_get_max_threads();
+    return m_params.threads > 0 ? m_params.threads : m_governor.threads();
 #else
     return 1;
 #endif
+}
+
+void ForceField::stepTook(int n, double seconds) {
+    if (m_params.threads == 0 && n >= kParallelMinParticles) m_governor.stepTook(seconds);
 }
 
 const std::vector<int>& ForceField::rebuild(const std::vector<Vec3>& p) {

@@ -12,6 +12,7 @@
 #include "neighbours.h"
 #include "pair_kernel.h"
 #include "params.h"
+#include "thread_governor.h"
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -69,8 +70,13 @@ public:
     /// Evaluations since construction (the cost unit of the benchmarks).
     std::uint64_t evaluations() const { return m_evaluations; }
 
-    /// Threads the parameters ask for (1 when built without OpenMP).
+    /// Threads the next step uses: those the parameters ask for, or, when
+    /// they leave it open, what the governor measures faster of all
+    /// available threads and one (1 when built without OpenMP).
     int threadCount() const;
+    /// Tells the governor how long a step of n particles took.
+    void stepTook(int n, double seconds);
+    const ThreadGovernor& governor() const { return m_governor; }
     /// Threads worth using for n particles: below kParallelMinParticles the
     /// fork-join cost exceeds the work (and spinning workers oversubscribe
     /// the cores when several processes run).
@@ -93,6 +99,7 @@ private:
     void melt(const ConfigView& c, int i, int j, PairResult& r, double invScale = 1) const;
 
     Params m_params;
+    ThreadGovernor m_governor;
     KernelConstants m_k;
     BasicKernelConstants<float> m_kf;   ///< m_k rounded, for the float kernel
     NeighbourList m_list;

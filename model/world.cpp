@@ -6,6 +6,7 @@
 #include "parallel.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace surfel::model {
@@ -560,6 +561,13 @@ void World::updateSleep(StepResult& res) {
 }
 
 StepResult World::step() {
+    const auto started = std::chrono::steady_clock::now();
+    StepResult res = advance();
+    m_field.stepTook(m_particles.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    return res;
+}
+
+StepResult World::advance() {
     StepResult res;
     advanceTimeline();
     reorderIfStale();

@@ -116,6 +116,10 @@ public:
     /// reported (ok = false); the world is then exactly as before it.
     StepResult step();
     std::uint64_t stepCount() const { return m_steps; }
+    /// Threads the last steps ran on (the solver's measured choice unless the
+    /// parameters fix it), and how often that choice changed.
+    int stepThreads() const { return m_field.threadsFor(m_particles.size()); }
+    int threadSwitches() const { return m_field.governor().switches(); }
     /// Restores the counter of a saved world (creation passes run every N of its steps).
     void setStepCount(std::uint64_t n) { m_steps = n; }
     std::uint64_t rolledBack() const { return m_rolledBack; }
@@ -134,6 +138,8 @@ public:
     ForceField& forceField() { return m_field; }
 
 private:
+    /// step() without its timing: the governor of the thread count is told how long each took.
+    StepResult advance();
     void externalForces(const ConfigView& c, ForceResult& out) const;
     void evaluate(const ConfigView& c, ForceResult& out);
     void reorderIfStale();

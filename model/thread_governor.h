@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// How many threads a step uses when the scene leaves it to the solver: the
+/// threads available, or one, whichever measures faster now.
+///
+/// Every step forks and joins its threads several times (the force pass's
+/// two phases, the integrator's loops). When another process keeps a core
+/// busy, the thread scheduled beside it runs in slices, and every join waits
+/// for it: beside one CPU-bound process a 10,000-particle sheet relaxed at
+/// 242 steps/s on one thread and 29.5 on two. So the governor times the steps
+/// and, now and then, tries the other count for a few steps, keeping the
+/// faster. Results do not depend on it: the solver's sums run in an order
+/// fixed by the particles, not the threads (bitwise identical for any count).
+
+namespace surfel::model {
+
+class ThreadGovernor {
+public:
+    /// `most`: the threads the solver may use (from OMP_NUM_THREADS or the cores).
+    explicit ThreadGovernor(int most = 1);
+
+    /// Threads for the next step.
+    int threads() const { return m_probing ? other() : m_current; }
+    /// Records the wall time of a step run with threads().
+    void stepTook(double seconds);
+    /// Forgets what was measured (the world changed size or the count changed).
+    void reset(int most);
+    int most() const { return m_most; }
+    /// Switches so far between one and all threads, for reports and tests.
+    int switches() const { return m_switches; }
+
+private:
+    int other() const { return m_current == 1 ? m_most : 1; }
+    void endWindow();
+
+    int m_most, m_current;
+    bool m_probing = false;
+    int m_windowSteps = 0;
+    double m_windowSeconds = 0;
+    double m_currentPerStep = 0;   ///< the last window at m_current, s a step
+    double m_sinceProbe;           ///< seconds since the last probe ended
+    double m_probeEvery;           ///< seconds between probes now
+    int m_switches = 0;
+};
+
+}  // namespace surfel::model
