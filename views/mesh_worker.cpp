@@ -80,6 +80,7 @@ void MeshWorker::loop() {
         result->mesh = triangulateSnapshot(*job);
         result->revision = job->revision;
         result->flags = job->flags;
+        ++m_triangulations;
         {
             std::lock_guard lock(m_mutex);
             if (generation == m_generation) m_latest = std::move(result);   // else: of a source reset since

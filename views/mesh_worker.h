@@ -8,6 +8,7 @@
 #include "model/snapshot.h"
 #include "model/triangulate.h"
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <memory>
@@ -42,6 +43,8 @@ public:
     std::shared_ptr<const SurfaceMesh> latest() const;
     /// Blocks until the mesh of `revision` (or a newer one) is ready (tests).
     void waitFor(std::uint64_t revision) const;
+    /// How many triangulations have finished since construction (tests: the rate).
+    std::uint64_t triangulations() const { return m_triangulations.load(); }
 
     static constexpr std::chrono::milliseconds kMinInterval{50};
 
@@ -55,6 +58,7 @@ private:
     std::shared_ptr<const SurfaceMesh> m_latest;
     std::uint64_t m_generation = 0;   ///< counts resets
     bool m_exit = false;
+    std::atomic<std::uint64_t> m_triangulations{0};
     std::thread m_thread;
 };
 

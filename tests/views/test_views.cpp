@@ -8,6 +8,8 @@
 #include "views/particle_view.h"
 
 #include <QtTest>
+#include <chrono>
+#include <thread>
 
 using namespace surfel;
 using namespace surfel::model;
@@ -18,6 +20,7 @@ private slots:
     void cameraProjectsAndCastsRays();
     void frameAllKeepsTheBoxInView();
     void meshWorkerTriangulatesTheNewest();
+    void meshWorkerTriangulatesAtMostTwentyASecond();
     void liveViewFollowsTheSolverWithoutGl();
     void aNewSourceDropsTheOldMesh();
 };
@@ -72,6 +75,34 @@ void TestViews::meshWorkerTriangulatesTheNewest() {
     QTest::qWait(int(10 * views::MeshWorker::kMinInterval.count()));
     QCOMPARE(worker.latest()->revision, revision);
     QCOMPARE(int(worker.latest()->mesh.vertices.size()), w.particles().size());
+}
+
+// The README's "at most 20 a second": snapshots come every 2 ms (ten times
+// faster than the worker may take them) for 2 s. Jobs start at least
+// kMinInterval apart, so over t seconds at most 20 t + 1 can have finished,
+// however busy the machine is. The lower bound is only that submissions
+// arriving all the time never starve the worker (a new one replaces the
+// pending one, it does not postpone it).
+void TestViews::meshWorkerTriangulatesAtMostTwentyASecond() {
+    using Clock = std::chrono::steady_clock;
+    QCOMPARE(views::MeshWorker::kMinInterval.count(), 50);
+    views::MeshWorker worker;
+    const World w = scenes::hexSheet(100);   // a few ms to triangulate: the interval is what limits
+    std::uint64_t revision = 0;
+    const auto start = Clock::now();
+    while (Clock::now() - start < std::chrono::seconds(2)) {
+        worker.submit(Snapshot::of(w, ++revision));
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));   // pacing only
+    }
+    const std::uint64_t done = worker.triangulations();
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    qInfo("%llu snapshots submitted, %llu triangulated in %.2f s (%.1f a second)", (unsigned long long)revision,
+          (unsigned long long)done, elapsed, double(done) / elapsed);
+    QVERIFY2(double(done) <= 20 * elapsed + 1,
+             qPrintable(QString("%1 triangulations in %2 s").arg(done).arg(elapsed)));
+    QVERIFY(done >= 2);
+    // the newest is triangulated once submissions stop
+    QTRY_VERIFY_WITH_TIMEOUT(worker.latest() && worker.latest()->revision == revision, 10000);
 }
 
 void TestViews::liveViewFollowsTheSolverWithoutGl() {
