@@ -8,6 +8,7 @@
 
 #include <QtTest>
 #include <atomic>
+#include <chrono>
 #include <set>
 #include <thread>
 
@@ -23,6 +24,8 @@ private slots:
     void concurrentReadersAndPosters();
     void divergencePausesAndReports();
     void oldSnapshotsDieWithTheirLastReader();
+    void publishesAtMostEvery8MsWhileRunning();
+    void editsPublishWithoutWaitingForTheInterval();
 };
 
 void TestSolverHost::stepsWhilePausedOnlyOnRequest() {
@@ -164,6 +167,56 @@ void TestSolverHost::oldSnapshotsDieWithTheirLastReader() {
     QVERIFY2(alive <= 2, qPrintable(QString("%1 of 300 snapshots alive").arg(alive)));
     QVERIFY(held->revision < last);   // the held one is still whole
     QCOMPARE(held->id.size(), std::size_t(400));
+    host.shutdown();
+}
+
+// The README's "at most every 8 ms while running": a 100-particle sheet steps
+// far faster than that, so without the throttle every step would publish.
+// Each publication takes the next revision, so the revisions spanned count
+// every snapshot published, seen by the sampler or not. No edits are posted
+// while it runs (an edit publishes at once, see the next test).
+void TestSolverHost::publishesAtMostEvery8MsWhileRunning() {
+    using Clock = std::chrono::steady_clock;
+    SolverHost host(scenes::hexSheet(100));   // the default interval
+    host.start();
+    host.setRunning(true);
+    QTRY_VERIFY(host.steps() > 0);
+    const std::uint64_t firstRevision = host.snapshot()->revision, firstStep = host.steps();
+    const auto start = Clock::now();
+    std::set<std::uint64_t> seen;
+    while (Clock::now() - start < std::chrono::seconds(1)) {
+        seen.insert(host.snapshot()->revision);
+        std::this_thread::sleep_for(std::chrono::microseconds(500));   // sampling pace only
+    }
+    const std::uint64_t published = host.snapshot()->revision - firstRevision, steps = host.steps() - firstStep;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    host.setRunning(false);
+    host.shutdown();
+    qInfo("%llu snapshots published (%zu seen) over %llu steps in %.3f s: %.2f ms apart",
+          (unsigned long long)published, seen.size(), (unsigned long long)steps, elapsed, 1000 * elapsed / published);
+    QVERIFY2(double(published) <= elapsed / 0.008 + 2,
+             qPrintable(QString("%1 snapshots in %2 s").arg(published).arg(elapsed)));
+    QVERIFY(published >= 1);   // very loose: it does publish while running
+}
+
+// An edit is published right after it is applied, not at the next interval:
+// with an interval of an hour the only way a snapshot can show it is that.
+void TestSolverHost::editsPublishWithoutWaitingForTheInterval() {
+    SolverHost host(scenes::hexSheet(100));
+    host.setPublishInterval(3600);
+    host.start();
+    host.setRunning(true);
+    QTRY_VERIFY(host.steps() > 10);
+    const SnapshotPtr before = host.snapshot();
+    QVERIFY(host.post([](World& w) {
+        ParticleInit far;
+        far.p = Vec3(0, 0, 100);
+        w.add(far);
+    }));
+    QTRY_VERIFY_WITH_TIMEOUT(host.snapshot()->revision > before->revision, 5000);
+    QCOMPARE(host.snapshot()->size(), before->size() + 1);
+    QVERIFY(host.running());
+    host.setRunning(false);
     host.shutdown();
 }
 
