@@ -124,6 +124,11 @@ void Document::endStroke() {
     edit([after](model::World& w) { after->capture(w); });
     m_undo.push(new StrokeCommand(m_strokeName, *m_host, std::move(m_strokeBefore), std::move(after)));
     m_strokeBefore.reset();
+    // The states are captured on the solver thread; the budget needs their
+    // sizes, so wait for the captures (at most the step in flight). Enforced
+    // with the newest step's size still unknown, the history held one step
+    // past the budget (18.9 MB under 16 MiB in test_editor).
+    m_host->sync();
     enforceUndoBudget();
 }
 

@@ -75,7 +75,9 @@ public:
     /// however the scene has grown since the document was opened.
     static constexpr std::size_t kUndoBudget = std::size_t(512) << 20;
     void setUndoBudget(std::size_t bytes) { m_undoBudget = bytes; }
-    /// Bytes the states of the history hold now (as far as captured).
+    std::size_t undoBudget() const { return m_undoBudget; }
+    /// Bytes the states of the history hold now (every step's states are captured by
+    /// the time endStroke returns).
     std::size_t undoBytes() const;
 
     /// A stroke's record of the world (particles, springs, solids, and the
