@@ -105,6 +105,7 @@ MainWindow::MainWindow(const QString& path, QWidget* parent) : QMainWindow(paren
 
 MainWindow::~MainWindow() {
     m_solidPanel->setDocument(nullptr);   // the document's undo stack signals as it goes
+    m_worldPanel->detach();               // a focused box reports as the window closes
     m_input.reset();
     m_view->setSource({});
 }

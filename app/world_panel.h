@@ -29,6 +29,9 @@ public:
 
     /// Shows `p` without reporting it as an edit.
     void load(const model::Params& p);
+    /// Stops reporting edits (the window is going, and with it the parameters'
+    /// source: a box losing focus then still finishes its editing).
+    void detach() { m_current = {}; }
 
 signals:
     /// After the user changed a box: the parameters with that change, not yet

@@ -11,6 +11,8 @@
 #include "views/software_view.h"
 
 #include <QCheckBox>
+#include <QComboBox>
+#include <QStatusBar>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QTemporaryDir>
@@ -38,7 +40,10 @@ private slots:
     void saveOpenRoundTrip();
     void renderModesSwitch();
     void badParametersAreRejected();
+    void everyDockFieldRefusesInvalidValues_data();
+    void everyDockFieldRefusesInvalidValues();
     void undoHistoryIsCapped();
+    void theNewestUndoStepStaysOverBudget();
     void exportRunsInTheBackgroundAndCancels();
     void importPointsFitUndo();
     void badFilesGiveAnErrorAndKeepTheScene();
@@ -221,6 +226,83 @@ void TestEditor::badParametersAreRejected() {
     QCOMPARE(b->value(), 0.5);   // the field shows the value in force
 }
 
+// Every box of the World dock, typed into as a person does (select all,
+// type, Enter). Two ways a value is refused: a value outside a box's range
+// never gets in (the box keeps out the keystroke or puts its value back, so
+// the world never holds it), and a value the box takes but the world's
+// validation refuses (Params::problems) leaves the parameters as they were,
+// shows the reason and adds no undo step. `reason` empty: the first kind.
+void TestEditor::everyDockFieldRefusesInvalidValues_data() {
+    QTest::addColumn<QString>("box");
+    QTest::addColumn<QString>("typed");
+    QTest::addColumn<QString>("reason");
+    QTest::addColumn<bool>("floatKernel");   // a scene with the float kernel first
+    const QString range;
+    for (const char* box : {"param.r0", "param.psi_a", "param.psi_b", "param.dt", "param.spacing_min_scale",
+                            "param.spacing_max_scale", "param.spacing_tolerance"})
+        QTest::newRow(box) << box << "0" << range << false;   // each must be positive (or >= 0.05)
+    for (const char* box : {"param.alpha_lj", "param.alpha_p", "param.alpha_n", "param.alpha_c", "param.damping_v",
+                            "param.damping_w", "param.heat_decay", "param.stretch_every", "param.crowd_every"})
+        QTest::newRow(box) << box << "-1" << range << false;   // each must be >= 0
+    QTest::newRow("param.gravity_z nan") << "param.gravity_z" << "nan" << range << false;
+    QTest::newRow("psi a above its range") << "param.psi_a" << "6" << range << false;
+    QTest::newRow("psi b above a") << "param.psi_b" << "3" << "b < a" << false;
+    QTest::newRow("psi a below b") << "param.psi_a" << "0.2" << "b < a" << false;
+    QTest::newRow("finest above coarsest") << "param.spacing_min_scale" << "3" << "min_scale <= max_scale" << false;
+    QTest::newRow("coarsest below finest") << "param.spacing_max_scale" << "0.3" << "min_scale <= max_scale" << false;
+    QTest::newRow("implicit with the float kernel") << "param.integrator" << "implicit_euler" << "float_kernel" << true;
+}
+
+void TestEditor::everyDockFieldRefusesInvalidValues() {
+    QFETCH(QString, box);
+    QFETCH(QString, typed);
+    QFETCH(QString, reason);
+    QFETCH(bool, floatKernel);
+    app::Document& doc = m_window->document();
+    doc.host().setRunning(false);   // compare parameters, never a world the solver keeps stepping
+    if (floatKernel) {
+        doc.commit("float kernel", [](World& w) {
+            Params p = w.params();
+            p.floatKernel = true;
+            w.setParams(p);
+        }, true);
+        QVERIFY(doc.worldNow().params().problems().empty());
+    }
+    const Params before = doc.worldNow().params();
+    const int steps = doc.undoStack().count();
+    QWidget* w = m_window->findChild<QWidget*>(box);
+    QVERIFY2(w, qPrintable(box));
+    if (auto* combo = qobject_cast<QComboBox*>(w)) {
+        combo->setCurrentIndex(combo->findText(typed));   // a choice, as a click in its list makes it
+    } else {
+        auto* spin = qobject_cast<QAbstractSpinBox*>(w);
+        QVERIFY(spin);
+        spin->setFocus();
+        spin->selectAll();
+        QTest::keyClicks(spin, typed);
+        QTest::keyClick(spin, Qt::Key_Return);
+    }
+    const Params after = doc.worldNow().params();
+    QVERIFY2(after.problems().empty(), "an invalid value reached the world");
+    if (reason.isEmpty()) {
+        // kept out by the box: whatever it shows is what the world has
+        if (auto* d = qobject_cast<QDoubleSpinBox*>(w)) QVERIFY(d->value() != typed.toDouble());
+        return;
+    }
+    // (each row starts with a new window: init)
+    QVERIFY2(m_window->lastError().contains(reason), qPrintable(m_window->lastError()));
+    QVERIFY(m_window->statusBar()->currentMessage().contains(reason));   // where a person sees it
+    QCOMPARE(doc.undoStack().count(), steps);
+    QCOMPARE(after.psiA, before.psiA);
+    QCOMPARE(after.psiB, before.psiB);
+    QCOMPARE(after.spacingRule.minScale, before.spacingRule.minScale);
+    QCOMPARE(after.spacingRule.maxScale, before.spacingRule.maxScale);
+    QCOMPARE(int(after.integrator), int(before.integrator));
+    // and the dock shows the values in force again
+    if (auto* d = qobject_cast<QDoubleSpinBox*>(w)) QVERIFY(d->value() != typed.toDouble());
+    if (auto* c = qobject_cast<QComboBox*>(w)) QCOMPARE(c->currentIndex(), int(before.integrator));
+}
+
 void TestEditor::dockEditsKeepOtherParametersExact() {
     // a fitted scene at r0 = 0.07705 (shown rounded to 9 decimals): an edit
     // of another field changes that field only; r0 = 1e-5 stays too (the
@@ -242,42 +324,82 @@ void TestEditor::dockEditsKeepOtherParametersExact() {
     }
 }
 
+namespace {
+
+/// A stroke that adds `n` particles in a row beside the sheet.
+void grow(app::Document& doc, int n) {
+    doc.commit("grow", [n](World& w) {
+        for (int i = 0; i < n; ++i) {
+            ParticleInit p;
+            p.p = Vec3(0.01 * w.particles().size(), 5, 0);
+            w.add(p);
+        }
+    });
+}
+
+/// The world's particles, ids and positions, as one number (the solver is
+/// paused in these tests, so equal worlds give equal sums).
+double fingerprint(const World& w) {
+    const ParticleSet& s = w.particles();
+    double sum = 0;
+    for (int i = 0; i < s.size(); ++i) sum += double(s.id[i]) * (1 + s.p[i].x() + 2 * s.p[i].y() + 3 * s.p[i].z());
+    return sum;
+}
+
+}  // namespace
+
 void TestEditor::undoHistoryIsCapped() {
-    // a scene that grows stroke by stroke: the history's bytes stay within
-    // the budget, the oldest steps give up their states, the newest undo exactly
+    // the README's 512 MiB is the default
+    QCOMPARE(app::Document::kUndoBudget, std::size_t(512) << 20);
+    QCOMPARE(m_window->document().undoBudget(), std::size_t(512) << 20);
+    // a scene that grows stroke by stroke under a 16 MiB budget: the
+    // history's bytes never pass it, the oldest steps give up their states
+    // first, and the kept ones undo exactly
     app::Document doc(scenes::hexSheet(400));
     doc.host().setRunning(false);
     const std::size_t budget = std::size_t(16) << 20;
     doc.setUndoBudget(budget);
-    const int strokes = 40, grow = 1000;
-    std::size_t lastStep = 0;
+    const int strokes = 40, size = 250;
+    std::vector<double> after{fingerprint(doc.worldNow())};   // after[k]: the world after k strokes
+    std::size_t most = 0;
     for (int k = 0; k < strokes; ++k) {
-        doc.commit("grow", [](World& w) {
-            for (int i = 0; i < grow; ++i) {
-                ParticleInit p;
-                p.p = Vec3(0.01 * w.particles().size(), 5, 0);
-                w.add(p);
-            }
-        });
-        doc.sync();
-        const std::size_t before = doc.undoBytes();
-        QVERIFY2(before <= budget + 2 * lastStep + (std::size_t(1) << 20),
-                 qPrintable(QString("%1 bytes held, budget %2").arg(before).arg(budget)));
-        lastStep = 2 * std::size_t(400 + (k + 1) * grow) * 160;
+        grow(doc, size);
+        const std::size_t held = doc.undoBytes();   // right after the stroke, before any sync
+        most = std::max(most, held);
+        QVERIFY2(held <= budget, qPrintable(QString("%1 bytes held, budget %2").arg(held).arg(budget)));
+        after.push_back(fingerprint(doc.worldNow()));
     }
-    QCOMPARE(doc.worldNow().particles().size(), 400 + strokes * grow);
     int undone = 0;
     while (doc.canUndo()) {
         doc.undo();
         ++undone;
+        // the kept steps are the newest: each undo lands on the world before it
+        QCOMPARE(fingerprint(doc.worldNow()), after[strokes - undone]);
     }
-    qInfo("%d particles at the end: %d of %d steps kept within %zu MiB", 400 + strokes * grow, undone, strokes, budget >> 20);
+    qInfo("%d particles at the end: %d of %d steps kept, at most %.1f of %zu MiB held", 400 + strokes * size, undone,
+          strokes, double(most) / (1 << 20), budget >> 20);
     QVERIFY(undone >= 1 && undone < strokes);
-    QCOMPARE(doc.worldNow().particles().size(), 400 + (strokes - undone) * grow);   // each undo exact
     doc.undo();   // past the kept steps: nothing happens
-    QCOMPARE(doc.worldNow().particles().size(), 400 + (strokes - undone) * grow);
+    QCOMPARE(fingerprint(doc.worldNow()), after[strokes - undone]);
     for (int k = 0; k < undone; ++k) doc.redo();
-    QCOMPARE(doc.worldNow().particles().size(), 400 + strokes * grow);
+    QCOMPARE(fingerprint(doc.worldNow()), after[strokes]);
+}
+
+void TestEditor::theNewestUndoStepStaysOverBudget() {
+    // a budget smaller than one step: only the newest keeps its states, and it undoes exactly
+    app::Document doc(scenes::hexSheet(400));
+    doc.host().setRunning(false);
+    doc.setUndoBudget(1024);
+    grow(doc, 100);
+    grow(doc, 100);
+    const double two = fingerprint(doc.worldNow());
+    grow(doc, 100);
+    QVERIFY(doc.undoBytes() > 1024);   // the newest alone passes the budget, and stays
+    QVERIFY(doc.canUndo());
+    doc.undo();
+    QCOMPARE(fingerprint(doc.worldNow()), two);
+    QCOMPARE(doc.worldNow().particles().size(), 600);
+    QVERIFY(!doc.canUndo());   // the older two gave theirs up
 }
 
 void TestEditor::exportRunsInTheBackgroundAndCancels() {
