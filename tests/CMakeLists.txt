@@ -32,6 +32,7 @@ endfunction()
 
 surfel_test(test_potentials SOURCES model/test_potentials.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_neighbours SOURCES model/test_neighbours.cpp LIBS surfel_model LABELS unit)
+surfel_test(test_thread_governor SOURCES model/test_thread_governor.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_integrators SOURCES model/test_integrators.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_stability SOURCES model/test_stability.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_scale SOURCES model/test_scale.cpp LIBS surfel_model LABELS unit)
