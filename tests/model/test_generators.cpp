@@ -105,7 +105,7 @@ private:
         // no vacancy bridged by the triangulation (a missing particle's
         // neighbours make faces of circumradius one spacing; the lattice's
         // own are 0.58 and its dislocations' quads 0.71): a 100,000-particle
-        // sphere had about 1,300, and relaxation opened some into slits. The
+        // sphere had 745, and relaxation opened some into slits. The
         // filling runs three passes, each evening the surface out again, and
         // at 100,000 a few vacancies that evening opens stay (5 faces on the
         // sphere, 4 on the torus; three more passes still left one): one face
