@@ -202,8 +202,8 @@ void settleOnSurface(World& w, const UnitProjection& onUnit, double size) {
     }
     // Evening out moves particles but never makes one: where the laid
     // pattern's grains meet it leaves vacancies (a 100,000-particle sphere
-    // had 745 in three passes of filling), which the triangulation bridges as made and which
-    // relaxation opened into slits two vacancies long.
+    // had 745 in three passes of filling), which the triangulation bridges
+    // as made and which relaxation opened into slits two vacancies long.
     for (int pass = 0; pass < 3 && count > 1; ++pass) {
         if (fillVacancies(w, onUnit, size, pressed) == 0) break;
         scaleTo(pressed);
