@@ -40,7 +40,7 @@ surfel_test(test_generators SOURCES model/test_generators.cpp LIBS surfel_model 
 # the large lattices in two halves of a few minutes each, which ctest starts
 # first (COST) so that they run beside the rest instead of after it
 surfel_test_part(test_generators_large test_generators FUNCTIONS large:sheet-20000 large:sphere-20000 LABELS "unit;long")
-surfel_test_part(test_generators_largest test_generators FUNCTIONS large:cylinder-20000 large:torus-20000 largest LABELS "unit;long")
+surfel_test_part(test_generators_largest test_generators FUNCTIONS large:cylinder-20000 large:torus-20000 LABELS "unit;long")
 surfel_test_part(test_generators_100k_closed test_generators FUNCTIONS largestRelaxed:sphere-100000 largestRelaxed:torus-100000 LABELS "unit;long")
 surfel_test_part(test_generators_100k_open test_generators FUNCTIONS largestRelaxed:sheet-100000 largestRelaxed:cylinder-100000 LABELS "unit;long")
 set_tests_properties(test_generators_large test_generators_largest PROPERTIES COST 400)

@@ -60,14 +60,9 @@ private slots:
     void large_data() { addRows({20000}); }
     void large() { checkShape(5000); }
 
-    // As made, at the largest count `surfel new` is documented for (the
-    // 5,000 steps of relaxation at this size are in the stability table).
-    void largest_data() { addRows({100000}); }
-    void largest() { checkShape(0); }
-
-    // And relaxed at that count (the sphere opened 5 slits there before its
-    // vacancies were filled): minutes a shape, so two parts that ctest
-    // starts first.
+    // As made and relaxed at the largest count `surfel new` is documented
+    // for (the sphere opened 5 slits there before its vacancies were
+    // filled): minutes a shape, so two parts that ctest starts first.
     void largestRelaxed_data() { addRows({100000}); }
     void largestRelaxed() { checkShape(5000); }
 
