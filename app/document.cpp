@@ -121,15 +121,18 @@ void Document::endStroke() {
     if (!m_strokeBefore) return;
     auto after = std::make_shared<WorldState>();
     after->withParams = m_strokeParams;
-    edit([after](model::World& w) { after->capture(w); });
+    // The states are captured on the solver thread, and the budget needs
+    // their sizes: it is enforced back on this thread once the capture has
+    // landed. Enforced here, with the newest step's size still unknown, the
+    // history held one step past the budget (18.9 MB under 16 MiB in
+    // test_editor); waiting here for the capture held the interface for the
+    // solver's step in flight at every stroke's end.
+    edit([this, after](model::World& w) {
+        after->capture(w);
+        QMetaObject::invokeMethod(this, &Document::enforceUndoBudget, Qt::QueuedConnection);
+    });
     m_undo.push(new StrokeCommand(m_strokeName, *m_host, std::move(m_strokeBefore), std::move(after)));
     m_strokeBefore.reset();
-    // The states are captured on the solver thread; the budget needs their
-    // sizes, so wait for the captures (at most the step in flight). Enforced
-    // with the newest step's size still unknown, the history held one step
-    // past the budget (18.9 MB under 16 MiB in test_editor).
-    m_host->sync();
-    enforceUndoBudget();
 }
 
 void Document::cancelStroke() {

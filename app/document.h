@@ -76,8 +76,9 @@ public:
     static constexpr std::size_t kUndoBudget = std::size_t(512) << 20;
     void setUndoBudget(std::size_t bytes) { m_undoBudget = bytes; }
     std::size_t undoBudget() const { return m_undoBudget; }
-    /// Bytes the states of the history hold now (every step's states are captured by
-    /// the time endStroke returns).
+    /// Bytes the states of the history hold now, as far as captured: a
+    /// stroke's end is captured on the solver thread, and the budget is
+    /// enforced on this one when it lands.
     std::size_t undoBytes() const;
 
     /// A stroke's record of the world (particles, springs, solids, and the

@@ -337,6 +337,13 @@ void grow(app::Document& doc, int n) {
     });
 }
 
+/// Waits for the stroke's end to be captured on the solver thread, then
+/// lets the interface thread run what that capture queued (the budget).
+void landed(app::Document& doc) {
+    doc.host().sync();
+    QCoreApplication::processEvents();
+}
+
 /// The world's particles, ids and positions, as one number (the solver is
 /// paused in these tests, so equal worlds give equal sums).
 double fingerprint(const World& w) {
@@ -364,7 +371,8 @@ void TestEditor::undoHistoryIsCapped() {
     std::size_t most = 0;
     for (int k = 0; k < strokes; ++k) {
         grow(doc, size);
-        const std::size_t held = doc.undoBytes();   // right after the stroke, before any sync
+        landed(doc);
+        const std::size_t held = doc.undoBytes();   // the newest step's states measured and the budget applied
         most = std::max(most, held);
         QVERIFY2(held <= budget, qPrintable(QString("%1 bytes held, budget %2").arg(held).arg(budget)));
         after.push_back(fingerprint(doc.worldNow()));
@@ -394,6 +402,7 @@ void TestEditor::theNewestUndoStepStaysOverBudget() {
     grow(doc, 100);
     const double two = fingerprint(doc.worldNow());
     grow(doc, 100);
+    landed(doc);
     QVERIFY(doc.undoBytes() > 1024);   // the newest alone passes the budget, and stays
     QVERIFY(doc.canUndo());
     doc.undo();
