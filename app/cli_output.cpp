@@ -71,8 +71,7 @@ int cmdExport(const QStringList& args) {
     p.addOption({"heat-colours", "Colour vertices by heat (PLY, glTF, COLLADA)."});
     const QString usage = "surfel export SCENE -o MESH [--format F] [--steps N] [--heat-colours]";
     const QStringList pos = parse(p, args, usage, 1);
-    if (!p.isSet("output")) throw UsageError{"missing -o MESH; " + usage};
-    const QString output = checkedOutput(p, "output");
+    const QString output = requiredOutput(p, "MESH", usage);
     if (!p.isSet("format") && !io::formatForPath(output))
         throw UsageError{output + ": unknown mesh extension (use .obj, .ply, .stl, .gltf, .glb, .dae or .3mf)"};
     World w = load(pos[0]);
@@ -103,12 +102,11 @@ int cmdFit(const QStringList& args) {
     p.addOption({"spacing", "Particle spacing r0 (default: from the points' density).", "R"});
     p.addOption({"max-gap", "Largest gap an open surface bridges (default: 5 r0).", "G"});
     p.addOption({"report", "Write the figures printed as JSON.", "REPORT"});
-    p.addOption({"threads", "Solver threads (default: all cores).", "T"});
+    p.addOption({"threads", "Solver threads (default: all cores, or one while that measures faster).", "T"});
     const QString usage = "surfel fit POINTS -o MESH [--open|--closed] [--spacing R] [--max-gap G] [--report REPORT.json]";
     const QStringList pos = parse(p, args, usage, 1);
-    if (!p.isSet("output")) throw UsageError{"missing -o MESH; " + usage};
+    const QString output = requiredOutput(p, "MESH", usage);
     if (p.isSet("open") && p.isSet("closed")) throw UsageError{"--open and --closed exclude each other"};
-    const QString output = checkedOutput(p, "output");
     if (!output.endsWith(".surfel") && !io::formatForPath(output))
         throw UsageError{output + ": unknown mesh format (use .obj, .ply, .stl, .gltf, .glb, .dae, .3mf or .surfel)"};
     if (p.isSet("report")) checkedOutput(p, "report");
@@ -186,8 +184,7 @@ int cmdRender(const QStringList& args) {
     p.addOption({"no-solids", "Leave the solids (tools) out of the picture."});
     const QString usage = "surfel render SCENE -o out.png [--mode M] [--size WxH] [--steps N] [--camera YAW,PITCH[,ZOOM]] [--no-solids]";
     const QStringList pos = parse(p, args, usage, 1);
-    if (!p.isSet("output")) throw UsageError{"missing -o PNG; " + usage};
-    const QString output = checkedOutput(p, "output");
+    const QString output = requiredOutput(p, "PNG", usage);
     render::RenderMode mode;
     if (!render::parseRenderMode(p.value("mode").toStdString(), mode))
         throw UsageError{QString("unknown --mode '%1' (points, axes, discs, wireframe, flat, smooth)").arg(p.value("mode"))};

@@ -109,8 +109,7 @@ int cmdNew(const QStringList& args) {
     const QString usage = "surfel new sheet|sphere|cylinder|torus|" + figureList("|") +
                           " [--count N] [--r0 R] [--noise A] -o SCENE";
     const QStringList pos = parse(p, args, usage, 1);
-    if (!p.isSet("output")) throw UsageError{"missing -o SCENE; " + usage};
-    const QString output = checkedOutput(p, "output");
+    const QString output = requiredOutput(p, "SCENE", usage);
     const int count = positiveInt(p, "count", 400, 5'000'000);
     const double r0 = positiveNumber(p, "r0", 1.0);
     World w;
@@ -148,11 +147,10 @@ int cmdRun(const QStringList& args) {
     QCommandLineParser p;
     p.addOption({"steps", "Steps to run (default: to the end of the timeline).", "N"});
     p.addOption({{"o", "output"}, "Scene file to write.", "OUT"});
-    p.addOption({"threads", "Threads for the force pass (default: all cores).", "T"});
+    p.addOption({"threads", "Solver threads (default: all cores, or one while that measures faster).", "T"});
     const QString usage = "surfel run SCENE [--steps N] -o OUT";
     const QStringList pos = parse(p, args, usage, 1);
-    if (!p.isSet("output")) throw UsageError{"missing -o OUT; " + usage};
-    const QString output = checkedOutput(p, "output");
+    const QString output = requiredOutput(p, "OUT", usage);
     World w = load(pos[0]);
     applyThreads(w, p);
     const bool hasTimeline = !w.timeline().empty();
@@ -188,7 +186,7 @@ int cmdRelax(const QStringList& args) {
     QCommandLineParser p;
     p.addOption({"steps", "Number of time steps.", "N", "100"});
     p.addOption({{"o", "output"}, "Scene file to write (default: none).", "OUT"});
-    p.addOption({"threads", "Threads for the force pass (default: all cores).", "T"});
+    p.addOption({"threads", "Solver threads (default: all cores, or one while that measures faster).", "T"});
     const QString usage = "surfel relax SCENE --steps N [-o OUT] [--threads T]";
     const QStringList pos = parse(p, args, usage, 1);
     const int steps = positiveInt(p, "steps", 100, 100'000'000);

@@ -92,6 +92,11 @@ void Progress::steps(long long done, long long total) {
         show(QString("%1 steps").arg(done));
 }
 
+QString requiredOutput(const QCommandLineParser& p, const QString& what, const QString& usage) {
+    if (!p.isSet("output")) throw UsageError{"missing -o " + what + "; " + usage};
+    return checkedOutput(p, "output");
+}
+
 QStringList parse(QCommandLineParser& p, const QStringList& args, const QString& usage, int positional) {
     p.addHelpOption();
     if (!p.parse(args)) throw UsageError{p.errorText()};

@@ -48,6 +48,8 @@ void save(const model::World& w, const QString& path);
 /// folder exists and is writable, and nothing is there that may not be
 /// replaced (a folder, a device, a FIFO, a read-only file).
 QString checkedOutput(const QCommandLineParser& p, const QString& name);
+/// The -o the command must have ("missing -o WHAT; usage" without it), checked as above.
+QString requiredOutput(const QCommandLineParser& p, const QString& what, const QString& usage);
 
 /// "relax: 1200 of 20000 steps (6%)" on stderr, redrawn twice a second, when
 /// stderr is a terminal and the command's output is not machine-read.
