@@ -347,6 +347,10 @@ void MainWindow::buildProperties() {
     dock->setObjectName("properties");
     m_worldPanel = new WorldPanel([this] { return m_doc ? m_doc->worldNow().params() : Params(); }, dock);
     connect(m_worldPanel, &WorldPanel::edited, this, &MainWindow::applyProperties);
+    connect(m_worldPanel, &WorldPanel::refused, this, [this](const QString& reason) {
+        showError("Parameters not applied: " + reason);
+        loadPropertiesFromWorld();
+    });
     QScrollArea* area = scrolled(m_worldPanel, dock);
     fitWidth(area);
     dock->setWidget(area);
@@ -366,7 +370,7 @@ void MainWindow::buildSolverPanel() {
 void MainWindow::loadPropertiesFromWorld() { m_worldPanel->load(m_doc->worldNow().params()); }
 
 void MainWindow::applyProperties(const Params& p) {
-    if (!m_doc) return;
+    if (!m_doc || p == m_doc->worldNow().params()) return;   // Enter on an unchanged box is no edit
     const auto problems = p.problems();
     if (!problems.empty()) {   // rejected where it is set, with the reason
         showError("Parameters not applied: " + QString::fromStdString(problems.front()));

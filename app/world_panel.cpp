@@ -48,6 +48,31 @@ double editedValue(const QDoubleSpinBox* box, double current) {
     return box->value() == box->valueFromText(box->textFromValue(current)) ? current : box->value();
 }
 
+/// The boxes take any number up to this size, so that no keystroke is dropped:
+/// a box ranged [0, 100] kept out the "-" of "-1" and the "0" of "150", and
+/// applied 1 and 15. The dock's own bounds are checked when an edit is reported
+/// and refused with the reason (report).
+constexpr double kTyped = 1e9;
+
+/// A count of steps where 0 is shown as "off".
+class StepsBox : public QSpinBox {
+public:
+    using QSpinBox::QSpinBox;
+
+protected:
+    QString textFromValue(int v) const override { return v == 0 ? QStringLiteral("off") : QSpinBox::textFromValue(v); }
+    int valueFromText(const QString& text) const override {
+        return text == QLatin1String("off") ? 0 : QSpinBox::valueFromText(text);
+    }
+    QValidator::State validate(QString& text, int& pos) const override {
+        if (text == QLatin1String("off")) return QValidator::Acceptable;
+        if (!text.isEmpty() && QStringLiteral("off").startsWith(text)) return QValidator::Intermediate;
+        return QSpinBox::validate(text, pos);
+    }
+};
+
+QString number(double x) { return QString::number(x, 'g', 6); }
+
 }  // namespace
 
 WorldPanel::WorldPanel(Source current, QWidget* parent) : QWidget(parent), m_current(std::move(current)) {
@@ -59,26 +84,28 @@ WorldPanel::WorldPanel(Source current, QWidget* parent) : QWidget(parent), m_cur
 
 void WorldPanel::addFields(QFormLayout* form) {
     for (const Field& f : fields()) {
-        auto* box = new QDoubleSpinBox(this);
-        box->setObjectName(QString("param.") + f.key);
-        box->setRange(f.lo, f.hi);
-        box->setSingleStep(f.step);
-        box->setDecimals(f.decimals);
-        form->addRow(f.label, box);
-        m_fields[f.key] = box;
-        connect(box, &QDoubleSpinBox::editingFinished, this, &WorldPanel::report);
+        m_fields[f.key] = addNumber(form, QString("param.") + f.key, f.label, f.lo, f.hi, f.step, f.decimals);
     }
-    m_gravityZ = new QDoubleSpinBox(this);
-    m_gravityZ->setObjectName("param.gravity_z");
-    m_gravityZ->setRange(-1000, 1000);
-    m_gravityZ->setDecimals(3);
-    form->addRow("gravity (z, r0 / tau^2)", m_gravityZ);
-    connect(m_gravityZ, &QDoubleSpinBox::editingFinished, this, &WorldPanel::report);
+    m_gravityZ = addNumber(form, "param.gravity_z", "gravity (z, r0 / tau^2)", -1000, 1000, 0.1, 3);
     m_integrator = new QComboBox(this);
     m_integrator->setObjectName("param.integrator");
     for (auto k : kIntegrators) m_integrator->addItem(toString(k));
     form->addRow("integrator", m_integrator);
     connect(m_integrator, &QComboBox::currentIndexChanged, this, &WorldPanel::report);
+}
+
+QDoubleSpinBox* WorldPanel::addNumber(QFormLayout* form, const QString& name, const QString& label, double lo,
+                                      double hi, double step, int decimals) {
+    auto* box = new QDoubleSpinBox(this);
+    box->setObjectName(name);
+    box->setRange(-kTyped, kTyped);
+    box->setSingleStep(step);
+    box->setDecimals(decimals);
+    box->setToolTip(QString("from %1 to %2").arg(number(lo), number(hi)));
+    form->addRow(label, box);
+    m_bounds.push_back({box, lo, hi, label});
+    connect(box, &QDoubleSpinBox::editingFinished, this, &WorldPanel::report);
+    return box;
 }
 
 QCheckBox* WorldPanel::addSwitch(QFormLayout* form, const char* name, const char* label, const char* text) {
@@ -103,24 +130,18 @@ void WorldPanel::addSwitches(QFormLayout* form) {
 // the adaptive spacing's bounds and the periodic rules' intervals
 void WorldPanel::addRules(QFormLayout* form) {
     auto spacing = [&](const char* name, const char* label, double lo, double hi, double step) {
-        auto* box = new QDoubleSpinBox(this);
-        box->setObjectName(name);
-        box->setRange(lo, hi);
-        box->setSingleStep(step);
-        box->setDecimals(3);
-        form->addRow(label, box);
-        connect(box, &QDoubleSpinBox::editingFinished, this, &WorldPanel::report);
-        return box;
+        return addNumber(form, name, label, lo, hi, step, 3);
     };
     m_spacingMin = spacing("param.spacing_min_scale", "finest spacing (r0)", 0.05, 20, 0.05);
     m_spacingMax = spacing("param.spacing_max_scale", "coarsest spacing (r0)", 0.05, 20, 0.05);
     m_spacingTolerance = spacing("param.spacing_tolerance", "chord tolerance (r0)", 0.001, 10, 0.005);
     auto steps = [&](const char* name, const char* label) {
-        auto* box = new QSpinBox(this);
+        auto* box = new StepsBox(this);
         box->setObjectName(name);
-        box->setRange(0, 100000);
-        box->setSpecialValueText("off");
+        box->setRange(-int(kTyped), int(kTyped));
+        box->setToolTip("from 0 (off) to 100000");
         form->addRow(label, box);
+        m_bounds.push_back({box, 0, 100000, label});
         connect(box, &QSpinBox::editingFinished, this, &WorldPanel::report);
         return box;
     };
@@ -142,11 +163,26 @@ void WorldPanel::load(const Params& p) {
     m_spacingTolerance->setValue(p.spacingRule.tolerance);
     m_stretchEvery->setValue(p.stretchEvery);
     m_crowdEvery->setValue(p.crowdEvery);
+    for (Bounds& b : m_bounds) b.loaded = b.box->property("value").toDouble();
     m_loading = false;
+}
+
+QString WorldPanel::outOfBounds() const {
+    for (const Bounds& b : m_bounds) {
+        const double v = b.box->property("value").toDouble();   // QSpinBox and QDoubleSpinBox alike
+        // a scene may hold a value outside the dock's bounds: only a typed one is refused
+        if (v != b.loaded && !(v >= b.lo && v <= b.hi))
+            return QString("%1 must lie in [%2, %3], not %4").arg(b.label, number(b.lo), number(b.hi), number(v));
+    }
+    return {};
 }
 
 void WorldPanel::report() {
     if (m_loading || !m_current) return;
+    if (const QString why = outOfBounds(); !why.isEmpty()) {
+        emit refused(why);
+        return;
+    }
     Params p = m_current();
     for (const Field& f : fields()) p.*(f.member) = editedValue(m_fields[f.key], p.*(f.member));
     p.integrator = IntegratorKind(m_integrator->currentIndex());

@@ -33,6 +33,7 @@ struct StretchRule {
     double rEmpty = 1.0;    ///< (r0) kept when nothing lies this close to it
     double minNormalCos = std::cos(0.785398);   ///< the pair's normals within 45 degrees
     double maxChordCos = 0.5;                   ///< |n_i . r^| below this: one sheet
+    bool operator==(const StretchRule&) const = default;
 };
 
 /// The growing rule (note 7.2): fills angular gaps in a particle's tangent plane.
@@ -42,6 +43,7 @@ struct GrowRule {
     double thetaMax = 360;           ///< ... and at most this get particles
     double immediate = 1.5;          ///< (r0) radius of the immediate neighbours
     double rEmpty = 0.8;             ///< (r0)
+    bool operator==(const GrowRule&) const = default;
 };
 
 /// Curvature-adaptive spacing (the paper's future work; adaptive_spacing.h):
@@ -59,6 +61,7 @@ struct SpacingRule {
     /// rounded disc at spacing 0.5, 5,587 particles created and 5,562 removed
     /// in 1,000 steps, against 96 and 0 at 130.
     double growGap = 130;
+    bool operator==(const SpacingRule&) const = default;
 };
 
 /// The units a scene's parameters are stated in. Forces are then in
@@ -142,6 +145,8 @@ struct Params {
 
     /// Reasons the parameters are unusable; empty when valid.
     std::vector<std::string> problems() const;
+    /// Every field equal (an edit that changes nothing is no edit).
+    bool operator==(const Params&) const = default;
 
     /// The units of these parameters (all 1 at the defaults, so a default
     /// scene's numbers are the same in any units).

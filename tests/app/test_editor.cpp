@@ -12,6 +12,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QDoubleSpinBox>
 #include <QLabel>
@@ -42,6 +43,8 @@ private slots:
     void badParametersAreRejected();
     void everyDockFieldRefusesInvalidValues_data();
     void everyDockFieldRefusesInvalidValues();
+    void dockEnterOnAnUnchangedBoxIsNoEdit();
+    void dockEditsASceneOutsideTheDockBounds();
     void undoHistoryIsCapped();
     void theNewestUndoStepStaysOverBudget();
     void exportRunsInTheBackgroundAndCancels();
@@ -227,25 +230,29 @@ void TestEditor::badParametersAreRejected() {
 }
 
 // Every box of the World dock, typed into as a person does (select all,
-// type, Enter). Two ways a value is refused: a value outside a box's range
-// never gets in (the box keeps out the keystroke or puts its value back, so
-// the world never holds it), and a value the box takes but the world's
-// validation refuses (Params::problems) leaves the parameters as they were,
-// shows the reason and adds no undo step. `reason` empty: the first kind.
+// type, Enter). A refused value leaves the parameters as they were, shows
+// the reason and adds no undo step: a value outside the box's bounds is
+// refused by the dock (it used to drop the keystroke, and "-1" applied 1,
+// "150" applied 15), a value inside them that the world's validation refuses
+// (Params::problems) by the window. `reason` empty: the box cannot hold the
+// text at all (not a number), so nothing is reported.
 void TestEditor::everyDockFieldRefusesInvalidValues_data() {
     QTest::addColumn<QString>("box");
     QTest::addColumn<QString>("typed");
     QTest::addColumn<QString>("reason");
     QTest::addColumn<bool>("floatKernel");   // a scene with the float kernel first
-    const QString range;
+    const QString bounds = "must lie in";
     for (const char* box : {"param.r0", "param.psi_a", "param.psi_b", "param.dt", "param.spacing_min_scale",
                             "param.spacing_max_scale", "param.spacing_tolerance"})
-        QTest::newRow(box) << box << "0" << range << false;   // each must be positive (or >= 0.05)
+        QTest::newRow(box) << box << "0" << bounds << false;   // each must be positive (or >= 0.05)
     for (const char* box : {"param.alpha_lj", "param.alpha_p", "param.alpha_n", "param.alpha_c", "param.damping_v",
                             "param.damping_w", "param.heat_decay", "param.stretch_every", "param.crowd_every"})
-        QTest::newRow(box) << box << "-1" << range << false;   // each must be >= 0
-    QTest::newRow("param.gravity_z nan") << "param.gravity_z" << "nan" << range << false;
-    QTest::newRow("psi a above its range") << "param.psi_a" << "6" << range << false;
+        QTest::newRow(box) << box << "-1" << bounds << false;   // each must be >= 0
+    QTest::newRow("alpha above its bound") << "param.alpha_lj" << "150" << bounds << false;
+    QTest::newRow("steps above their bound") << "param.stretch_every" << "200000" << bounds << false;
+    QTest::newRow("gravity above its bound") << "param.gravity_z" << "-2000" << bounds << false;
+    QTest::newRow("param.gravity_z nan") << "param.gravity_z" << "nan" << QString() << false;
+    QTest::newRow("psi a above its range") << "param.psi_a" << "6" << bounds << false;
     QTest::newRow("psi b above a") << "param.psi_b" << "3" << "b < a" << false;
     QTest::newRow("psi a below b") << "param.psi_a" << "0.2" << "b < a" << false;
     QTest::newRow("finest above coarsest") << "param.spacing_min_scale" << "3" << "min_scale <= max_scale" << false;
@@ -298,9 +305,56 @@ void TestEditor::everyDockFieldRefusesInvalidValues() {
     QCOMPARE(after.spacingRule.minScale, before.spacingRule.minScale);
     QCOMPARE(after.spacingRule.maxScale, before.spacingRule.maxScale);
     QCOMPARE(int(after.integrator), int(before.integrator));
+    QVERIFY2(after == before, "a refused edit changed a parameter");
     // and the dock shows the values in force again
     if (auto* d = qobject_cast<QDoubleSpinBox*>(w)) QVERIFY(d->value() != typed.toDouble());
+    if (auto* i = qobject_cast<QSpinBox*>(w)) QVERIFY(i->value() != typed.toInt());
     if (auto* c = qobject_cast<QComboBox*>(w)) QCOMPARE(c->currentIndex(), int(before.integrator));
+}
+
+void TestEditor::dockEnterOnAnUnchangedBoxIsNoEdit() {
+    app::Document& doc = m_window->document();
+    doc.host().setRunning(false);
+    const int steps = doc.undoStack().count();
+    for (const char* name : {"param.damping_v", "param.r0", "param.stretch_every"}) {
+        auto* spin = m_window->findChild<QAbstractSpinBox*>(name);
+        QVERIFY2(spin, name);
+        spin->setFocus();
+        QTest::keyClick(spin, Qt::Key_Return);
+        QCOMPARE(doc.undoStack().count(), steps);
+    }
+    // a typed change is one step, and typing the same value again none
+    auto* damping = m_window->findChild<QDoubleSpinBox*>("param.damping_v");
+    for (int round = 0; round < 2; ++round) {
+        damping->setFocus();
+        damping->selectAll();
+        QTest::keyClicks(damping, "3");
+        QTest::keyClick(damping, Qt::Key_Return);
+        QCOMPARE(doc.worldNow().params().dampingV, 3.0);
+        QCOMPARE(doc.undoStack().count(), steps + 1);
+    }
+}
+
+void TestEditor::dockEditsASceneOutsideTheDockBounds() {
+    // a scene may hold what the world allows and the dock's bounds do not
+    // (alpha 150, stretching every 200,000 steps): the other boxes still edit
+    Params p;
+    p.alphaLJ = 150;
+    p.stretchEvery = 200000;
+    QVERIFY(p.problems().empty());
+    const QString path = m_dir.filePath("strong.surfel");
+    io::saveScene(scenes::hexSheet(100, p), path);
+    QVERIFY(m_window->openScene(path));
+    m_window->document().host().setRunning(false);
+    auto* damping = m_window->findChild<QDoubleSpinBox*>("param.damping_v");
+    damping->setFocus();
+    damping->selectAll();
+    QTest::keyClicks(damping, "3");
+    QTest::keyClick(damping, Qt::Key_Return);
+    const Params now = m_window->document().worldNow().params();
+    QCOMPARE(now.dampingV, 3.0);
+    QCOMPARE(now.alphaLJ, 150.0);
+    QCOMPARE(now.stretchEvery, 200000);
 }
 
 void TestEditor::dockEditsKeepOtherParametersExact() {
