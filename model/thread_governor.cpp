@@ -11,11 +11,18 @@ namespace {
 // quiet and 3x to 8x beside a busy process, far beyond a window's noise.
 constexpr int kWindowSteps = 10;
 constexpr double kWindowSeconds = 0.02;
+// A probe is shorter: the other count is slower most of the time, and the
+// difference it looks for is large. Its first step is not timed: the first
+// step after a change of count is slower (idle threads wake, caches are
+// cold: 66 against 32 ms at 100,000 particles).
+constexpr int kProbeSteps = 4;
 // How often the other count is tried: after a switch soon, then less often
-// each time the choice holds, so a steady machine pays one slow window in
-// 16 s at most.
+// each time the choice holds, so a steady machine pays one slow probe in
+// 16 s at most; and never more than a twentieth of the time, however long
+// the probe's steps take.
 constexpr double kFirstProbeSeconds = 0.5;
 constexpr double kLatestProbeSeconds = 16.0;
+constexpr double kProbeShare = 0.05;
 // The other count must be this much faster to be taken: a switch on noise
 // alone would only cost another probe, but this keeps the choice steady.
 constexpr double kMargin = 0.9;
@@ -32,31 +39,66 @@ void ThreadGovernor::reset(int most) {
 
 void ThreadGovernor::stepTook(double seconds) {
     if (m_most <= 1) return;
+    if (m_settling) {   // the first step on a changed count: counted in the probe's cost only
+        m_settling = false;
+        m_settleSeconds = seconds;
+        return;
+    }
     ++m_windowSteps;
     m_windowSeconds += seconds;
-    if (m_windowSteps >= kWindowSteps && m_windowSeconds >= kWindowSeconds) endWindow();
+    const int steps = m_probing ? kProbeSteps : kWindowSteps;
+    if (m_windowSteps >= steps && m_windowSeconds >= kWindowSeconds) endWindow();
 }
 
 void ThreadGovernor::endWindow() {
     const double perStep = m_windowSeconds / m_windowSteps;
     if (m_probing) {
-        m_probing = false;
-        if (m_currentPerStep > 0 && perStep < kMargin * m_currentPerStep) {
+        endProbe(perStep);
+    } else if (m_confirming) {
+        m_confirming = false;
+        if (perStep > m_previousPerStep) {
+            // the probe was lucky (the other process paused for it): back at
+            // once, and try again later, as after a failed probe
             m_current = other();
-            m_currentPerStep = perStep;
+            m_currentPerStep = m_previousPerStep;
             ++m_switches;
-            m_probeEvery = kFirstProbeSeconds;
+            m_settling = true;
+            setProbeEvery(2 * m_probeEvery);
         } else {
-            m_probeEvery = std::min(2 * m_probeEvery, kLatestProbeSeconds);
+            m_currentPerStep = perStep;
+            setProbeEvery(kFirstProbeSeconds);   // the machine changed: look again soon
         }
         m_sinceProbe = 0;
     } else {
         m_currentPerStep = perStep;
         m_sinceProbe += m_windowSeconds;
         m_probing = m_sinceProbe >= m_probeEvery;
+        m_settling = m_probing;
     }
     m_windowSteps = 0;
     m_windowSeconds = 0;
+}
+
+void ThreadGovernor::endProbe(double perStep) {
+    m_probing = false;
+    // waking the other threads beside a busy process took 72-76 ms at 10,000
+    // particles, against 3.6 ms for a step: it is what a probe costs there
+    m_lastProbeSeconds = m_settleSeconds + m_windowSeconds;
+    if (m_currentPerStep > 0 && perStep < kMargin * m_currentPerStep) {
+        m_previousPerStep = m_currentPerStep;
+        m_current = other();
+        m_currentPerStep = perStep;
+        ++m_switches;
+        m_confirming = true;   // the next window on it must hold
+    } else {
+        setProbeEvery(2 * m_probeEvery);
+        m_settling = true;     // back on the current count
+    }
+    m_sinceProbe = 0;
+}
+
+void ThreadGovernor::setProbeEvery(double seconds) {
+    m_probeEvery = std::max(std::min(seconds, kLatestProbeSeconds), m_lastProbeSeconds / kProbeShare);
 }
 
 }  // namespace surfel::model

@@ -8,9 +8,10 @@
 /// busy, the thread scheduled beside it runs in slices, and every join waits
 /// for it: beside one CPU-bound process a 10,000-particle sheet relaxed at
 /// 242 steps/s on one thread and 29.5 on two. So the governor times the steps
-/// and, now and then, tries the other count for a few steps, keeping the
-/// faster. Results do not depend on it: the solver's sums run in an order
-/// fixed by the particles, not the threads (bitwise identical for any count).
+/// and, now and then, tries the other count for a few steps, keeping it if
+/// it is faster and stays faster for a window after the switch. Results do
+/// not depend on it: the solver's sums run in an order fixed by the
+/// particles, not the threads (bitwise identical for any count).
 
 namespace surfel::model {
 
@@ -32,9 +33,16 @@ public:
 private:
     int other() const { return m_current == 1 ? m_most : 1; }
     void endWindow();
+    void endProbe(double perStep);
+    void setProbeEvery(double seconds);
 
     int m_most, m_current;
     bool m_probing = false;
+    bool m_settling = false;       ///< the next step is the first on a changed count: not timed
+    bool m_confirming = false;     ///< just switched: the next window must be faster than before
+    double m_previousPerStep = 0;  ///< the count switched from, s a step
+    double m_lastProbeSeconds = 0; ///< how long the last probe took, its first step included
+    double m_settleSeconds = 0;    ///< the last untimed first step on a changed count
     int m_windowSteps = 0;
     double m_windowSeconds = 0;
     double m_currentPerStep = 0;   ///< the last window at m_current, s a step

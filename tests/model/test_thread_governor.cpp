@@ -40,8 +40,8 @@ private slots:
 
     void aQuietMachineRunsOnAllThreads() {
         // two threads 1.8x faster: after the first window on one thread, and
-        // then one window on one thread at each probe (after 0.5, 1, 2, 4 s
-        // here: 50 of 5,000 steps)
+        // then a probe of five steps on one thread after 0.5, 1, 2, 4 and 8 s
+        // (here 25 of 5,000 steps; 50 allowed)
         ThreadGovernor g(2);
         QCOMPARE(g.threads(), 1);   // it starts on one
         const int steps = 5000, onAll = drive(g, steps, 0.004, 0.004 / 1.8);
@@ -70,6 +70,39 @@ private slots:
         drive(g, 12000, 0.004, 0.002);  // and stops
         QCOMPARE(g.threads(), 2);
         QCOMPARE(g.switches(), 3);
+    }
+
+    void aLuckyProbeIsUndoneAtOnce() {
+        // a busy machine where two threads look fast for the first steps
+        // after a switch (the other process paused then) and are 8x slower
+        // after: each switch is undone after one window. A run on two
+        // threads is then at most 31 steps: 1 settling, 20 probed (a probe
+        // lasts at least 20 ms) and 10 to confirm; without the confirmation
+        // it lasted until the next probe, 61 steps.
+        ThreadGovernor g(2);
+        int onAll = 0, run = 0, longest = 0;
+        const int steps = 20000;
+        for (int k = 0; k < steps; ++k) {
+            const bool all = g.threads() > 1;
+            run = all ? run + 1 : 0;
+            longest = std::max(longest, run);
+            onAll += all;
+            g.stepTook(all ? (run <= 25 ? 0.001 : 0.016) : 0.002);
+        }
+        QCOMPARE(g.threads(), 1);
+        QVERIFY2(longest <= 31, qPrintable(QString::number(longest)));
+        QVERIFY2(onAll < steps / 20, qPrintable(QString::number(onAll)));
+    }
+
+    void probesCostAtMostAFewPercent() {
+        // slow steps (100,000 particles beside a busy process: 40 ms on one
+        // thread, 320 ms on two): a probe takes 1.6 s, so they come at
+        // least 32 s apart, not after 0.5, 1, 2 ... s
+        ThreadGovernor g(2);
+        const int steps = 3000, onAll = drive(g, steps, 0.04, 0.32);
+        double onAllSeconds = onAll * 0.32, all = onAllSeconds + (steps - onAll) * 0.04;
+        QCOMPARE(g.threads(), 1);
+        QVERIFY2(onAllSeconds < 0.1 * all, qPrintable(QString("%1 of %2 s").arg(onAllSeconds).arg(all)));
     }
 
     void noiseWithinTenPercentDoesNotSwitch() {
