@@ -1,11 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Solver throughput: steps/s and particle-steps/s for hexagonal sheets of
 // 1k, 10k and 100k particles with the full model (all four potentials,
-// anisotropic psi), 1 vs 2 threads, neighbour list vs O(N^2) brute force.
-// Variants of one size run interleaved, three rounds, median reported, so
-// machine noise hits all of them alike.
+// anisotropic psi): 1 thread, 2 threads, the default (the thread governor's
+// choice), and neighbour list vs O(N^2) brute force. Variants of one size
+// run interleaved, three rounds, median reported, so machine noise hits all
+// of them alike. Then the cost of each term, in ns per pair.
 //
-// usage: bench_solver [--quick] [--csv FILE] [--chart FILE.png]
+// --load repeats the thread variants beside a busy process pinned to one
+// core (a desktop's other program), in the same run.
+//
+// usage: bench_solver [--quick] [--load] [--csv FILE] [--chart FILE.png]
 #include "model/scenes/generators.h"
 
 #include "bench_common.h"
@@ -16,12 +20,17 @@
 #include <QLegend>
 #include <QLineSeries>
 #include <QLogValueAxis>
+#include <QRegularExpression>
 #include <QValueAxis>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <csignal>
 #include <fstream>
 #include <map>
+#include <sched.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace surfel::model;
 
@@ -36,6 +45,7 @@ struct Variant {
 struct Result {
     int particles;
     Variant variant;
+    bool loaded;
     int steps;
     double seconds;   // median over rounds
     std::size_t pairs;
@@ -45,9 +55,35 @@ Params fullModel(int threads) {
     Params p;
     p.alphaP = p.alphaN = 1;
     p.alphaC = 0.5;
-    p.threads = threads;
+    p.threads = threads;   // 0: the governor chooses
     return p;
 }
+
+/// A CPU-bound process pinned to core 0 for as long as this object lives.
+class BusyCore {
+public:
+    BusyCore() {
+        m_pid = fork();
+        if (m_pid == 0) {
+            cpu_set_t one;
+            CPU_ZERO(&one);
+            CPU_SET(0, &one);
+            sched_setaffinity(0, sizeof one, &one);
+            volatile unsigned long spin = 0;
+            for (;;) spin = spin + 1;
+        }
+    }
+    ~BusyCore() {
+        if (m_pid <= 0) return;
+        kill(m_pid, SIGKILL);
+        waitpid(m_pid, nullptr, 0);
+    }
+    BusyCore(const BusyCore&) = delete;
+    BusyCore& operator=(const BusyCore&) = delete;
+
+private:
+    pid_t m_pid;
+};
 
 /// Seconds for `steps` steps of a warmed-up world.
 double timeSteps(World& w, int steps) {
@@ -56,28 +92,105 @@ double timeSteps(World& w, int steps) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// Steps for at least `seconds` (the governor's first probes end within one).
+void warmUp(World& w, double seconds) {
+    const auto t0 = std::chrono::steady_clock::now();
+    do w.step();
+    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < seconds);
+}
+
+/// Every variant at `n` particles, interleaved, three rounds; the medians.
+std::vector<Result> measure(int n, const std::vector<Variant>& variants, bool quick, bool loaded) {
+    // a target of ~0.6 s per measurement
+    const int steps = quick ? std::max(3, 200000 / n) : std::max(10, 2000000 / n);
+    std::vector<World> worlds;
+    std::vector<Variant> active;
+    for (const Variant& v : variants) {
+        if (v.brute && n > 10000) continue;   // would not finish
+        World w = scenes::hexSheet(n, fullModel(v.threads));
+        scenes::perturb(w, 0.05);
+        worlds.push_back(std::move(w));
+        worlds.back().forceField().setBruteForce(v.brute);
+        for (int s = 0; s < 20; ++s) worlds.back().step();   // first lists, caches
+        if (v.threads == 0) warmUp(worlds.back(), 1.0);
+        active.push_back(v);
+    }
+    const auto stepsOf = [&](const Variant& v) { return v.brute ? std::max(2, steps / (n / 100)) : steps; };
+    std::vector<std::vector<double>> times(active.size());
+    for (int round = 0; round < 3; ++round)
+        for (std::size_t k = 0; k < active.size(); ++k)
+            times[k].push_back(timeSteps(worlds[k], stepsOf(active[k])) / stepsOf(active[k]));
+    std::vector<Result> out;
+    for (std::size_t k = 0; k < active.size(); ++k) {
+        std::sort(times[k].begin(), times[k].end());
+        const int s = stepsOf(active[k]);
+        out.push_back({int(worlds[k].particles().size()), active[k], loaded, s, times[k][1] * s,
+                       worlds[k].forceField().list().pairCount()});
+    }
+    return out;
+}
+
+/// One term switched on at a time, one thread, 10,000 particles: ns per pair
+/// a step. The orientation terms share one block of the kernel (psi and the
+/// three normal products), so each alone costs about what all three cost.
+void termTable(bool quick, const std::string& csvPath) {
+    struct Term {
+        const char* name;
+        double aP, aN, aC;
+        bool anisotropic;
+    };
+    const Term terms[] = {{"spacing only", 0, 0, 0, true},       {"+ co-planarity", 1, 0, 0, true},
+                          {"+ co-normality", 0, 1, 0, true},     {"+ co-circularity", 0, 0, 0.5, true},
+                          {"all, isotropic psi", 1, 1, 0.5, false}, {"all, anisotropic psi", 1, 1, 0.5, true}};
+    const int n = 10000, steps = quick ? 20 : 200;
+    std::vector<World> worlds;
+    for (const Term& t : terms) {
+        Params p = fullModel(1);
+        p.alphaP = t.aP, p.alphaN = t.aN, p.alphaC = t.aC, p.anisotropic = t.anisotropic;
+        World w = scenes::hexSheet(n, p);
+        scenes::perturb(w, 0.05);
+        for (int s = 0; s < 20; ++s) w.step();
+        worlds.push_back(std::move(w));
+    }
+    std::vector<std::vector<double>> times(worlds.size());
+    for (int round = 0; round < 3; ++round)
+        for (std::size_t k = 0; k < worlds.size(); ++k) times[k].push_back(timeSteps(worlds[k], steps) / steps);
+    std::printf("\nns per pair and step by term (%d particles, 1 thread; a step's whole cost over its pairs)\n", n);
+    std::ofstream csv(csvPath);
+    csv << "term,pairs,ns_per_pair\n";
+    for (std::size_t k = 0; k < worlds.size(); ++k) {
+        std::sort(times[k].begin(), times[k].end());
+        const std::size_t pairs = worlds[k].forceField().list().pairCount();
+        const double ns = times[k][1] * 1e9 / double(pairs);
+        std::printf("  %-22s %8zu pairs %8.1f ns\n", terms[k].name, pairs, ns);
+        csv << "\"" << terms[k].name << "\"," << pairs << "," << ns << "\n";
+    }
+}
+
 void writeChart(const std::vector<Result>& results, const QString& path) {
     auto* chart = new QChart;
-    chart->setTitle("Surfel solver: particle-steps per second (full model, sheets)");
+    chart->setTitle("Surfel solver: steps per second (full model, sheets; loaded: beside a busy core)");
     std::map<std::string, QLineSeries*> series;
     double lo = 1e300, hi = 0;
     for (const Result& r : results) {
-        lo = std::min(lo, r.particles * r.steps / r.seconds);
-        hi = std::max(hi, r.particles * r.steps / r.seconds);
-        auto*& s = series[r.variant.name];
+        const double sps = r.steps / r.seconds;
+        lo = std::min(lo, sps);
+        hi = std::max(hi, sps);
+        const std::string name = std::string(r.variant.name) + (r.loaded ? ", loaded" : "");
+        auto*& s = series[name];
         if (!s) {
             s = new QLineSeries;
-            s->setName(r.variant.name);
+            s->setName(QString::fromStdString(name));
             s->setPointsVisible(true);
         }
-        s->append(r.particles, r.particles * r.steps / r.seconds);
+        s->append(r.particles, sps);
     }
     auto* x = new QLogValueAxis;
     x->setTitleText("particles");
     x->setLabelFormat("%g");
     auto* y = new QLogValueAxis;
-    y->setTitleText("particle-steps / s");
-    y->setLabelFormat("%.0e");
+    y->setTitleText("steps / s");
+    y->setLabelFormat("%g");
     x->setBase(10);
     y->setBase(10);
     x->setRange(500, 200000);
@@ -102,49 +215,36 @@ int main(int argc, char** argv) {
     const bool quick = flags.quick;
     const QString csvPath = flags.csv, chartPath = flags.chart;
 
-    const Variant variants[] = {{"neighbour list, 1 thread", 1, false},
-                                {"neighbour list, 2 threads", 2, false},
-                                {"brute force, 1 thread", 1, true}};
+    const bool load = args.contains("--load");
+    const std::vector<Variant> quiet = {{"neighbour list, 1 thread", 1, false},
+                                        {"neighbour list, 2 threads", 2, false},
+                                        {"neighbour list, default", 0, false},
+                                        {"brute force, 1 thread", 1, true}};
+    const std::vector<Variant> threaded(quiet.begin(), quiet.begin() + 3);
     std::vector<Result> results;
     for (int n : {1000, 10000, 100000}) {
-        // a target of ~0.6 s per measurement
-        const int steps = quick ? std::max(3, 200000 / n) : std::max(10, 2000000 / n);
-        std::vector<World> worlds;
-        std::vector<Variant> active;
-        for (const Variant& v : variants) {
-            if (v.brute && n > 10000) continue;   // would not finish
-            World w = scenes::hexSheet(n, fullModel(v.threads));
-            scenes::perturb(w, 0.05);
-            worlds.push_back(std::move(w));
-            worlds.back().forceField().setBruteForce(v.brute);
-            for (int s = 0; s < 20; ++s) worlds.back().step();   // warm up: first lists, caches
-            active.push_back(v);
-        }
-        std::vector<std::vector<double>> times(active.size());
-        for (int round = 0; round < 3; ++round)
-            for (std::size_t k = 0; k < active.size(); ++k) {
-                const int s = active[k].brute ? std::max(2, steps / (n / 100)) : steps;
-                times[k].push_back(timeSteps(worlds[k], s) / s);
-            }
-        for (std::size_t k = 0; k < active.size(); ++k) {
-            std::sort(times[k].begin(), times[k].end());
-            const int s = active[k].brute ? std::max(2, steps / (n / 100)) : steps;
-            results.push_back({worlds[k].particles().size(), active[k], s, times[k][1] * s,
-                               worlds[k].forceField().list().pairCount()});
-        }
+        for (const Result& r : measure(n, quiet, quick, false)) results.push_back(r);
+        if (!load) continue;
+        BusyCore busy;
+        for (const Result& r : measure(n, threaded, quick, true)) results.push_back(r);
     }
 
     std::ofstream csv(csvPath.toStdString());
-    csv << "particles,variant,threads,brute_force,steps,seconds,steps_per_s,particle_steps_per_s,ns_per_particle_step\n";
-    std::printf("%9s  %-27s %10s %16s %14s\n", "particles", "variant", "steps/s", "particle-steps/s", "ns/particle");
+    csv << "particles,variant,loaded,threads,brute_force,steps,seconds,steps_per_s,particle_steps_per_s,"
+           "ns_per_particle_step\n";
+    std::printf("%9s  %-27s %-7s %10s %16s %14s\n", "particles", "variant", "machine", "steps/s", "particle-steps/s",
+                "ns/particle");
     std::map<int, double> perParticle1k, perParticle100k;   // by thread count
+    std::map<std::pair<int, bool>, std::map<int, double>> rate;   // (particles, loaded) -> threads -> steps/s
     for (const Result& r : results) {
         const double sps = r.steps / r.seconds, pps = sps * r.particles, ns = 1e9 / pps;
-        std::printf("%9d  %-27s %10.1f %16.3e %14.1f\n", r.particles, r.variant.name, sps, pps, ns);
-        csv << r.particles << ",\"" << r.variant.name << "\"," << r.variant.threads << ","
-            << (r.variant.brute ? 1 : 0) << "," << r.steps << "," << r.seconds << "," << sps << ","
-            << pps << "," << ns << "\n";
-        if (!r.variant.brute) {
+        std::printf("%9d  %-27s %-7s %10.1f %16.3e %14.1f\n", r.particles, r.variant.name,
+                    r.loaded ? "loaded" : "quiet", sps, pps, ns);
+        csv << r.particles << ",\"" << r.variant.name << "\"," << (r.loaded ? 1 : 0) << "," << r.variant.threads
+            << "," << (r.variant.brute ? 1 : 0) << "," << r.steps << "," << r.seconds << "," << sps << "," << pps
+            << "," << ns << "\n";
+        if (!r.variant.brute) rate[{r.particles, r.loaded}][r.variant.threads] = sps;
+        if (!r.variant.brute && !r.loaded && r.variant.threads > 0) {
             if (r.particles < 5000) perParticle1k[r.variant.threads] = ns;
             if (r.particles > 50000) perParticle100k[r.variant.threads] = ns;
         }
@@ -153,7 +253,13 @@ int main(int argc, char** argv) {
         if (perParticle100k.count(threads))
             std::printf("cost per particle, 100k vs 1k (%d thread%s): %.2fx\n", threads, threads > 1 ? "s" : "",
                         perParticle100k[threads] / ns1k);
+    for (const auto& [key, byThreads] : rate)
+        std::printf("%d particles, %s: 2 threads %.2fx of 1, default %.2fx of 1\n", key.first,
+                    key.second ? "loaded" : "quiet", byThreads.at(2) / byThreads.at(1), byThreads.at(0) / byThreads.at(1));
+    QString termsPath = csvPath;
+    termsPath.replace(QRegularExpression("\\.csv$"), QString()).append("-terms.csv");
+    termTable(quick, termsPath.toStdString());
     writeChart(results, chartPath);
-    std::printf("wrote %s and %s\n", qPrintable(csvPath), qPrintable(chartPath));
+    std::printf("wrote %s, %s and %s\n", qPrintable(csvPath), qPrintable(termsPath), qPrintable(chartPath));
     return 0;
 }
