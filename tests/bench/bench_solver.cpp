@@ -176,12 +176,23 @@ void writeChart(const std::vector<Result>& results, const QString& path) {
         const double sps = r.steps / r.seconds;
         lo = std::min(lo, sps);
         hi = std::max(hi, sps);
-        const std::string name = std::string(r.variant.name) + (r.loaded ? ", loaded" : "");
+        // the variant's name without "neighbour list, " (the legend cuts long names)
+        std::string name = r.variant.name;
+        if (name.rfind("neighbour list, ", 0) == 0) name = name.substr(16);
+        if (r.loaded) name += ", loaded";
         auto*& s = series[name];
         if (!s) {
             s = new QLineSeries;
             s->setName(QString::fromStdString(name));
             s->setPointsVisible(true);
+            // one colour per variant; beside the busy process dashed
+            const QColor colour = r.variant.brute ? QColor(120, 120, 120)
+                                  : r.variant.threads == 1 ? QColor(31, 119, 180)
+                                  : r.variant.threads == 2 ? QColor(214, 39, 40)
+                                                           : QColor(44, 160, 44);
+            QPen pen(colour, 2);
+            if (r.loaded) pen.setStyle(Qt::DashLine);
+            s->setPen(pen);
         }
         s->append(r.particles, sps);
     }
@@ -202,7 +213,7 @@ void writeChart(const std::vector<Result>& results, const QString& path) {
         s->attachAxis(x);
         s->attachAxis(y);
     }
-    surfel::bench::saveChart(chart, path, 900, 560);
+    surfel::bench::saveChart(chart, path, 1000, 600);
 }
 
 }  // namespace
