@@ -12,11 +12,6 @@
 #include <numbers>
 #include <queue>
 
-#ifdef _OPENMP
-#include <omp.h>
-#else
-static int omp_get_max_threads() { return 1; }
-#endif
 
 namespace surfel::model {
 
@@ -257,14 +252,17 @@ void holdToSurface(ParticleSet& s, const SampleSurface& surface, int threads) {
 
 /// Runs steps holding the particles to the surface, reporting every 20;
 /// false when cancelled.
-bool relaxOnSurface(World& w, const SampleSurface& surface, int steps, int threads, const FitOptions& o,
+bool relaxOnSurface(World& w, const SampleSurface& surface, int steps, const FitOptions& o,
                     const std::string& stage) {
     // A step moves a particle at most maxStep (0.1 r0), mostly along the
     // surface: projecting every few steps costs a quarter and changes little.
     for (int k = 0; k < steps; ++k) {
         w.step();
         if (k % kProjectEvery == kProjectEvery - 1 || k == steps - 1) {
-            holdToSurface(w.particles(), surface, threads);
+            // on the threads the solver's governor chose for this step: a
+            // fixed two beside a busy process waits at every join (the fits
+            // of bench_fit ran at 0.76-0.81x of one thread that way)
+            holdToSurface(w.particles(), surface, w.stepThreads());
             w.touch();
         }
         if (k % 20 == 0 && !report(o, stage, double(k) / steps)) return false;
@@ -434,7 +432,6 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     Params relaxing = fitParams(r0, o.threads);
     relaxing.alphaP = relaxing.alphaN = relaxing.alphaC = 0;
     w = World(relaxing);
-    const int threads = std::max(1, relaxing.threads > 0 ? relaxing.threads : omp_get_max_threads());
     SampleSurface surface(pts, normals, kSurfaceNeighbours);
     if (!st.closed) surface.setRegion(st.maxGap, 0.5 * r0);
     // a gap the user asked to bridge has its middle half its width from the samples
@@ -484,7 +481,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     const int few = std::max(1, st.seeds / 1000);
     for (st.rounds = 0; st.rounds < o.maxRounds; ++st.rounds) {
         if (create() < few) break;
-        if (!relaxOnSurface(w, surface, o.settleSteps, threads, o, "growing")) return res.cancelled = true, res;
+        if (!relaxOnSurface(w, surface, o.settleSteps, o, "growing")) return res.cancelled = true, res;
     }
 
     // Release: the samples' particles move too, held to the surface, so the
@@ -497,7 +494,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     w.touch();
     const int chunk = std::max(1, o.releaseSteps / 10);
     for (int done = 0; done < o.releaseSteps; done += chunk) {
-        if (!relaxOnSurface(w, surface, chunk, threads, o, "smoothing")) return res.cancelled = true, res;
+        if (!relaxOnSurface(w, surface, chunk, o, "smoothing")) return res.cancelled = true, res;
         if (done < o.releaseSteps / 2) create();
     }
     w.setParams(fitParams(r0, o.threads));   // the editable surface keeps its shape with bending terms
@@ -538,7 +535,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
         if (filled == 0) break;
         st.grown += filled;
         w.setParams(relaxing);
-        if (!relaxOnSurface(w, surface, o.settleSteps, threads, o, "closing holes")) return res.cancelled = true, res;
+        if (!relaxOnSurface(w, surface, o.settleSteps, o, "closing holes")) return res.cancelled = true, res;
         w.setParams(fitParams(r0, o.threads));
     }
     for (int i = 0; i < s.size(); ++i) s.flags[i] &= ~ParticleFlag::Fixed;
