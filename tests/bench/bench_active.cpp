@@ -131,7 +131,7 @@ void writeChart(const std::vector<Result>& results, const std::vector<Variant>& 
 }  // namespace
 
 int main(int argc, char** argv) {
-    qputenv("QT_QPA_PLATFORM", qgetenv("QT_QPA_PLATFORM").isEmpty() ? "offscreen" : qgetenv("QT_QPA_PLATFORM"));
+    surfel::bench::offscreenByDefault();
     QApplication app(argc, argv);
     const surfel::bench::BenchArgs args(app.arguments(), "bench_active.csv", "bench_active.png");
     const std::vector<Variant> variants = {

@@ -8,6 +8,12 @@
 
 namespace surfel::bench {
 
+/// Charts render offscreen unless the caller chose a platform: a benchmark
+/// must run on a machine without a display. Call before QApplication.
+inline void offscreenByDefault() {
+    if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+}
+
 /// `--quick`, `--csv FILE` and `--chart FILE.png`, with the given defaults.
 struct BenchArgs {
     bool quick = false;

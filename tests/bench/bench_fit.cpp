@@ -121,7 +121,7 @@ void writeChart(const std::vector<Run>& sweep, const QString& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    qputenv("QT_QPA_PLATFORM", qgetenv("QT_QPA_PLATFORM").isEmpty() ? "offscreen" : qgetenv("QT_QPA_PLATFORM"));
+    surfel::bench::offscreenByDefault();
     QApplication app(argc, argv);
     const QStringList args = app.arguments();
     const surfel::bench::BenchArgs flags(args, "bench_fit.csv", "bench_fit.png");

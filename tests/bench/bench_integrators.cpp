@@ -363,7 +363,7 @@ void boundaryChart(const std::vector<ReferenceScene>& scenes, const std::map<std
 }  // namespace
 
 int main(int argc, char** argv) {
-    qputenv("QT_QPA_PLATFORM", qgetenv("QT_QPA_PLATFORM").isEmpty() ? "offscreen" : qgetenv("QT_QPA_PLATFORM"));
+    surfel::bench::offscreenByDefault();
     QApplication app(argc, argv);
     const surfel::bench::BenchArgs args(app.arguments(), "bench_integrators.csv", "bench_integrators.png");
     if (args.quick) g_side = 20;

@@ -219,7 +219,7 @@ void writeChart(const std::vector<Result>& results, const QString& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    qputenv("QT_QPA_PLATFORM", qgetenv("QT_QPA_PLATFORM").isEmpty() ? "offscreen" : qgetenv("QT_QPA_PLATFORM"));
+    surfel::bench::offscreenByDefault();
     QApplication app(argc, argv);
     const QStringList args = app.arguments();
     const surfel::bench::BenchArgs flags(args, "bench_solver.csv", "bench_solver.png");

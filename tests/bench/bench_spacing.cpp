@@ -131,6 +131,7 @@ void chart(const std::vector<Run>& runs, const QString& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    surfel::bench::offscreenByDefault();
     QApplication app(argc, argv);
     const surfel::bench::BenchArgs args(app.arguments(), "bench_spacing.csv", "bench_spacing.png");
     const int steps = args.quick ? 400 : 1000;
