@@ -29,6 +29,7 @@
 #include <fstream>
 #include <map>
 #include <sched.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -65,6 +66,7 @@ public:
     BusyCore() {
         m_pid = fork();
         if (m_pid == 0) {
+            prctl(PR_SET_PDEATHSIG, SIGKILL);   // never outlive a benchmark that crashed
             cpu_set_t one;
             CPU_ZERO(&one);
             CPU_SET(0, &one);
