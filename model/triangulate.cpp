@@ -123,7 +123,7 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
                 const Vec3 uxv = u.cross(v);
                 const double uxv2 = uxv.squaredNorm();
                 if (uxv2 <= 1e-12 * u.squaredNorm() * v.squaredNorm()) continue;   // degenerate
-                const Vec3 centre = circumcentre(p[i], p[j], p[k]);
+                const Vec3 centre = p[i] + (u.squaredNorm() * v - v.squaredNorm() * u).cross(uxv) / (2 * uxv2);
                 const double R = (centre - p[i]).norm();
                 if (R > opt.maxCircumradius * r0 * s) continue;
                 const int corners[3] = {i, j, k};

@@ -29,14 +29,6 @@ struct Mesh {
     std::vector<Eigen::Vector3f> colours;   ///< per vertex, 0..1 (optional)
 };
 
-/// Centre of the circle through a, b and c, in their plane (not collinear).
-/// The triangulation's empty-sphere rule and the generators' vacancy search
-/// both take it.
-inline Vec3 circumcentre(const Vec3& a, const Vec3& b, const Vec3& c) {
-    const Vec3 u = b - a, v = c - a, uxv = u.cross(v);
-    return a + (u.squaredNorm() * v - v.squaredNorm() * u).cross(uxv) / (2 * uxv.squaredNorm());
-}
-
 struct TriangulationOptions {
     double candidateRadius = 1.8;   ///< (r0) corners of a triangle are at most this far apart
     double maxCircumradius = 1.0;   ///< (r0) larger triangles are slivers or span gaps
