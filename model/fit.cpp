@@ -12,7 +12,6 @@
 #include <numbers>
 #include <queue>
 
-
 namespace surfel::model {
 
 namespace {
