@@ -347,10 +347,6 @@ void MainWindow::buildProperties() {
     dock->setObjectName("properties");
     m_worldPanel = new WorldPanel([this] { return m_doc ? m_doc->worldNow().params() : Params(); }, dock);
     connect(m_worldPanel, &WorldPanel::edited, this, &MainWindow::applyProperties);
-    connect(m_worldPanel, &WorldPanel::refused, this, [this](const QString& reason) {
-        showError("Parameters not applied: " + reason);
-        loadPropertiesFromWorld();
-    });
     QScrollArea* area = scrolled(m_worldPanel, dock);
     fitWidth(area);
     dock->setWidget(area);
@@ -373,8 +369,8 @@ void MainWindow::applyProperties(const Params& p) {
     if (!m_doc || p == m_doc->worldNow().params()) return;   // Enter on an unchanged box is no edit
     const auto problems = p.problems();
     if (!problems.empty()) {   // rejected where it is set, with the reason
+        loadPropertiesFromWorld();   // first: the dialog below waits, and the box must not show the refused value
         showError("Parameters not applied: " + QString::fromStdString(problems.front()));
-        loadPropertiesFromWorld();
         return;
     }
     m_doc->commit("Change parameters", [p](World& w) { w.setParams(p); }, true);   // undo restores them

@@ -14,28 +14,29 @@ using namespace surfel::model;
 
 namespace {
 
-/// The numeric world properties in the dock: key, label, accessor, range.
+/// The numeric world properties in the dock: key, label, accessor, arrow
+/// step. Which values are valid is Params::problems' to say.
 struct Field {
     const char* key;
     const char* label;
     double Params::*member;
-    double lo, hi, step;
+    double step;
     int decimals = 4;
 };
 
 const std::vector<Field>& fields() {
     static const std::vector<Field> f = {
-        {"r0", "r0 (spacing)", &Params::r0, 1e-9, 1e9, 0.1, 9},   // scenes of any scale
-        {"psi_a", "psi a (r0)", &Params::psiA, 0.05, 5, 0.05},
-        {"psi_b", "psi b (r0)", &Params::psiB, 0.05, 5, 0.05},
-        {"alpha_lj", "alpha spacing", &Params::alphaLJ, 0, 100, 0.1},
-        {"alpha_p", "alpha co-planarity", &Params::alphaP, 0, 100, 0.1},
-        {"alpha_n", "alpha co-normality", &Params::alphaN, 0, 100, 0.1},
-        {"alpha_c", "alpha co-circularity", &Params::alphaC, 0, 100, 0.1},
-        {"damping_v", "damping (linear, m / tau)", &Params::dampingV, 0, 1000, 0.1},
-        {"damping_w", "damping (angular, m r0^2 / tau)", &Params::dampingW, 0, 1000, 0.1},
-        {"dt", "time step (tau)", &Params::dt, 1e-5, 1, 0.001},
-        {"heat_decay", "heat decay time (tau; 0: none)", &Params::heatDecay, 0, 1e6, 0.5},
+        {"r0", "r0 (spacing)", &Params::r0, 0.1, 9},   // scenes of any scale
+        {"psi_a", "psi a (r0)", &Params::psiA, 0.05},
+        {"psi_b", "psi b (r0)", &Params::psiB, 0.05},
+        {"alpha_lj", "alpha spacing", &Params::alphaLJ, 0.1},
+        {"alpha_p", "alpha co-planarity", &Params::alphaP, 0.1},
+        {"alpha_n", "alpha co-normality", &Params::alphaN, 0.1},
+        {"alpha_c", "alpha co-circularity", &Params::alphaC, 0.1},
+        {"damping_v", "damping (linear, m / tau)", &Params::dampingV, 0.1},
+        {"damping_w", "damping (angular, m r0^2 / tau)", &Params::dampingW, 0.1},
+        {"dt", "time step (tau)", &Params::dt, 0.001},
+        {"heat_decay", "heat decay time (tau; 0: none)", &Params::heatDecay, 0.5},
     };
     // gravity is a vector; the dock edits its z component (down is negative)
     return f;
@@ -50,8 +51,8 @@ double editedValue(const QDoubleSpinBox* box, double current) {
 
 /// The boxes take any number up to this size, so that no keystroke is dropped:
 /// a box ranged [0, 100] kept out the "-" of "-1" and the "0" of "150", and
-/// applied 1 and 15. The dock's own bounds are checked when an edit is reported
-/// and refused with the reason (report).
+/// applied 1 and 15. What the world cannot use is refused where every
+/// parameter is checked (Params::problems), with its reason.
 constexpr double kTyped = 1e9;
 
 /// A count of steps where 0 is shown as "off".
@@ -71,8 +72,6 @@ protected:
     }
 };
 
-QString number(double x) { return QString::number(x, 'g', 6); }
-
 }  // namespace
 
 WorldPanel::WorldPanel(Source current, QWidget* parent) : QWidget(parent), m_current(std::move(current)) {
@@ -84,9 +83,9 @@ WorldPanel::WorldPanel(Source current, QWidget* parent) : QWidget(parent), m_cur
 
 void WorldPanel::addFields(QFormLayout* form) {
     for (const Field& f : fields()) {
-        m_fields[f.key] = addNumber(form, QString("param.") + f.key, f.label, f.lo, f.hi, f.step, f.decimals);
+        m_fields[f.key] = addNumber(form, QString("param.") + f.key, f.label, f.step, f.decimals);
     }
-    m_gravityZ = addNumber(form, "param.gravity_z", "gravity (z, r0 / tau^2)", -1000, 1000, 0.1, 3);
+    m_gravityZ = addNumber(form, "param.gravity_z", "gravity (z, r0 / tau^2)", 0.1, 3);
     m_integrator = new QComboBox(this);
     m_integrator->setObjectName("param.integrator");
     for (auto k : kIntegrators) m_integrator->addItem(toString(k));
@@ -94,16 +93,14 @@ void WorldPanel::addFields(QFormLayout* form) {
     connect(m_integrator, &QComboBox::currentIndexChanged, this, &WorldPanel::report);
 }
 
-QDoubleSpinBox* WorldPanel::addNumber(QFormLayout* form, const QString& name, const QString& label, double lo,
-                                      double hi, double step, int decimals) {
+QDoubleSpinBox* WorldPanel::addNumber(QFormLayout* form, const QString& name, const QString& label, double step,
+                                      int decimals) {
     auto* box = new QDoubleSpinBox(this);
     box->setObjectName(name);
     box->setRange(-kTyped, kTyped);
     box->setSingleStep(step);
     box->setDecimals(decimals);
-    box->setToolTip(QString("from %1 to %2").arg(number(lo), number(hi)));
     form->addRow(label, box);
-    m_bounds.push_back({box, lo, hi, label});
     connect(box, &QDoubleSpinBox::editingFinished, this, &WorldPanel::report);
     return box;
 }
@@ -129,19 +126,14 @@ void WorldPanel::addSwitches(QFormLayout* form) {
 
 // the adaptive spacing's bounds and the periodic rules' intervals
 void WorldPanel::addRules(QFormLayout* form) {
-    auto spacing = [&](const char* name, const char* label, double lo, double hi, double step) {
-        return addNumber(form, name, label, lo, hi, step, 3);
-    };
-    m_spacingMin = spacing("param.spacing_min_scale", "finest spacing (r0)", 0.05, 20, 0.05);
-    m_spacingMax = spacing("param.spacing_max_scale", "coarsest spacing (r0)", 0.05, 20, 0.05);
-    m_spacingTolerance = spacing("param.spacing_tolerance", "chord tolerance (r0)", 0.001, 10, 0.005);
+    m_spacingMin = addNumber(form, "param.spacing_min_scale", "finest spacing (r0)", 0.05, 3);
+    m_spacingMax = addNumber(form, "param.spacing_max_scale", "coarsest spacing (r0)", 0.05, 3);
+    m_spacingTolerance = addNumber(form, "param.spacing_tolerance", "chord tolerance (r0)", 0.005, 3);
     auto steps = [&](const char* name, const char* label) {
         auto* box = new StepsBox(this);
         box->setObjectName(name);
         box->setRange(-int(kTyped), int(kTyped));
-        box->setToolTip("from 0 (off) to 100000");
         form->addRow(label, box);
-        m_bounds.push_back({box, 0, 100000, label});
         connect(box, &QSpinBox::editingFinished, this, &WorldPanel::report);
         return box;
     };
@@ -163,26 +155,11 @@ void WorldPanel::load(const Params& p) {
     m_spacingTolerance->setValue(p.spacingRule.tolerance);
     m_stretchEvery->setValue(p.stretchEvery);
     m_crowdEvery->setValue(p.crowdEvery);
-    for (Bounds& b : m_bounds) b.loaded = b.box->property("value").toDouble();
     m_loading = false;
-}
-
-QString WorldPanel::outOfBounds() const {
-    for (const Bounds& b : m_bounds) {
-        const double v = b.box->property("value").toDouble();   // QSpinBox and QDoubleSpinBox alike
-        // a scene may hold a value outside the dock's bounds: only a typed one is refused
-        if (v != b.loaded && !(v >= b.lo && v <= b.hi))
-            return QString("%1 must lie in [%2, %3], not %4").arg(b.label, number(b.lo), number(b.hi), number(v));
-    }
-    return {};
 }
 
 void WorldPanel::report() {
     if (m_loading || !m_current) return;
-    if (const QString why = outOfBounds(); !why.isEmpty()) {
-        emit refused(why);
-        return;
-    }
     Params p = m_current();
     for (const Field& f : fields()) p.*(f.member) = editedValue(m_fields[f.key], p.*(f.member));
     p.integrator = IntegratorKind(m_integrator->currentIndex());

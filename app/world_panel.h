@@ -9,9 +9,7 @@
 #include <QWidget>
 #include <functional>
 #include <map>
-#include <vector>
 
-class QAbstractSpinBox;
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
@@ -39,28 +37,15 @@ signals:
     /// After the user changed a box: the parameters with that change, not yet
     /// checked (the receiver validates and applies them, or loads the old ones back).
     void edited(const model::Params& p);
-    /// After the user typed a value outside a box's bounds: why it was not
-    /// reported (the receiver shows it and loads the parameters back).
-    void refused(const QString& reason);
 
 private:
     void addFields(QFormLayout* form);
     void addSwitches(QFormLayout* form);
     void addRules(QFormLayout* form);
-    QDoubleSpinBox* addNumber(QFormLayout* form, const QString& name, const QString& label, double lo, double hi,
-                              double step, int decimals);
+    QDoubleSpinBox* addNumber(QFormLayout* form, const QString& name, const QString& label, double step,
+                              int decimals);
     QCheckBox* addSwitch(QFormLayout* form, const char* name, const char* label, const char* text);
-    QString outOfBounds() const;
     void report();
-
-    /// A box's bounds in the dock (it takes any number as typed).
-    struct Bounds {
-        QAbstractSpinBox* box;
-        double lo, hi;
-        QString label;
-        double loaded = 0;   ///< the value load() showed
-    };
-    std::vector<Bounds> m_bounds;
 
     Source m_current;
     bool m_loading = false;

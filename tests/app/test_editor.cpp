@@ -44,7 +44,7 @@ private slots:
     void everyDockFieldRefusesInvalidValues_data();
     void everyDockFieldRefusesInvalidValues();
     void dockEnterOnAnUnchangedBoxIsNoEdit();
-    void dockEditsASceneOutsideTheDockBounds();
+    void dockTakesTypedNumbersWhole();
     void undoHistoryIsCapped();
     void theNewestUndoStepStaysOverBudget();
     void exportRunsInTheBackgroundAndCancels();
@@ -230,29 +230,29 @@ void TestEditor::badParametersAreRejected() {
 }
 
 // Every box of the World dock, typed into as a person does (select all,
-// type, Enter). A refused value leaves the parameters as they were, shows
-// the reason and adds no undo step: a value outside the box's bounds is
-// refused by the dock (it used to drop the keystroke, and "-1" applied 1,
-// "150" applied 15), a value inside them that the world's validation refuses
-// (Params::problems) by the window. `reason` empty: the box cannot hold the
+// type, Enter). A box takes any number as typed; a value the world's
+// validation refuses (Params::problems, which the scene reader and
+// World::setParams share) leaves the parameters as they were, shows the
+// reason and adds no undo step. `reason` empty: the box cannot hold the
 // text at all (not a number), so nothing is reported.
 void TestEditor::everyDockFieldRefusesInvalidValues_data() {
     QTest::addColumn<QString>("box");
     QTest::addColumn<QString>("typed");
     QTest::addColumn<QString>("reason");
     QTest::addColumn<bool>("floatKernel");   // a scene with the float kernel first
-    const QString bounds = "must lie in";
-    for (const char* box : {"param.r0", "param.psi_a", "param.psi_b", "param.dt", "param.spacing_min_scale",
-                            "param.spacing_max_scale", "param.spacing_tolerance"})
-        QTest::newRow(box) << box << "0" << bounds << false;   // each must be positive (or >= 0.05)
-    for (const char* box : {"param.alpha_lj", "param.alpha_p", "param.alpha_n", "param.alpha_c", "param.damping_v",
-                            "param.damping_w", "param.heat_decay", "param.stretch_every", "param.crowd_every"})
-        QTest::newRow(box) << box << "-1" << bounds << false;   // each must be >= 0
-    QTest::newRow("alpha above its bound") << "param.alpha_lj" << "150" << bounds << false;
-    QTest::newRow("steps above their bound") << "param.stretch_every" << "200000" << bounds << false;
-    QTest::newRow("gravity above its bound") << "param.gravity_z" << "-2000" << bounds << false;
+    const std::pair<const char*, const char*> positive[] = {
+        {"param.r0", "r0 must be"}, {"param.psi_a", "psi_a must be"}, {"param.psi_b", "psi_b must be"},
+        {"param.dt", "dt must be"}, {"param.spacing_min_scale", "spacing scales"},
+        {"param.spacing_max_scale", "spacing scales"}, {"param.spacing_tolerance", "spacing tolerance"}};
+    for (auto [box, reason] : positive) QTest::newRow(box) << box << "0" << reason << false;
+    const std::pair<const char*, const char*> nonNegative[] = {
+        {"param.alpha_lj", "potential weights"}, {"param.alpha_p", "potential weights"},
+        {"param.alpha_n", "potential weights"},  {"param.alpha_c", "potential weights"},
+        {"param.damping_v", "damping_v"},        {"param.damping_w", "damping_w"},
+        {"param.heat_decay", "heat_decay"},      {"param.stretch_every", "creation intervals"},
+        {"param.crowd_every", "creation intervals"}};
+    for (auto [box, reason] : nonNegative) QTest::newRow(box) << box << "-1" << reason << false;
     QTest::newRow("param.gravity_z nan") << "param.gravity_z" << "nan" << QString() << false;
-    QTest::newRow("psi a above its range") << "param.psi_a" << "6" << bounds << false;
     QTest::newRow("psi b above a") << "param.psi_b" << "3" << "b < a" << false;
     QTest::newRow("psi a below b") << "param.psi_a" << "0.2" << "b < a" << false;
     QTest::newRow("finest above coarsest") << "param.spacing_min_scale" << "3" << "min_scale <= max_scale" << false;
@@ -335,26 +335,39 @@ void TestEditor::dockEnterOnAnUnchangedBoxIsNoEdit() {
     }
 }
 
-void TestEditor::dockEditsASceneOutsideTheDockBounds() {
-    // a scene may hold what the world allows and the dock's bounds do not
-    // (alpha 150, stretching every 200,000 steps): the other boxes still edit
-    Params p;
-    p.alphaLJ = 150;
-    p.stretchEvery = 200000;
-    QVERIFY(p.problems().empty());
-    const QString path = m_dir.filePath("strong.surfel");
-    io::saveScene(scenes::hexSheet(100, p), path);
-    QVERIFY(m_window->openScene(path));
-    m_window->document().host().setRunning(false);
-    auto* damping = m_window->findChild<QDoubleSpinBox*>("param.damping_v");
-    damping->setFocus();
-    damping->selectAll();
-    QTest::keyClicks(damping, "3");
-    QTest::keyClick(damping, Qt::Key_Return);
-    const Params now = m_window->document().worldNow().params();
-    QCOMPARE(now.dampingV, 3.0);
-    QCOMPARE(now.alphaLJ, 150.0);
-    QCOMPARE(now.stretchEvery, 200000);
+void TestEditor::dockTakesTypedNumbersWhole() {
+    // values the world accepts go in as typed: a box ranged [0, 100] used to
+    // keep out the last "0" of "150" and apply 15, and the "-" of "-2000"
+    app::Document& doc = m_window->document();
+    doc.host().setRunning(false);
+    const std::tuple<const char*, const char*, double Params::*> typed[] = {
+        {"param.alpha_lj", "150", &Params::alphaLJ},
+        {"param.psi_a", "6", &Params::psiA},
+        {"param.dt", "2.5", &Params::dt}};
+    for (auto [name, text, member] : typed) {
+        auto* box = m_window->findChild<QDoubleSpinBox*>(name);
+        QVERIFY2(box, name);
+        box->setFocus();
+        box->selectAll();
+        QTest::keyClicks(box, text);
+        QTest::keyClick(box, Qt::Key_Return);
+        QCOMPARE(doc.worldNow().params().*member, QString(text).toDouble());
+    }
+    auto* gravity = m_window->findChild<QDoubleSpinBox*>("param.gravity_z");
+    gravity->setFocus();
+    gravity->selectAll();
+    QTest::keyClicks(gravity, "-2000");
+    QTest::keyClick(gravity, Qt::Key_Return);
+    QCOMPARE(doc.worldNow().params().gravity.z(), -2000.0);
+    auto* steps = m_window->findChild<QSpinBox*>("param.stretch_every");
+    steps->setFocus();
+    steps->selectAll();
+    QTest::keyClicks(steps, "200000");
+    QTest::keyClick(steps, Qt::Key_Return);
+    QCOMPARE(doc.worldNow().params().stretchEvery, 200000);
+    QCOMPARE(steps->text(), QString("200000"));
+    steps->setValue(0);
+    QCOMPARE(steps->text(), QString("off"));   // 0 is shown as off
 }
 
 void TestEditor::dockEditsKeepOtherParametersExact() {
