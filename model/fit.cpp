@@ -21,6 +21,13 @@ constexpr int kSpacingNeighbours = 10;
 constexpr int kNormalNeighbours = 12;
 constexpr int kBoundaryNeighbours = 16;
 constexpr int kSurfaceNeighbours = 40;
+/// Across a thin part about half of a particle's samples face away; the
+/// samples facing its way alone shape its surface while they are at least
+/// this share. Where most face away (noise turned the particle, or it sits
+/// on the far side), all of them shape it and their normals turn it round:
+/// a lower share let turned particles keep their way and grow patches of
+/// their own (a noisy two-holed fit came out in two components).
+constexpr double kTwoSided = 0.5;
 /// (r0) no particle is made farther than this from the nearest sample
 /// (or half the largest gap to bridge, when one is given).
 constexpr double kContainment = 2.0;
@@ -159,8 +166,12 @@ public:
         m_reach = reach;
     }
 
-    /// Moves x onto the surface and returns the unit normal there.
-    Vec3 project(Vec3& x) const {
+    /// Moves x onto the surface and returns the unit normal there. With a
+    /// `facing` direction (the particle's own normal), only samples whose
+    /// normals face that way shape the surface: across a part thinner than
+    /// the neighbourhood (an ear, a fin) the nearest samples include the far
+    /// side, and a fit through both sides is their middle.
+    Vec3 project(Vec3& x, const Vec3* facing = nullptr) const {
         Vec3 normal = Vec3::UnitZ();
         std::vector<int> near;
         if (m_gap > 0)
@@ -169,6 +180,7 @@ public:
         std::vector<double> dist, w;
         for (int pass = 0; pass < 2; ++pass) {
             m_index.nearestK(x, m_k, near, &dist);
+            if (facing) keepFacing(pass == 0 ? *facing : normal, near, dist);
             const double h2 = std::max(dist.back() * dist.back(), 1e-300) / 2;
             Vec3 centroid = Vec3::Zero(), orient = Vec3::Zero();
             double total = 0;
@@ -229,6 +241,22 @@ public:
     void setContainment(double limit) { m_contain = limit; }
 
 private:
+    /// Drops the samples (nearest first, with their distances) whose normals
+    /// face away from `facing`, unless too few face its way (kTwoSided).
+    void keepFacing(const Vec3& facing, std::vector<int>& near, std::vector<double>& dist) const {
+        const auto faces = [&](int j) { return m_n[j].dot(facing) > 0; };
+        const double share = double(std::count_if(near.begin(), near.end(), faces)) / double(near.size());
+        if (share < kTwoSided) return;
+        std::size_t kept = 0;
+        for (std::size_t a = 0; a < near.size(); ++a)
+            if (faces(near[a])) {
+                near[kept] = near[a];
+                dist[kept++] = dist[a];
+            }
+        near.resize(kept);
+        dist.resize(kept);
+    }
+
     const std::vector<Vec3>& m_p;
     const std::vector<Vec3>& m_n;
     SpatialIndex m_index;
@@ -242,7 +270,8 @@ private:
 void holdToSurface(ParticleSet& s, const SampleSurface& surface, int threads) {
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
     for (int i = 0; i < s.size(); ++i) {
-        const Vec3 n = surface.project(s.p[i]);
+        const Vec3 facing = s.normal(i);
+        const Vec3 n = surface.project(s.p[i], &facing);
         s.q[i] = (Quat::FromTwoVectors(s.normal(i), n) * s.q[i]).normalized();
         s.v[i].setZero();
         s.omega[i].setZero();
@@ -308,7 +337,15 @@ std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points) {
             }
     }
     // Orientation: Prim's tree on weights 1 - |n_i . n_j| propagates the sign
-    // through the flattest paths first, where it is least ambiguous.
+    // through the flattest paths first, where it is least ambiguous. A step
+    // out of the tangent planes costs too: across a part thinner than the
+    // neighbourhood (an ear, a fin) the nearest points include the far side,
+    // whose planes are parallel but whose normals must be opposite; the sign
+    // should come round the rim, along the surface.
+    const auto weight = [&](int i, int j) {
+        const Vec3 d = (points[j] - points[i]).normalized();
+        return 1 - std::abs(normal[i].dot(normal[j])) + std::abs(normal[i].dot(d)) + std::abs(normal[j].dot(d));
+    };
     std::vector<char> done(n, 0);
     std::vector<int> component;
     using Item = std::pair<double, std::pair<int, int>>;   // weight, (from, to)
@@ -326,7 +363,7 @@ std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points) {
             component.push_back(to);
             if (normal[edge.first].dot(normal[to]) < 0) normal[to] = -normal[to];
             for (int j : graph[to])
-                if (!done[j]) queue.push({1 - std::abs(normal[to].dot(normal[j])), {to, j}});
+                if (!done[j]) queue.push({weight(to, j), {to, j}});
         }
         // outwards on balance: the normals point away from the centroid
         Vec3 centroid = Vec3::Zero();
@@ -440,6 +477,8 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     for (int i : thin(pts, 0.8 * r0)) {
         ParticleInit init;
         init.p = pts[i];
+        // no facing: noise may have turned this sample's normal, and its
+        // neighbours' normals turn it back
         init.q = frameFromNormal(surface.project(init.p));
         init.flags = ParticleFlag::Fixed;
         const ParticleId id = w.add(init);
@@ -461,7 +500,8 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
         return d <= containment;
     };
     const PlacementFilter accept = [&](Vec3& at, Vec3& n) {
-        n = surface.project(at);
+        const Vec3 facing = n;
+        n = surface.project(at, &facing);
         return contained(at) && (closed || bridged(at, pts, sampleIndex, st.maxGap, 0.5 * r0, near));
     };
     // The stretching rule with a lower threshold than in editing closes the
@@ -514,12 +554,14 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
                 extent.extend(res.mesh.vertices[v]);
             }
             at /= double(loop.size());
+            Vec3 facing = Vec3::Zero();
+            for (int v : loop) facing += res.mesh.normals[v];
             // an open surface keeps holes wider than the gap it may bridge (the
             // loop runs through particles: the gap is a spacing less than its
             // extent), unless the samples say the middle is inside (a slit)
             const bool narrow = extent.diagonal().norm() - r0 <= st.maxGap;
             if (!st.closed && !narrow && !bridged(at, pts, sampleIndex, st.maxGap, 0.5 * r0, near)) continue;
-            const Vec3 n = surface.project(at);
+            const Vec3 n = surface.project(at, &facing);
             if (!contained(at)) continue;
             // a particle there that the triangles missed sits badly: replace it
             double gap = 0;

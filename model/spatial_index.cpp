@@ -27,6 +27,7 @@ struct AnyInside {
     double radius2;
     const int* except;
     int exceptCount;
+    const std::function<bool(int)>* counts = nullptr;
     bool found = false;
     std::size_t size() const { return found ? 1 : 0; }
     bool full() const { return true; }
@@ -35,6 +36,7 @@ struct AnyInside {
         if (d2 >= radius2) return true;
         for (int k = 0; k < exceptCount; ++k)
             if (except[k] == index) return true;
+        if (counts && !(*counts)(index)) return true;
         found = true;
         return false;
     }
@@ -81,6 +83,14 @@ void SpatialIndex::within(const Eigen::Vector3d& c, double radius, std::vector<i
 bool SpatialIndex::anyWithin(const Eigen::Vector3d& c, double radius, const int* except, int exceptCount) const {
     if (m_points.empty()) return false;
     AnyInside rs{radius * radius, except, exceptCount};
+    m_tree->tree.findNeighbors(rs, c.data(), nanoflann::SearchParams());
+    return rs.found;
+}
+
+bool SpatialIndex::anyWithin(const Eigen::Vector3d& c, double radius, const int* except, int exceptCount,
+                             const std::function<bool(int)>& counts) const {
+    if (m_points.empty()) return false;
+    AnyInside rs{radius * radius, except, exceptCount, &counts};
     m_tree->tree.findNeighbors(rs, c.data(), nanoflann::SearchParams());
     return rs.found;
 }

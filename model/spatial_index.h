@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <unordered_map>
 #include <vector>
@@ -24,6 +25,9 @@ public:
     /// True when a point other than those in `except` lies strictly closer than
     /// `radius` to `centre`; stops at the first one.
     bool anyWithin(const Eigen::Vector3d& centre, double radius, const int* except, int exceptCount) const;
+    /// The same, counting only the points for which `counts` is true.
+    bool anyWithin(const Eigen::Vector3d& centre, double radius, const int* except, int exceptCount,
+                   const std::function<bool(int)>& counts) const;
     /// The k nearest points (fewer when the set is smaller), nearest first;
     /// `distances` (optional) receives their distances.
     void nearestK(const Eigen::Vector3d& q, int k, std::vector<int>& out,

@@ -127,11 +127,6 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
                 const double R = (centre - p[i]).norm();
                 if (R > opt.maxCircumradius * r0 * s) continue;
                 const int corners[3] = {i, j, k};
-                // the paper's rule, with a particle on the sphere counted in: of
-                // co-circular corners (a vacancy in a perfect lattice leaves six)
-                // every split would pass and overlap; none does, and the hole
-                // they leave is filled below
-                if (index.anyWithin(centre, R * (1 + 1e-9), corners, 3)) continue;
                 // wind along the oriented corners' normals, reject strong disagreement
                 Vec3 nAvg = Vec3::Zero();
                 for (int c : corners)
@@ -146,7 +141,17 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
                 bool agrees = true;
                 for (int c : corners)
                     if (isOriented(c) && normal.dot(n[c]) < opt.minNormalCosine) agrees = false;
-                if (agrees) found.push_back({face, R, hasNormal});
+                if (!agrees) continue;
+                // the paper's rule, with a particle on the sphere counted in: of
+                // co-circular corners (a vacancy in a perfect lattice leaves six)
+                // every split would pass and overlap; none does, and the hole
+                // they leave is filled below. A particle facing away from the
+                // triangle is the other side of a part thinner than the
+                // sphere (an ear, a fin, a fold) and does not count: counted,
+                // it punched holes through both sides.
+                const auto sameSide = [&](int m) { return !hasNormal || !isOriented(m) || normal.dot(n[m]) > 0; };
+                if (index.anyWithin(centre, R * (1 + 1e-9), corners, 3, sameSide)) continue;
+                found.push_back({face, R, hasNormal});
             }
     }
     propagateWinding(found);

@@ -5,7 +5,8 @@
 ///
 /// The paper's rule: a triangle of neighbouring particles is kept when the
 /// smallest sphere through its corners (centred on its circumcentre) holds no
-/// other particle. Beyond the paper: triangles are wound so their normals
+/// other particle (facing the triangle's way: one facing away is the far
+/// side of a part thinner than the sphere). Beyond the paper: triangles are wound so their normals
 /// agree with the particle normals (unoriented particles take the winding of
 /// neighbouring faces), slivers and gap-spanning triangles are dropped by a
 /// circumradius bound, and edges shared by more than two triangles keep the

@@ -91,14 +91,21 @@ void TestFitScans::initTestCase() {
 }
 
 void TestFitScans::realModelsStayOnTheirSamples_data() {
+    // asserted where the fit gets them right today; -1: not yet
     QTest::addColumn<QString>("model");
-    QTest::addColumn<int>("genus");   ///< asserted where the fit gets it right today; -1: not yet
-    QTest::newRow("bunny (closed, genus 0)") << "bunny00" << -1;
-    QTest::newRow("double torus (genus 2)") << "double-torus-example" << 2;
-    QTest::newRow("camel (thin legs)") << "camel" << -1;
-    QTest::newRow("elephant with holes (open)") << "elephant-with-holes" << -1;
-    QTest::newRow("mannequin (open)") << "mannequin-devil" << -1;
-    QTest::newRow("fandisk (sharp edges)") << "fandisk" << -1;
+    QTest::addColumn<int>("components");
+    QTest::addColumn<int>("genus");
+    // the ears are thinner than the samples' neighbourhood: one body needs
+    // the far side's samples kept out of each side's surface (before: 3-4
+    // components, the ears torn into flying shreds)
+    QTest::newRow("bunny (closed, genus 0, thin ears)") << "bunny00" << 1 << -1;
+    QTest::newRow("double torus (genus 2)") << "double-torus-example" << 1 << 2;
+    // the tube is a few spacings across (before: a boundary loop)
+    QTest::newRow("knot (genus 1, a narrow tube)") << "knot1" << 1 << 1;
+    QTest::newRow("camel (thin legs)") << "camel" << -1 << -1;
+    QTest::newRow("elephant with holes (open)") << "elephant-with-holes" << -1 << -1;
+    QTest::newRow("mannequin (open)") << "mannequin-devil" << 1 << -1;
+    QTest::newRow("fandisk (sharp edges)") << "fandisk" << 1 << -1;
 }
 
 // 2,000 points of each model. Nothing is made farther than 2 r0 from the
@@ -108,6 +115,7 @@ void TestFitScans::realModelsStayOnTheirSamples_data() {
 // it lies near them.
 void TestFitScans::realModelsStayOnTheirSamples() {
     QFETCH(QString, model);
+    QFETCH(int, components);
     QFETCH(int, genus);
     const Mesh source = io::importMesh(m_data + "/meshes/" + model + ".off");
     const std::vector<Vec3> samples = sampleMesh(source, 2000, 11);
@@ -127,10 +135,10 @@ void TestFitScans::realModelsStayOnTheirSamples() {
     const TopologyReport& t = r.topology;
     qInfo("| %s | %d, %d, %d | %d, %d, %d | %d | %.1f s | %.2f%% | %.2f |", qPrintable(model), truth.components,
           truth.boundaryLoops, truth.genus, t.components, t.boundaryLoops, t.genus, r.stats.particles, seconds, 100 * d.mean, farthest);
+    if (components >= 0) QCOMPARE(t.components, components);
     if (genus >= 0) {
-        QCOMPARE(r.topology.components, 1);
-        QCOMPARE(r.topology.boundaryLoops, 0);
-        QCOMPARE(r.topology.genus, genus);
+        QCOMPARE(t.boundaryLoops, 0);
+        QCOMPARE(t.genus, genus);
     }
 }
 
