@@ -108,6 +108,13 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
 
     std::vector<Candidate> found;
     std::vector<int> near;
+    // the candidate's normal, for the empty-sphere test's filter (made once:
+    // a std::function per candidate would allocate for its captures)
+    Vec3 normal = Vec3::Zero();
+    bool hasNormal = false;
+    const std::function<bool(int)> sameSide = [&](int m) {
+        return !hasNormal || !isOriented(m) || normal.dot(n[m]) > 0;
+    };
     for (int i = 0; i < count; ++i) {
         index.within(p[i], reach, near);
         near.erase(std::remove_if(near.begin(), near.end(), [i](int j) { return j <= i; }), near.end());
@@ -132,8 +139,8 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
                 for (int c : corners)
                     if (isOriented(c)) nAvg += n[c];
                 Face face{i, j, k};
-                Vec3 normal = uxv / std::sqrt(uxv2);
-                const bool hasNormal = nAvg.squaredNorm() > 0;
+                normal = uxv / std::sqrt(uxv2);
+                hasNormal = nAvg.squaredNorm() > 0;
                 if (hasNormal && normal.dot(nAvg) < 0) {
                     std::swap(face[1], face[2]);
                     normal = -normal;
@@ -149,7 +156,6 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
                 // triangle is the other side of a part thinner than the
                 // sphere (an ear, a fin, a fold) and does not count: counted,
                 // it punched holes through both sides.
-                const auto sameSide = [&](int m) { return !hasNormal || !isOriented(m) || normal.dot(n[m]) > 0; };
                 if (index.anyWithin(centre, R * (1 + 1e-9), corners, 3, sameSide)) continue;
                 found.push_back({face, R, hasNormal});
             }
