@@ -80,17 +80,10 @@ void SpatialIndex::within(const Eigen::Vector3d& c, double radius, std::vector<i
     m_tree->tree.findNeighbors(rs, c.data(), nanoflann::SearchParams());
 }
 
-bool SpatialIndex::anyWithin(const Eigen::Vector3d& c, double radius, const int* except, int exceptCount) const {
-    if (m_points.empty()) return false;
-    AnyInside rs{radius * radius, except, exceptCount};
-    m_tree->tree.findNeighbors(rs, c.data(), nanoflann::SearchParams());
-    return rs.found;
-}
-
 bool SpatialIndex::anyWithin(const Eigen::Vector3d& c, double radius, const int* except, int exceptCount,
                              const std::function<bool(int)>& counts) const {
     if (m_points.empty()) return false;
-    AnyInside rs{radius * radius, except, exceptCount, &counts};
+    AnyInside rs{radius * radius, except, exceptCount, counts ? &counts : nullptr};
     m_tree->tree.findNeighbors(rs, c.data(), nanoflann::SearchParams());
     return rs.found;
 }

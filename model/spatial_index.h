@@ -22,12 +22,11 @@ public:
 
     /// Indices of the points strictly closer than `radius` to `centre`.
     void within(const Eigen::Vector3d& centre, double radius, std::vector<int>& out) const;
-    /// True when a point other than those in `except` lies strictly closer than
-    /// `radius` to `centre`; stops at the first one.
-    bool anyWithin(const Eigen::Vector3d& centre, double radius, const int* except, int exceptCount) const;
-    /// The same, counting only the points for which `counts` is true.
+    /// True when a point other than those in `except` (and, when `counts` is
+    /// given, one it is true for) lies strictly closer than `radius` to
+    /// `centre`; stops at the first one.
     bool anyWithin(const Eigen::Vector3d& centre, double radius, const int* except, int exceptCount,
-                   const std::function<bool(int)>& counts) const;
+                   const std::function<bool(int)>& counts = {}) const;
     /// The k nearest points (fewer when the set is smaller), nearest first;
     /// `distances` (optional) receives their distances.
     void nearestK(const Eigen::Vector3d& q, int k, std::vector<int>& out,
