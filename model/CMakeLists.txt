@@ -18,6 +18,7 @@ add_library(surfel_model STATIC
   creation.cpp
   adaptive_spacing.cpp
   fit.cpp
+  sample_surface.cpp
   analysis.cpp
   sculpt.cpp
   solids.cpp

@@ -3,6 +3,7 @@
 
 #include "analysis.h"
 #include "creation.h"
+#include "sample_surface.h"
 #include "scenes/generators.h"
 #include "spatial_index.h"
 
@@ -21,13 +22,6 @@ constexpr int kSpacingNeighbours = 10;
 constexpr int kNormalNeighbours = 12;
 constexpr int kBoundaryNeighbours = 16;
 constexpr int kSurfaceNeighbours = 40;
-/// Across a thin part about half of a particle's samples face away; the
-/// samples facing its way alone shape its surface while they are at least
-/// this share. Where most face away (noise turned the particle, or it sits
-/// on the far side), all of them shape it and their normals turn it round:
-/// a lower share let turned particles keep their way and grow patches of
-/// their own (a noisy two-holed fit came out in two components).
-constexpr double kTwoSided = 0.5;
 /// (r0) no particle is made farther than this from the nearest sample
 /// (or half the largest gap to bridge, when one is given).
 constexpr double kContainment = 2.0;
@@ -116,24 +110,6 @@ double largestAngularGap(const Vec3& at, const Vec3& n, const std::vector<Vec3>&
     return widest * 180 / kPi;
 }
 
-/// True when the point lies within `reach` of a segment joining two samples
-/// at most `gap` apart: inside the samples, or in a gap they bridge. Beyond
-/// a boundary, or deeper into a hole than the chords of length `gap` reach,
-/// no such segment passes.
-bool bridged(const Vec3& at, const std::vector<Vec3>& p, const SpatialIndex& index, double gap, double reach,
-             std::vector<int>& near) {
-    index.within(at, gap, near);
-    for (std::size_t a = 0; a < near.size(); ++a)
-        for (std::size_t b = a + 1; b < near.size(); ++b) {
-            const Vec3 ab = p[near[b]] - p[near[a]];
-            const double len2 = ab.squaredNorm();
-            if (len2 > gap * gap || len2 == 0) continue;
-            const double t = std::clamp((at - p[near[a]]).dot(ab) / len2, 0.0, 1.0);
-            if ((p[near[a]] + t * ab - at).squaredNorm() <= reach * reach) return true;
-        }
-    return false;
-}
-
 /// Reports progress; false when the caller cancels.
 bool report(const FitOptions& o, const std::string& stage, double fraction) {
     return !o.progress || o.progress(stage, fraction);
@@ -143,135 +119,20 @@ Params fitParams(double r0, int threads) {
     Params p = scenes::sphereParams();   // spacing, co-normality and co-circularity
     p.r0 = r0;
     p.dampingV = 4;    // settle, do not oscillate: the fit wants the equilibrium
+    // a fit moves every particle by up to maxStep a step while it grows and
+    // evens out: at the solver's 0.3 the list was rebuilt every second step
+    p.skin = 0.6;
     p.threads = threads;
     return p;
 }
-
-/// The surface the samples describe, for holding particles to it: a
-/// moving-least-squares projection onto the quadratic height field that
-/// best fits the Gaussian-weighted k nearest samples over their plane, done
-/// twice. Averaging over k samples smooths the noise; the quadratic term
-/// removes the inward bias a plane fit has on curved surfaces. Normals are
-/// oriented like the samples' normals.
-class SampleSurface {
-public:
-    SampleSurface(const std::vector<Vec3>& p, const std::vector<Vec3>& n, int k) : m_p(p), m_n(n), m_index(p), m_k(k) {}
-
-    /// An open surface's region: points farther than `reach` from every
-    /// segment of samples at most `gap` apart are pulled back towards their
-    /// nearest sample before they are projected (the quadric extrapolates
-    /// past a rim, and the particles of a free edge drift out along it).
-    void setRegion(double gap, double reach) {
-        m_gap = gap;
-        m_reach = reach;
-    }
-
-    /// Moves x onto the surface and returns the unit normal there. With a
-    /// `facing` direction (the particle's own normal), only samples whose
-    /// normals face that way shape the surface: across a part thinner than
-    /// the neighbourhood (an ear, a fin) the nearest samples include the far
-    /// side, and a fit through both sides is their middle.
-    Vec3 project(Vec3& x, const Vec3* facing = nullptr) const {
-        Vec3 normal = Vec3::UnitZ();
-        std::vector<int> near;
-        if (m_gap > 0)
-            for (int pull = 0; pull < 4 && !bridged(x, m_p, m_index, m_gap, m_reach, near); ++pull)
-                x = 0.5 * (x + m_p[m_index.nearest(x)]);
-        std::vector<double> dist, w;
-        for (int pass = 0; pass < 2; ++pass) {
-            m_index.nearestK(x, m_k, near, &dist);
-            if (facing) keepFacing(pass == 0 ? *facing : normal, near, dist);
-            const double h2 = std::max(dist.back() * dist.back(), 1e-300) / 2;
-            Vec3 centroid = Vec3::Zero(), orient = Vec3::Zero();
-            double total = 0;
-            w.resize(near.size());
-            for (std::size_t a = 0; a < near.size(); ++a) {
-                w[a] = std::exp(-dist[a] * dist[a] / h2);
-                centroid += w[a] * m_p[near[a]];
-                orient += w[a] * m_n[near[a]];
-                total += w[a];
-            }
-            centroid /= total;
-            Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-            for (std::size_t a = 0; a < near.size(); ++a) {
-                const Vec3 d = m_p[near[a]] - centroid;
-                cov += w[a] * d * d.transpose();
-            }
-            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-            eig.computeDirect(cov);
-            normal = eig.eigenvectors().col(0).normalized();
-            if (normal.dot(orient) < 0) normal = -normal;
-            const Vec3 t1 = eig.eigenvectors().col(2).normalized(), t2 = normal.cross(t1);
-            // height h(u, v) = c0 + c1 u + c2 v + c3 u^2 + c4 uv + c5 v^2, scaled by s
-            const double scale = std::sqrt(2 * h2);
-            Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
-            Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
-            for (std::size_t a = 0; a < near.size(); ++a) {
-                const Vec3 d = (m_p[near[a]] - centroid) / scale;
-                const double u = d.dot(t1), v = d.dot(t2);
-                Eigen::Matrix<double, 6, 1> row;
-                row << 1, u, v, u * u, u * v, v * v;
-                ata += w[a] * row * row.transpose();
-                atb += w[a] * d.dot(normal) * row;
-            }
-            const Vec3 d = (x - centroid) / scale;
-            const double u = d.dot(t1), v = d.dot(t2);
-            const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> solve(ata);
-            const Eigen::Matrix<double, 6, 1> c = solve.solve(atb);
-            if (solve.info() != Eigen::Success || !c.allFinite() || solve.rcond() < 1e-10) {
-                x -= (x - centroid).dot(normal) * normal;   // too few or too flat a spread: the plane
-                continue;
-            }
-            const double h = c[0] + c[1] * u + c[2] * v + c[3] * u * u + c[4] * u * v + c[5] * v * v;
-            const double hu = c[1] + 2 * c[3] * u + c[4] * v, hv = c[2] + c[4] * u + 2 * c[5] * v;
-            x = centroid + scale * (u * t1 + v * t2 + h * normal);
-            normal = (normal - hu * t1 - hv * t2).normalized();
-        }
-        if (m_contain > 0) {   // back inside the envelope round the samples (see setContainment)
-            double d = 0;
-            const int k = m_index.nearest(x, &d);
-            if (d > m_contain) x = m_p[k] + (x - m_p[k]) * (m_contain / d);
-        }
-        return normal;
-    }
-
-    /// Nothing the surface holds lies farther than `limit` from its nearest
-    /// sample: past the samples the quadric extrapolates, and particles
-    /// relaxing along it drift out as far as their spacing pushes them.
-    void setContainment(double limit) { m_contain = limit; }
-
-private:
-    /// Drops the samples (nearest first, with their distances) whose normals
-    /// face away from `facing`, unless too few face its way (kTwoSided).
-    void keepFacing(const Vec3& facing, std::vector<int>& near, std::vector<double>& dist) const {
-        const auto faces = [&](int j) { return m_n[j].dot(facing) > 0; };
-        const double share = double(std::count_if(near.begin(), near.end(), faces)) / double(near.size());
-        if (share < kTwoSided) return;
-        std::size_t kept = 0;
-        for (std::size_t a = 0; a < near.size(); ++a)
-            if (faces(near[a])) {
-                near[kept] = near[a];
-                dist[kept++] = dist[a];
-            }
-        near.resize(kept);
-        dist.resize(kept);
-    }
-
-    const std::vector<Vec3>& m_p;
-    const std::vector<Vec3>& m_n;
-    SpatialIndex m_index;
-    int m_k;
-    double m_gap = 0, m_reach = 0, m_contain = 0;
-};
 
 /// Puts every particle on the sample surface, turning its frame the short way
 /// to the surface normal; velocities are dropped (the projection is the
 /// constraint, the spacing forces only slide particles along it).
 void holdToSurface(ParticleSet& s, const SampleSurface& surface, int threads) {
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads) if (threads > 1)
     for (int i = 0; i < s.size(); ++i) {
-        const Vec3 facing = s.normal(i);
-        const Vec3 n = surface.project(s.p[i], &facing);
+        const Vec3 n = surface.hold(s.p[i], s.normal(i));
         s.q[i] = (Quat::FromTwoVectors(s.normal(i), n) * s.q[i]).normalized();
         s.v[i].setZero();
         s.omega[i].setZero();
@@ -291,7 +152,7 @@ bool relaxOnSurface(World& w, const SampleSurface& surface, int steps, const Fit
             // fixed two beside a busy process waits at every join (the fits
             // of bench_fit ran at 0.76-0.81x of one thread that way)
             holdToSurface(w.particles(), surface, w.stepThreads());
-            w.touch();
+            w.moved();
         }
         if (k % 20 == 0 && !report(o, stage, double(k) / steps)) return false;
     }
@@ -468,7 +329,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     Params relaxing = fitParams(r0, o.threads);
     relaxing.alphaP = relaxing.alphaN = relaxing.alphaC = 0;
     w = World(relaxing);
-    SampleSurface surface(pts, normals, kSurfaceNeighbours);
+    SampleSurface surface(pts, normals, kSurfaceNeighbours, o.threads);
     if (!st.closed) surface.setRegion(st.maxGap, 0.5 * r0);
     // a gap the user asked to bridge has its middle half its width from the samples
     const double containment = std::max(kContainment * r0, o.maxGap > 0 ? 0.5 * st.maxGap : 0.0);
@@ -488,7 +349,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
 
     // Growth until the gaps close, each candidate first put on the surface;
     // an open surface grows only where samples surround the new particle.
-    const SpatialIndex sampleIndex(pts);
+    const SpatialIndex& sampleIndex = surface.index();
     std::vector<int> near;
     const bool closed = st.closed;
     // Containment, closed surfaces too: the moving-least-squares quadric
@@ -514,10 +375,12 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
         st.grown += made;
         return made - removeCrowded(w, 0.5);
     };
-    // until growth all but stops: waiting for the last few particles costs
-    // a round each, and more rounds the larger the fit (the hole closing at
-    // the end takes those)
-    const int few = std::max(1, st.seeds / 1000);
+    // until a round adds less than 1% of the seeds: after the first few
+    // rounds creation and removal churn at the rims a few particles a round
+    // for tens of rounds (an elk at 10,000 points ran 35 rounds, 30 of them
+    // for 7% of its particles); the release below creates on, and the hole
+    // closing at the end takes the last gaps
+    const int few = std::max(1, st.seeds / 100);
     for (st.rounds = 0; st.rounds < o.maxRounds; ++st.rounds) {
         if (create() < few) break;
         if (!relaxOnSurface(w, surface, o.settleSteps, o, "growing")) return res.cancelled = true, res;

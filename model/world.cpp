@@ -81,6 +81,8 @@ void World::touch() {
     m_integrator->reset();
 }
 
+void World::moved() { m_integrator->reset(); }
+
 void World::externalForces(const ConfigView& c, ForceResult& out) const {
     const ParticleSet& s = m_particles;
     const SceneUnits u = m_params.units();

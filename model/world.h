@@ -59,6 +59,12 @@ public:
     const ParticleSet& particles() const { return m_particles; }
     /// Call after adding, removing or moving particles from outside step().
     void touch();
+    /// Call after moving particles from outside step() when none was added,
+    /// removed or reordered: the integrator starts afresh, while the
+    /// neighbour list stays until a particle moves farther than its skin
+    /// covers (a fit holding every particle to its surface every few steps
+    /// rebuilt the list each time for moves of a few hundredths of r0).
+    void moved();
 
     /// The step actually taken is params().dt times this (the divergence
     /// guard lowers it; the scene's own dt stays as the user set it).

@@ -54,6 +54,7 @@ surfel_test(test_solids SOURCES model/test_solids.cpp LIBS surfel_model LABELS u
 surfel_test(test_figures SOURCES model/test_figures.cpp LIBS surfel_model LABELS "unit;long")
 surfel_test(test_creation SOURCES model/test_creation.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_fit SOURCES model/test_fit.cpp LIBS surfel_model LABELS unit)
+surfel_test(test_sample_surface SOURCES model/test_sample_surface.cpp LIBS surfel_model LABELS unit)
 surfel_test(test_fit_scans SOURCES model/test_fit_scans.cpp LIBS surfel_model_io LABELS "unit;long")
 target_compile_definitions(test_fit_scans PRIVATE SURFEL_SAMPLES="${PROJECT_SOURCE_DIR}/resources/samples")
 surfel_test(test_triangulate SOURCES model/test_triangulate.cpp LIBS surfel_model LABELS unit)
