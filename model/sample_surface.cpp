@@ -32,10 +32,6 @@ constexpr int kBlend = 8;
 /// 0.15 or more it kept a hole or grew a sheet inside.
 constexpr double kDisagreement = 0.1;
 
-}  // namespace
-
-namespace {
-
 /// True when a segment between two of the samples `near`, at most `gap`
 /// long, passes within `reach` of the point.
 bool anySegmentNear(const Vec3& at, const std::vector<Vec3>& p, const std::vector<int>& near, double gap, double reach) {
@@ -134,19 +130,26 @@ SampleSurface::HeightField SampleSurface::fitAt(const Vec3& at, const Vec3& faci
     return f;
 }
 
+SampleSurface::HeightField::Over SampleSurface::HeightField::over(const Vec3& x) const {
+    Over o;
+    o.d = (x - origin) / scale;
+    o.u = o.d.dot(t1);
+    o.v = o.d.dot(t2);
+    o.h = c[0] + c[1] * o.u + c[2] * o.v + c[3] * o.u * o.u + c[4] * o.u * o.v + c[5] * o.v * o.v;
+    const double hu = c[1] + 2 * c[3] * o.u + c[4] * o.v, hv = c[2] + c[4] * o.u + 2 * c[5] * o.v;
+    o.up = n - hu * t1 - hv * t2;
+    return o;
+}
+
 double SampleSurface::HeightField::offset(const Vec3& x, Vec3& normal) const {
     if (flat) {
         normal = n;
         return (x - origin).dot(n);
     }
-    const Vec3 d = (x - origin) / scale;
-    const double u = d.dot(t1), v = d.dot(t2);
-    const double h = c[0] + c[1] * u + c[2] * v + c[3] * u * u + c[4] * u * v + c[5] * v * v;
-    const double hu = c[1] + 2 * c[3] * u + c[4] * v, hv = c[2] + c[4] * u + 2 * c[5] * v;
-    const Vec3 up = n - hu * t1 - hv * t2;
-    const double slope = up.norm();
-    normal = up / slope;
-    return scale * (d.dot(n) - h) / slope;   // to first order, the distance to the height field
+    const Over o = over(x);
+    const double slope = o.up.norm();
+    normal = o.up / slope;
+    return scale * (o.d.dot(n) - o.h) / slope;   // to first order, the distance to the height field
 }
 
 void SampleSurface::HeightField::project(Vec3& x, Vec3& normal) const {
@@ -155,12 +158,9 @@ void SampleSurface::HeightField::project(Vec3& x, Vec3& normal) const {
         normal = n;
         return;
     }
-    const Vec3 d = (x - origin) / scale;
-    const double u = d.dot(t1), v = d.dot(t2);
-    const double h = c[0] + c[1] * u + c[2] * v + c[3] * u * u + c[4] * u * v + c[5] * v * v;
-    const double hu = c[1] + 2 * c[3] * u + c[4] * v, hv = c[2] + c[4] * u + 2 * c[5] * v;
-    x = origin + scale * (u * t1 + v * t2 + h * n);
-    normal = (n - hu * t1 - hv * t2).normalized();
+    const Over o = over(x);
+    x = origin + scale * (o.u * t1 + o.v * t2 + o.h * n);
+    normal = o.up.normalized();
 }
 
 void SampleSurface::keepInRegion(Vec3& x) const {

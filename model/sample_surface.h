@@ -70,6 +70,16 @@ private:
         double offset(const Vec3& x, Vec3& normal) const;
         /// Moves x onto the height field along n; the field's normal there.
         void project(Vec3& x, Vec3& normal) const;
+
+    private:
+        /// Where x lies over the field: its offset from the origin in units
+        /// of scale (d), its coordinates (u, v), the height there and the
+        /// field's upward normal, not normalised.
+        struct Over {
+            Vec3 d, up;
+            double u, v, h;
+        };
+        Over over(const Vec3& x) const;
     };
 
     HeightField fitAt(const Vec3& at, const Vec3& facing, std::vector<int>& near, std::vector<double>& dist) const;
