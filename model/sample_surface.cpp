@@ -27,9 +27,11 @@ constexpr int kBlend = 8;
 /// Where the blended fields' distances, unsigned, average more than this
 /// share of the blend's radius, they disagree too much to blend (a concave
 /// junction, a spurious zero between fields of opposite slopes) and the
-/// particle is projected by moving least squares instead. At 0.1 about 2% of
-/// the holds of a noisy two-holed fit fall back, and it comes out right; at
-/// 0.15 or more it kept a hole or grew a sheet inside.
+/// particle is projected by moving least squares instead. At 0.1, 2.1% and
+/// 2.5% of the holds of test_fit's noisy two-holed fits fall back this way,
+/// and they come out right; at 0.15 they still did, with a particle 1.1 r0
+/// off the true surface; with no limit the uniform one had a loop, genus 3
+/// and particles up to 1.9 r0 off.
 constexpr double kDisagreement = 0.1;
 
 /// True when a segment between two of the samples `near`, at most `gap`

@@ -2,7 +2,11 @@
 // The surface a fit holds its particles to: both projections land on the
 // true surface, the fast one agrees with the exact one and leaves a point on
 // the surface where it is (else held particles drift), thin parts keep their
-// sides, and the open-surface region stops at a hole.
+// sides, and the open-surface region stops at a hole. The fallback where the
+// blended fields disagree is caught by test_fit's noisy two-holed fits: a
+// single hold from near the surface does not reach the blend's own zeros,
+// which particles found while relaxing (without the fallback the uniform
+// noisy fit has a loop and genus 3).
 #include "model/fit.h"
 #include "model/sample_surface.h"
 #include "samplers.h"
@@ -45,23 +49,24 @@ private slots:
     void bothProjectionsLandOnTheSurface_data();
     void bothProjectionsLandOnTheSurface();
     void holdLeavesASurfacePointWhereItIs();
-    void noisyJunctionHasNoSheetOfItsOwn();
     void thinPartKeepsItsSides();
     void regionStopsAtAHole();
 };
 
 void TestSampleSurface::bothProjectionsLandOnTheSurface_data() {
     QTest::addColumn<int>("shape");
-    QTest::addColumn<double>("bound");   // (r0) from the true surface, and apart
-    QTest::addRow("sphere") << 0 << 0.01;
-    QTest::addRow("torus") << 1 << 0.05;
+    QTest::addColumn<double>("bound");     // (r0) from the true surface, and apart
+    QTest::addColumn<double>("degrees");   // normal from the true normal
+    QTest::addRow("sphere") << 0 << 0.01 << 1.0;
+    QTest::addRow("torus") << 1 << 0.05 << 5.0;
     // the junction of the two tori is a concave crease the 40 samples span
-    QTest::addRow("two-holed") << 2 << 0.2;
+    QTest::addRow("two-holed") << 2 << 0.2 << 20.0;
 }
 
 void TestSampleSurface::bothProjectionsLandOnTheSurface() {
     QFETCH(int, shape);
     QFETCH(double, bound);
+    QFETCH(double, degrees);
     const Shape shapes[] = {sphereShape(), torusShape(), twoHoledShape()};
     const Shape& sh = shapes[shape];
     const Samples s = onShape(sh, {2000, true, 0.0, 5});
@@ -82,7 +87,7 @@ void TestSampleSurface::bothProjectionsLandOnTheSurface() {
     QVERIFY2(worstHold < bound, qPrintable(QString::number(worstHold)));
     QVERIFY2(worstProject < bound, qPrintable(QString::number(worstProject)));
     QVERIFY2(apart < bound, qPrintable(QString::number(apart)));
-    QVERIFY2(turned * 180 / std::numbers::pi < 100 * bound, qPrintable(QString::number(turned)));
+    QVERIFY2(turned * 180 / std::numbers::pi < degrees, qPrintable(QString::number(turned)));
 }
 
 void TestSampleSurface::holdLeavesASurfacePointWhereItIs() {
@@ -107,28 +112,6 @@ void TestSampleSurface::holdLeavesASurfacePointWhereItIs() {
     qInfo("a second hold moved a point by at most %.2e r0 along the normal and %.2e r0 sideways", along, sideways);
     QVERIFY2(sideways < 2e-3, qPrintable(QString::number(sideways)));
     QVERIFY2(along < 0.05, qPrintable(QString::number(along)));
-}
-
-void TestSampleSurface::noisyJunctionHasNoSheetOfItsOwn() {
-    // With 1% noise the blend of the samples' fields has zeros of its own
-    // inside the junction of the two tori; there the fields disagree and the
-    // hold falls back to moving least squares.
-    const Shape sh = twoHoledShape();
-    const Samples s = onShape(sh, {3000, true, 0.01, 1});
-    const SampleSurface surface(s.p, s.n, 40, 1);
-    double worst = 0;
-    int far = 0, count = 0;
-    for (Vec3 x : nearSamples(s, 1.0, 1, 13)) {
-        const Vec3 facing = sh.gradient(x).normalized();
-        surface.hold(x, facing);
-        const double d = std::abs(sh.distance(x)) / s.r0;
-        worst = std::max(worst, d);
-        far += d > 1.5;
-        ++count;
-    }
-    // the samples themselves are 0.5 r0 off on average (noise of 1% of the diagonal)
-    qInfo("r0 %.4f; %d of %d held points farther than 1.5 r0 from the true surface; farthest %.2f r0", s.r0, far, count, worst);
-    QCOMPARE(far, 0);
 }
 
 void TestSampleSurface::thinPartKeepsItsSides() {
