@@ -5,6 +5,7 @@
 #include "model/analysis.h"
 #include "model/io/mesh_io.h"
 #include "model/io/scene_file.h"
+#include "model/param_table.h"
 #include "model/scenes/figures.h"
 #include "model/scenes/generators.h"
 #include "model/triangulate.h"
@@ -245,23 +246,16 @@ int cmdInfo(const QStringList& args) {
         {"timeline_clock", double(w.timelineClock())},
         {"connected_components", connectedComponents(s.p, 1.5 * w.params().r0)},
         {"hot", hot},
-        {"r0", prm.r0},
         {"spacing", toString(prm.spacing)},
         {"integrator", toString(prm.integrator)},
-        {"dt", prm.dt},
-        {"alpha_lj", prm.alphaLJ},
-        {"alpha_p", prm.alphaP},
-        {"alpha_n", prm.alphaN},
-        {"alpha_c", prm.alphaC},
-        {"psi_a", prm.psiA},
-        {"psi_b", prm.psiB},
-        {"cutoff", prm.cutoff},
         {"bbox_min", QJsonArray{lo.x(), lo.y(), lo.z()}},
         {"bbox_max", QJsonArray{hi.x(), hi.y(), hi.z()}},
         {"mean_nearest_spacing", meanNearestSpacing(w)},
         {"potential_energy", w.potentialEnergy()},
         {"kinetic_energy", w.kineticEnergy()},
     };
+    for (const ParamDef& d : paramTable())
+        if (d.summary) o[d.key] = d.get(prm);
     addTopology(o, triangulate(w));
     print(o, p.isSet("json"));
     return 0;

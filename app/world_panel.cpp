@@ -1,46 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "world_panel.h"
 
+#include "model/param_table.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QSpinBox>
-#include <vector>
+#include <string_view>
 
 namespace surfel::app {
 
 using namespace surfel::model;
 
 namespace {
-
-/// The numeric world properties in the dock: key, label, accessor, arrow
-/// step. Which values are valid is Params::problems' to say.
-struct Field {
-    const char* key;
-    const char* label;
-    double Params::*member;
-    double step;
-    int decimals = 4;
-};
-
-const std::vector<Field>& fields() {
-    static const std::vector<Field> f = {
-        {"r0", "r0 (spacing)", &Params::r0, 0.1, 9},   // scenes of any scale
-        {"psi_a", "psi a (r0)", &Params::psiA, 0.05},
-        {"psi_b", "psi b (r0)", &Params::psiB, 0.05},
-        {"alpha_lj", "alpha spacing", &Params::alphaLJ, 0.1},
-        {"alpha_p", "alpha co-planarity", &Params::alphaP, 0.1},
-        {"alpha_n", "alpha co-normality", &Params::alphaN, 0.1},
-        {"alpha_c", "alpha co-circularity", &Params::alphaC, 0.1},
-        {"damping_v", "damping (linear, m / tau)", &Params::dampingV, 0.1},
-        {"damping_w", "damping (angular, m r0^2 / tau)", &Params::dampingW, 0.1},
-        {"dt", "time step (tau)", &Params::dt, 0.001},
-        {"heat_decay", "heat decay time (tau; 0: none)", &Params::heatDecay, 0.5},
-    };
-    // gravity is a vector; the dock edits its z component (down is negative)
-    return f;
-}
 
 /// The parameter an edited box stands for: the box's value where the user
 /// changed it, else the exact current value (a box shows it rounded, and
@@ -76,21 +50,34 @@ protected:
 
 WorldPanel::WorldPanel(Source current, QWidget* parent) : QWidget(parent), m_current(std::move(current)) {
     auto* form = new QFormLayout(this);
-    addFields(form);
-    addSwitches(form);
-    addRules(form);
+    for (const ParamDef& d : paramTable()) {
+        if (!d.inDock()) continue;
+        addBox(form, d);
+        // the integrator and gravity, which are no plain numbers, go beside the step
+        if (std::string_view(d.key) == "dt") addDynamics(form);
+    }
 }
 
-void WorldPanel::addFields(QFormLayout* form) {
-    for (const Field& f : fields()) {
-        m_fields[f.key] = addNumber(form, QString("param.") + f.key, f.label, f.step, f.decimals);
+void WorldPanel::addBox(QFormLayout* form, const ParamDef& d) {
+    const QString name = QString("param.") + d.key;
+    QWidget* box = nullptr;
+    switch (d.type) {
+    case ParamDef::Type::Number: box = addNumber(form, name, d.label, d.step, d.decimals); break;
+    case ParamDef::Type::Integer: box = addSteps(form, name, d.label); break;
+    case ParamDef::Type::Switch: box = addSwitch(form, name, d.label, d.text); break;
     }
-    m_gravityZ = addNumber(form, "param.gravity_z", "gravity (z, r0 / tau^2)", 0.1, 3);
+    if (d.tip) box->setToolTip(d.tip);
+    m_boxes.push_back({&d, box});
+}
+
+void WorldPanel::addDynamics(QFormLayout* form) {
     m_integrator = new QComboBox(this);
     m_integrator->setObjectName("param.integrator");
     for (auto k : kIntegrators) m_integrator->addItem(toString(k));
     form->addRow("integrator", m_integrator);
     connect(m_integrator, &QComboBox::currentIndexChanged, this, &WorldPanel::report);
+    // gravity is a vector; the dock edits its z component (down is negative)
+    m_gravityZ = addNumber(form, "param.gravity_z", "gravity (z, r0 / tau^2)", 0.1, 3);
 }
 
 QDoubleSpinBox* WorldPanel::addNumber(QFormLayout* form, const QString& name, const QString& label, double step,
@@ -105,7 +92,8 @@ QDoubleSpinBox* WorldPanel::addNumber(QFormLayout* form, const QString& name, co
     return box;
 }
 
-QCheckBox* WorldPanel::addSwitch(QFormLayout* form, const char* name, const char* label, const char* text) {
+QCheckBox* WorldPanel::addSwitch(QFormLayout* form, const QString& name, const QString& label,
+                                 const QString& text) {
     auto* box = new QCheckBox(text, this);
     box->setObjectName(name);
     form->addRow(label, box);
@@ -113,66 +101,38 @@ QCheckBox* WorldPanel::addSwitch(QFormLayout* form, const char* name, const char
     return box;
 }
 
-void WorldPanel::addSwitches(QFormLayout* form) {
-    m_heatGating = addSwitch(form, "param.heat_gating", "heat gating", "only hot particles move");
-    m_sleeping = addSwitch(form, "param.sleeping", "sleeping", "skip settled particles");
-    m_sleeping->setToolTip("particles at rest sleep until something near them moves");
-    m_adaptiveDt = addSwitch(form, "param.adaptive_dt", "adaptive step", "follow the stability limit");
-    m_adaptiveDt->setToolTip("the step becomes 0.85 of the estimated stable step (implicit: grows while calm)");
-    m_adaptiveSpacing = addSwitch(form, "param.adaptive_spacing", "adaptive spacing", "spacing follows curvature");
-    m_adaptiveSpacing->setToolTip("each particle's r0 follows the local curvature within the bounds below: "
-                                  "flat regions get fewer particles for the same geometric error");
-}
-
-// the adaptive spacing's bounds and the periodic rules' intervals
-void WorldPanel::addRules(QFormLayout* form) {
-    m_spacingMin = addNumber(form, "param.spacing_min_scale", "finest spacing (r0)", 0.05, 3);
-    m_spacingMax = addNumber(form, "param.spacing_max_scale", "coarsest spacing (r0)", 0.05, 3);
-    m_spacingTolerance = addNumber(form, "param.spacing_tolerance", "chord tolerance (r0)", 0.005, 3);
-    auto steps = [&](const char* name, const char* label) {
-        auto* box = new StepsBox(this);
-        box->setObjectName(name);
-        box->setRange(-int(kTyped), int(kTyped));
-        form->addRow(label, box);
-        connect(box, &QSpinBox::editingFinished, this, &WorldPanel::report);
-        return box;
-    };
-    m_stretchEvery = steps("param.stretch_every", "stretch rule every (steps)");
-    m_crowdEvery = steps("param.crowd_every", "merge crowded every (steps)");
+// the dock's counts are intervals in steps, 0 shown as "off"
+QSpinBox* WorldPanel::addSteps(QFormLayout* form, const QString& name, const QString& label) {
+    auto* box = new StepsBox(this);
+    box->setObjectName(name);
+    box->setRange(-int(kTyped), int(kTyped));
+    form->addRow(label, box);
+    connect(box, &QSpinBox::editingFinished, this, &WorldPanel::report);
+    return box;
 }
 
 void WorldPanel::load(const Params& p) {
     m_loading = true;   // setting a box reports it as a change: not an edit here
-    for (const Field& f : fields()) m_fields[f.key]->setValue(p.*(f.member));
+    for (const Box& b : m_boxes) {
+        if (auto* n = qobject_cast<QDoubleSpinBox*>(b.widget)) n->setValue(b.def->get(p));
+        else if (auto* i = qobject_cast<QSpinBox*>(b.widget)) i->setValue(int(b.def->get(p)));
+        else if (auto* c = qobject_cast<QCheckBox*>(b.widget)) c->setChecked(b.def->get(p) != 0);
+    }
     m_integrator->setCurrentIndex(int(p.integrator));
     m_gravityZ->setValue(p.gravity.z());
-    m_heatGating->setChecked(p.heatGating);
-    m_sleeping->setChecked(p.sleeping);
-    m_adaptiveDt->setChecked(p.adaptiveDt);
-    m_adaptiveSpacing->setChecked(p.adaptiveSpacing);
-    m_spacingMin->setValue(p.spacingRule.minScale);
-    m_spacingMax->setValue(p.spacingRule.maxScale);
-    m_spacingTolerance->setValue(p.spacingRule.tolerance);
-    m_stretchEvery->setValue(p.stretchEvery);
-    m_crowdEvery->setValue(p.crowdEvery);
     m_loading = false;
 }
 
 void WorldPanel::report() {
     if (m_loading || !m_current) return;
     Params p = m_current();
-    for (const Field& f : fields()) p.*(f.member) = editedValue(m_fields[f.key], p.*(f.member));
+    for (const Box& b : m_boxes) {
+        if (auto* n = qobject_cast<QDoubleSpinBox*>(b.widget)) b.def->set(p, editedValue(n, b.def->get(p)));
+        else if (auto* i = qobject_cast<QSpinBox*>(b.widget)) b.def->set(p, i->value());
+        else if (auto* c = qobject_cast<QCheckBox*>(b.widget)) b.def->set(p, c->isChecked());
+    }
     p.integrator = IntegratorKind(m_integrator->currentIndex());
     p.gravity.z() = editedValue(m_gravityZ, p.gravity.z());
-    p.heatGating = m_heatGating->isChecked();
-    p.sleeping = m_sleeping->isChecked();
-    p.adaptiveDt = m_adaptiveDt->isChecked();
-    p.adaptiveSpacing = m_adaptiveSpacing->isChecked();
-    p.spacingRule.minScale = editedValue(m_spacingMin, p.spacingRule.minScale);
-    p.spacingRule.maxScale = editedValue(m_spacingMax, p.spacingRule.maxScale);
-    p.spacingRule.tolerance = editedValue(m_spacingTolerance, p.spacingRule.tolerance);
-    p.stretchEvery = m_stretchEvery->value();
-    p.crowdEvery = m_crowdEvery->value();
     emit edited(p);
 }
 

@@ -1,20 +1,25 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// The World dock: the world's parameters (spacing, potentials, damping, the
-/// step, gravity, the integrator and the solver's rules) as editable boxes.
+/// step, gravity, the integrator and the solver's rules) as editable boxes,
+/// one per docked entry of the parameter table (model/param_table.h).
 /// Each box is named param.<key> (tests and scripts find them by name).
 
 #include "model/params.h"
 
 #include <QWidget>
 #include <functional>
-#include <map>
+#include <vector>
 
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QFormLayout;
 class QSpinBox;
+
+namespace surfel::model {
+struct ParamDef;
+}
 
 namespace surfel::app {
 
@@ -39,22 +44,24 @@ signals:
     void edited(const model::Params& p);
 
 private:
-    void addFields(QFormLayout* form);
-    void addSwitches(QFormLayout* form);
-    void addRules(QFormLayout* form);
+    void addBox(QFormLayout* form, const model::ParamDef& d);
+    void addDynamics(QFormLayout* form);
     QDoubleSpinBox* addNumber(QFormLayout* form, const QString& name, const QString& label, double step,
                               int decimals);
-    QCheckBox* addSwitch(QFormLayout* form, const char* name, const char* label, const char* text);
+    QCheckBox* addSwitch(QFormLayout* form, const QString& name, const QString& label, const QString& text);
+    QSpinBox* addSteps(QFormLayout* form, const QString& name, const QString& label);
     void report();
 
+    /// A box and the parameter it shows.
+    struct Box {
+        const model::ParamDef* def;
+        QWidget* widget;
+    };
     Source m_current;
     bool m_loading = false;
-    std::map<QString, QDoubleSpinBox*> m_fields;
+    std::vector<Box> m_boxes;
     QComboBox* m_integrator = nullptr;
     QDoubleSpinBox* m_gravityZ = nullptr;
-    QCheckBox *m_heatGating = nullptr, *m_sleeping = nullptr, *m_adaptiveDt = nullptr, *m_adaptiveSpacing = nullptr;
-    QDoubleSpinBox *m_spacingMin = nullptr, *m_spacingMax = nullptr, *m_spacingTolerance = nullptr;
-    QSpinBox *m_stretchEvery = nullptr, *m_crowdEvery = nullptr;
 };
 
 }  // namespace surfel::app

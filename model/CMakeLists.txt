@@ -1,6 +1,7 @@
 # surfel_model: the particle world and its solver thread. Pure C++ and Eigen.
 add_library(surfel_model STATIC
   params.cpp
+  param_table.cpp
   pair_kernel.cpp
   particles.cpp
   neighbours.cpp

@@ -73,6 +73,9 @@ std::vector<std::string> Params::problems() const {
              stretchRule.dMax <= cutoff + skin && finite(stretchRule.rEmpty) && stretchRule.rEmpty >= 0.5 &&
              stretchRule.rEmpty <= stretchRule.dMax,
          "the stretch rule needs 0 < d_min <= d_max <= cutoff + skin and 0.5 <= r_empty <= d_max (r0)");
+    need(finite(stretchRule.minNormalCos) && std::abs(stretchRule.minNormalCos) <= 1 &&
+             finite(stretchRule.maxChordCos) && std::abs(stretchRule.maxChordCos) <= 1,
+         "the stretch rule's cosines (min_normal_cos, max_chord_cos) must lie in [-1, 1]");
     need(growRule.nMin >= 0 && growRule.nMax > growRule.nMin && growRule.nMax <= 64 && finite(growRule.thetaMin) &&
              growRule.thetaMax >= growRule.thetaMin && finite(growRule.immediate) && growRule.immediate > 0 &&
              growRule.immediate <= cutoff + skin && finite(growRule.rEmpty) && growRule.rEmpty >= 0.5,

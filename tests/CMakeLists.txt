@@ -63,6 +63,7 @@ target_compile_definitions(test_mesh_io PRIVATE SURFEL_TEST_DATA="${CMAKE_CURREN
 surfel_test(test_bad_input SOURCES model/test_bad_input.cpp LIBS surfel_model_io LABELS unit)
 target_compile_definitions(test_bad_input PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 surfel_test(test_scene_io SOURCES model/test_scene_io.cpp LIBS surfel_model_io LABELS unit)
+surfel_test(test_param_table SOURCES model/test_param_table.cpp LIBS surfel_model_io LABELS unit)
 surfel_test(test_render SOURCES image/test_render.cpp LIBS surfel_render_osmesa Qt6::Gui LABELS image)
 target_compile_definitions(test_render PRIVATE SURFEL_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/image/baselines")
 surfel_test(test_views SOURCES views/test_views.cpp LIBS surfel_views LABELS gui)

@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "scene_file.h"
 
+#include "../param_table.h"
+
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
 namespace surfel::model::io {
 
@@ -17,95 +18,17 @@ constexpr double kMaxExactInteger = 9007199254740992.0;   // 2^53
 
 QJsonArray vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-/// Names and accessors of the numeric parameters, one table for both directions.
-struct NumberField {
-    const char* key;
-    std::function<double&(Params&)> ref;
-};
-
-const std::vector<NumberField>& numberFields() {
-    static const std::vector<NumberField> fields = {
-        {"r0", [](Params& p) -> double& { return p.r0; }},
-        {"epsilon", [](Params& p) -> double& { return p.epsilon; }},
-        {"morse_alpha", [](Params& p) -> double& { return p.morseAlpha; }},
-        {"lj_cap", [](Params& p) -> double& { return p.ljCap; }},
-        {"alpha_lj", [](Params& p) -> double& { return p.alphaLJ; }},
-        {"alpha_p", [](Params& p) -> double& { return p.alphaP; }},
-        {"alpha_n", [](Params& p) -> double& { return p.alphaN; }},
-        {"alpha_c", [](Params& p) -> double& { return p.alphaC; }},
-        {"psi_k", [](Params& p) -> double& { return p.psiK; }},
-        {"psi_a", [](Params& p) -> double& { return p.psiA; }},
-        {"psi_b", [](Params& p) -> double& { return p.psiB; }},
-        {"cutoff", [](Params& p) -> double& { return p.cutoff; }},
-        {"cutoff_start", [](Params& p) -> double& { return p.cutoffStart; }},
-        {"skin", [](Params& p) -> double& { return p.skin; }},
-        {"orient_cutoff", [](Params& p) -> double& { return p.orientCutoff; }},
-        {"dt", [](Params& p) -> double& { return p.dt; }},
-        {"damping_v", [](Params& p) -> double& { return p.dampingV; }},
-        {"damping_w", [](Params& p) -> double& { return p.dampingW; }},
-        {"mass", [](Params& p) -> double& { return p.mass; }},
-        {"inertia", [](Params& p) -> double& { return p.inertia; }},
-        {"max_step", [](Params& p) -> double& { return p.maxStep; }},
-        {"crowd_fraction", [](Params& p) -> double& { return p.crowdFraction; }},
-        {"cold_below", [](Params& p) -> double& { return p.coldBelow; }},
-        {"heat_decay", [](Params& p) -> double& { return p.heatDecay; }},
-        {"melt_from", [](Params& p) -> double& { return p.meltFrom; }},
-        {"melt_full", [](Params& p) -> double& { return p.meltFull; }},
-        {"stretch_d_min", [](Params& p) -> double& { return p.stretchRule.dMin; }},
-        {"stretch_d_max", [](Params& p) -> double& { return p.stretchRule.dMax; }},
-        {"stretch_r_empty", [](Params& p) -> double& { return p.stretchRule.rEmpty; }},
-        {"grow_theta_min", [](Params& p) -> double& { return p.growRule.thetaMin; }},
-        {"grow_theta_max", [](Params& p) -> double& { return p.growRule.thetaMax; }},
-        {"grow_immediate", [](Params& p) -> double& { return p.growRule.immediate; }},
-        {"grow_r_empty", [](Params& p) -> double& { return p.growRule.rEmpty; }},
-        {"sleep_speed", [](Params& p) -> double& { return p.sleepSpeed; }},
-        {"sleep_force", [](Params& p) -> double& { return p.sleepForce; }},
-        {"wake_speed", [](Params& p) -> double& { return p.wakeSpeed; }},
-        {"spacing_min_scale", [](Params& p) -> double& { return p.spacingRule.minScale; }},
-        {"spacing_max_scale", [](Params& p) -> double& { return p.spacingRule.maxScale; }},
-        {"spacing_tolerance", [](Params& p) -> double& { return p.spacingRule.tolerance; }},
-        {"spacing_grading", [](Params& p) -> double& { return p.spacingRule.grading; }},
-        {"spacing_rate", [](Params& p) -> double& { return p.spacingRule.rate; }},
-        {"spacing_crowd", [](Params& p) -> double& { return p.spacingRule.crowd; }},
-        {"spacing_grow_gap", [](Params& p) -> double& { return p.spacingRule.growGap; }},
-    };
-    return fields;
-}
-
-struct IntField {
-    const char* key;
-    std::function<int&(Params&)> ref;
-};
-
-const std::vector<IntField>& intFields() {
-    static const std::vector<IntField> fields = {
-        {"lj_n", [](Params& p) -> int& { return p.ljN; }},
-        {"lj_m", [](Params& p) -> int& { return p.ljM; }},
-        {"threads", [](Params& p) -> int& { return p.threads; }},
-        {"stretch_every", [](Params& p) -> int& { return p.stretchEvery; }},
-        {"grow_every", [](Params& p) -> int& { return p.growEvery; }},
-        {"crowd_every", [](Params& p) -> int& { return p.crowdEvery; }},
-        {"grow_n_min", [](Params& p) -> int& { return p.growRule.nMin; }},
-        {"grow_n_max", [](Params& p) -> int& { return p.growRule.nMax; }},
-        {"sleep_steps", [](Params& p) -> int& { return p.sleepSteps; }},
-        {"spacing_every", [](Params& p) -> int& { return p.spacingRule.every; }},
-    };
-    return fields;
-}
-
-QJsonObject paramsToJson(const Params& in) {
-    Params p = in;
+QJsonObject paramsToJson(const Params& p) {
     QJsonObject o;
-    for (const auto& f : numberFields()) o[f.key] = f.ref(p);
+    for (const ParamDef& d : paramTable()) {
+        switch (d.type) {
+        case ParamDef::Type::Number: o[d.key] = d.get(p); break;
+        case ParamDef::Type::Integer: o[d.key] = int(d.get(p)); break;
+        case ParamDef::Type::Switch: o[d.key] = d.get(p) != 0; break;
+        }
+    }
     o["spacing"] = toString(p.spacing);
     o["integrator"] = toString(p.integrator);
-    for (const auto& f : intFields()) o[f.key] = f.ref(p);
-    o["anisotropic"] = p.anisotropic;
-    o["heat_gating"] = p.heatGating;
-    o["sleeping"] = p.sleeping;
-    o["adaptive_dt"] = p.adaptiveDt;
-    o["adaptive_spacing"] = p.adaptiveSpacing;
-    o["float_kernel"] = p.floatKernel;
     o["gravity"] = vec(p.gravity);
     return o;
 }
@@ -313,22 +236,21 @@ public:
 
     Params params(const QJsonObject& o) const {
         Params p;
-        for (const auto& f : numberFields())
-            if (o.contains(f.key)) f.ref(p) = number(o[f.key], QString("params.") + f.key);
+        for (const ParamDef& d : paramTable()) {
+            if (!o.contains(d.key)) continue;
+            const QJsonValue v = o[d.key];
+            const QString what = QString("params.") + d.key;
+            switch (d.type) {
+            case ParamDef::Type::Number: d.number(p) = number(v, what); break;
+            case ParamDef::Type::Integer: d.integer(p) = integer(v, what); break;
+            case ParamDef::Type::Switch: d.flag(p) = boolean(v, what); break;
+            }
+        }
         if (o.contains("spacing") && !parseSpacingKind(o["spacing"].toString().toStdString(), p.spacing))
             fail("params.spacing must be \"lennard_jones\" or \"morse\"");
         if (o.contains("integrator") &&
             !parseIntegratorKind(o["integrator"].toString().toStdString(), p.integrator))
             fail("params.integrator is unknown (explicit_euler, symplectic_euler, velocity_verlet, rk4, implicit_euler)");
-        for (const auto& f : intFields())
-            if (o.contains(f.key)) f.ref(p) = integer(o[f.key], QString("params.") + f.key);
-        if (o.contains("anisotropic")) p.anisotropic = boolean(o["anisotropic"], "params.anisotropic");
-        if (o.contains("heat_gating")) p.heatGating = boolean(o["heat_gating"], "params.heat_gating");
-        if (o.contains("sleeping")) p.sleeping = boolean(o["sleeping"], "params.sleeping");
-        if (o.contains("adaptive_dt")) p.adaptiveDt = boolean(o["adaptive_dt"], "params.adaptive_dt");
-        if (o.contains("float_kernel")) p.floatKernel = boolean(o["float_kernel"], "params.float_kernel");
-        if (o.contains("adaptive_spacing"))
-            p.adaptiveSpacing = boolean(o["adaptive_spacing"], "params.adaptive_spacing");
         if (o.contains("gravity")) {
             const QJsonArray g = o["gravity"].toArray();
             if (g.size() != 3) fail("params.gravity must be [x, y, z]");
