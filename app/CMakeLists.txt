@@ -9,7 +9,7 @@ target_link_libraries(surfel_cli PUBLIC surfel_model surfel_model_io surfel_rend
 
 # the open scene: solver thread, undo history (no widgets, so the soak test
 # builds it under ThreadSanitizer)
-add_library(surfel_document STATIC document.cpp)
+add_library(surfel_document STATIC document.cpp undo_state.cpp)
 target_link_libraries(surfel_document PUBLIC surfel_model_io Qt6::Gui)
 target_include_directories(surfel_document PUBLIC ${PROJECT_SOURCE_DIR})
 

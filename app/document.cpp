@@ -2,6 +2,7 @@
 #include "document.h"
 
 #include "model/io/scene_file.h"
+#include "undo_state.h"
 
 #include <QUndoCommand>
 #include <algorithm>
@@ -10,68 +11,42 @@
 
 namespace surfel::app {
 
-struct Document::WorldState {
-    model::ParticleSet particles;
-    std::vector<model::Spring> springs;
-    std::vector<model::Solid> solids;   // meshes shared, not copied
-    bool withParams = false;            // strokes that change the spacing (a fit) restore it
-    model::Params params;
-    void capture(const model::World& w) {
-        particles = w.particles();
-        springs = w.springs();
-        solids = w.solids();
-        if (withParams) params = w.params();
-        measure();
-    }
-    void restore(model::World& w) const {
-        if (withParams) w.setParams(params);
-        w.particles() = particles;
-        w.springs() = springs;
-        w.setSolids(solids);
-        w.touch();
-    }
-    // set by the solver thread after capture, read by the interface thread
-    std::atomic<std::size_t> bytes{0};
-    void measure() {
-        bytes = std::size_t(particles.size()) * (sizeof(model::Vec3) * 3 + sizeof(model::Quat) + 4 * sizeof(double) + 8) +
-                springs.size() * sizeof(model::Spring) + solids.size() * sizeof(model::Solid) + sizeof(*this);
-    }
-};
-
 namespace {
 
-/// One stroke: the world before and after it. The first redo is skipped:
-/// the stroke was applied live while it happened. The states can be
-/// dropped to keep the history within its budget; the step then stays in
-/// the stack (QUndoStack removes only from its far end) but cannot be undone.
+/// One stroke: the world before it, whole, and after it, as what differs.
+/// The first redo is skipped: the stroke was applied live while it happened.
+/// The states can be dropped to keep the history within its budget; the step
+/// then stays in the stack (QUndoStack removes only from its far end) but
+/// cannot be undone.
 class StrokeCommand final : public QUndoCommand {
 public:
-    using State = Document::WorldStatePtr;
-    StrokeCommand(const QString& name, model::SolverHost& host, State before, State after)
+    StrokeCommand(const QString& name, model::SolverHost& host, std::shared_ptr<WorldBefore> before,
+                  std::shared_ptr<WorldAfter> after)
         : QUndoCommand(name), m_host(host), m_states(std::make_shared<States>(States{std::move(before), std::move(after)})) {}
-    void undo() override { apply(m_states->before); }
+    void undo() override {
+        apply([before = m_states->before](model::World& w) { before->restore(w); });
+    }
     void redo() override {
         if (m_first) {
             m_first = false;
             return;
         }
-        apply(m_states->after);
+        apply([s = *m_states](model::World& w) { s.after->restore(*s.before, w); });
     }
     bool released() const { return !m_states->before; }
-    std::size_t bytes() const {
-        return released() ? 0 : Document::stateBytes(m_states->before) + Document::stateBytes(m_states->after);
-    }
+    std::size_t bytes() const { return released() ? 0 : m_states->before->bytes + m_states->after->bytes; }
     /// The stack hands out const commands; what is dropped is behind a pointer.
     void release() const { *m_states = {}; }
 
 private:
     struct States {
-        State before, after;
+        std::shared_ptr<WorldBefore> before;
+        std::shared_ptr<WorldAfter> after;
     };
-    void apply(const State& state) {
-        if (!state) return;   // released: Document::undo never gets here
+    void apply(model::Edit restore) {
+        if (released()) return;   // Document::undo never gets here
         // the bounded queue refuses only when thousands of edits are pending
-        while (!m_host.post([state](model::World& w) { Document::restoreState(*state, w); })) m_host.sync();
+        while (!m_host.post(restore)) m_host.sync();
     }
     model::SolverHost& m_host;
     std::shared_ptr<States> m_states;
@@ -107,7 +82,7 @@ Document::~Document() { m_host->shutdown(); }
 void Document::beginStroke(const QString& name, bool withParams) {
     m_strokeName = name;
     m_strokeParams = withParams;
-    auto before = std::make_shared<WorldState>();
+    auto before = std::make_shared<WorldBefore>();
     before->withParams = withParams;
     m_strokeBefore = before;
     edit([before](model::World& w) { before->capture(w); });
@@ -119,7 +94,7 @@ void Document::edit(model::Edit e) {
 
 void Document::endStroke() {
     if (!m_strokeBefore) return;
-    auto after = std::make_shared<WorldState>();
+    auto after = std::make_shared<WorldAfter>();
     after->withParams = m_strokeParams;
     // The states are captured on the solver thread, and the budget needs
     // their sizes: it is enforced back on this thread once the capture has
@@ -127,8 +102,8 @@ void Document::endStroke() {
     // history held one step past the budget (18.9 MB under 16 MiB in
     // test_editor); waiting here for the capture held the interface for the
     // solver's step in flight at every stroke's end.
-    edit([this, after](model::World& w) {
-        after->capture(w);
+    edit([this, before = m_strokeBefore, after](model::World& w) {
+        after->capture(*before, w);
         QMetaObject::invokeMethod(this, &Document::enforceUndoBudget, Qt::QueuedConnection);
     });
     m_undo.push(new StrokeCommand(m_strokeName, *m_host, std::move(m_strokeBefore), std::move(after)));
@@ -141,9 +116,6 @@ void Document::cancelStroke() {
     edit([before = std::move(m_strokeBefore)](model::World& w) { before->restore(w); });
     m_strokeBefore.reset();
 }
-
-void Document::restoreState(const WorldState& s, model::World& w) { s.restore(w); }
-std::size_t Document::stateBytes(const WorldStatePtr& s) { return s ? s->bytes.load() : 0; }
 
 void Document::enforceUndoBudget() {
     // newest first: the newest step is always kept, then as many as fit
@@ -175,6 +147,11 @@ model::World Document::worldNow() {
     edit([copy](model::World& w) { *copy = w; });
     sync();
     return *copy;
+}
+
+model::Params Document::paramsNow() {
+    sync();
+    return m_host->snapshot()->params;
 }
 
 std::vector<model::Solid> Document::solidsNow() {

@@ -2,8 +2,9 @@
 #pragma once
 /// An open scene in the editor: the solver thread running its world, the
 /// undo stack, the selection and the file it came from. Edits are posted to
-/// the solver as commands; undo steps hold the world as it was before and
-/// after each stroke, so undo restores it exactly (ids included).
+/// the solver as commands; undo steps hold the world as it was before each
+/// stroke and what the stroke changed (undo_state.h), so undo and redo
+/// restore it exactly (ids included).
 
 #include "model/solver_host.h"
 
@@ -14,6 +15,8 @@
 #include <set>
 
 namespace surfel::app {
+
+struct WorldBefore;
 
 class Document : public QObject {
     Q_OBJECT
@@ -36,6 +39,9 @@ public:
     void save(const QString& path);
     /// The world as it is now (waits for pending edits).
     model::World worldNow();
+    /// The world's parameters as they are now (waits for pending edits; read
+    /// from the snapshot, so no particle is copied).
+    model::Params paramsNow();
     /// The world's solids as they are now (waits for pending edits; cheaper
     /// than worldNow: no particles are copied).
     std::vector<model::Solid> solidsNow();
@@ -81,13 +87,6 @@ public:
     /// enforced on this one when it lands.
     std::size_t undoBytes() const;
 
-    /// A stroke's record of the world (particles, springs, solids, and the
-    /// parameters for strokes that change them).
-    struct WorldState;
-    using WorldStatePtr = std::shared_ptr<WorldState>;
-    static void restoreState(const WorldState& s, model::World& w);
-    static std::size_t stateBytes(const WorldStatePtr& s);
-
 signals:
     void changed();
 
@@ -96,7 +95,7 @@ private:
     QUndoStack m_undo;
     QString m_path;
     std::set<model::ParticleId> m_selection;
-    std::shared_ptr<WorldState> m_strokeBefore;
+    std::shared_ptr<WorldBefore> m_strokeBefore;
     QString m_strokeName;
     bool m_strokeParams = false;
     int m_fileThreads = 0;

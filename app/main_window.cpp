@@ -199,7 +199,7 @@ void MainWindow::buildMenus() {
                 lo = lo.cwiseMin(s->p[i]);
                 hi = hi.cwiseMax(s->p[i]);
             }
-        if (lo.allFinite()) m_view->camera().frame(lo - Vec3::Constant(s->r0), hi + Vec3::Constant(s->r0));
+        if (lo.allFinite()) m_view->camera().frame(lo - Vec3::Constant(s->params.r0), hi + Vec3::Constant(s->params.r0));
         m_view->refresh();
     });
     auto preset = [this, view](const QString& name, const QString& text, QKeySequence key, double yaw, double pitch) {
@@ -345,7 +345,7 @@ tools::Tool* MainWindow::currentTool() const { return m_input ? m_input->tool() 
 void MainWindow::buildProperties() {
     auto* dock = new QDockWidget("World", this);
     dock->setObjectName("properties");
-    m_worldPanel = new WorldPanel([this] { return m_doc ? m_doc->worldNow().params() : Params(); }, dock);
+    m_worldPanel = new WorldPanel([this] { return m_doc ? m_doc->paramsNow() : Params(); }, dock);
     connect(m_worldPanel, &WorldPanel::edited, this, &MainWindow::applyProperties);
     QScrollArea* area = scrolled(m_worldPanel, dock);
     fitWidth(area);
@@ -363,10 +363,10 @@ void MainWindow::buildSolverPanel() {
     m_solverTimer.start(100);
 }
 
-void MainWindow::loadPropertiesFromWorld() { m_worldPanel->load(m_doc->worldNow().params()); }
+void MainWindow::loadPropertiesFromWorld() { m_worldPanel->load(m_doc->paramsNow()); }
 
 void MainWindow::applyProperties(const Params& p) {
-    if (!m_doc || p == m_doc->worldNow().params()) return;   // Enter on an unchanged box is no edit
+    if (!m_doc || p == m_doc->paramsNow()) return;   // Enter on an unchanged box is no edit
     const auto problems = p.problems();
     if (!problems.empty()) {   // rejected where it is set, with the reason
         loadPropertiesFromWorld();   // first: the dialog below waits, and the box must not show the refused value

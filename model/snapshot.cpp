@@ -23,7 +23,7 @@ std::shared_ptr<const Snapshot> Snapshot::of(const World& w, std::uint64_t revis
     s->kinetic = w.kineticEnergy();
     s->potential = w.lastStep().potential;
     s->maxForce = w.lastStep().maxForce;
-    s->r0 = w.params().r0;
+    s->params = w.params();
     s->dt = w.effectiveDt();
     for (std::uint8_t f : ps.flags) s->asleep += (f & ParticleFlag::Asleep) != 0;
     s->solver = solver;

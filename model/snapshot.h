@@ -3,6 +3,7 @@
 /// An immutable copy of what readers (views, exporters, the CLI) need of a
 /// world, published by the solver thread after steps and edits.
 
+#include "params.h"
 #include "particles.h"
 #include "solids.h"
 
@@ -36,7 +37,9 @@ struct Snapshot {
     std::uint64_t timelineClock = 0, timelineEnd = 0;
     bool playing = false;
     double potential = 0, kinetic = 0, maxForce = 0;
-    double r0 = 1;
+    /// The world's parameters (the World dock reads them here rather than
+    /// copying the world).
+    Params params;
     double dt = 0;          ///< the step in use (the scene's, scaled by the guard)
     int asleep = 0;
     SolverStatus solver;

@@ -62,7 +62,7 @@ public:
         const model::SnapshotPtr s = c.snapshot();
         const Vec3 at = c.surfacePoint(s.get(), p.x, p.y);
         Quat frame = model::frameFromNormal(-c.viewDirection());
-        const double r0 = s ? s->r0 : 1.0;
+        const double r0 = s ? s->params.r0 : 1.0;
         if (s) {
             int best = -1;
             double bestD = 3 * r0;

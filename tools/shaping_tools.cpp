@@ -43,7 +43,7 @@ Vec3 surfacePoint(const ToolContext& c, const Pointer& p) {
 
 double r0Of(const ToolContext& c) {
     const model::SnapshotPtr s = c.snapshot();
-    return s ? s->r0 : 1.0;
+    return s ? s->params.r0 : 1.0;
 }
 
 /// The nearest solid the pick ray enters (sphere tracing its signed
@@ -53,7 +53,7 @@ std::uint32_t pickSolid(const ToolContext& c, const Pointer& p) {
     if (!s) return 0;
     const ToolContext::Ray ray = c.ray(p.x, p.y);
     const Vec3 &o = ray.origin, &d = ray.direction;
-    const double far = ray.farT, eps = 0.01 * s->r0;
+    const double far = ray.farT, eps = 0.01 * s->params.r0;
     std::uint32_t best = 0;
     double bestT = far;
     for (const Solid& so : s->solids) {
@@ -62,7 +62,7 @@ std::uint32_t pickSolid(const ToolContext& c, const Pointer& p) {
             const Vec3 x = o + t * d;
             const double dist = so.signedDistance(x);
             if (dist < eps) {
-                const bool onPlane = so.shape != SolidShape::Plane || (so.toLocal(x).head<2>().cwiseAbs().maxCoeff() < 6 * s->r0);
+                const bool onPlane = so.shape != SolidShape::Plane || (so.toLocal(x).head<2>().cwiseAbs().maxCoeff() < 6 * s->params.r0);
                 if (onPlane) {
                     bestT = t;
                     best = so.id;
@@ -328,7 +328,7 @@ public:
         const int i = s ? c.pickParticle(*s, p.x, p.y) : -1;
         if (i < 0) return;
         std::vector<int> label;
-        model::connectedComponents(s->p, 1.5 * s->r0, &label);
+        model::connectedComponents(s->p, 1.5 * s->params.r0, &label);
         m_piece.clear();
         for (int k = 0; k < s->size(); ++k)
             if (label[k] == label[i]) m_piece.push_back(s->id[k]);

@@ -14,7 +14,7 @@ model::Mesh triangulateSnapshot(const model::Snapshot& s) {
     }
     model::TriangulationOptions opt;
     if (!s.scale.empty()) opt.scale = &s.scale;
-    return model::triangulate(s.p, normals, oriented, s.r0, opt);
+    return model::triangulate(s.p, normals, oriented, s.params.r0, opt);
 }
 
 MeshWorker::MeshWorker() : m_thread([this] { loop(); }) {}

@@ -36,7 +36,7 @@ std::vector<OnScreen> frontLayer(const model::Snapshot& s, const Camera& c, doub
     const double reach2 = 4 * near[std::min<std::size_t>(2, near.size() - 1)].screen2;
     double ref = INFINITY;
     for (std::size_t k = 0; k < near.size() && (k < 3 || near[k].screen2 <= reach2); ++k) ref = std::min(ref, near[k].depth);
-    std::erase_if(near, [&](const OnScreen& n) { return std::abs(n.depth - ref) > 2.5 * s.r0; });
+    std::erase_if(near, [&](const OnScreen& n) { return std::abs(n.depth - ref) > 2.5 * s.params.r0; });
     return near;
 }
 
@@ -99,7 +99,7 @@ double inferDepth(const model::Snapshot& s, const Camera& c, double x, double y,
     if (sv(2) < 0.1 * sv(0)) return mean;
     const double inverse = svd.solve(b)(0);
     if (!(inverse > 0)) return mean;
-    return std::clamp(1 / inverse, lo - s.r0, hi + s.r0);
+    return std::clamp(1 / inverse, lo - s.params.r0, hi + s.params.r0);
 }
 
 Vec3 pointAtDepth(const Camera& c, double x, double y, double depth) {

@@ -17,7 +17,7 @@ bool ViewState::poll() {
     const bool first = !snapshot;
     snapshot = std::move(s);
     updateSelectionMask();
-    solidOutlines = render::solidOutlines(snapshot->solids, snapshot->r0);
+    solidOutlines = render::solidOutlines(snapshot->solids, snapshot->params.r0);
     if (first) frameAll();
     return true;
 }
@@ -49,7 +49,7 @@ render::RenderScene ViewState::scene(const model::Mesh* mesh) const {
     sc.selected = &selected;
     sc.mesh = mesh;
     sc.solids = &solidOutlines;
-    sc.r0 = snapshot->r0;
+    sc.r0 = snapshot->params.r0;
     return sc;
 }
 

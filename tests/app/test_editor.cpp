@@ -4,6 +4,7 @@
 #include "app/jobs.h"
 #include "app/main_window.h"
 #include "app/solver_panel.h"
+#include "app/undo_state.h"
 #include "editor_harness.h"
 #include "model/io/scene_file.h"
 #include "model/scenes/generators.h"
@@ -47,6 +48,7 @@ private slots:
     void dockTakesTypedNumbersWhole();
     void undoHistoryIsCapped();
     void theNewestUndoStepStaysOverBudget();
+    void undoKeepsWhatAStrokeChanged();
     void exportRunsInTheBackgroundAndCancels();
     void importPointsFitUndo();
     void badFilesGiveAnErrorAndKeepTheScene();
@@ -130,7 +132,7 @@ void TestEditor::clickAddsAtTheInferredDepth() {
     const Vec3 normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
     const double off = std::abs((after->p[added] - centre).dot(normal));
     qInfo("added %.4f r0 off the plane of its six nearest", off);
-    QVERIFY(off < 0.05 * after->r0);
+    QVERIFY(off < 0.05 * after->params.r0);
     QVERIFY(m_window->isWindowModified());
 }
 
@@ -476,6 +478,55 @@ void TestEditor::theNewestUndoStepStaysOverBudget() {
     QCOMPARE(fingerprint(doc.worldNow()), two);
     QCOMPARE(doc.worldNow().particles().size(), 600);
     QVERIFY(!doc.canUndo());   // the older two gave theirs up
+}
+
+void TestEditor::undoKeepsWhatAStrokeChanged() {
+    // A stroke that heats 20 of 10,000 particles keeps one copy of the world
+    // (the world before) and the 20 records, not a second copy; undo and
+    // redo still give the worlds back whole, in the same order.
+    const int n = 10000;
+    app::Document doc(scenes::hexSheet(n));
+    doc.host().setRunning(false);
+    const QByteArray start = io::serializeScene(doc.worldNow());
+    doc.commit("heat", [](World& w) {
+        for (int i = 0; i < 20; ++i) w.particles().heat[i] = 1;
+    });
+    landed(doc);
+    const std::size_t copy = std::size_t(n) * sizeof(app::ParticleRecord);
+    const std::size_t held = doc.undoBytes();
+    qInfo("a 20-particle stroke on %d particles holds %.2f copies of the world", n, double(held) / copy);
+    QVERIFY2(held >= copy && held < copy + copy / 50, qPrintable(QString("%1 bytes, a copy is %2").arg(held).arg(copy)));
+    const QByteArray heated = io::serializeScene(doc.worldNow());
+    QVERIFY(heated != start);
+
+    // a stroke that removes some, adds some and reorders the rest: the
+    // order of ids is kept, and the worlds come back byte for byte
+    doc.commit("shuffle", [](World& w) {
+        ParticleSet& s = w.particles();
+        for (int k = 0; k < 50; ++k) s.remove(s.id[k * 7]);
+        for (int k = 0; k < 30; ++k) {
+            ParticleInit p;
+            p.p = Vec3(0.1 * k, 0, 3);
+            w.add(p);
+        }
+        std::vector<int> reversed(s.size());
+        for (int i = 0; i < s.size(); ++i) reversed[i] = s.size() - 1 - i;
+        s.permute(reversed);
+    });
+    landed(doc);
+    const World shuffled = doc.worldNow();
+    const QByteArray shuffledBytes = io::serializeScene(shuffled);
+    doc.undo();
+    QCOMPARE(io::serializeScene(doc.worldNow()), heated);
+    doc.undo();
+    QCOMPARE(io::serializeScene(doc.worldNow()), start);
+    doc.redo();
+    QCOMPARE(io::serializeScene(doc.worldNow()), heated);
+    doc.redo();
+    const World again = doc.worldNow();
+    QCOMPARE(io::serializeScene(again), shuffledBytes);
+    QCOMPARE(again.particles().id, shuffled.particles().id);
+    QCOMPARE(again.particles().nextId(), shuffled.particles().nextId());
 }
 
 void TestEditor::exportRunsInTheBackgroundAndCancels() {
