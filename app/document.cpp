@@ -13,43 +13,64 @@ namespace surfel::app {
 
 namespace {
 
-/// One stroke: the world before it, whole, and after it, as what differs.
-/// The first redo is skipped: the stroke was applied live while it happened.
-/// The states can be dropped to keep the history within its budget; the step
+/// One stroke: the world before and after it (undo_state.h). The first
+/// redo is skipped: the stroke was applied live while it happened. The
+/// records can be dropped to keep the history within its budget; the step
 /// then stays in the stack (QUndoStack removes only from its far end) but
 /// cannot be undone.
 class StrokeCommand final : public QUndoCommand {
 public:
-    StrokeCommand(const QString& name, model::SolverHost& host, std::shared_ptr<WorldBefore> before,
-                  std::shared_ptr<WorldAfter> after)
-        : QUndoCommand(name), m_host(host), m_states(std::make_shared<States>(States{std::move(before), std::move(after)})) {}
-    void undo() override {
-        apply([before = m_states->before](model::World& w) { before->restore(w); });
-    }
+    StrokeCommand(const QString& name, model::SolverHost& host, std::shared_ptr<RecordCache> cache, WorldRecordPtr before,
+                  WorldRecordPtr after, bool chained)
+        : QUndoCommand(name), m_host(host), m_cache(std::move(cache)),
+          m_records(std::make_shared<Records>(Records{std::move(before), std::move(after)})), m_chained(chained) {}
+    void undo() override { apply(m_records->before); }
     void redo() override {
         if (m_first) {
             m_first = false;
             return;
         }
-        apply([s = *m_states](model::World& w) { s.after->restore(*s.before, w); });
+        apply(m_records->after);
     }
-    bool released() const { return !m_states->before; }
-    std::size_t bytes() const { return released() ? 0 : m_states->before->bytes + m_states->after->bytes; }
+    const WorldRecordPtr& after() const { return m_records->after; }
+    bool released() const { return !m_records->before; }
+    std::size_t bytes() const {
+        if (released()) return 0;
+        const WorldRecord& b = *m_records->before;
+        return (m_wholeBefore ? b.wholeBytes() : b.bytes()) + m_records->after->bytes();
+    }
+    /// What keeping this step costs beyond bytes() once the step below it is gone.
+    std::size_t flattenCost() const {
+        const WorldRecord& b = *m_records->before;
+        return m_chained && !m_wholeBefore ? b.wholeBytes() - std::min(b.wholeBytes(), b.bytes()) : 0;
+    }
     /// The stack hands out const commands; what is dropped is behind a pointer.
-    void release() const { *m_states = {}; }
+    void release() const { *m_records = {}; }
+    /// Its world before, kept against the step below, is made whole: that
+    /// step is going.
+    void standAlone() const {
+        if (!m_chained || m_wholeBefore) return;
+        m_wholeBefore = true;
+        post([before = m_records->before](model::World&) { before->flatten(); });
+    }
 
 private:
-    struct States {
-        std::shared_ptr<WorldBefore> before;
-        std::shared_ptr<WorldAfter> after;
+    struct Records {
+        WorldRecordPtr before, after;
     };
-    void apply(model::Edit restore) {
-        if (released()) return;   // Document::undo never gets here
+    void apply(const WorldRecordPtr& record) {
+        if (!record) return;   // released: Document::undo never gets here
+        post([record, cache = m_cache](model::World& w) { record->restore(w, *cache); });
+    }
+    void post(const model::Edit& e) const {
         // the bounded queue refuses only when thousands of edits are pending
-        while (!m_host.post(restore)) m_host.sync();
+        while (!m_host.post(e)) m_host.sync();
     }
     model::SolverHost& m_host;
-    std::shared_ptr<States> m_states;
+    std::shared_ptr<RecordCache> m_cache;
+    std::shared_ptr<Records> m_records;
+    bool m_chained;                     // its world before is kept against the step below's world after
+    mutable bool m_wholeBefore = false;   // ... and is being made whole
     bool m_first = true;
 };
 
@@ -60,7 +81,7 @@ const StrokeCommand* strokeAt(const QUndoStack& stack, int index) {
 }  // namespace
 
 Document::Document(model::World world, QString path, QObject* parent)
-    : QObject(parent), m_path(std::move(path)) {
+    : QObject(parent), m_path(std::move(path)), m_cache(std::make_shared<RecordCache>()) {
     m_undo.setUndoLimit(1000);   // steps; their bytes are capped by enforceUndoBudget
     // Keep one core for the interface and the views: a parallel step whose
     // second thread is preempted by rendering waits at every barrier
@@ -82,10 +103,14 @@ Document::~Document() { m_host->shutdown(); }
 void Document::beginStroke(const QString& name, bool withParams) {
     m_strokeName = name;
     m_strokeParams = withParams;
-    auto before = std::make_shared<WorldBefore>();
-    before->withParams = withParams;
+    // kept against the world after the step below the current one, which a
+    // new step never deletes (the steps above it are, when it is pushed)
+    const int below = m_undo.index() - 1;
+    WorldRecordPtr base = below >= 0 && !strokeAt(m_undo, below)->released() ? strokeAt(m_undo, below)->after() : nullptr;
+    m_strokeChained = base != nullptr;
+    auto before = std::make_shared<WorldRecord>(std::move(base), withParams);
     m_strokeBefore = before;
-    edit([before](model::World& w) { before->capture(w); });
+    edit([before, cache = m_cache](model::World& w) { before->capture(w, *cache); });
 }
 
 void Document::edit(model::Edit e) {
@@ -94,38 +119,47 @@ void Document::edit(model::Edit e) {
 
 void Document::endStroke() {
     if (!m_strokeBefore) return;
-    auto after = std::make_shared<WorldAfter>();
-    after->withParams = m_strokeParams;
-    // The states are captured on the solver thread, and the budget needs
+    auto after = std::make_shared<WorldRecord>(m_strokeBefore, m_strokeParams);
+    // The records are captured on the solver thread, and the budget needs
     // their sizes: it is enforced back on this thread once the capture has
     // landed. Enforced here, with the newest step's size still unknown, the
     // history held one step past the budget (18.9 MB under 16 MiB in
     // test_editor); waiting here for the capture held the interface for the
     // solver's step in flight at every stroke's end.
-    edit([this, before = m_strokeBefore, after](model::World& w) {
-        after->capture(*before, w);
+    edit([this, after, cache = m_cache](model::World& w) {
+        after->capture(w, *cache);
         QMetaObject::invokeMethod(this, &Document::enforceUndoBudget, Qt::QueuedConnection);
     });
-    m_undo.push(new StrokeCommand(m_strokeName, *m_host, std::move(m_strokeBefore), std::move(after)));
+    m_undo.push(new StrokeCommand(m_strokeName, *m_host, m_cache, std::move(m_strokeBefore), std::move(after),
+                                  m_strokeChained));
     m_strokeBefore.reset();
 }
 
 void Document::cancelStroke() {
     if (!m_strokeBefore) return;
     // posted after the stroke's edits, so it undoes all of them
-    edit([before = std::move(m_strokeBefore)](model::World& w) { before->restore(w); });
+    edit([before = std::move(m_strokeBefore), cache = m_cache](model::World& w) { before->restore(w, *cache); });
     m_strokeBefore.reset();
 }
 
 void Document::enforceUndoBudget() {
-    // newest first: the newest step is always kept, then as many as fit
+    // The newest step is always kept, then as many of the next newest as
+    // fit. The oldest one kept may hold its world before against the step
+    // below it: that record is made whole, and counted so.
+    const int n = m_undo.count();
+    int oldestKept = n;
     std::size_t total = 0;
-    for (int i = m_undo.count() - 1; i >= 0; --i) {
+    for (int i = n - 1; i >= 0; --i) {
         const StrokeCommand* c = strokeAt(m_undo, i);
         if (c->released()) break;   // older ones were released before
         total += c->bytes();
-        if (total > m_undoBudget && i < m_undo.count() - 1) c->release();
+        if (total > m_undoBudget && i < n - 1) break;
+        if (i == n - 1 || total + c->flattenCost() <= m_undoBudget) oldestKept = i;
     }
+    if (oldestKept == n) return;
+    for (int i = oldestKept - 1; i >= 0 && !strokeAt(m_undo, i)->released(); --i) strokeAt(m_undo, i)->release();
+    // below it: released now or before, or gone past the stack's step limit
+    strokeAt(m_undo, oldestKept)->standAlone();
 }
 
 std::size_t Document::undoBytes() const {

@@ -2,9 +2,9 @@
 #pragma once
 /// An open scene in the editor: the solver thread running its world, the
 /// undo stack, the selection and the file it came from. Edits are posted to
-/// the solver as commands; undo steps hold the world as it was before each
-/// stroke and what the stroke changed (undo_state.h), so undo and redo
-/// restore it exactly (ids included).
+/// the solver as commands; undo steps hold what each stroke changed and what
+/// changed between strokes (undo_state.h), and undo and redo restore the
+/// world exactly (ids included).
 
 #include "model/solver_host.h"
 
@@ -16,7 +16,8 @@
 
 namespace surfel::app {
 
-struct WorldBefore;
+class WorldRecord;
+struct RecordCache;
 
 class Document : public QObject {
     Q_OBJECT
@@ -95,7 +96,9 @@ private:
     QUndoStack m_undo;
     QString m_path;
     std::set<model::ParticleId> m_selection;
-    std::shared_ptr<WorldBefore> m_strokeBefore;
+    std::shared_ptr<RecordCache> m_cache;   // solver thread only
+    std::shared_ptr<WorldRecord> m_strokeBefore;
+    bool m_strokeChained = false;
     QString m_strokeName;
     bool m_strokeParams = false;
     int m_fileThreads = 0;

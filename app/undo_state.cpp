@@ -56,62 +56,92 @@ bool ParticleRecord::sameAs(const ParticleSet& s, int i) const {
 
 namespace {
 
-std::size_t solidBytes(const std::vector<Solid>& solids, const std::vector<Spring>& springs) {
-    return springs.size() * sizeof(Spring) + solids.size() * sizeof(Solid);
+std::size_t sideBytes(const std::vector<Solid>& solids, const std::vector<Spring>& springs) {
+    return springs.size() * sizeof(Spring) + solids.size() * sizeof(Solid) + sizeof(WorldRecord);
 }
+
+/// A record whose deltas back to a whole one add up to more than a whole
+/// copy is kept whole: restoring any record then costs at most about two
+/// copies' work.
+constexpr int kMaxChain = 64;
 
 }  // namespace
 
-void WorldBefore::capture(const World& w) {
-    particles = w.particles();
-    springs = w.springs();
-    solids = w.solids();
-    if (withParams) params = w.params();
-    bytes = std::size_t(particles.size()) * sizeof(ParticleRecord) + solidBytes(solids, springs) + sizeof(*this);
-}
-
-void WorldBefore::restore(World& w) const {
-    if (withParams) w.setParams(params);
-    w.particles() = particles;
-    w.springs() = springs;
-    w.setSolids(solids);
-    w.touch();
-}
-
-void WorldAfter::capture(const WorldBefore& before, const World& w) {
+void WorldRecord::capture(const World& w, RecordCache& cache) {
     const ParticleSet& now = w.particles();
-    const ParticleSet& was = before.particles;
-    if (now.id != was.id) order = now.id;
-    for (int i = 0; i < now.size(); ++i) {
-        const ParticleRecord r = ParticleRecord::of(now, i);
-        const int j = was.indexOf(r.id);
-        if (j < 0 || !r.sameAs(was, j)) changed.push_back(r);
+    m_springs = w.springs();
+    m_solids = w.solids();
+    if (m_withParams) m_params = w.params();
+    m_nextId = now.nextId();
+    const std::size_t whole = std::size_t(now.size()) * sizeof(ParticleRecord);
+    m_wholeBytes = whole + sideBytes(m_solids, m_springs);
+    if (m_base) {
+        auto cached = cache.of.lock();
+        const ParticleSet was = cached == m_base ? std::move(cache.particles) : m_base->particles();
+        m_reordered = was.id != now.id;
+        if (m_reordered) m_order = now.id;
+        for (int i = 0; i < now.size(); ++i) {
+            const int j = was.indexOf(now.id[i]);
+            if (j < 0 || !ParticleRecord::of(now, i).sameAs(was, j)) m_changed.push_back(ParticleRecord::of(now, i));
+        }
+        const std::size_t own = m_changed.size() * sizeof(ParticleRecord) + m_order.size() * sizeof(ParticleId);
+        int depth = 0;
+        for (const WorldRecord* r = m_base.get(); r && r->m_base; r = r->m_base.get()) ++depth;
+        if (own + m_base->chainBytes() > whole || depth >= kMaxChain) {
+            m_changed.clear();
+            m_order.clear();
+            m_reordered = false;
+            m_base.reset();
+        }
     }
-    nextId = now.nextId();
-    springs = w.springs();
-    solids = w.solids();
-    if (withParams) params = w.params();
-    bytes = changed.size() * sizeof(ParticleRecord) + order.size() * sizeof(ParticleId) +
-            solidBytes(solids, springs) + sizeof(*this);
+    if (!m_base) m_whole = now;
+    m_bytes = (m_base ? m_changed.size() * sizeof(ParticleRecord) + m_order.size() * sizeof(ParticleId) : whole) +
+              sideBytes(m_solids, m_springs);
+    cache.of = weak_from_this();
+    cache.particles = now;
 }
 
-void WorldAfter::restore(const WorldBefore& before, World& w) const {
-    const ParticleSet& was = before.particles;
+ParticleSet WorldRecord::particles() const {
+    if (!m_base) return m_whole;
+    const ParticleSet was = m_base->particles();
     std::unordered_map<ParticleId, const ParticleRecord*> byId;
-    byId.reserve(changed.size());
-    for (const ParticleRecord& r : changed) byId.emplace(r.id, &r);
+    byId.reserve(m_changed.size());
+    for (const ParticleRecord& r : m_changed) byId.emplace(r.id, &r);
     ParticleSet out;
-    for (ParticleId id : order.empty() ? was.id : order) {
+    for (ParticleId id : m_reordered ? m_order : was.id) {
         auto it = byId.find(id);
         const ParticleRecord r = it != byId.end() ? *it->second : ParticleRecord::of(was, was.indexOf(id));
         r.appendTo(out);
     }
-    out.setNextId(nextId);
-    if (withParams) w.setParams(params);
-    w.particles() = std::move(out);
-    w.springs() = springs;
-    w.setSolids(solids);
+    out.setNextId(m_nextId);
+    return out;
+}
+
+std::size_t WorldRecord::chainBytes() const {
+    std::size_t sum = 0;
+    for (const WorldRecord* r = this; r && r->m_base; r = r->m_base.get())
+        sum += r->m_changed.size() * sizeof(ParticleRecord) + r->m_order.size() * sizeof(ParticleId);
+    return sum;
+}
+
+void WorldRecord::restore(World& w, RecordCache& cache) const {
+    if (m_withParams) w.setParams(m_params);
+    w.particles() = particles();
+    w.springs() = m_springs;
+    w.setSolids(m_solids);
     w.touch();
+    cache.of = weak_from_this();
+    cache.particles = w.particles();
+}
+
+void WorldRecord::flatten() {
+    if (!m_base) return;
+    m_whole = particles();
+    m_changed.clear();
+    m_order.clear();
+    m_reordered = false;
+    m_base.reset();
+    m_bytes = m_wholeBytes.load();
 }
 
 }  // namespace surfel::app

@@ -408,6 +408,19 @@ void grow(app::Document& doc, int n) {
 
 /// Waits for the stroke's end to be captured on the solver thread, then
 /// lets the interface thread run what that capture queued (the budget).
+/// grow(), and every particle moved: the stroke changes the whole world, so
+/// its undo step holds a whole copy.
+void growAndShift(app::Document& doc, int n) {
+    doc.commit("grow", [n](World& w) {
+        for (Vec3& x : w.particles().p) x.z() += 1e-3;
+        for (int i = 0; i < n; ++i) {
+            ParticleInit p;
+            p.p = Vec3(0.01 * w.particles().size(), 5, 0);
+            w.add(p);
+        }
+    });
+}
+
 void landed(app::Document& doc) {
     doc.host().sync();
     QCoreApplication::processEvents();
@@ -428,7 +441,7 @@ void TestEditor::undoHistoryIsCapped() {
     // the README's 512 MiB is the default
     QCOMPARE(app::Document::kUndoBudget, std::size_t(512) << 20);
     QCOMPARE(m_window->document().undoBudget(), std::size_t(512) << 20);
-    // a scene that grows stroke by stroke under a 16 MiB budget: the
+    // a scene that grows and moves stroke by stroke under a 16 MiB budget: the
     // history's bytes never pass it, the oldest steps give up their states
     // first, and the kept ones undo exactly
     app::Document doc(scenes::hexSheet(400));
@@ -439,7 +452,7 @@ void TestEditor::undoHistoryIsCapped() {
     std::vector<double> after{fingerprint(doc.worldNow())};   // after[k]: the world after k strokes
     std::size_t most = 0;
     for (int k = 0; k < strokes; ++k) {
-        grow(doc, size);
+        growAndShift(doc, size);
         landed(doc);
         const std::size_t held = doc.undoBytes();   // the newest step's states measured and the budget applied
         most = std::max(most, held);
@@ -481,23 +494,25 @@ void TestEditor::theNewestUndoStepStaysOverBudget() {
 }
 
 void TestEditor::undoKeepsWhatAStrokeChanged() {
-    // A stroke that heats 20 of 10,000 particles keeps one copy of the world
-    // (the world before) and the 20 records, not a second copy; undo and
-    // redo still give the worlds back whole, in the same order.
-    const int n = 10000;
+    // Ten strokes that each heat 20 of 10,000 particles keep one copy of the
+    // world (the first stroke's world before) and the records they touched,
+    // not a copy or two per stroke; undo and redo still give every world
+    // back whole, in the same order.
+    const int n = 10000, strokes = 10;
     app::Document doc(scenes::hexSheet(n));
     doc.host().setRunning(false);
-    const QByteArray start = io::serializeScene(doc.worldNow());
-    doc.commit("heat", [](World& w) {
-        for (int i = 0; i < 20; ++i) w.particles().heat[i] = 1;
-    });
+    std::vector<QByteArray> worlds{io::serializeScene(doc.worldNow())};   // worlds[k]: after k strokes
+    for (int k = 0; k < strokes; ++k) {
+        doc.commit("heat", [k](World& w) {
+            for (int i = 0; i < 20; ++i) w.particles().heat[20 * k + i] = 1;
+        });
+        worlds.push_back(io::serializeScene(doc.worldNow()));
+    }
     landed(doc);
     const std::size_t copy = std::size_t(n) * sizeof(app::ParticleRecord);
     const std::size_t held = doc.undoBytes();
-    qInfo("a 20-particle stroke on %d particles holds %.2f copies of the world", n, double(held) / copy);
-    QVERIFY2(held >= copy && held < copy + copy / 50, qPrintable(QString("%1 bytes, a copy is %2").arg(held).arg(copy)));
-    const QByteArray heated = io::serializeScene(doc.worldNow());
-    QVERIFY(heated != start);
+    qInfo("%d strokes of 20 particles on %d hold %.3f copies of the world", strokes, n, double(held) / copy);
+    QVERIFY2(held >= copy && held < copy + copy / 20, qPrintable(QString("%1 bytes, a copy is %2").arg(held).arg(copy)));
 
     // a stroke that removes some, adds some and reorders the rest: the
     // order of ids is kept, and the worlds come back byte for byte
@@ -513,20 +528,45 @@ void TestEditor::undoKeepsWhatAStrokeChanged() {
         for (int i = 0; i < s.size(); ++i) reversed[i] = s.size() - 1 - i;
         s.permute(reversed);
     });
-    landed(doc);
     const World shuffled = doc.worldNow();
-    const QByteArray shuffledBytes = io::serializeScene(shuffled);
-    doc.undo();
-    QCOMPARE(io::serializeScene(doc.worldNow()), heated);
-    doc.undo();
-    QCOMPARE(io::serializeScene(doc.worldNow()), start);
-    doc.redo();
-    QCOMPARE(io::serializeScene(doc.worldNow()), heated);
-    doc.redo();
+    worlds.push_back(io::serializeScene(shuffled));
+    for (int k = strokes; k >= 0; --k) {
+        doc.undo();
+        QCOMPARE(io::serializeScene(doc.worldNow()), worlds[k]);
+    }
+    for (int k = 1; k <= strokes + 1; ++k) {
+        doc.redo();
+        QCOMPARE(io::serializeScene(doc.worldNow()), worlds[k]);
+    }
     const World again = doc.worldNow();
-    QCOMPARE(io::serializeScene(again), shuffledBytes);
     QCOMPARE(again.particles().id, shuffled.particles().id);
     QCOMPARE(again.particles().nextId(), shuffled.particles().nextId());
+
+    // a stroke after undoing some keeps against the step below: undoing the
+    // new stroke and the older ones still lands on their worlds
+    for (int k = 0; k < 4; ++k) doc.undo();
+    doc.commit("heat again", [](World& w) { w.particles().heat[9000] = 2; });
+    const QByteArray branched = io::serializeScene(doc.worldNow());
+    doc.undo();
+    QCOMPARE(io::serializeScene(doc.worldNow()), worlds[strokes + 1 - 4]);
+    doc.undo();
+    QCOMPARE(io::serializeScene(doc.worldNow()), worlds[strokes - 4]);
+    doc.redo();
+    doc.redo();
+    QCOMPARE(io::serializeScene(doc.worldNow()), branched);
+
+
+    // an empty world after a stroke is a world too, not "the order as before"
+    app::Document small(scenes::hexSheet(100));
+    small.host().setRunning(false);
+    small.commit("clear", [](World& w) {
+        w.particles().clear();
+        w.touch();
+    });
+    small.undo();
+    QCOMPARE(small.worldNow().particles().size(), 100);
+    small.redo();
+    QCOMPARE(small.worldNow().particles().size(), 0);
 }
 
 void TestEditor::exportRunsInTheBackgroundAndCancels() {
