@@ -20,6 +20,39 @@ double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
     return (p - (a + t * ab)).norm();
 }
 
+/// How close (r0) particles the knife pushed onto its faces may stay to
+/// one another or to the rim already there. Pushed onto a face, the band
+/// the blade covers is squeezed into one row; left squeezed (only pairs
+/// under 0.5 r0 merged, as before), the row buckled out into the gap as it
+/// relaxed: about one sheet cut in 15 re-welded, most left 1-3 strays, and
+/// a sphere cut threw 1-7 particles off. Measured with the tool tests: at
+/// 0.6 a stray in most sheet cuts, at 0.7 a sphere cut now and then in two
+/// pieces, at 0.8 neither in any run.
+constexpr double kRimSpacing = 0.8;
+
+/// Removes pushed particles closer than `fraction` r0 to any particle kept.
+void thinPushed(World& w, const std::vector<int>& pushed, double fraction) {
+    ParticleSet& s = w.particles();
+    const SpatialIndex index(s.p);
+    const double reach = fraction * w.params().r0;
+    std::vector<char> isPushed(s.size(), 0), gone(s.size(), 0);
+    for (int i : pushed) isPushed[i] = 1;
+    std::vector<int> near;
+    std::vector<ParticleId> doomed;
+    for (int i : pushed) {
+        index.within(s.p[i], reach, near);
+        for (int j : near) {
+            if (j == i || gone[j]) continue;
+            // of two pushed, the younger goes; a pushed one gives way to one not pushed
+            if (isPushed[j] && s.id[j] > s.id[i]) continue;
+            gone[i] = 1;
+            doomed.push_back(s.id[i]);
+            break;
+        }
+    }
+    for (ParticleId id : doomed) w.remove(id);
+}
+
 }  // namespace
 
 int heatRegion(World& w, const Vec3& centre, double radius, double amount) {
@@ -58,6 +91,7 @@ int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double
     const Vec3 t = along / len, u = m.cross(t);   // u: the view direction made orthogonal to the stroke
     ParticleSet& s = w.particles();
     int moved = 0;
+    std::vector<int> pushed;
     for (int i = 0; i < s.size(); ++i) {
         if (s.has(i, ParticleFlag::Fixed)) continue;
         const Vec3 r = s.p[i] - a;
@@ -66,11 +100,12 @@ int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double
         s.p[i] += ((across < 0 ? -halfWidth : halfWidth) - across) * m;
         s.v[i].setZero();
         s.heat[i] = std::max(s.heat[i], heat);
+        pushed.push_back(i);
         ++moved;
     }
     if (moved) {
         w.touch();
-        removeCrowded(w, 0.5);
+        thinPushed(w, pushed, kRimSpacing);
     }
     return moved;
 }

@@ -21,7 +21,9 @@ int creaseAlong(World& w, const Vec3& a, const Vec3& b, double radius, bool crea
 /// A hot knife drawn from a to b, its blade containing the segment and the
 /// view direction: particles within `halfWidth` of the blade (and within
 /// `depth` of the segment along the view) are pushed out to its faces and
-/// heated to `heat`; particles crowded by the push are merged. With
+/// heated to `heat`; a pushed particle closer than 0.8 r0 to one kept is
+/// removed, so each rim is one row at about the spacing, not the squeezed
+/// band (which buckled back into the gap). With
 /// 2 halfWidth beyond the cutoff the two sides no longer interact (note 6.4).
 /// Returns how many particles were moved.
 int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double halfWidth, double depth,

@@ -158,6 +158,28 @@ CutResult measureCut(const World& w, double xCut, int before) {
     return r;
 }
 
+
+/// The width of a slit cut along `path` on a sphere about `centre`: the
+/// nearest pair of particles on opposite sides of the path's middle three
+/// fifths (each within 3 r0 of it; the side by the cross of the path's
+/// direction and the sphere's normal there).
+double slitWidth(const std::vector<Vec3>& p, const std::vector<Vec3>& path, const Vec3& centre) {
+    const std::size_t skip = path.size() / 5;
+    std::vector<Vec3> side[2];
+    for (const Vec3& x : p) {
+        std::size_t k = 0;
+        for (std::size_t j = 1; j < path.size(); ++j)
+            if ((x - path[j]).norm() < (x - path[k]).norm()) k = j;
+        if (k < skip || k + skip >= path.size() || (x - path[k]).norm() > 3) continue;
+        const Vec3 across = (path[k + 1] - path[k - 1]).cross(path[k] - centre);
+        side[(x - path[k]).dot(across) < 0 ? 0 : 1].push_back(x);
+    }
+    double width = 1e9;
+    for (const Vec3& a : side[0])
+        for (const Vec3& c : side[1]) width = std::min(width, (a - c).norm());
+    return width;
+}
+
 }  // namespace
 
 // The stroke marks its row and changes nothing else. On the crease
@@ -305,10 +327,8 @@ void TestToolOutcomes::cutLeavesTwoCleanPieces_data() {
 }
 
 // Cut: a stroke across the sheet along x = 0.3 loses no more particles than
-// lay within the blade's half width of the stroke and leaves no
-// non-manifold edge (100 steps on). That it leaves two clean pieces, one
-// each side, is measured and reported but not asserted: the tool does not
-// yet do so reliably (see below).
+// lay within the blade's half width of the stroke and leaves two clean
+// pieces, one each side, beyond each other's reach (below).
 void TestToolOutcomes::cutLeavesTwoCleanPieces() {
     QFETCH(int, shape);
     QFETCH(int, view);
@@ -339,25 +359,20 @@ void TestToolOutcomes::cutLeavesTwoCleanPieces() {
               r->hotStrays, r->lost, covered, r->gap, r->closest, r->mesh.vertices, r->count, r->mesh.components,
               r->mesh.boundaryLoops, r->mesh.nonManifoldEdges);
     QVERIFY(left.lost >= 0 && left.lost <= covered);
-    QCOMPARE(left.mesh.nonManifoldEdges, 0);
-    // Open, a tool bug not fixed: the cut does not reliably leave two clean
-    // pieces. Not asserted, since each fails in some runs and not others:
-    // the two largest surface pieces one each side (about one cut in 15 the
-    // heated rims bridge the gap 100 steps on: one surface piece, a
-    // particle 0.3 r0 from the path); the surface in exactly two pieces (a
-    // fragment of a few particles at times), two rims, every
-    // particle in the surface, none within 0.5 r0 of the path, exactly two
-    // components of particles within 1.5 r0. With the solver stepping a
-    // fixed 2, 4 or 8 steps between pointer events (FakeContext::setLockstep,
-    // deterministic) every cut left 1-3 particles apart from both pieces,
-    // mostly unheated corner particles, and at 8 steps a particle 0.17-0.25
-    // r0 from the path; running freely, one cut in five or so shows one of
-    // these (a heated rim particle bridging the gap, a stray, a particle in
-    // no triangle).
-    for (const CutResult* r : {&left, &later})
-        if (!r->surfaceApart || !r->sidesApart || r->components != 2 || r->surfacePieces != 2 || r->mesh.boundaryLoops != 2 ||
-            r->mesh.vertices != r->count || r->closest <= 0.5)
-            qWarning("cut %s: %d strays %d steps on", QTest::currentDataTag(), r->strays, r == &left ? 100 : 400);
+    // Two clean pieces, one each side, 100 and 400 steps on: the surface in
+    // exactly two pieces with a rim each, every particle in it, no stray,
+    // none within 0.5 r0 of the path, and the pieces beyond each other's reach
+    // (before the knife thinned what it pushed onto its faces, about one cut
+    // in 15 re-welded and most left 1-3 strays: the pushed band, squeezed
+    // into one row, buckled into the gap as it relaxed)
+    for (const CutResult* r : {&left, &later}) {
+        const QByteArray when = QByteArray::number(r == &left ? 100 : 400) + " steps on";
+        QVERIFY2(r->surfaceApart && r->sidesApart, when.constData());
+        QVERIFY2(r->components == 2 && r->strays == 0, when.constData());
+        QVERIFY2(r->surfacePieces == 2 && r->mesh.boundaryLoops == 2, when.constData());
+        QVERIFY2(r->mesh.vertices == r->count && r->mesh.nonManifoldEdges == 0, when.constData());
+        QVERIFY2(r->closest > 0.5 && r->gap > 2.5, when.constData());
+    }
     QCOMPARE(b->doc->undoStack().count(), 1);
     QVERIFY(b->undoAllRestores());
 }
@@ -369,8 +384,8 @@ void TestToolOutcomes::cutSlitsTheSphere_data() {
 // Cut on the sphere: a stroke across its face (1.2 of its drawn radius)
 // opens a slit along the stroke: 100 steps on the surface (its
 // triangulation) is one piece with one rim, the slit, and no more particles
-// are lost than lay within the blade's half width of the aimed path. What
-// is not asserted, and why, is below.
+// are lost than lay within the blade's half width of the aimed path, no
+// particle leaves the surface and the slit stays open (below).
 void TestToolOutcomes::cutSlitsTheSphere() {
     QFETCH(int, shape);
     QFETCH(int, view);
@@ -389,25 +404,31 @@ void TestToolOutcomes::cutSlitsTheSphere() {
     for (const Vec3& p : rs.front().before.p) covered += distanceToPolyline(p, path) < halfWidth;
     QVERIFY(b->run(100));
     const World w = b->pause();
-    double closest = 1e9;
-    for (const Vec3& p : w.particles().p) closest = std::min(closest, distanceToPolyline(p, path));
+    const double width = slitWidth(w.particles().p, path, b->centre);
     const int pieces = connectedComponents(w.particles().p, 1.5);
     const TopologyReport t = analyze(triangulate(w));
     const int lost = rs.front().before.size() - w.particles().size();
-    qInfo("cut %s: %d lost, the blade's width covered %d; nearest to the path %.3f r0; %d piece(s); mesh: %d of %d "
-          "particles, %d components, %d loops, %d non-manifold edges", QTest::currentDataTag(), lost, covered, closest,
-          pieces, t.vertices, w.particles().size(), t.components, t.boundaryLoops, t.nonManifoldEdges);
+    b->resume();
+    QVERIFY(b->run(900));
+    const double widthLater = slitWidth(b->pause().particles().p, path, b->centre);
+    qInfo("cut %s: %d lost, the blade's width covered %d; the slit's middle %.3f r0 wide, %.3f 1000 steps on; %d "
+          "piece(s); mesh: %d of %d particles, %d components, %d loops, %d non-manifold edges", QTest::currentDataTag(),
+          lost, covered, width, widthLater, pieces, t.vertices, w.particles().size(), t.components, t.boundaryLoops,
+          t.nonManifoldEdges);
     QCOMPARE(t.components, 1);
     QCOMPARE(t.boundaryLoops, 1);
     QCOMPARE(t.nonManifoldEdges, 0);
     QVERIFY(lost >= 0 && lost <= covered);
-    // Open (a tool bug not fixed): on the sphere the cut throws particles
-    // off. Measured over three runs: 1-7 particles apart from the surface
-    // (2-8 pieces of particles within 1.5 r0; 2-8 particles in no triangle),
-    // and from the orbited view a particle 0.30-0.42 r0 from the path.
-    if (pieces != 1 || t.vertices != w.particles().size() || closest <= 0.5)
-        qWarning("cut %s: %d pieces of particles, %d outside the mesh, nearest to the path %.2f r0",
-                 QTest::currentDataTag(), pieces, w.particles().size() - t.vertices, closest);
+    // clean rims: nothing thrown off (before the knife thinned what it pushed
+    // onto its faces, 1-7 particles left the surface)
+    QCOMPARE(pieces, 1);
+    QCOMPARE(t.vertices, w.particles().size());
+    // The slit stays open: its rims never within a neighbour's reach. The
+    // sphere is made a little tight (0.975 r0), and the slit lets it out:
+    // the rims bulge in and back. Measured in 8 runs from the top: 2.75-3.0
+    // r0 wide 100 steps on, once 1.80 (then 2.52 1000 steps on).
+    QVERIFY2(width > 1.5, qPrintable(QString("the slit %1 r0 wide").arg(width)));
+    QVERIFY2(widthLater > 2, qPrintable(QString("the slit %1 r0 wide 1000 steps on").arg(widthLater)));
     QCOMPARE(b->doc->undoStack().count(), 1);
     QVERIFY(b->undoAllRestores());
 }
