@@ -9,6 +9,7 @@ add_library(surfel_model STATIC
   thread_governor.cpp
   integrators.cpp
   world.cpp
+  world_sleep.cpp
   snapshot.cpp
   solver_host.cpp
   step_guard.cpp

@@ -358,4 +358,12 @@ Mesh solidMesh(const Solid& s, double planeHalf) {
     return m;
 }
 
+std::vector<int> particlesInside(const ParticleSet& s, const Solid& region, double within) {
+    std::vector<int> out;
+    const double reach = region.extent() + within;
+    for (int i = 0; i < s.size(); ++i)
+        if ((s.p[i] - region.position).norm() <= reach && region.signedDistance(s.p[i]) < within) out.push_back(i);
+    return out;
+}
+
 }  // namespace surfel::model

@@ -107,4 +107,7 @@ struct Solid {
 /// half-width `planeHalf` about its position), wound outwards.
 Mesh solidMesh(const Solid& s, double planeHalf = 5);
 
+/// Indices of the particles inside a region (signed distance below `within`).
+std::vector<int> particlesInside(const ParticleSet& s, const Solid& region, double within);
+
 }  // namespace surfel::model
