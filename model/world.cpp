@@ -19,7 +19,8 @@ World::World(const Params& p) : m_params(p), m_integrator(makeIntegrator(p.integ
 
 World::World(const World& o)
     : m_params(o.m_params), m_particles(o.m_particles), m_springs(o.m_springs),
-      m_solids(o.m_solids), m_nextSolidId(o.m_nextSolidId), m_timeline(o.m_timeline),
+      m_solids(o.m_solids), m_localStretches(o.m_localStretches), m_nextSolidId(o.m_nextSolidId),
+      m_timeline(o.m_timeline),
       m_clock(o.m_clock), m_playing(o.m_playing), m_created(o.m_created), m_deleted(o.m_deleted),
       m_cappedSteps(o.m_cappedSteps),
       m_integrator(makeIntegrator(o.m_params.integrator)), m_steps(o.m_steps),
@@ -34,6 +35,7 @@ World& World::operator=(const World& o) {
         m_particles = std::move(copy.m_particles);
         m_springs = std::move(copy.m_springs);
         m_solids = std::move(copy.m_solids);
+        m_localStretches = std::move(copy.m_localStretches);
         m_nextSolidId = copy.m_nextSolidId;
         m_timeline = std::move(copy.m_timeline);
         m_clock = copy.m_clock;
@@ -184,6 +186,28 @@ void World::reorderIfStale() {
 }
 
 // --- solids, heat, timeline and creation ------------------------------------
+
+void World::setLocalStretch(const LocalStretch& r) {
+    std::erase_if(m_localStretches, [&](const LocalStretch& o) { return o.around == r.around; });
+    m_localStretches.push_back(r);
+}
+
+void World::applyLocalStretches(double minHeat, const std::function<void(std::size_t)>& spend, std::size_t& budget) {
+    std::erase_if(m_localStretches, [&](const LocalStretch& r) {
+        return m_steps >= r.until || m_particles.indexOf(r.around) < 0;
+    });
+    for (const LocalStretch& r : m_localStretches) {
+        if (r.every <= 0 || m_steps % std::uint64_t(r.every) != 0) continue;
+        const Vec3 a = r.from, b = m_particles.p[m_particles.indexOf(r.around)];
+        const double reach2 = r.reach * r.reach;
+        auto near = [&](Vec3& at, Vec3&) {
+            const Vec3 ab = b - a;
+            const double t = ab.squaredNorm() > 0 ? std::clamp((at - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+            return (at - a - t * ab).squaredNorm() <= reach2;
+        };
+        spend(stretch(*this, r.rule, minHeat, near, budget).size());
+    }
+}
 
 std::uint32_t World::addSolid(Solid so) {
     if (so.id == 0 || solid(so.id)) so.id = m_nextSolidId;
@@ -388,6 +412,7 @@ void World::applyCreation(StepResult& res) {
         budget -= std::min(made, budget);
     };
     if (due(p.stretchEvery)) spend(stretch(*this, p.stretchRule, minHeat, {}, budget).size());
+    applyLocalStretches(minHeat, spend, budget);
     if (due(p.growEvery)) spend(grow(*this, p.growRule, minHeat, {}, budget).size());
     if (due(p.crowdEvery)) res.deleted += removeCrowded(*this, p.crowdFraction);
     if (p.adaptiveSpacing && due(p.spacingRule.every)) {

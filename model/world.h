@@ -12,6 +12,7 @@
 #include "timeline.h"
 
 #include <memory>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,21 @@ struct Spring {
     ParticleId id = 0;
     Vec3 anchor = Vec3::Zero();
     double stiffness = 1;   ///< (epsilon / r0^2)
+};
+
+/// A stretching rule left running near a pulled particle for a while: the
+/// region a tool pulled (Stretch) keeps its openings filled while it moves
+/// and settles. Particles are made within `reach` of the segment from
+/// `from` to where the particle is now. It lives in memory only (a scene
+/// file does not keep it) and ends at step `until`, when the particle is
+/// gone, or when undo puts a world back (clearLocalStretches).
+struct LocalStretch {
+    ParticleId around = 0;
+    Vec3 from = Vec3::Zero();
+    double reach = 0;   ///< (length)
+    StretchRule rule;
+    std::uint64_t until = 0;   ///< the world's step count at which it ends
+    int every = 4;             ///< steps between passes
 };
 
 struct StepResult {
@@ -88,6 +104,11 @@ public:
     bool removeSolid(std::uint32_t id);
     /// Replaces every solid (undo); fresh ids continue past the largest.
     void setSolids(std::vector<Solid> solids);
+
+    /// Starts a local stretching rule, or replaces the one around the same particle.
+    void setLocalStretch(const LocalStretch& r);
+    void clearLocalStretches() { m_localStretches.clear(); }
+    const std::vector<LocalStretch>& localStretches() const { return m_localStretches; }
     /// The solid with this id, or nullptr.
     Solid* solid(std::uint32_t id);
     const Solid* solid(std::uint32_t id) const;
@@ -154,6 +175,7 @@ private:
     void applySolids(StepResult& res);
     void applyHeat();
     void applyCreation(StepResult& res);
+    void applyLocalStretches(double minHeat, const std::function<void(std::size_t)>& spend, std::size_t& budget);
     // sleeping
     void noticeOutsideChanges(StepResult& res);
     void wakeNearSolids(StepResult& res);
@@ -165,6 +187,7 @@ private:
     ParticleSet m_particles;
     std::vector<Spring> m_springs;
     std::vector<Solid> m_solids;
+    std::vector<LocalStretch> m_localStretches;
     std::uint32_t m_nextSolidId = 1;
     Timeline m_timeline;
     std::uint64_t m_clock = 0;

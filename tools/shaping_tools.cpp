@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <numbers>
 
 namespace surfel::tools {
@@ -385,6 +386,7 @@ public:
         m_last = c.pointAtDepth(p.x, p.y, m_depth);
         c.beginStroke("Stretch");
         c.edit(m_hold.pin(std::vector{m_id}));   // held under the pointer while the simulation runs
+        m_from = s->p[i];
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_id) return;
@@ -394,13 +396,8 @@ public:
         // sees each opening before it is wider than it can fill
         const double r0 = r0Of(c);
         const int pieces = std::max(1, int(std::ceil(delta.norm() / (r0 / 3))));
-        // the world's stretching rule, opening threshold from the tool: a pull
-        // stretches smoothly, so openings are filled before they reach 2 r0
         c.edit([id = m_id, step = Vec3(delta / pieces), pieces, r = param("radius") * r0, fill = param("fill")](World& w) {
-            model::StretchRule rule = w.params().stretchRule;
-            rule.dMin = fill;
-            rule.rEmpty = fill / 2;   // a child lands at least fill/2 from everyone, parents included
-            rule.dMax = std::max(rule.dMax, fill);
+            const model::StretchRule rule = pullRule(w, fill);
             for (int k = 0; k < pieces; ++k) {
                 model::pull(w, id, step, r);
                 model::stretch(w, rule);
@@ -411,6 +408,14 @@ public:
         if (!m_id) return;
         move(c, p);
         c.edit(m_hold.release(std::vector{m_id}));
+        // Let go, the pull's tent springs back, and that tore holes of 2.3 to
+        // 2.8 r0 within 400 steps: the world's own rule (openings of 2 r0)
+        // keeps running there a while. Not the tool's 1.5: run every few
+        // steps on a moving lattice it fires on second neighbours (1.73 r0),
+        // and it made thousands of particles.
+        c.edit([id = m_id, from = m_from, reach = reachOf(c)](World& w) {
+            w.setLocalStretch({id, from, reach, w.params().stretchRule, w.stepCount() + kSettleSteps});
+        });
         c.endStroke();
         m_id = 0;
     }
@@ -421,9 +426,24 @@ public:
     }
 
 private:
+    /// Steps the rule runs on after the release.
+    static constexpr std::uint64_t kSettleSteps = 1000;
+
+    /// The world's stretching rule with the tool's opening threshold: a pull
+    /// stretches smoothly, so openings are filled before they reach 2 r0.
+    static model::StretchRule pullRule(const World& w, double fill) {
+        model::StretchRule rule = w.params().stretchRule;
+        rule.dMin = fill;
+        rule.rEmpty = fill / 2;   // a child lands at least fill/2 from everyone, parents included
+        rule.dMax = std::max(rule.dMax, fill);
+        return rule;
+    }
+    /// How far from the pull the rule runs: the falloff's radius and a spacing.
+    double reachOf(ToolContext& c) const { return (param("radius") + 1) * r0Of(c); }
+
     model::ParticleId m_id = 0;
     double m_depth = 0;
-    Vec3 m_last = Vec3::Zero();
+    Vec3 m_last = Vec3::Zero(), m_from = Vec3::Zero();
     Hold m_hold;
 };
 

@@ -567,6 +567,14 @@ void TestEditor::undoKeepsWhatAStrokeChanged() {
     QCOMPARE(small.worldNow().particles().size(), 100);
     small.redo();
     QCOMPARE(small.worldNow().particles().size(), 0);
+
+    // a rule a tool left running (Stretch's, after its release) belongs to
+    // the world the tool left: undo ends it
+    small.undo();
+    small.commit("pull", [](World& w) { w.setLocalStretch({w.particles().id[0], Vec3::Zero(), 3, {}, 1000000}); });
+    QCOMPARE(int(small.worldNow().localStretches().size()), 1);
+    small.undo();
+    QVERIFY(small.worldNow().localStretches().empty());
 }
 
 void TestEditor::exportRunsInTheBackgroundAndCancels() {

@@ -44,6 +44,7 @@ private slots:
     void holeIsFilled();
     void stretchIsIdleOnARestingSheet();
     void stretchFillsAnOpenedSheet();
+    void localStretchFillsOnlyNearItsParticleAndEnds();
     void crowdedParticlesAreRemoved();
 };
 
@@ -138,6 +139,43 @@ void TestCreation::stretchFillsAnOpenedSheet() {
     QVERIFY(closestPair(w) >= 1.0 - 1e-9);
     // new particles face like their parents
     for (ParticleId id : created) QVERIFY(w.particles().normal(w.particles().indexOf(id)).z() > 0.999);
+}
+
+// A local rule (what Stretch leaves running after its release) fills the
+// openings within its reach of the segment from `from` to its particle,
+// every `every` steps, and nothing elsewhere; it ends at `until`.
+void TestCreation::localStretchFillsOnlyNearItsParticleAndEnds() {
+    World w = scenes::hexSheet(400);
+    for (Vec3& p : w.particles().p) p *= 2.1;   // every bond opened: the world's rule would fill all of them
+    w.touch();
+    Params prm = w.params();
+    prm.alphaLJ = prm.alphaP = prm.alphaN = 0;   // nothing moves: only the rule acts
+    w.setParams(prm);
+    int around = 0;
+    for (int i = 1; i < w.particles().size(); ++i)
+        if (w.particles().p[i].norm() < w.particles().p[around].norm()) around = i;
+    const ParticleId id = w.particles().id[around];
+    const Vec3 from = w.particles().p[around] - Vec3(4, 0, 0);
+    const double reach = 3;
+    const int before = w.particles().size();
+    w.setLocalStretch({id, from, reach, StretchRule{}, w.stepCount() + 8, 4});
+    for (int k = 0; k < 20; ++k) QVERIFY(w.step().ok);
+    const ParticleSet& s = w.particles();
+    const Vec3 to = s.p[s.indexOf(id)];
+    int made = 0;
+    for (int i = 0; i < s.size(); ++i) {
+        if (s.id[i] <= ParticleId(before)) continue;
+        ++made;
+        const Vec3 ab = to - from;
+        const double t = std::clamp((s.p[i] - from).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        QVERIFY2((s.p[i] - from - t * ab).norm() <= reach + 1e-9, "a particle made outside the rule's reach");
+    }
+    qInfo("local rule: %d made within %.0f r0 of its segment", made, reach);
+    QVERIFY(made > 10);
+    QVERIFY(w.localStretches().empty());   // ended at its step
+    const int after = s.size();
+    for (int k = 0; k < 8; ++k) QVERIFY(w.step().ok);
+    QCOMPARE(w.particles().size(), after);
 }
 
 void TestCreation::crowdedParticlesAreRemoved() {

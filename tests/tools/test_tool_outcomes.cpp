@@ -441,7 +441,8 @@ void TestToolOutcomes::cutSlitsTheSphere() {
 // leaves it (the solver paused before the release) the surface is one
 // piece with no hole wider than 2 r0 (widestHole: the largest empty circle
 // through three particles around its centre; 1.15 r0 on the settled
-// lattice) and the rule has added particles.
+// lattice) and the rule has added particles. What the surface does after
+// the release is measured and reported (below).
 void TestToolOutcomes::stretchFollowsTheCursor() {
     QFETCH(int, shape);
     QFETCH(int, view);
@@ -541,11 +542,14 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     QCOMPARE(piecesAtRelease, 1);
     QVERIFY(holeAtRelease < 2);
     QVERIFY(countAtRelease > before);
-    // Not asserted: once let go, the tent the pull left snaps back and often
-    // tears (widest hole after 400 more steps, three runs: sphere top
-    // 2.44-2.54 r0, sphere front 2.35-2.81, sphere orbit 1.90-2.55, sheet
-    // front 1.96-2.35, sheet orbit 1.39-2.09 with once a second piece; sheet
-    // top 1.15). The stroke's own outcome is the one above; this is open.
+    // Not asserted: let go, the tent the pull left springs back. Before the
+    // tool left the world's rule running there after the release it often
+    // tore (widest hole 400 steps on, three runs: sphere top 2.44-2.54 r0,
+    // sphere front 2.35-2.81, sphere orbit 1.90-2.55, sheet front 1.96-2.35,
+    // sheet orbit 1.39-2.09 with once a second piece; sheet top 1.15). With
+    // it, on a quiet machine all six stay whole with holes of 1.15-1.88 r0 in
+    // every run; with the whole test suite running beside, two of the six
+    // tore (a second piece, holes of 2.46 and 3.08 r0). Still open.
     if (pieces != 1 || hole >= 2) qWarning("stretch %s: the surface tore after the stroke", QTest::currentDataTag());
     QCOMPARE(b->doc->undoStack().count(), 1);
     QVERIFY(b->undoAllRestores());
