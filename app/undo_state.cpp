@@ -81,8 +81,9 @@ void WorldRecord::capture(const World& w, RecordCache& cache) {
         m_reordered = was.id != now.id;
         if (m_reordered) m_order = now.id;
         for (int i = 0; i < now.size(); ++i) {
-            const int j = was.indexOf(now.id[i]);
-            if (j < 0 || !ParticleRecord::of(now, i).sameAs(was, j)) m_changed.push_back(ParticleRecord::of(now, i));
+            const ParticleRecord r = ParticleRecord::of(now, i);
+            const int j = was.indexOf(r.id);
+            if (j < 0 || !r.sameAs(was, j)) m_changed.push_back(r);
         }
         const std::size_t own = m_changed.size() * sizeof(ParticleRecord) + m_order.size() * sizeof(ParticleId);
         int depth = 0;

@@ -412,7 +412,7 @@ void World::applyCreation(StepResult& res) {
         budget -= std::min(made, budget);
     };
     if (due(p.stretchEvery)) spend(stretch(*this, p.stretchRule, minHeat, {}, budget).size());
-    applyLocalStretches(minHeat, spend, budget);
+    if (!m_localStretches.empty()) applyLocalStretches(minHeat, spend, budget);   // the step is hot: no std::function when none
     if (due(p.growEvery)) spend(grow(*this, p.growRule, minHeat, {}, budget).size());
     if (due(p.crowdEvery)) res.deleted += removeCrowded(*this, p.crowdFraction);
     if (p.adaptiveSpacing && due(p.spacingRule.every)) {

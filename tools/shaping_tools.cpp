@@ -14,7 +14,6 @@
 #include <atomic>
 #include <cmath>
 #include <iterator>
-#include <limits>
 #include <numbers>
 
 namespace surfel::tools {
