@@ -22,6 +22,10 @@ model::Vec3 ViewInput::surfacePoint(const model::Snapshot* s, double x, double y
     return views::pointAtDepth(cam, x, y, s ? views::inferDepth(*s, cam, x, y) : cam.distance);
 }
 
+std::optional<model::Vec3> ViewInput::surfaceUnder(const model::Snapshot& s, double x, double y) const {
+    return views::surfaceUnder(s, m_view.camera(), x, y);
+}
+
 model::Vec3 ViewInput::pointAtDepth(double x, double y, double depth) const {
     return views::pointAtDepth(m_view.camera(), x, y, depth);
 }

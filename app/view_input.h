@@ -25,6 +25,7 @@ public:
     int pickParticle(const model::Snapshot& s, double x, double y) const override;
     std::vector<int> particlesInRect(const model::Snapshot& s, double x0, double y0, double x1, double y1) const override;
     model::Vec3 surfacePoint(const model::Snapshot* s, double x, double y) const override;
+    std::optional<model::Vec3> surfaceUnder(const model::Snapshot& s, double x, double y) const override;
     double depthOf(const model::Vec3& p) const override { return m_view.camera().project(p).z(); }
     model::Vec3 pointAtDepth(double x, double y, double depth) const override;
     model::Vec3 viewDirection() const override { return m_view.camera().forward(); }

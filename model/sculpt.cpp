@@ -30,7 +30,11 @@ double distanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
 /// pieces, at 0.8 neither in any run.
 constexpr double kRimSpacing = 0.8;
 
-/// Removes pushed particles closer than `fraction` r0 to any particle kept.
+/// Removes pushed particles closer than `fraction` r0 to any particle kept,
+/// and then those left with fewer than two neighbours within 1.5 r0: where a
+/// blade crosses a sheet's edge obliquely it leaves a sliver whose tip is a
+/// lone particle on one bond, a hair that joins no triangle of the surface
+/// (a stroke at 40 degrees to the rows left one at a corner).
 void thinPushed(World& w, const std::vector<int>& pushed, double fraction) {
     ParticleSet& s = w.particles();
     const SpatialIndex index(s.p);
@@ -48,6 +52,19 @@ void thinPushed(World& w, const std::vector<int>& pushed, double fraction) {
             gone[i] = 1;
             doomed.push_back(s.id[i]);
             break;
+        }
+    }
+    const double bond = 1.5 * w.params().r0;
+    for (bool changed = true; changed;) {   // a hair removed can leave another
+        changed = false;
+        for (int i : pushed) {
+            if (gone[i]) continue;
+            index.within(s.p[i], bond, near);
+            const auto bonds = std::count_if(near.begin(), near.end(), [&](int j) { return j != i && !gone[j]; });
+            if (bonds >= 2) continue;
+            gone[i] = 1;
+            doomed.push_back(s.id[i]);
+            changed = true;
         }
     }
     for (ParticleId id : doomed) w.remove(id);
@@ -107,6 +124,14 @@ int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double
         w.touch();
         thinPushed(w, pushed, kRimSpacing);
     }
+    return moved;
+}
+
+int KnifeStroke::cut(World& w, const Vec3& a, const Vec3& b, const Vec3& normal) {
+    m_blades.push_back({a, b, normal});
+    int moved = 0;
+    for (auto blade = m_blades.rbegin(); blade != m_blades.rend(); ++blade)
+        moved += knifeCut(w, blade->a, blade->b, blade->normal, m_halfWidth, m_depth, m_heat);
     return moved;
 }
 

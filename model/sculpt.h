@@ -29,6 +29,27 @@ int creaseAlong(World& w, const Vec3& a, const Vec3& b, double radius, bool crea
 int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double halfWidth, double depth,
              double heat);
 
+/// One knife stroke: its blades so far. Each new blade also clears again
+/// what crept back into the earlier ones. While a stroke is drawn its slit
+/// ends in a tip, where the two rims are still in reach of each other; the
+/// tip pulls them together and the slit zips shut behind a slow stroke (in
+/// the editor, where the solver takes hundreds of steps between two pointer
+/// events, a stroke across a sheet left it in one piece, crumpled).
+class KnifeStroke {
+public:
+    KnifeStroke(double halfWidth, double depth, double heat) : m_halfWidth(halfWidth), m_depth(depth), m_heat(heat) {}
+    /// Cuts from a to b with a blade holding `normal` (knifeCut's `viewDir`),
+    /// then along every earlier blade again. Returns how many particles moved.
+    int cut(World& w, const Vec3& a, const Vec3& b, const Vec3& normal);
+
+private:
+    struct Blade {
+        Vec3 a, b, normal;
+    };
+    std::vector<Blade> m_blades;
+    double m_halfWidth, m_depth, m_heat;
+};
+
 /// The particles connected to `seed` by neighbours closer than 1.5 r0.
 std::vector<ParticleId> pieceOf(const World& w, ParticleId seed);
 

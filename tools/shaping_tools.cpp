@@ -15,6 +15,7 @@
 #include <cmath>
 #include <iterator>
 #include <numbers>
+#include <optional>
 
 namespace surfel::tools {
 
@@ -208,25 +209,66 @@ private:
     SolidShape m_shape = SolidShape::Sphere;
 };
 
+/// The plane a stroke follows off the surface: the tangent plane where it
+/// last met the surface (or will first meet it).
+struct TangentPlane {
+    Vec3 point = Vec3::Zero(), normal = Vec3::UnitZ();
+};
+
+/// The surface's tangent plane at a point of it: the mean of the oriented
+/// frames' normals within 1.5 r0, each turned to face the viewer (so the two
+/// sides of a fold do not cancel); the view direction where there are none.
+TangentPlane tangentPlaneAt(const model::Snapshot& s, const Vec3& at, const Vec3& view) {
+    const double reach = 1.5 * s.params.r0;
+    Vec3 sum = Vec3::Zero();
+    for (int i = 0; i < s.size(); ++i) {
+        if ((s.flags[i] & model::ParticleFlag::Unoriented) || (s.p[i] - at).squaredNorm() > reach * reach)
+            continue;
+        const Vec3 n = s.q[i] * Vec3::UnitZ();
+        sum += n.dot(view) > 0 ? Vec3(-n) : n;
+    }
+    return {at, sum.norm() > 1e-9 ? Vec3(sum.normalized()) : Vec3(-view)};
+}
+
+/// Where the pointer's ray meets the plane; where it meets it too obliquely
+/// (beyond a sphere's outline the tangent plane runs almost along the view)
+/// or far beyond where the pointer is drawn, the point under the pointer at
+/// the plane's point's depth.
+Vec3 onPlane(const ToolContext& c, const Pointer& p, const TangentPlane& plane) {
+    const Vec3 flat = c.pointAtDepth(p.x, p.y, c.depthOf(plane.point));
+    const ToolContext::Ray r = c.ray(p.x, p.y);
+    const double facing = plane.normal.dot(r.direction);
+    if (std::abs(facing) < 0.2) return flat;
+    const double t = plane.normal.dot(plane.point - r.origin) / facing;
+    const Vec3 hit = r.origin + t * r.direction;
+    if (t < r.nearT || t > r.farT || (hit - plane.point).norm() > 3 * (flat - plane.point).norm()) return flat;
+    return hit;
+}
+
 /// Base of the brush strokes: press, moves and release become one undo step
-/// of segments from the previous pointer position to the current one.
+/// of segments from the previous pointer position to the current one, on
+/// the surface drawn under the pointer. Where the pointer is off the surface
+/// (a stroke begun beside a sheet, or leaving it) the stroke follows the
+/// surface's tangent plane where it meets it, so a knife drawn across a
+/// sheet from outside enters at its edge, in its plane. Before the stroke
+/// first meets the surface its points wait; a stroke that never meets it
+/// does nothing.
 class StrokeTool : public Tool {
 public:
     void press(ToolContext& c, const Pointer& p) override {
-        m_last = surfacePoint(c, p);
         m_active = true;
+        m_onSurface = false;
+        m_waiting.clear();
         c.beginStroke(label());
-        segment(c, m_last, m_last, p);
+        begin(c);
+        add(c, p);
     }
     void move(ToolContext& c, const Pointer& p) override {
-        if (!m_active) return;
-        const Vec3 now = surfacePoint(c, p);
-        segment(c, m_last, now, p);
-        m_last = now;
+        if (m_active) add(c, p);
     }
     void release(ToolContext& c, const Pointer& p) override {
         if (!m_active) return;
-        move(c, p);
+        add(c, p);
         c.endStroke();
         m_active = false;
     }
@@ -237,11 +279,40 @@ public:
     }
 
 protected:
+    /// A new stroke begins (before its first segment).
+    virtual void begin(ToolContext&) {}
     virtual void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer& p) = 0;
 
 private:
+    void add(ToolContext& c, const Pointer& p) {
+        const model::SnapshotPtr s = c.snapshot();
+        const std::optional<Vec3> under = s ? c.surfaceUnder(*s, p.x, p.y) : std::nullopt;
+        if (!under && !m_onSurface) {
+            m_waiting.push_back(p);
+            return;
+        }
+        if (under) m_plane = tangentPlaneAt(*s, *under, c.viewDirection());
+        const Vec3 now = under ? *under : onPlane(c, p, m_plane);
+        if (!m_onSurface) {
+            m_onSurface = true;
+            // the part drawn before the surface was reached, on its plane
+            m_last = m_waiting.empty() ? now : onPlane(c, m_waiting.front(), m_plane);
+            segment(c, m_last, m_last, m_waiting.empty() ? p : m_waiting.front());
+            for (std::size_t k = 1; k < m_waiting.size(); ++k) {
+                const Vec3 at = onPlane(c, m_waiting[k], m_plane);
+                segment(c, m_last, at, m_waiting[k]);
+                m_last = at;
+            }
+            m_waiting.clear();
+        }
+        segment(c, m_last, now, p);
+        m_last = now;
+    }
+
     Vec3 m_last = Vec3::Zero();
-    bool m_active = false;
+    TangentPlane m_plane;
+    std::vector<Pointer> m_waiting;   ///< pointer positions before the stroke met the surface
+    bool m_active = false, m_onSurface = false;
 };
 
 /// Paints heat: the region becomes deformable (and, under heat gating, the
@@ -300,20 +371,26 @@ public:
     QString label() const override { return "Cut"; }
 
 protected:
+    void begin(ToolContext& c) override {
+        const double r0 = r0Of(c);
+        // touched only by the stroke's edits, on the solver thread
+        m_knife = std::make_shared<model::KnifeStroke>(param("width") * r0, param("depth") * r0, param("heat"));
+    }
     void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer&) override {
         if ((to - from).norm() < 1e-9) return;
-        const double r0 = r0Of(c);
         // The blade stands on the surface: it holds the stroke and the
         // surface's normal under it, not the view direction. Seen obliquely,
         // a blade along the view lies almost flat on a sheet and pushes its
         // particles out of it instead of apart (from an orbited view, 26
         // degrees above the sheet, the sheet was left whole); seen from
         // straight above the two blades are the same.
-        c.edit([from, to, view = c.viewDirection(), w = param("width") * r0, d = param("depth") * r0,
-                h = param("heat")](World& world) {
-            model::knifeCut(world, from, to, surfaceNormalAlong(world, from, to, view), w, d, h);
+        c.edit([from, to, view = c.viewDirection(), knife = m_knife](World& world) {
+            knife->cut(world, from, to, surfaceNormalAlong(world, from, to, view));
         });
     }
+
+private:
+    std::shared_ptr<model::KnifeStroke> m_knife;
 };
 
 /// Drags a whole piece of surface (everything connected to the grabbed

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <set>
 
 namespace surfel::tools {
@@ -38,6 +39,9 @@ public:
     /// The point under (x, y) at the depth of the particles drawn near it
     /// (at the view's focus when there are none, or no snapshot).
     virtual Vec3 surfacePoint(const model::Snapshot* s, double x, double y) const = 0;
+    /// The point of the surface drawn under (x, y), within r0 of a
+    /// particle; none when the pointer is off the surface.
+    virtual std::optional<Vec3> surfaceUnder(const model::Snapshot& s, double x, double y) const = 0;
     /// The view depth of a point, and the point under (x, y) at a depth.
     virtual double depthOf(const Vec3& p) const = 0;
     virtual Vec3 pointAtDepth(double x, double y, double depth) const = 0;

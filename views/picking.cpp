@@ -64,8 +64,12 @@ std::vector<int> particlesInRect(const model::Snapshot& s, const Camera& c, doub
 }
 
 double inferDepth(const model::Snapshot& s, const Camera& c, double x, double y, double radiusPx) {
+    return surfaceDepth(s, c, x, y, radiusPx).value_or(c.distance);   // nothing near: the focus plane
+}
+
+std::optional<double> surfaceDepth(const model::Snapshot& s, const Camera& c, double x, double y, double radiusPx) {
     const std::vector<OnScreen> near = frontLayer(s, c, x, y, radiusPx);
-    if (near.empty()) return c.distance;   // nothing near: the focus plane
+    if (near.empty()) return std::nullopt;
     // The surface through the nearest few on screen, evaluated under the
     // cursor: on a plane the reciprocal of the view depth is affine in the
     // pixel coordinates, so a least-squares fit of 1/depth over the six
@@ -100,6 +104,16 @@ double inferDepth(const model::Snapshot& s, const Camera& c, double x, double y,
     const double inverse = svd.solve(b)(0);
     if (!(inverse > 0)) return mean;
     return std::clamp(1 / inverse, lo - s.params.r0, hi + s.params.r0);
+}
+
+std::optional<Vec3> surfaceUnder(const model::Snapshot& s, const Camera& c, double x, double y) {
+    const std::optional<double> depth = surfaceDepth(s, c, x, y);
+    if (!depth) return std::nullopt;
+    const Vec3 at = pointAtDepth(c, x, y, *depth);
+    const double reach2 = s.params.r0 * s.params.r0;
+    for (const Vec3& p : s.p)
+        if ((p - at).squaredNorm() <= reach2) return at;
+    return std::nullopt;
 }
 
 Vec3 pointAtDepth(const Camera& c, double x, double y, double depth) {

@@ -63,6 +63,9 @@ public:
     model::Vec3 surfacePoint(const model::Snapshot* s, double x, double y) const override {
         return views::pointAtDepth(m_camera, x, y, s ? views::inferDepth(*s, m_camera, x, y) : m_camera.distance);
     }
+    std::optional<model::Vec3> surfaceUnder(const model::Snapshot& s, double x, double y) const override {
+        return views::surfaceUnder(s, m_camera, x, y);
+    }
     double depthOf(const model::Vec3& p) const override { return m_camera.project(p).z(); }
     model::Vec3 pointAtDepth(double x, double y, double depth) const override {
         return views::pointAtDepth(m_camera, x, y, depth);

@@ -89,7 +89,14 @@ World creaseSheet() {
 }
 int rowOf(ParticleId id) { return int((id - 1) / 14); }
 
-/// What a cut along x = xCut left: the pieces of its triangulated surface
+/// A straight cut's line in the sheet's plane z = 0: a point of it and its
+/// unit direction; side() is the signed distance from it.
+struct CutLine {
+    Vec3 origin, along;
+    double side(const Vec3& p) const { return (p - origin).dot(Vec3(-along.y(), along.x(), 0)); }
+};
+
+/// What a cut along a line left: the pieces of its triangulated surface
 /// and whether each lies wholly on one side; its two largest components
 /// (neighbours within 1.5 r0) and whether each lies wholly on one side, the particles
 /// in neither (strays) and how many of them the knife heated, the nearest
@@ -101,7 +108,7 @@ struct CutResult {
     double gap = 1e9, closest = 1e9;
     TopologyReport mesh;
 };
-CutResult measureCut(const World& w, double xCut, int before) {
+CutResult measureCut(const World& w, const CutLine& line, int before) {
     CutResult r;
     const ParticleSet& s = w.particles();
     std::vector<int> label;
@@ -116,7 +123,7 @@ CutResult measureCut(const World& w, double xCut, int before) {
     r.lost = before - s.size();
     int side[2] = {0, 0};
     for (int i = 0; i < s.size(); ++i) {
-        const double x = s.p[i].x() - xCut;
+        const double x = line.side(s.p[i]);
         r.closest = std::min(r.closest, std::abs(x));
         const int k = pieceOf(i);
         if (k < 0) {
@@ -144,7 +151,7 @@ CutResult measureCut(const World& w, double xCut, int before) {
     std::map<int, std::set<int>> surfaceVertices;
     for (const Face& f : m.faces)
         for (int v : f) {
-            surfaceSide[root(v)] |= m.vertices[v].x() < xCut ? 1 : 2;
+            surfaceSide[root(v)] |= line.side(m.vertices[v]) < 0 ? 1 : 2;
             surfaceVertices[root(v)].insert(v);
         }
     r.surfacePieces = int(surfaceSide.size());
@@ -323,34 +330,65 @@ void TestToolOutcomes::heatOnlyUnderTheBrush() {
 }
 
 void TestToolOutcomes::cutLeavesTwoCleanPieces_data() {
-    addCases({{Shape::Sheet, ViewKind::Top}, {Shape::Sheet, ViewKind::Orbit}});
+    QTest::addColumn<int>("shape");
+    QTest::addColumn<int>("view");
+    QTest::addColumn<double>("off");
+    QTest::addColumn<double>("angle");
+    QTest::addColumn<int>("paced");
+    for (ViewKind v : {ViewKind::Top, ViewKind::Orbit}) {
+        const QString view = QString("sheet ") + viewName(v);
+        QTest::newRow(qPrintable(view + ", from 0.5 r0 off")) << int(Shape::Sheet) << int(v) << 0.5 << 0.0 << 0;
+        QTest::newRow(qPrintable(view + ", from 6 r0 off")) << int(Shape::Sheet) << int(v) << 6.0 << 0.0 << 0;
+        QTest::newRow(qPrintable(view + ", 40 degrees")) << int(Shape::Sheet) << int(v) << 6.0 << 40.0 << 0;
+        QTest::newRow(qPrintable(view + ", 300 steps an event")) << int(Shape::Sheet) << int(v) << 6.0 << 0.0 << 300;
+        QTest::newRow(qPrintable(view + ", 40 degrees, 300 steps an event"))
+            << int(Shape::Sheet) << int(v) << 6.0 << 40.0 << 300;
+    }
 }
 
-// Cut: a stroke across the sheet along x = 0.3 loses no more particles than
-// lay within the blade's half width of the stroke and leaves two clean
-// pieces, one each side, beyond each other's reach (below).
+// Cut: a stroke across the sheet through (0.3, 0), along y or turned from it
+// by an angle, loses no more particles than lay within the blade's half
+// width of the stroke and leaves two clean pieces, one each side, beyond
+// each other's reach (below). The stroke starts and ends just off the
+// sheet's edges, or well off them, where no particle is drawn near the
+// pointer (as a person slices through a sheet; before the stroke followed
+// the sheet's plane there, a stroke from 6 r0 off in the orbited view took
+// 55 particles where the blade covered 50, and by hand in the editor a
+// diagonal one crumpled the sheet). The stroke is drawn as fast as the
+// events come, or paced: the solver takes 300 steps between two events, as
+// in the editor, where it runs at thousands of steps a second (before each
+// blade cleared its earlier ones again, the slit zipped shut behind the
+// knife: one piece at 50 steps an event, rims 1.9 r0 apart at 300).
 void TestToolOutcomes::cutLeavesTwoCleanPieces() {
     QFETCH(int, shape);
     QFETCH(int, view);
-    auto b = open(sheetWorld(), Shape(shape), ViewKind(view));
+    QFETCH(double, off);
+    QFETCH(double, angle);
+    QFETCH(int, paced);
+    auto b = open(sheetWorld(), Shape(shape), ViewKind(view), 200, paced);
     tools::Tool& cut = b->tool("cut");
-    const double halfWidth = cut.param("width"), xCut = 0.3;
-    double ylo = 1e9, yhi = -1e9;
-    for (const Vec3& p : b->doc->host().snapshot()->p) ylo = std::min(ylo, p.y()), yhi = std::max(yhi, p.y());
+    const double halfWidth = cut.param("width"), turn = angle * M_PI / 180;
+    const CutLine line{Vec3(0.3, 0, 0), Vec3(-std::sin(turn), std::cos(turn), 0)};
+    double lo = 1e9, hi = -1e9;   // where the line enters and leaves the sheet
+    for (const Vec3& p : b->doc->host().snapshot()->p)
+        if (std::abs(line.side(p)) < 1) {
+            lo = std::min(lo, (p - line.origin).dot(line.along));
+            hi = std::max(hi, (p - line.origin).dot(line.along));
+        }
     b->ctx->record(true);
-    b->ctx->drag(cut, b->ctx->at(Vec3(xCut, ylo - 0.5, 0)), b->ctx->at(Vec3(xCut, yhi + 0.5, 0)), 30);
+    b->ctx->drag(cut, b->ctx->at(line.origin + (lo - off) * line.along), b->ctx->at(line.origin + (hi + off) * line.along), 30);
     b->ctx->record(false);
     const std::vector<EditRecord> rs = b->ctx->records();
     QVERIFY(!rs.empty());
     const ParticleSet& at = rs.front().before;
     int covered = 0;
-    for (const Vec3& p : at.p) covered += std::abs(p.x() - xCut) < halfWidth;
+    for (const Vec3& p : at.p) covered += std::abs(line.side(p)) < halfWidth;
     // what the cut leaves, 100 steps on (the solver running), and later
     QVERIFY(b->run(100));
-    const CutResult left = measureCut(b->pause(), xCut, at.size());
+    const CutResult left = measureCut(b->pause(), line, at.size());
     b->resume();
     QVERIFY(b->run(300));
-    const CutResult later = measureCut(b->pause(), xCut, at.size());
+    const CutResult later = measureCut(b->pause(), line, at.size());
     for (const CutResult* r : {&left, &later})
         qInfo("cut %s, %d steps on: surface in %d pieces (%s), %d components, %d strays (%d heated), %d lost, the "
               "blade's width covered %d; gap %.3f r0 (cutoff 2.5), nearest to the path %.3f r0; mesh: %d of %d "
