@@ -127,6 +127,7 @@ std::size_t WorldRecord::chainBytes() const {
 
 void WorldRecord::restore(World& w, RecordCache& cache) const {
     w.clearLocalStretches();   // a tool's rule left running belongs to the world it left
+    w.clearTethers();          // and so do the springs it held particles by
     if (m_withParams) w.setParams(m_params);
     w.particles() = particles();
     w.springs() = m_springs;

@@ -190,7 +190,7 @@ int weldSeam(World& w, const std::vector<ParticleId>& piece) {
     return flipped;
 }
 
-int pull(World& w, ParticleId centre, const Vec3& delta, double radius) {
+int pull(World& w, ParticleId centre, const Vec3& delta, double radius, std::vector<std::pair<ParticleId, Vec3>>* moved) {
     ParticleSet& s = w.particles();
     const int c = s.indexOf(centre);
     if (c < 0) return 0;
@@ -219,6 +219,7 @@ int pull(World& w, ParticleId centre, const Vec3& delta, double radius) {
         }
         s.p[i] += fall * delta;
         s.v[i].setZero();
+        if (moved) moved->push_back({s.id[i], fall * delta});
         ++n;
     }
     w.touch();

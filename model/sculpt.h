@@ -64,8 +64,10 @@ int weldSeam(World& w, const std::vector<ParticleId>& piece);
 
 /// Moves particle `centre` by `delta` and its neighbours within `radius`
 /// by delta (1 - (d/radius)^2)^2, d measured across the pull: a soft pull of the
-/// surface. Their frames tilt
-/// with the slope the pull gives the surface.
-int pull(World& w, ParticleId centre, const Vec3& delta, double radius);
+/// surface. Their frames tilt with the slope the pull gives the surface.
+/// Pinned particles stay, except the centre. Returns how many moved, and
+/// adds each one's id and displacement to `moved` when given.
+int pull(World& w, ParticleId centre, const Vec3& delta, double radius,
+         std::vector<std::pair<ParticleId, Vec3>>* moved = nullptr);
 
 }  // namespace surfel::model

@@ -53,8 +53,16 @@ void SolverHost::stepOnce(int n) {
     {
         std::lock_guard lock(m_mutex);
         m_stepRequests += n;
+        m_requested += std::uint64_t(std::max(n, 0));
     }
     m_wake.notify_all();
+}
+
+void SolverHost::runSteps(int n) {
+    stepOnce(n);
+    std::unique_lock lock(m_mutex);
+    if (!m_thread.joinable()) return;
+    m_done.wait(lock, [&] { return m_taken >= m_requested || m_exit; });
 }
 
 bool SolverHost::post(Edit e) {
@@ -102,7 +110,7 @@ void SolverHost::loop() {
     StepResult last;
     for (;;) {
         std::deque<Edit> edits;
-        bool doStep = false;
+        bool doStep = false, requested = false;
         {
             std::unique_lock lock(m_mutex);
             m_wake.wait(lock, [&] {
@@ -111,6 +119,7 @@ void SolverHost::loop() {
             edits.swap(m_edits);
             if (m_stepRequests > 0) {
                 --m_stepRequests;
+                requested = true;
                 doStep = true;
             } else {
                 doStep = m_running.load() && !m_exit;
@@ -132,6 +141,7 @@ void SolverHost::loop() {
                 m_running = false;
                 std::lock_guard lock(m_mutex);
                 m_error = last.error;
+                m_taken += std::uint64_t(m_stepRequests);   // dropped: the run stopped
                 m_stepRequests = 0;
             }
             const double since = std::chrono::duration<double>(Clock::now() - lastPublish).count();
@@ -141,9 +151,10 @@ void SolverHost::loop() {
             publish();
             lastPublish = Clock::now();
         }
-        if (!edits.empty()) {
+        if (!edits.empty() || requested) {
             std::lock_guard lock(m_mutex);
             m_applied += edits.size();
+            m_taken += requested;   // counted once it has run and been published
         }
         m_done.notify_all();
     }

@@ -41,6 +41,11 @@ public:
     bool running() const { return m_running.load(); }
     /// Queues n single steps (works while paused).
     void stepOnce(int n = 1);
+    /// Queues n single steps and blocks until they (and any queued before)
+    /// are taken, or a step fails. A guarded step may advance the world's
+    /// count by more than one (a halved step is taken twice), so waiting
+    /// for the count to reach a target can return with steps still queued.
+    void runSteps(int n);
 
     /// Queues an edit; false when the queue is full or the host is shut down.
     bool post(Edit e);
@@ -73,7 +78,7 @@ private:
     std::condition_variable m_wake, m_done;
     std::deque<Edit> m_edits;
     int m_stepRequests = 0;
-    std::uint64_t m_posted = 0, m_applied = 0;
+    std::uint64_t m_posted = 0, m_applied = 0, m_requested = 0, m_taken = 0;   // steps asked for and taken
     bool m_exit = false;
     std::string m_error;
 

@@ -18,7 +18,8 @@ World::World(const Params& p) : m_params(p), m_integrator(makeIntegrator(p.integ
 }
 
 World::World(const World& o)
-    : m_params(o.m_params), m_particles(o.m_particles), m_springs(o.m_springs),
+    : m_params(o.m_params), m_particles(o.m_particles), m_springs(o.m_springs), m_tethers(o.m_tethers),
+      m_tethersFadeFrom(o.m_tethersFadeFrom), m_tethersFadeUntil(o.m_tethersFadeUntil),
       m_solids(o.m_solids), m_localStretches(o.m_localStretches), m_nextSolidId(o.m_nextSolidId),
       m_timeline(o.m_timeline),
       m_clock(o.m_clock), m_playing(o.m_playing), m_created(o.m_created), m_deleted(o.m_deleted),
@@ -34,6 +35,9 @@ World& World::operator=(const World& o) {
         m_params = copy.m_params;
         m_particles = std::move(copy.m_particles);
         m_springs = std::move(copy.m_springs);
+        m_tethers = std::move(copy.m_tethers);
+        m_tethersFadeFrom = copy.m_tethersFadeFrom;
+        m_tethersFadeUntil = copy.m_tethersFadeUntil;
         m_solids = std::move(copy.m_solids);
         m_localStretches = std::move(copy.m_localStretches);
         m_nextSolidId = copy.m_nextSolidId;
@@ -96,14 +100,16 @@ void World::externalForces(const ConfigView& c, ForceResult& out) const {
         }
     }
     const double springUnit = u.energy / (u.length * u.length);
-    for (const Spring& sp : m_springs) {
-        const int i = s.indexOf(sp.id);
-        if (i < 0) continue;
-        const Vec3 d = c.p[i] - sp.anchor;
-        const double k = sp.stiffness * springUnit;
-        out.f[i] -= k * d;
-        out.energy += 0.5 * k * d.squaredNorm();
-    }
+    const double tethered = tetherStrength();
+    for (const std::vector<Spring>* springs : {&m_springs, &m_tethers})
+        for (const Spring& sp : *springs) {
+            const int i = s.indexOf(sp.id);
+            if (i < 0) continue;
+            const Vec3 d = c.p[i] - sp.anchor;
+            const double k = sp.stiffness * springUnit * (springs == &m_tethers ? tethered : 1.0);
+            out.f[i] -= k * d;
+            out.energy += 0.5 * k * d.squaredNorm();
+        }
     // Attractors: a spring to the closest surface point, E = k s^2 / 2, and
     // the aligning torque of E = k_n (1 - |n . g|) (note 6.2). The torque
     // treats g as constant, which is exact on planes and close elsewhere.
@@ -187,14 +193,39 @@ void World::reorderIfStale() {
 
 // --- solids, heat, timeline and creation ------------------------------------
 
+void World::fadeTethers(std::uint64_t steps) {
+    m_tethersFadeFrom = m_steps;
+    m_tethersFadeUntil = m_steps + std::max<std::uint64_t>(steps, 1);
+}
+
+double World::tetherStrength() const {
+    if (m_tethersFadeUntil == m_tethersFadeFrom) return 1;
+    if (m_steps >= m_tethersFadeUntil) return 0;
+    return double(m_tethersFadeUntil - m_steps) / double(m_tethersFadeUntil - m_tethersFadeFrom);
+}
+
 void World::setLocalStretch(const LocalStretch& r) {
     std::erase_if(m_localStretches, [&](const LocalStretch& o) { return o.around == r.around; });
     m_localStretches.push_back(r);
 }
 
+bool World::regionAtRest(const LocalStretch& r) const {
+    const Vec3 a = r.from, b = m_particles.p[m_particles.indexOf(r.around)], ab = b - a;
+    const double reach2 = r.reach * r.reach, rest = r.restSpeed * m_params.units().speed();
+    for (int i = 0; i < m_particles.size(); ++i) {
+        const Vec3& at = m_particles.p[i];
+        const double t = ab.squaredNorm() > 0 ? std::clamp((at - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+        if ((at - a - t * ab).squaredNorm() <= reach2 && m_particles.v[i].squaredNorm() > rest * rest) return false;
+    }
+    return true;
+}
+
 void World::applyLocalStretches(double minHeat, const std::function<void(std::size_t)>& spend, std::size_t& budget) {
     std::erase_if(m_localStretches, [&](const LocalStretch& r) {
-        return m_steps >= r.until || m_particles.indexOf(r.around) < 0;
+        if (m_particles.indexOf(r.around) < 0) return true;
+        if (m_steps < r.until) return false;
+        if (m_steps >= r.latest) return true;
+        return m_steps % 16 == 0 && regionAtRest(r);   // looked at every 16 steps
     });
     for (const LocalStretch& r : m_localStretches) {
         if (r.every <= 0 || m_steps % std::uint64_t(r.every) != 0) continue;
@@ -413,6 +444,7 @@ void World::applyCreation(StepResult& res) {
     };
     if (due(p.stretchEvery)) spend(stretch(*this, p.stretchRule, minHeat, {}, budget).size());
     if (!m_localStretches.empty()) applyLocalStretches(minHeat, spend, budget);   // the step is hot: no std::function when none
+    if (m_tethersFadeUntil != m_tethersFadeFrom && m_steps >= m_tethersFadeUntil) clearTethers();   // faded out
     if (due(p.growEvery)) spend(grow(*this, p.growRule, minHeat, {}, budget).size());
     if (due(p.crowdEvery)) res.deleted += removeCrowded(*this, p.crowdFraction);
     if (p.adaptiveSpacing && due(p.spacingRule.every)) {

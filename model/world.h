@@ -29,14 +29,17 @@ struct Spring {
 /// region a tool pulled (Stretch) keeps its openings filled while it moves
 /// and settles. Particles are made within `reach` of the segment from
 /// `from` to where the particle is now. It lives in memory only (a scene
-/// file does not keep it) and ends at step `until`, when the particle is
-/// gone, or when undo puts a world back (clearLocalStretches).
+/// file does not keep it) and ends at step `until`, or later while the
+/// region still moves (up to `latest`), when the particle is gone, or when
+/// undo puts a world back (clearLocalStretches).
 struct LocalStretch {
     ParticleId around = 0;
     Vec3 from = Vec3::Zero();
     double reach = 0;   ///< (length)
     StretchRule rule;
-    std::uint64_t until = 0;   ///< the world's step count at which it ends
+    std::uint64_t until = 0;   ///< the world's step count at which it may end ...
+    std::uint64_t latest = 0;  ///< ... and runs on while the region moves, up to this (none when below until)
+    double restSpeed = 1e-3;   ///< (r0 / tau) the region is at rest when nothing in it is faster
     int every = 4;             ///< steps between passes
 };
 
@@ -108,6 +111,20 @@ public:
     /// Starts a local stretching rule, or replaces the one around the same particle.
     void setLocalStretch(const LocalStretch& r);
     void clearLocalStretches() { m_localStretches.clear(); }
+    /// Springs a tool holds particles by while its stroke lasts (Stretch
+    /// holds the tent it pulled between two pointer events). Like the local
+    /// stretches they live in memory only, and undo clears them.
+    std::vector<Spring>& tethers() { return m_tethers; }
+    const std::vector<Spring>& tethers() const { return m_tethers; }
+    /// Lets the tethers go gradually: their stiffness falls linearly to zero
+    /// over the next `steps` steps, and then they are gone.
+    void fadeTethers(std::uint64_t steps);
+    /// The factor the tethers' stiffness has now (1 until they fade).
+    double tetherStrength() const;
+    void clearTethers() {
+        m_tethers.clear();
+        m_tethersFadeFrom = m_tethersFadeUntil = 0;
+    }
     const std::vector<LocalStretch>& localStretches() const { return m_localStretches; }
     /// The solid with this id, or nullptr.
     Solid* solid(std::uint32_t id);
@@ -176,6 +193,8 @@ private:
     void applyHeat();
     void applyCreation(StepResult& res);
     void applyLocalStretches(double minHeat, const std::function<void(std::size_t)>& spend, std::size_t& budget);
+    /// Whether nothing within a local stretch's region moves faster than its rest speed.
+    bool regionAtRest(const LocalStretch& r) const;
     // sleeping
     void noticeOutsideChanges(StepResult& res);
     void wakeNearSolids(StepResult& res);
@@ -185,7 +204,8 @@ private:
 
     Params m_params;
     ParticleSet m_particles;
-    std::vector<Spring> m_springs;
+    std::vector<Spring> m_springs, m_tethers;
+    std::uint64_t m_tethersFadeFrom = 0, m_tethersFadeUntil = 0;   ///< no fade when equal
     std::vector<Solid> m_solids;
     std::vector<LocalStretch> m_localStretches;
     std::uint32_t m_nextSolidId = 1;

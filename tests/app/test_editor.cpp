@@ -568,13 +568,20 @@ void TestEditor::undoKeepsWhatAStrokeChanged() {
     small.redo();
     QCOMPARE(small.worldNow().particles().size(), 0);
 
-    // a rule a tool left running (Stretch's, after its release) belongs to
-    // the world the tool left: undo ends it
+    // a rule a tool left running (Stretch's, after its release) and the ties
+    // it holds particles by belong to the world the tool left: undo ends them
     small.undo();
-    small.commit("pull", [](World& w) { w.setLocalStretch({w.particles().id[0], Vec3::Zero(), 3, {}, 1000000}); });
+    small.commit("pull", [](World& w) {
+        w.setLocalStretch({.around = w.particles().id[0], .from = Vec3::Zero(), .reach = 3, .rule = {}, .until = 1000000});
+        w.tethers().push_back({w.particles().id[1], w.particles().p[1], 200});
+        w.fadeTethers(1000000);
+    });
     QCOMPARE(int(small.worldNow().localStretches().size()), 1);
+    QCOMPARE(int(small.worldNow().tethers().size()), 1);
     small.undo();
     QVERIFY(small.worldNow().localStretches().empty());
+    QVERIFY(small.worldNow().tethers().empty());
+    QCOMPARE(small.worldNow().tetherStrength(), 1.0);
 }
 
 void TestEditor::exportRunsInTheBackgroundAndCancels() {

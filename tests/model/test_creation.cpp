@@ -4,6 +4,7 @@
 #include "test_util.h"
 
 #include "model/creation.h"
+#include "model/sculpt.h"
 #include "model/scenes/generators.h"
 #include "model/spatial_index.h"
 
@@ -46,6 +47,9 @@ private slots:
     void stretchFillsAnOpenedSheet();
     void localStretchFillsOnlyNearItsParticleAndEnds();
     void crowdedParticlesAreRemoved();
+    void localStretchRunsOnWhileItsRegionMoves();
+    void tethersHoldAndFade();
+    void knifeStrokeClearsItsEarlierBlades();
 };
 
 void TestCreation::sheetAtRestHasTheGapsOfThePaper() {
@@ -158,7 +162,7 @@ void TestCreation::localStretchFillsOnlyNearItsParticleAndEnds() {
     const Vec3 from = w.particles().p[around] - Vec3(4, 0, 0);
     const double reach = 3;
     const int before = w.particles().size();
-    w.setLocalStretch({id, from, reach, StretchRule{}, w.stepCount() + 8, 4});
+    w.setLocalStretch({.around = id, .from = from, .reach = reach, .rule = {}, .until = w.stepCount() + 8, .every = 4});
     for (int k = 0; k < 20; ++k) QVERIFY(w.step().ok);
     const ParticleSet& s = w.particles();
     const Vec3 to = s.p[s.indexOf(id)];
@@ -215,6 +219,109 @@ void TestCreation::aStepAtMostDoublesTheWorld() {
     const StepResult next = w.step();
     QVERIFY(next.created <= 600);
     QCOMPARE(w.particles().size(), 600 + next.created);
+}
+
+
+// A local stretch with `latest` beyond `until` runs on while anything within
+// its reach moves faster than its rest speed, and stops once it is still
+// (looked at every 16 steps) or at `latest`.
+void TestCreation::localStretchRunsOnWhileItsRegionMoves() {
+    World w = scenes::hexSheet(100);
+    Params prm = w.params();
+    prm.alphaLJ = prm.alphaP = prm.alphaN = 0;   // no forces: a moving particle keeps its speed
+    prm.dampingV = 0;
+    w.setParams(prm);
+    const int mover = 0;
+    const ParticleId id = w.particles().id[mover];
+    const Vec3 at = w.particles().p[mover];
+    w.particles().v[mover] = Vec3(0, 0, 1e-3);   // slow: it stays within the reach
+    w.touch();
+    const std::uint64_t now = w.stepCount();
+    w.setLocalStretch({.around = id, .from = at, .reach = 3, .rule = {}, .until = now + 8, .latest = now + 200, .restSpeed = 1e-4});
+    for (int k = 0; k < 64; ++k) QVERIFY(w.step().ok);
+    QCOMPARE(int(w.localStretches().size()), 1);   // past until, still moving
+    w.particles().v[mover].setZero();
+    for (int k = 0; k < 20; ++k) QVERIFY(w.step().ok);
+    QVERIFY(w.localStretches().empty());   // at rest: ended at the next look
+    // moving, it still ends at latest
+    w.particles().v[mover] = Vec3(0, 0, 1e-3);
+    const std::uint64_t later = w.stepCount();
+    w.setLocalStretch({.around = id, .from = at, .reach = 3, .rule = {}, .until = later + 8, .latest = later + 40, .restSpeed = 1e-4});
+    for (int k = 0; k < 39; ++k) QVERIFY(w.step().ok);
+    QCOMPARE(int(w.localStretches().size()), 1);
+    for (int k = 0; k < 2; ++k) QVERIFY(w.step().ok);
+    QVERIFY(w.localStretches().empty());
+}
+
+// A tether pulls its particle back to its anchor as a spring; fading, its
+// stiffness falls linearly to nothing and the tethers are then gone. A copy
+// of the world keeps them.
+void TestCreation::tethersHoldAndFade() {
+    World w = scenes::hexSheet(100);
+    Params prm = w.params();
+    prm.alphaLJ = prm.alphaP = prm.alphaN = 0;   // only the tether acts
+    w.setParams(prm);
+    const ParticleId id = w.particles().id[5];
+    const Vec3 anchor = w.particles().p[5];
+    w.particles().p[5] += Vec3(0, 0, 0.05);
+    w.tethers().push_back({id, anchor, 200});
+    w.touch();
+    // nothing else acts (no neighbours, so no damping either): it swings
+    // through its anchor and never farther than it started
+    double nearest = 1, farthest = 0;
+    for (int k = 0; k < 200; ++k) {
+        QVERIFY(w.step().ok);
+        const double off = (w.particles().p[w.particles().indexOf(id)] - anchor).norm();
+        nearest = std::min(nearest, off);
+        farthest = std::max(farthest, off);
+    }
+    qInfo("tethered 0.05 r0 off its anchor: swings between %.1e and %.4f r0", nearest, farthest);
+    QVERIFY(nearest < 0.005 && farthest < 0.0501);
+    QCOMPARE(int(World(w).tethers().size()), 1);
+    w.fadeTethers(100);
+    QCOMPARE(w.tetherStrength(), 1.0);
+    for (int k = 0; k < 50; ++k) QVERIFY(w.step().ok);
+    QVERIFY(std::abs(w.tetherStrength() - 0.5) < 1e-12);
+    for (int k = 0; k < 49; ++k) QVERIFY(w.step().ok);
+    QVERIFY(std::abs(w.tetherStrength() - 0.01) < 1e-12);
+    QCOMPARE(int(w.tethers().size()), 1);
+    QVERIFY(w.step().ok);
+    QVERIFY(w.tethers().empty());
+    QCOMPARE(w.tetherStrength(), 1.0);   // no fade once they are gone
+}
+
+
+// A knife stroke's later blades clear its earlier ones again: a particle
+// that crept back into the first blade's band (as a slit's tip pulls its
+// rims together while a stroke is drawn) is pushed out by the next blade.
+// Cut at 40 degrees to the rows, no particle the knife pushed is left on
+// fewer than two bonds (the tip of a sliver at the sheet's edge).
+void TestCreation::knifeStrokeClearsItsEarlierBlades() {
+    World w = scenes::hexSheet(400);
+    const double half = 1.4;
+    const Vec3 up = Vec3::UnitZ(), along = Vec3(-std::sin(0.7), std::cos(0.7), 0);
+    KnifeStroke knife(half, 3, 1);
+    const Vec3 a = -12 * along, b = Vec3::Zero(), c = 12 * along;
+    QVERIFY(knife.cut(w, a, b, up) > 0);
+    auto across = [&](const Vec3& p) { return std::abs((p - a).dot(along.cross(up))); };
+    for (const Vec3& p : w.particles().p)
+        if ((p - a).dot(along) >= 0 && (p - b).dot(along) <= 0) QVERIFY(across(p) >= half - 1e-9);
+    // one creeps back onto the first blade's path
+    const int back = 0;
+    w.particles().p[back] = -5 * along;
+    const ParticleId id = w.particles().id[back];
+    knife.cut(w, b, c, up);
+    const int k = w.particles().indexOf(id);
+    QVERIFY2(k < 0 || across(w.particles().p[k]) >= half - 1e-9, "left in the first blade's band");
+    for (const Vec3& p : w.particles().p) QVERIFY(across(p) >= half - 1e-9 || std::abs((p - a).dot(along)) > 24);
+    // no hair: every heated (pushed) particle has two bonds
+    std::vector<int> near;
+    const SpatialIndex index(w.particles().p);
+    for (int i = 0; i < w.particles().size(); ++i) {
+        if (w.particles().heat[i] <= 0) continue;
+        index.within(w.particles().p[i], 1.5, near);
+        QVERIFY2(near.size() >= 3, "a pushed particle on fewer than two bonds");   // itself and two
+    }
 }
 
 QTEST_GUILESS_MAIN(TestCreation)

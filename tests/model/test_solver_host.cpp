@@ -19,6 +19,7 @@ class TestSolverHost : public QObject {
     Q_OBJECT
 private slots:
     void stepsWhilePausedOnlyOnRequest();
+    void runStepsReturnsOnceTheyAreTaken();
     void editsApplyInOrderBetweenSteps();
     void queueIsBounded();
     void concurrentReadersAndPosters();
@@ -43,6 +44,23 @@ void TestSolverHost::stepsWhilePausedOnlyOnRequest() {
     const std::uint64_t final = host.steps();
     QTest::qWait(20);
     QCOMPARE(host.steps(), final);
+}
+
+// runSteps blocks until the steps asked for (and those queued before) are
+// taken and published: nothing is left to step after it returns.
+void TestSolverHost::runStepsReturnsOnceTheyAreTaken() {
+    SolverHost host(scenes::hexSheet(100));
+    host.start();
+    host.stepOnce(3);
+    host.runSteps(7);
+    QCOMPARE(host.steps(), std::uint64_t(10));
+    QCOMPARE(host.snapshot()->step, std::uint64_t(10));
+    QTest::qWait(30);
+    QCOMPARE(host.steps(), std::uint64_t(10));
+    host.runSteps(0);   // nothing asked: returns at once
+    QCOMPARE(host.steps(), std::uint64_t(10));
+    host.shutdown();
+    host.runSteps(5);   // no thread: returns rather than waiting forever
 }
 
 void TestSolverHost::editsApplyInOrderBetweenSteps() {

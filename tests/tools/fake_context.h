@@ -179,10 +179,7 @@ private:
     void between() {
         m_doc.sync();
         if (m_lockstep <= 0) return;
-        model::SolverHost& h = m_doc.host();
-        const std::uint64_t target = h.steps() + std::uint64_t(m_lockstep);
-        h.stepOnce(m_lockstep);
-        while (h.steps() < target && h.lastError().empty()) QThread::msleep(1);
+        m_doc.host().runSteps(m_lockstep);
         m_doc.sync();
     }
     struct Log {

@@ -37,7 +37,10 @@ struct Bench {
     bool run(int n) {
         SolverHost& h = doc->host();
         const std::uint64_t target = h.steps() + std::uint64_t(n);
-        if (!h.running()) h.stepOnce(n);   // in lockstep
+        if (!h.running()) {   // in lockstep
+            h.runSteps(n);
+            return h.lastError().empty();
+        }
         QElapsedTimer t;
         t.start();
         while (h.steps() < target && t.elapsed() < 120000) QThread::msleep(2);
@@ -128,7 +131,7 @@ inline double widestOpening(const World& w, const Vec3& at = Vec3::Zero(), doubl
 /// triangle and which holds no other particle. On a surface at spacing r0
 /// it is about 1.15 r0; a rim's circles have their centres outside and do
 /// not count.
-inline double widestHole(const std::vector<Vec3>& p) {
+inline double widestHole(const std::vector<Vec3>& p, Vec3* where = nullptr) {
     const int n = int(p.size());
     std::vector<std::vector<int>> near(n);
     for (int i = 0; i < n; ++i)
@@ -156,7 +159,10 @@ inline double widestHole(const std::vector<Vec3>& p) {
                 } else {
                     for (int m = 0; m < n; ++m) empty = empty && (m == i || m == j || m == k || (p[m] - c).norm() >= rho - 1e-9);
                 }
-                if (empty) widest = 2 * rho;
+                if (empty) {
+                    widest = 2 * rho;
+                    if (where) *where = c;
+                }
             }
         }
     return widest;

@@ -30,7 +30,7 @@ private slots:
     void cutLeavesTwoCleanPieces();
     void cutSlitsTheSphere_data();
     void cutSlitsTheSphere();
-    void stretchFollowsTheCursor_data() { addCases(kAllCases); }
+    void stretchFollowsTheCursor_data();
     void stretchFollowsTheCursor();
 };
 
@@ -481,11 +481,26 @@ void TestToolOutcomes::cutSlitsTheSphere() {
 // through three particles around its centre; 1.15 r0 on the settled
 // lattice) and the rule has added particles. What the surface does after
 // the release is measured and reported (below).
+void TestToolOutcomes::stretchFollowsTheCursor_data() {
+    QTest::addColumn<int>("shape");
+    QTest::addColumn<int>("view");
+    QTest::addColumn<int>("paced");
+    for (const Case& c : kAllCases)
+        for (int paced : {0, 100}) {
+            const QString name = QString("%1 %2%3").arg(c.shape == Shape::Sheet ? "sheet" : "sphere", viewName(c.view),
+                                                         paced ? ", 100 steps an event" : "");
+            QTest::newRow(qPrintable(name)) << int(c.shape) << int(c.view) << paced;
+        }
+}
+
+// Stretch: drawn as fast as the events come, or with the solver taking 100
+// steps between two events (in the editor it takes hundreds).
 void TestToolOutcomes::stretchFollowsTheCursor() {
     QFETCH(int, shape);
     QFETCH(int, view);
     const bool sheet = Shape(shape) == Shape::Sheet;
-    auto b = open(sheet ? sheetWorld() : sphereWorld(), Shape(shape), ViewKind(view));
+    QFETCH(int, paced);
+    auto b = open(sheet ? sheetWorld() : sphereWorld(), Shape(shape), ViewKind(view), 200, paced);
     tools::Tool& stretch = b->tool("stretch");
     const double radius = stretch.param("radius");
     const views::Camera& cam = b->ctx->camera();
@@ -542,6 +557,9 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     int pulled = 0;
     const std::vector<EditRecord> rs = b->ctx->records();
     const int before = rs.front().before.size();
+    std::set<ParticleId> pinnedBefore;   // the stroke pins what it pulls; the pull moves those too
+    for (int i = 0; i < before; ++i)
+        if (rs.front().before.flags[i] & ParticleFlag::Fixed) pinnedBefore.insert(rs.front().before.id[i]);
     for (const EditRecord& r : rs) {
         const int c = r.before.indexOf(grabbed), cAfter = r.after.indexOf(grabbed);
         if (c < 0 || cAfter < 0) continue;
@@ -550,7 +568,7 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
         const Vec3 along = delta.normalized();
         for (int i = 0; i < r.before.size(); ++i) {
             const int k = r.after.indexOf(r.before.id[i]);
-            if (i == c || k < 0 || (r.before.flags[i] & ParticleFlag::Fixed)) continue;
+            if (i == c || k < 0 || pinnedBefore.count(r.before.id[i])) continue;
             Vec3 across = r.before.p[i] - r.before.p[c];
             across -= across.dot(along) * along;
             const double u = std::min(1.0, across.norm() / radius), fall = (1 - u * u) * (1 - u * u);
@@ -562,13 +580,22 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     const World w = b->pause();
     const int pieces = connectedComponents(w.particles().p, 1.5);
     const double opening = widestOpening(w, pinnedAt, sheet ? 7 : 0), hole = widestHole(w.particles().p);
+    // and once the ties have faded and the rule has stopped
+    b->resume();
+    QVERIFY(b->run(800));
+    const World settled = b->pause();
+    const int piecesSettled = connectedComponents(settled.particles().p, 1.5);
+    Vec3 holeAt = Vec3::Zero();
+    const double holeSettled = widestHole(settled.particles().p, &holeAt);
     qInfo("stretch %s: cursor error %.2e r0; falloff: worst deviation %.2e of the step over %d pulls within R/2",
           QTest::currentDataTag(), cursorError, worst, pulled);
     qInfo("stretch %s: at release %d -> %d particles, %d piece(s), widest opening %.0f deg, widest hole %.2f r0, "
           "closest pair %.3f r0", QTest::currentDataTag(), before, countAtRelease, piecesAtRelease, openingAtRelease,
           holeAtRelease, closestAtRelease);
-    qInfo("stretch %s: 400 steps on %d particles, %d piece(s), widest opening %.0f deg, widest hole %.2f r0",
-          QTest::currentDataTag(), w.particles().size(), pieces, opening, hole);
+    qInfo("stretch %s: 400 steps on %d particles, %d piece(s), widest opening %.0f deg, widest hole %.2f r0; "
+          "1200 steps on %d particles, %d piece(s), widest hole %.2f r0 (%.1f r0 from the grab)",
+          QTest::currentDataTag(), w.particles().size(), pieces, opening, hole, settled.particles().size(), piecesSettled,
+          holeSettled, (holeAt - pinnedAt).norm());
     // the particle grabbed is the one under the pointer, in front (the sheet
     // edge on shows all its rows under the pointer)
     const double grabOff = (pinnedAt - grab).norm();
@@ -580,15 +607,20 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     QCOMPARE(piecesAtRelease, 1);
     QVERIFY(holeAtRelease < 2);
     QVERIFY(countAtRelease > before);
-    // Not asserted: let go, the tent the pull left springs back. Before the
-    // tool left the world's rule running there after the release it often
-    // tore (widest hole 400 steps on, three runs: sphere top 2.44-2.54 r0,
-    // sphere front 2.35-2.81, sphere orbit 1.90-2.55, sheet front 1.96-2.35,
-    // sheet orbit 1.39-2.09 with once a second piece; sheet top 1.15). With
-    // it, on a quiet machine all six stay whole with holes of 1.15-1.88 r0 in
-    // every run; with the whole test suite running beside, two of the six
-    // tore (a second piece, holes of 2.46 and 3.08 r0). Still open.
-    if (pieces != 1 || hole >= 2) qWarning("stretch %s: the surface tore after the stroke", QTest::currentDataTag());
+    // Let go, the tent sinks back as the ties fade, and stays whole: one
+    // piece with no hole of 2 r0, 400 steps on and 1200 (past the fade and
+    // the rule). Before the ties, with only the grabbed particle held, the
+    // tent sank between events: at 100 steps an event the sheet pulled from
+    // Front or the orbit was two pieces at the release and the sphere had
+    // holes of 2.4 r0; and let go at once, even when drawn fast it often tore
+    // (holes of 1.9 to 2.8 r0 400 steps on, under load a second piece).
+    // A single vacancy is a hole 2 r0 across (its six neighbours about r0
+    // from its centre), not wider; the rule leaves it, as the paper says.
+    const double vacancy = 2.05;
+    QCOMPARE(pieces, 1);
+    QVERIFY(hole < vacancy);
+    QCOMPARE(piecesSettled, 1);
+    QVERIFY(holeSettled < vacancy);
     QCOMPARE(b->doc->undoStack().count(), 1);
     QVERIFY(b->undoAllRestores());
 }

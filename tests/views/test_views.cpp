@@ -6,6 +6,7 @@
 #include "views/camera.h"
 #include "views/mesh_worker.h"
 #include "views/particle_view.h"
+#include "views/picking.h"
 
 #include <QtTest>
 #include <chrono>
@@ -23,7 +24,37 @@ private slots:
     void meshWorkerTriangulatesAtMostTwentyASecond();
     void liveViewFollowsTheSolverWithoutGl();
     void aNewSourceDropsTheOldMesh();
+    void surfaceUnderIsOnTheSurfaceOrNone();
 };
+
+// The point of the surface under a pixel lies on the sheet (z = 0) when the
+// pixel shows the sheet, seen obliquely; beside the sheet there is none,
+// also where the plane through the nearest particles would still give a
+// depth (within 40 px of them, but farther than r0 from any).
+void TestViews::surfaceUnderIsOnTheSurfaceOrNone() {
+    World w = scenes::hexSheet(400);
+    const SnapshotPtr s = Snapshot::of(w, 1);
+    views::Camera c;
+    c.width = 600;
+    c.height = 450;
+    c.yaw = 0.5;
+    c.pitch = 0.45;
+    Vec3 lo = Vec3::Constant(1e9), hi = -lo;
+    for (const Vec3& p : s->p) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    c.frame(lo, hi);
+    for (const Vec3& aim : {Vec3(0.3, 0.2, 0), Vec3(-4.1, 3.3, 0), Vec3(hi.x() - 0.3, 0.1, 0)}) {
+        const Vec3 q = c.project(aim);
+        const std::optional<Vec3> under = views::surfaceUnder(*s, c, q.x(), q.y());
+        QVERIFY(under.has_value());
+        QVERIFY2(std::abs(under->z()) < 1e-6 && (*under - aim).norm() < 1e-6, "not on the sheet under the pixel");
+    }
+    // beside the sheet: 1.5 r0 off its edge (drawn within 40 px of it), and 8 r0 off
+    for (double off : {1.5, 8.0}) {
+        const Vec3 q = c.project(Vec3(hi.x() + off, 0.1, 0));
+        QVERIFY(!views::surfaceUnder(*s, c, q.x(), q.y()).has_value());
+    }
+    QVERIFY(views::surfaceDepth(*s, c, c.project(Vec3(hi.x() + 1.5, 0.1, 0)).x(), c.project(Vec3(hi.x() + 1.5, 0.1, 0)).y()));
+}
 
 void TestViews::cameraProjectsAndCastsRays() {
     views::Camera c;
