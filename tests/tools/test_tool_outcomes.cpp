@@ -585,6 +585,15 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     QVERIFY(b->run(800));
     const World settled = b->pause();
     const int piecesSettled = connectedComponents(settled.particles().p, 1.5);
+    if (sheet) {
+        // Printed, not asserted (still open): a sheet pulled out of its plane
+        // sinks back with the particles the pull made and settles crumpled.
+        double height = 0;
+        for (const Vec3& p : settled.particles().p) height = std::max(height, std::abs(p.z()));
+        const TopologyReport t = analyze(triangulate(settled));
+        qInfo("stretch %s: 1200 steps on the sheet is %.2f r0 out of its plane; its mesh has genus %d, %d loops, %d "
+              "non-manifold vertices", QTest::currentDataTag(), height, t.genus, t.boundaryLoops, t.nonManifoldVertices);
+    }
     Vec3 holeAt = Vec3::Zero();
     const double holeSettled = widestHole(settled.particles().p, &holeAt);
     qInfo("stretch %s: cursor error %.2e r0; falloff: worst deviation %.2e of the step over %d pulls within R/2",
