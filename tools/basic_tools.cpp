@@ -14,6 +14,10 @@ using model::Quat;
 using model::Vec3;
 using model::World;
 
+/// A click picks a particle (Shift toggles it in the selection); a drag of
+/// 3 pixels or more, wherever it starts, selects what its rubber band holds
+/// (Shift adds). A drag that had to start in empty space could never start
+/// over a surface, where every pixel is a particle's.
 class SelectTool final : public Tool {
 public:
     QString name() const override { return "select"; }
@@ -21,35 +25,42 @@ public:
     void press(ToolContext& c, const Pointer& p) override {
         const model::SnapshotPtr s = c.snapshot();
         if (!s) return;
+        m_band = true;
+        m_x0 = p.x;
+        m_y0 = p.y;
+        m_before = c.selection();
         const int i = c.pickParticle(*s, p.x, p.y);
-        if (i < 0) {   // empty space: a rubber band
-            m_band = true;
-            m_x0 = p.x;
-            m_y0 = p.y;
-            if (!p.shift) c.selection().clear();
-            c.selectionChanged();
-            return;
-        }
         auto& sel = c.selection();
         if (!p.shift) sel.clear();
-        if (p.shift && sel.count(s->id[i])) sel.erase(s->id[i]);
-        else sel.insert(s->id[i]);
+        if (i >= 0) {
+            if (p.shift && sel.count(s->id[i])) sel.erase(s->id[i]);
+            else sel.insert(s->id[i]);
+        }
         c.selectionChanged();
     }
     void release(ToolContext& c, const Pointer& p) override {
         if (!m_band) return;
         m_band = false;
         const model::SnapshotPtr s = c.snapshot();
-        if (!s || std::hypot(p.x - m_x0, p.y - m_y0) < 3) return;
-        for (int i : c.particlesInRect(*s, m_x0, m_y0, p.x, p.y)) c.selection().insert(s->id[i]);
+        if (!s || std::hypot(p.x - m_x0, p.y - m_y0) < 3) return;   // a click: done at the press
+        auto& sel = c.selection();
+        sel = p.shift ? m_before : std::set<ParticleId>{};
+        for (int i : c.particlesInRect(*s, m_x0, m_y0, p.x, p.y)) sel.insert(s->id[i]);
         c.selectionChanged();
     }
     bool dragging() const override { return m_band; }
-    void cancel(ToolContext&) override { m_band = false; }
+    void cancel(ToolContext& c) override {
+        if (m_band) {
+            c.selection() = m_before;
+            c.selectionChanged();
+        }
+        m_band = false;
+    }
 
 private:
     bool m_band = false;
     double m_x0 = 0, m_y0 = 0;
+    std::set<ParticleId> m_before;   ///< the selection at the press
 };
 
 /// A click adds a particle at the inferred depth, framed like its nearest

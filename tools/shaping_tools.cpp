@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The shaping tools of paper sections 6.2-7: solids placed and moved by
-// direct manipulation, and the weld, cut, crease, stretch and heat strokes.
-// Each turns pointer input into edits of the model (model/sculpt.h); a
-// stroke is one undo step.
+// direct manipulation, the weld and the stretch (the brush strokes, cut,
+// crease and heat, are in stroke_tools.cpp). Each turns pointer input into
+// edits of the model (model/sculpt.h); a stroke is one undo step.
 #include "tool.h"
 
 #include "hold.h"
+#include "stroke_tools.h"
+#include "tool_helpers.h"
 #include "model/analysis.h"
 #include "model/creation.h"
 #include "model/sculpt.h"
@@ -28,25 +30,7 @@ using model::SolidRole;
 using model::SolidShape;
 using model::Vec3;
 using model::World;
-
-ToolParam number(const QString& key, const QString& label, double value, double lo, double hi, double step) {
-    return {key, label, value, lo, hi, step, {}};
-}
-
-ToolParam choice(const QString& key, const QString& label, const QStringList& choices, int value = 0) {
-    return {key, label, double(value), 0, double(choices.size() - 1), 1, choices};
-}
-
-/// The point under the pointer on the surface (depth from nearby particles).
-Vec3 surfacePoint(const ToolContext& c, const Pointer& p) {
-    const model::SnapshotPtr s = c.snapshot();
-    return c.surfacePoint(s.get(), p.x, p.y);
-}
-
-double r0Of(const ToolContext& c) {
-    const model::SnapshotPtr s = c.snapshot();
-    return s ? s->params.r0 : 1.0;
-}
+using namespace helpers;
 
 /// The nearest solid the pick ray enters (sphere tracing its signed
 /// distance), or 0. A plane counts only over its displayed square.
@@ -208,190 +192,6 @@ private:
     Vec3 m_at = Vec3::Zero(), m_grab = Vec3::Zero(), m_size = Vec3::Ones();
     Quat m_frame = Quat::Identity();
     SolidShape m_shape = SolidShape::Sphere;
-};
-
-/// The plane a stroke follows off the surface: the tangent plane where it
-/// last met the surface (or will first meet it).
-struct TangentPlane {
-    Vec3 point = Vec3::Zero(), normal = Vec3::UnitZ();
-};
-
-/// The surface's tangent plane at a point of it: the mean of the oriented
-/// frames' normals within 1.5 r0, each turned to face the viewer (so the two
-/// sides of a fold do not cancel); the view direction where there are none.
-TangentPlane tangentPlaneAt(const model::Snapshot& s, const Vec3& at, const Vec3& view) {
-    const double reach = 1.5 * s.params.r0;
-    Vec3 sum = Vec3::Zero();
-    for (int i = 0; i < s.size(); ++i) {
-        if ((s.flags[i] & model::ParticleFlag::Unoriented) || (s.p[i] - at).squaredNorm() > reach * reach)
-            continue;
-        const Vec3 n = s.q[i] * Vec3::UnitZ();
-        sum += n.dot(view) > 0 ? Vec3(-n) : n;
-    }
-    return {at, sum.norm() > 1e-9 ? Vec3(sum.normalized()) : Vec3(-view)};
-}
-
-/// Where the pointer's ray meets the plane; where it meets it too obliquely
-/// (beyond a sphere's outline the tangent plane runs almost along the view)
-/// or far beyond where the pointer is drawn, the point under the pointer at
-/// the plane's point's depth.
-Vec3 onPlane(const ToolContext& c, const Pointer& p, const TangentPlane& plane) {
-    const Vec3 flat = c.pointAtDepth(p.x, p.y, c.depthOf(plane.point));
-    const ToolContext::Ray r = c.ray(p.x, p.y);
-    const double facing = plane.normal.dot(r.direction);
-    if (std::abs(facing) < 0.2) return flat;
-    const double t = plane.normal.dot(plane.point - r.origin) / facing;
-    const Vec3 hit = r.origin + t * r.direction;
-    if (t < r.nearT || t > r.farT || (hit - plane.point).norm() > 3 * (flat - plane.point).norm()) return flat;
-    return hit;
-}
-
-/// Base of the brush strokes: press, moves and release become one undo step
-/// of segments from the previous pointer position to the current one, on
-/// the surface drawn under the pointer. Where the pointer is off the surface
-/// (a stroke begun beside a sheet, or leaving it) the stroke follows the
-/// surface's tangent plane where it meets it, so a knife drawn across a
-/// sheet from outside enters at its edge, in its plane. Before the stroke
-/// first meets the surface its points wait; a stroke that never meets it
-/// does nothing.
-class StrokeTool : public Tool {
-public:
-    void press(ToolContext& c, const Pointer& p) override {
-        m_active = true;
-        m_onSurface = false;
-        m_waiting.clear();
-        c.beginStroke(label());
-        begin(c);
-        add(c, p);
-    }
-    void move(ToolContext& c, const Pointer& p) override {
-        if (m_active) add(c, p);
-    }
-    void release(ToolContext& c, const Pointer& p) override {
-        if (!m_active) return;
-        add(c, p);
-        c.endStroke();
-        m_active = false;
-    }
-    bool dragging() const override { return m_active; }
-    void cancel(ToolContext& c) override {
-        if (m_active) c.cancelStroke();
-        m_active = false;
-    }
-
-protected:
-    /// A new stroke begins (before its first segment).
-    virtual void begin(ToolContext&) {}
-    virtual void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer& p) = 0;
-
-private:
-    void add(ToolContext& c, const Pointer& p) {
-        const model::SnapshotPtr s = c.snapshot();
-        const std::optional<Vec3> under = s ? c.surfaceUnder(*s, p.x, p.y) : std::nullopt;
-        if (!under && !m_onSurface) {
-            m_waiting.push_back(p);
-            return;
-        }
-        if (under) m_plane = tangentPlaneAt(*s, *under, c.viewDirection());
-        const Vec3 now = under ? *under : onPlane(c, p, m_plane);
-        if (!m_onSurface) {
-            m_onSurface = true;
-            // the part drawn before the surface was reached, on its plane
-            m_last = m_waiting.empty() ? now : onPlane(c, m_waiting.front(), m_plane);
-            segment(c, m_last, m_last, m_waiting.empty() ? p : m_waiting.front());
-            for (std::size_t k = 1; k < m_waiting.size(); ++k) {
-                const Vec3 at = onPlane(c, m_waiting[k], m_plane);
-                segment(c, m_last, at, m_waiting[k]);
-                m_last = at;
-            }
-            m_waiting.clear();
-        }
-        segment(c, m_last, now, p);
-        m_last = now;
-    }
-
-    Vec3 m_last = Vec3::Zero();
-    TangentPlane m_plane;
-    std::vector<Pointer> m_waiting;   ///< pointer positions before the stroke met the surface
-    bool m_active = false, m_onSurface = false;
-};
-
-/// Paints heat: the region becomes deformable (and, under heat gating, the
-/// only part that moves and grows).
-class HeatTool final : public StrokeTool {
-public:
-    HeatTool() { m_params = {number("radius", "radius (r0)", 2, 0.2, 50, 0.5), number("amount", "heat", 1, 0, 3, 0.1)}; }
-    QString name() const override { return "heat"; }
-    QString label() const override { return "Heat"; }
-
-protected:
-    void segment(ToolContext& c, const Vec3&, const Vec3& to, const Pointer&) override {
-        c.edit([to, r = param("radius") * r0Of(c), h = param("amount")](World& w) { model::heatRegion(w, to, r, h); });
-    }
-};
-
-/// Marks the particles along the stroke unoriented (Shift: oriented again).
-class CreaseTool final : public StrokeTool {
-public:
-    CreaseTool() { m_params = {number("width", "half width (r0)", 0.6, 0.1, 10, 0.1)}; }
-    QString name() const override { return "crease"; }
-    QString label() const override { return "Crease"; }
-
-protected:
-    void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer& p) override {
-        c.edit([from, to, r = param("width") * r0Of(c), on = !p.shift](World& w) { model::creaseAlong(w, from, to, r, on); });
-    }
-};
-
-/// The normal of the surface along the segment ab: the mean of the frames'
-/// normals within 1.5 r0 of it, each turned to face the viewer (so the two
-/// sides of a fold do not cancel); the view direction where there are none.
-Vec3 surfaceNormalAlong(const World& w, const Vec3& a, const Vec3& b, const Vec3& view) {
-    const model::ParticleSet& s = w.particles();
-    const double reach = 1.5 * w.params().r0;
-    const Vec3 ab = b - a;
-    Vec3 sum = Vec3::Zero();
-    for (int i = 0; i < s.size(); ++i) {
-        if (s.has(i, model::ParticleFlag::Unoriented)) continue;   // a crease has no normal
-        const double t = ab.squaredNorm() > 0 ? std::clamp((s.p[i] - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-        if ((s.p[i] - a - t * ab).norm() > reach) continue;
-        const Vec3 n = s.normal(i);
-        sum += n.dot(view) > 0 ? Vec3(-n) : n;
-    }
-    return sum.norm() > 1e-9 ? Vec3(sum.normalized()) : view;
-}
-
-/// A hot knife: the stroke's blade pushes the surface apart and warms it.
-class CutTool final : public StrokeTool {
-public:
-    CutTool() {
-        m_params = {number("width", "half width (r0)", 1.4, 0.3, 10, 0.1), number("heat", "heat", 1, 0, 3, 0.1),
-                    number("depth", "depth (r0)", 3, 0.5, 50, 0.5)};
-    }
-    QString name() const override { return "cut"; }
-    QString label() const override { return "Cut"; }
-
-protected:
-    void begin(ToolContext& c) override {
-        const double r0 = r0Of(c);
-        // touched only by the stroke's edits, on the solver thread
-        m_knife = std::make_shared<model::KnifeStroke>(param("width") * r0, param("depth") * r0, param("heat"));
-    }
-    void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer&) override {
-        if ((to - from).norm() < 1e-9) return;
-        // The blade stands on the surface: it holds the stroke and the
-        // surface's normal under it, not the view direction. Seen obliquely,
-        // a blade along the view lies almost flat on a sheet and pushes its
-        // particles out of it instead of apart (from an orbited view, 26
-        // degrees above the sheet, the sheet was left whole); seen from
-        // straight above the two blades are the same.
-        c.edit([from, to, view = c.viewDirection(), knife = m_knife](World& world) {
-            knife->cut(world, from, to, surfaceNormalAlong(world, from, to, view));
-        });
-    }
-
-private:
-    std::shared_ptr<model::KnifeStroke> m_knife;
 };
 
 /// Drags a whole piece of surface (everything connected to the grabbed
@@ -601,10 +401,10 @@ private:
 void addShapingTools(std::vector<std::unique_ptr<Tool>>& t) {
     t.push_back(std::make_unique<SolidTool>());
     t.push_back(std::make_unique<WeldTool>());
-    t.push_back(std::make_unique<CutTool>());
-    t.push_back(std::make_unique<CreaseTool>());
+    t.push_back(makeCutTool());
+    t.push_back(makeCreaseTool());
     t.push_back(std::make_unique<StretchTool>());
-    t.push_back(std::make_unique<HeatTool>());
+    t.push_back(makeHeatTool());
 }
 
 }  // namespace surfel::tools

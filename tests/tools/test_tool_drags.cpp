@@ -18,6 +18,8 @@ using namespace surfel::test;
 class TestToolDrags : public QObject {
     Q_OBJECT
 private slots:
+    void selectBandStartsAnywhere_data() { addCases({{Shape::Sheet, ViewKind::Top}, {Shape::Sheet, ViewKind::Orbit}}); }
+    void selectBandStartsAnywhere();
     void moveFollowsTheDrag_data() { addCases(kAllCases); }
     void moveFollowsTheDrag();
     void weldJoins_data();
@@ -254,6 +256,41 @@ void TestToolDrags::solidPlacesMovesTurnsResizes() {
     }
     QVERIFY(b->undoAllRestores());
     QCOMPARE(int(solidNow().size()), 0);
+}
+
+// Select: a drag over the sheet, starting on a particle as every drag over a
+// surface does, selects exactly what its rubber band holds; Shift+drag adds
+// to the selection; a click picks one; Esc during a band keeps the old one.
+void TestToolDrags::selectBandStartsAnywhere() {
+    QFETCH(int, shape);
+    QFETCH(int, view);
+    auto b = open(sheetWorld(), Shape(shape), ViewKind(view));
+    tools::Tool& select = b->tool("select");
+    bool onParticle = true;   // every band starts on a particle
+    auto band = [&](const Vec3& lo, const Vec3& hi, bool shift) {
+        tools::Pointer from = b->ctx->at(lo), to = b->ctx->at(hi);
+        from.shift = to.shift = shift;
+        onParticle = onParticle && b->ctx->pickParticle(*b->doc->host().snapshot(), from.x, from.y) >= 0;
+        b->ctx->drag(select, from, to, 6);
+        std::set<ParticleId> inside;
+        const SnapshotPtr s = b->doc->host().snapshot();
+        for (int i : b->ctx->particlesInRect(*s, from.x, from.y, to.x, to.y)) inside.insert(s->id[i]);
+        return inside;
+    };
+    const std::set<ParticleId> first = band(Vec3(-3, -2, 0), Vec3(1, 2, 0), false);
+    qInfo("select %s: a band from a particle holds %d", QTest::currentDataTag(), int(first.size()));
+    QVERIFY(onParticle);
+    QVERIFY(first.size() > 10);
+    QCOMPARE(b->doc->selection(), first);
+    std::set<ParticleId> both = band(Vec3(3, -2, 0), Vec3(5, 2, 0), true);
+    both.insert(first.begin(), first.end());
+    QCOMPARE(b->doc->selection(), both);
+    b->ctx->click(select, b->ctx->at(Vec3(0, 0, 0)));
+    QCOMPARE(int(b->doc->selection().size()), 1);
+    const std::set<ParticleId> one = b->doc->selection();
+    select.press(*b->ctx, b->ctx->at(Vec3(-3, -2, 0)));
+    select.cancel(*b->ctx);
+    QCOMPARE(b->doc->selection(), one);
 }
 
 QTEST_GUILESS_MAIN(TestToolDrags)
