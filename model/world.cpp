@@ -209,14 +209,23 @@ void World::setLocalStretch(const LocalStretch& r) {
     m_localStretches.push_back(r);
 }
 
+namespace {
+
+/// Whether a point lies within a local stretch's reach of the segment from
+/// its start to where its particle is now (at b).
+bool inRegion(const LocalStretch& r, const Vec3& b, const Vec3& at) {
+    const Vec3 ab = b - r.from;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((at - r.from).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (at - r.from - t * ab).squaredNorm() <= r.reach * r.reach;
+}
+
+}  // namespace
+
 bool World::regionAtRest(const LocalStretch& r) const {
-    const Vec3 a = r.from, b = m_particles.p[m_particles.indexOf(r.around)], ab = b - a;
-    const double reach2 = r.reach * r.reach, rest = r.restSpeed * m_params.units().speed();
-    for (int i = 0; i < m_particles.size(); ++i) {
-        const Vec3& at = m_particles.p[i];
-        const double t = ab.squaredNorm() > 0 ? std::clamp((at - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-        if ((at - a - t * ab).squaredNorm() <= reach2 && m_particles.v[i].squaredNorm() > rest * rest) return false;
-    }
+    const Vec3 b = m_particles.p[m_particles.indexOf(r.around)];
+    const double rest = r.restSpeed * m_params.units().speed();
+    for (int i = 0; i < m_particles.size(); ++i)
+        if (m_particles.v[i].squaredNorm() > rest * rest && inRegion(r, b, m_particles.p[i])) return false;
     return true;
 }
 
@@ -229,13 +238,8 @@ void World::applyLocalStretches(double minHeat, const std::function<void(std::si
     });
     for (const LocalStretch& r : m_localStretches) {
         if (r.every <= 0 || m_steps % std::uint64_t(r.every) != 0) continue;
-        const Vec3 a = r.from, b = m_particles.p[m_particles.indexOf(r.around)];
-        const double reach2 = r.reach * r.reach;
-        auto near = [&](Vec3& at, Vec3&) {
-            const Vec3 ab = b - a;
-            const double t = ab.squaredNorm() > 0 ? std::clamp((at - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-            return (at - a - t * ab).squaredNorm() <= reach2;
-        };
+        const Vec3 b = m_particles.p[m_particles.indexOf(r.around)];
+        auto near = [&](Vec3& at, Vec3&) { return inRegion(r, b, at); };
         spend(stretch(*this, r.rule, minHeat, near, budget).size());
     }
 }

@@ -122,8 +122,11 @@ void World::updateSleep(StepResult& res) {
         const SceneUnits u = p.units();
         const double slow = p.sleepSpeed * u.speed(), still = p.sleepForce * u.energy / u.length;
         std::vector<std::uint8_t> sprung(n, 0);
-        for (const Spring& sp : m_springs)
-            if (const int i = s.indexOf(sp.id); i >= 0) sprung[i] = 1;
+        // a tool's tethers too: they fade, and a particle asleep on one would
+        // stay where the tool left it
+        for (const std::vector<Spring>* springs : {&m_springs, &m_tethers})
+            for (const Spring& sp : *springs)
+                if (const int i = s.indexOf(sp.id); i >= 0) sprung[i] = 1;
         const bool haveForces = m_start.f.size() == std::size_t(n);
         constexpr std::uint8_t kKept = ParticleFlag::Fixed | ParticleFlag::Unoriented;
         for (int i = 0; i < n; ++i) {

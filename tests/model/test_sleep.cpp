@@ -98,6 +98,7 @@ private slots:
     void aSolidWakesWhatItReaches();
     void removalAndParametersWake();
     void aSheetLeavingAnUnstableBalanceIsNotFrozen();
+    void aTetheredParticleStaysAwake();
 };
 
 void TestSleep::settledResultMatchesTheRunWithout() {
@@ -284,6 +285,22 @@ void TestSleep::aSheetLeavingAnUnstableBalanceIsNotFrozen() {
     qInfo("buckled height after 5,000 steps: %.3f r0 without sleeping, %.3f with", heights[0], heights[1]);
     QVERIFY(heights[0] > 0.15);
     QVERIFY(std::abs(heights[1] - heights[0]) < 0.1 * heights[0]);
+}
+
+// A tool's tether fades: a particle asleep on one would stay where the tool
+// left it, so, like a user spring's, it keeps its particle awake while the
+// rest of a settled sheet sleeps.
+void TestSleep::aTetheredParticleStaysAwake() {
+    World w = perturbedSheet(true, sheetSize(100));
+    const ParticleId id = w.particles().id[0];
+    w.tethers().push_back({id, w.particles().p[0], 200});
+    w.touch();
+    run(w, 3000);
+    const int i = w.particles().indexOf(id);
+    qInfo("%d of %d asleep; the tethered one %s", asleep(w), w.particles().size(),
+          w.particles().has(i, ParticleFlag::Asleep) ? "asleep" : "awake");
+    QVERIFY(asleep(w) > w.particles().size() / 2);
+    QVERIFY(!w.particles().has(i, ParticleFlag::Asleep));
 }
 
 QTEST_GUILESS_MAIN(TestSleep)
