@@ -188,6 +188,67 @@ template <class T, class V = Eigen::Matrix<T, 3, 1>>
     e *= s;
 }
 
+/// Which of a pair's particles have a normal (an unoriented crease particle
+/// has none).
+struct PairOrientation {
+    bool i = true, j = true;
+    bool both() const { return i && j; }
+    bool any() const { return i || j; }
+};
+
+/// The orientation energy of a pair of oriented particles: 1/2 (psi_i g_i +
+/// psi_j g_j), g the weighted co-planarity, co-normality and co-circularity
+/// of eq. 8; adds its gradients in r and in each frame.
+template <class T, class V = Eigen::Matrix<T, 3, 1>>
+[[gnu::always_inline]] inline T orientationTerms(const BasicKernelConstants<T>& k, T rho2, const V& r, const V& ni,
+                                                 const V& nj, V& gO, V& gWi, V& gWj) {
+    const T sPi = ni.dot(r), sPj = nj.dot(r);
+    const T sC = sPi + sPj;   // (n_i + n_j) . r
+    const T dd = (ni - nj).squaredNorm();
+    const T half = T(0.5);
+    const T base = -half * rho2 * k.invA2;
+    const T psiI = k.K * fastExp(base - half * k.c * sPi * sPi);
+    const T psiJ = k.K * fastExp(base - half * k.c * sPj * sPj);
+    const T gI = k.aP * sPi * sPi + k.aN * dd + k.aC * sC * sC;
+    const T gJ = k.aP * sPj * sPj + k.aN * dd + k.aC * sC * sC;
+    // coefficients shared by the force and the torques (derivation in README)
+    const T aI = psiI * sPi * (k.aP - half * k.c * gI);
+    const T aJ = psiJ * sPj * (k.aP - half * k.c * gJ);
+    const T cS = k.aC * sC * (psiI + psiJ);
+    const T cN = k.aN * (psiI + psiJ);
+    const V crossI = ni.cross(r), crossJ = nj.cross(r), crossN = ni.cross(nj);
+    gO = (-half * k.invA2 * (psiI * gI + psiJ * gJ)) * r + (aI + cS) * ni + (aJ + cS) * nj;
+    gWi = (aI + cS) * crossI - cN * crossN;
+    gWj = (aJ + cS) * crossJ + cN * crossN;
+    return half * (psiI * gI + psiJ * gJ);
+}
+
+/// The orientation energy of a pair of which only particle a is oriented:
+/// the pair of eq. 8 taken as if the unoriented particle had a's normal for
+/// this pair alone, psi_a(r) (aP + 4 aC) (n_a . r)^2 (co-normality is then
+/// 0; the unoriented particle has no frame to turn). It keeps a crease row in
+/// its oriented neighbours' tangent planes. With no orientation terms at
+/// all, nothing held the row in the sheet, and under the spacing attraction
+/// across it a rumpled sheet squeezed the row out (measured: the default
+/// sheet creased across its middle lifted the row 1.1 r0 and shrank from
+/// 19.7 to 13 r0 across in 3000 steps; half this term, a's co-planarity
+/// alone, still let a two-row band creep out 0.66 r0). On a folded sheet
+/// the row lies on the line where the two halves' planes meet, so the term
+/// does not resist the fold. ra = p_other - p_a; sets gR and the gradient gWa
+/// in a's frame.
+template <class T, class V = Eigen::Matrix<T, 3, 1>>
+[[gnu::always_inline]] inline T oneSidedPlanarity(const BasicKernelConstants<T>& k, T rho2, const V& ra, const V& na,
+                                                  V& gR, V& gWa) {
+    const T s = na.dot(ra), half = T(0.5);
+    const T w = k.aP + 4 * k.aC;
+    const T psi = k.K * fastExp(-half * rho2 * k.invA2 - half * k.c * s * s);
+    const T g = w * s * s;
+    const T a = psi * s * (2 * w - k.c * g);
+    gR = (-k.invA2 * psi * g) * ra + a * na;
+    gWa = a * na.cross(ra);
+    return psi * g;
+}
+
 /// r = p_j - p_i. Returns false (and leaves out untouched) when the pair is
 /// beyond the cutoff or coincident (no direction to push along).
 /// OrientTaper: whether k.orientTaper may be set; the force loop picks the
@@ -196,7 +257,7 @@ template <class T, class V = Eigen::Matrix<T, 3, 1>>
 template <bool OrientTaper = true, class T, class V = Eigen::Matrix<T, 3, 1>>
 [[gnu::always_inline]] inline bool evaluatePair(const BasicKernelConstants<T>& k, const std::type_identity_t<V>& r,
                                                 const std::type_identity_t<V>& ni, const std::type_identity_t<V>& nj,
-                                                bool bothOriented, BasicPairResult<T>& out) {
+                                                PairOrientation oriented, BasicPairResult<T>& out) {
     const T rho2 = r.squaredNorm();
     if (rho2 >= k.rc2 || rho2 < T(1e-24) * k.r0 * k.r0) return false;
     const bool tapered = rho2 > k.rs * k.rs;
@@ -208,26 +269,18 @@ template <bool OrientTaper = true, class T, class V = Eigen::Matrix<T, 3, 1>>
     V gR = (k.aLJ * dphiOverRho) * r;   // gradient of the pair energy w.r.t. r
     V gWi = V::Zero(), gWj = V::Zero();
 
-    if (bothOriented && k.orientation) {
-        const T sPi = ni.dot(r), sPj = nj.dot(r);
-        const T sC = sPi + sPj;                      // (n_i + n_j) . r
-        const T dd = (ni - nj).squaredNorm();
-        const T half = T(0.5);
-        const T base = -half * rho2 * k.invA2;
-        const T psiI = k.K * fastExp(base - half * k.c * sPi * sPi);
-        const T psiJ = k.K * fastExp(base - half * k.c * sPj * sPj);
-        const T gI = k.aP * sPi * sPi + k.aN * dd + k.aC * sC * sC;
-        const T gJ = k.aP * sPj * sPj + k.aN * dd + k.aC * sC * sC;
-        // coefficients shared by the force and the torques (derivation in README)
-        const T aI = psiI * sPi * (k.aP - half * k.c * gI);
-        const T aJ = psiJ * sPj * (k.aP - half * k.c * gJ);
-        const T cS = k.aC * sC * (psiI + psiJ);
-        const T cN = k.aN * (psiI + psiJ);
-        const V crossI = ni.cross(r), crossJ = nj.cross(r), crossN = ni.cross(nj);
-        V gO = (-half * k.invA2 * (psiI * gI + psiJ * gJ)) * r + (aI + cS) * ni + (aJ + cS) * nj;
-        gWi = (aI + cS) * crossI - cN * crossN;
-        gWj = (aJ + cS) * crossJ + cN * crossN;
-        T eO = half * (psiI * gI + psiJ * gJ);
+    if (k.orientation && oriented.any()) {
+        V gO;
+        T eO;
+        if (oriented.both()) {
+            eO = orientationTerms<T, V>(k, rho2, r, ni, nj, gO, gWi, gWj);
+        } else if (oriented.i) {   // a crease particle and an oriented one
+            eO = oneSidedPlanarity<T, V>(k, rho2, r, ni, gO, gWi);
+        } else {
+            // the energy is even in r: its gradient in r = -r_ji is minus that in r_ji
+            eO = oneSidedPlanarity<T, V>(k, rho2, V(-r), nj, gO, gWj);
+            gO = -gO;
+        }
         if (OrientTaper && k.orientTaper && rho2 > k.ors * k.ors) {
             // the orientation terms' own C2 taper (creases: no bending across a row)
             if (rho2 >= k.orc2) {

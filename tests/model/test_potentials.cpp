@@ -57,6 +57,7 @@ private slots:
     void fastExpIsAccurate();
     void zeroWeightsSkipOrientation();
     void floatKernelAgreesToSinglePrecision();
+    void aCarriedPieceHasNoForcesWithTheRest();
 
 private:
     const Case* m_cases = nullptr;
@@ -278,6 +279,49 @@ void TestPotentials::floatKernelAgreesToSinglePrecision() {
     QVERIFY(std::abs(dbl.potentialEnergy() - flt.potentialEnergy()) < 1e-6 * std::abs(dbl.potentialEnergy()));
     QVERIFY(std::abs(planeF - planeD) < 0.01 * planeD);
     QVERIFY(moved < 1e-5);
+}
+
+// A piece carried by a tool (ParticleFlag::Carried) has no forces with the
+// particles that are not carried: two clusters laid over each other give
+// each the forces and energy it has alone, by the neighbour list and by the
+// brute-force reference, and a cluster's own pairs still count.
+void TestPotentials::aCarriedPieceHasNoForcesWithTheRest() {
+    std::mt19937_64 rng(7);
+    ParticleSet a = scenes::hexSheet(60).particles(), b = scenes::hexSheet(40).particles();
+    for (int i = 0; i < b.size(); i += 3) b.q[i] = randomRotation(rng);   // forces and torques of every term
+    for (int i = 0; i < a.size(); i += 5) a.flags[i] |= ParticleFlag::Unoriented;
+    auto forces = [](const ParticleSet& s, bool brute) {
+        ForceField ff;
+        ff.setParams(Params());
+        ff.setBruteForce(brute);
+        ForceResult out;
+        ff.evaluate({s.p, s.q, s.flags}, out);
+        return out;
+    };
+    ParticleSet both = a;
+    for (int i = 0; i < b.size(); ++i) {
+        ParticleInit init = b.get(i);
+        init.p += Vec3(0.37, 0.21, 0.05);   // overlapping a
+        init.flags |= ParticleFlag::Carried;
+        both.add(init);
+    }
+    ParticleSet shifted = b;
+    for (Vec3& x : shifted.p) x += Vec3(0.37, 0.21, 0.05);
+    const ForceResult fa = forces(a, false), fb = forces(shifted, false);
+    for (bool brute : {false, true}) {
+        const ForceResult f = forces(both, brute);
+        QVERIFY(std::abs(f.energy - (fa.energy + fb.energy)) <= 1e-9 * (std::abs(fa.energy) + std::abs(fb.energy)));
+        for (int i = 0; i < both.size(); ++i) {
+            const ForceResult& alone = i < a.size() ? fa : fb;
+            const int k = i < a.size() ? i : i - a.size();
+            QVERIFY((f.f[i] - alone.f[k]).norm() <= 1e-9 * (1 + alone.f[k].norm()));
+            QVERIFY((f.t[i] - alone.t[k]).norm() <= 1e-9 * (1 + alone.t[k].norm()));
+        }
+    }
+    // not vacuous: uncarried, the overlapping clusters push each other hard
+    ParticleSet mixed = both;
+    for (std::uint8_t& fl : mixed.flags) fl &= ~ParticleFlag::Carried;
+    QVERIFY(std::abs(forces(mixed, false).energy - (fa.energy + fb.energy)) > 1);
 }
 
 void TestPotentials::zeroWeightsSkipOrientation() {
