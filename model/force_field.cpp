@@ -108,14 +108,16 @@ void ForceField::melt(const ConfigView& c, int i, int j, PairResult& r, double i
 
 // Templated on the four rarely used features so the inner loop of a plain
 // scene carries none of their tests (measured: 7-10% per particle-step
-// otherwise). Sleeping: a pair of two sleepers is skipped (both are held,
-// and the pair's force has not changed since they fell asleep). Scaled: the
+// otherwise). Masked: some pairs are left out by their flags: with
+// m_skipSleepers a pair of two sleepers (both are held, and the pair's force
+// has not changed since they fell asleep), and a pair of which one particle
+// is carried by a tool and the other is not (apart). Scaled: the
 // pair is the kernel at the mean spacing factor s, evaluated at r / s; its
 // force is then 1/s of the kernel's, its torques and energy the kernel's.
 //
 // Single: the pair is evaluated in float (Params::floatKernel) from the
 // double difference of the positions, and summed in double.
-template <bool Melting, bool OrientTaper, bool Sleeping, bool Scaled, bool Single>
+template <bool Melting, bool OrientTaper, bool Masked, bool Scaled, bool Single>
 double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) const {
     using T = std::conditional_t<Single, float, double>;
     using V = Eigen::Matrix<T, 3, 1>;
@@ -134,19 +136,22 @@ double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) c
         const Vec3 pi = c.p[i];
         const V ni = m_normals[i].template cast<T>();
         const bool oi = oriented(c.flags[i]);
-        [[maybe_unused]] const bool iAsleep = c.flags[i] & ParticleFlag::Asleep;
+        [[maybe_unused]] const bool iAsleep = m_skipSleepers && (c.flags[i] & ParticleFlag::Asleep);
+        [[maybe_unused]] const std::uint8_t iCarried = c.flags[i] & ParticleFlag::Carried;
         Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
         for (int e = offset[k]; e < offset[k + 1]; ++e) {
             const int j = partner[e];
-            if constexpr (Sleeping)
+            if constexpr (Masked) {
                 if (iAsleep && (c.flags[j] & ParticleFlag::Asleep)) continue;
+                if (iCarried != (c.flags[j] & ParticleFlag::Carried)) continue;
+            }
             [[maybe_unused]] double inv = 1;
             V rij = (c.p[j] - pi).template cast<T>();
             if constexpr (Scaled) {
                 inv = 2 / ((*c.scale)[i] + (*c.scale)[j]);
                 rij *= T(inv);
             }
-            if (!evaluatePair<OrientTaper>(kc, rij, ni, m_normals[j].template cast<T>(), oi && oriented(c.flags[j]), rt))
+            if (!evaluatePair<OrientTaper>(kc, rij, ni, m_normals[j].template cast<T>(), {oi, oriented(c.flags[j])}, rt))
                 continue;
             PairResult* rp;
             if constexpr (Single) {
@@ -179,7 +184,10 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     prepare(c, out);
     const int blocks = m_list.blockCount();
     const bool sleeping = markAwakeBlocks(c);
-    const Block block = pickBlock(c.heat != nullptr, m_k.orientTaper, sleeping, c.scale != nullptr, m_params.floatKernel);
+    m_skipSleepers = sleeping;
+    const bool carried = std::any_of(c.flags.begin(), c.flags.end(), [](std::uint8_t f) { return f & ParticleFlag::Carried; });
+    const Block block =
+        pickBlock(c.heat != nullptr, m_k.orientTaper, sleeping || carried, c.scale != nullptr, m_params.floatKernel);
     m_blockEnergy.assign(blocks, 0.0);
     // a block whose pairs all join two sleepers is skipped whole: its pairs
     // reach into the next block only, so both must be asleep
@@ -200,12 +208,12 @@ constexpr Table blockTable(std::index_sequence<I...>, auto make) {
 }
 }  // namespace
 
-ForceField::Block ForceField::pickBlock(bool melting, bool orientTaper, bool sleeping, bool scaled, bool single) {
+ForceField::Block ForceField::pickBlock(bool melting, bool orientTaper, bool masked, bool scaled, bool single) {
     using Table = std::array<Block, 32>;
     static constexpr Table kTable = blockTable<Table>(std::make_index_sequence<32>{}, []<std::size_t I>() {
         return &ForceField::evaluateBlock<bool(I & 16), bool(I & 8), bool(I & 4), bool(I & 2), bool(I & 1)>;
     });
-    return kTable[melting * 16 + orientTaper * 8 + sleeping * 4 + scaled * 2 + single];
+    return kTable[melting * 16 + orientTaper * 8 + masked * 4 + scaled * 2 + single];
 }
 
 bool ForceField::markAwakeBlocks(const ConfigView& c) {
@@ -233,9 +241,10 @@ void ForceField::evaluateBruteForce(const ConfigView& c, ForceResult& out) const
     PairResult r;
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) {
+            if ((c.flags[i] ^ c.flags[j]) & ParticleFlag::Carried) continue;   // apart
             const double inv = c.scale ? 2 / ((*c.scale)[i] + (*c.scale)[j]) : 1.0;
             if (!evaluatePair(m_k, (c.p[j] - c.p[i]) * inv, normals[i], normals[j],
-                              oriented(c.flags[i]) && oriented(c.flags[j]), r))
+                              {oriented(c.flags[i]), oriented(c.flags[j])}, r))
                 continue;
             r.f *= inv;
             if (c.heat) melt(c, i, j, r, inv);

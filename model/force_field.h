@@ -88,10 +88,10 @@ private:
     void prepare(const ConfigView& c, ForceResult& out);
     /// Marks the blocks holding an awake particle; true when any particle sleeps.
     bool markAwakeBlocks(const ConfigView& c);
-    template <bool Melting, bool OrientTaper, bool Sleeping, bool Scaled, bool Single>
+    template <bool Melting, bool OrientTaper, bool Masked, bool Scaled, bool Single>
     double evaluateBlock(int b, const ConfigView& c, ForceResult& out) const;
     using Block = double (ForceField::*)(int, const ConfigView&, ForceResult&) const;
-    static Block pickBlock(bool melting, bool orientTaper, bool sleeping, bool scaled, bool single);
+    static Block pickBlock(bool melting, bool orientTaper, bool masked, bool scaled, bool single);
     /// Strength of a bond between particles of these heats: 1 cold, 0 molten,
     /// smooth in between. Depends on heat only, so forces stay conservative.
     double bondStrength(const ConfigView& c, int i, int j) const;
@@ -108,6 +108,7 @@ private:
     std::vector<std::uint8_t> m_blockAwake;
     double m_listScale = 1, m_builtScale = 1;
     bool m_bruteForce = false;
+    bool m_skipSleepers = false;   ///< this pass: a pair of two sleepers is left out
     std::uint64_t m_evaluations = 0;
 };
 

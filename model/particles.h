@@ -21,9 +21,13 @@ using ParticleId = std::uint64_t;
 /// Per-particle flag bits.
 enum ParticleFlag : std::uint8_t {
     Fixed = 1,        ///< pinned: position and frame do not move
-    Unoriented = 2,   ///< crease particle: spacing forces only
+    Unoriented = 2,   ///< crease particle: no frame; spacing forces, and its oriented neighbours' co-planarity
     Asleep = 4,       ///< settled: may be skipped until woken
     Frozen = 8,       ///< held this step (cold under heat gating, or carried by a mover); set by World
+    /// carried by a tool (the Weld tool's piece until it is let go): no
+    /// forces with particles that are not, so it passes over a surface
+    /// without ploughing it. Never written to a scene file.
+    Carried = 16,
 };
 
 /// Everything needed to create one particle.

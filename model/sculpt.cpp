@@ -158,6 +158,28 @@ void translate(World& w, const std::vector<ParticleId>& ids, const Vec3& delta) 
     w.touch();
 }
 
+namespace {
+
+/// Removes the particles of `mine` that lie within `gap` of a particle not
+/// of it: where a carried piece overlaps the surface it is welded to, that
+/// surface stays and the piece gives way. Returns how many went.
+int giveWay(World& w, const std::unordered_set<ParticleId>& mine, double gap) {
+    const ParticleSet& s = w.particles();
+    std::vector<Vec3> others;
+    for (int i = 0; i < s.size(); ++i)
+        if (!mine.count(s.id[i])) others.push_back(s.p[i]);
+    if (others.empty()) return 0;
+    const SpatialIndex index(others);
+    std::vector<ParticleId> doomed;
+    for (int i = 0; i < s.size(); ++i)
+        if (mine.count(s.id[i]) && !s.has(i, ParticleFlag::Fixed) && index.anyWithin(s.p[i], gap, nullptr, 0))
+            doomed.push_back(s.id[i]);
+    for (ParticleId id : doomed) w.remove(id);
+    return int(doomed.size());
+}
+
+}  // namespace
+
 int weldSeam(World& w, const std::vector<ParticleId>& piece) {
     ParticleSet& s = w.particles();
     const std::unordered_set<ParticleId> mine(piece.begin(), piece.end());
@@ -185,6 +207,7 @@ int weldSeam(World& w, const std::vector<ParticleId>& piece) {
             ++flipped;
         }
     }
+    giveWay(w, mine, kWeldGap * w.params().r0);
     removeCrowded(w, 0.5);
     w.touch();
     return flipped;

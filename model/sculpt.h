@@ -56,9 +56,15 @@ std::vector<ParticleId> pieceOf(const World& w, ParticleId seed);
 /// Moves particles rigidly by `delta` (velocities cleared).
 void translate(World& w, const std::vector<ParticleId>& ids, const Vec3& delta);
 
+/// How near (r0) a welded piece's particles may lie to the surface they are
+/// welded to: nearer ones give way (weldSeam).
+inline constexpr double kWeldGap = 0.9;
+
 /// Prepares a weld of `piece` to whatever it now touches (note 6.3): when
 /// most cross-seam neighbours face the other way the piece's frames are
-/// flipped, and particles closer than half r0 across the seam are merged.
+/// flipped; where the piece overlaps the other surface, its particles
+/// within kWeldGap r0 of that surface are removed (the surface stays, the
+/// piece gives way), and particles closer than half r0 are merged.
 /// Returns the number of particles flipped.
 int weldSeam(World& w, const std::vector<ParticleId>& piece);
 

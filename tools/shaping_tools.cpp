@@ -208,17 +208,26 @@ public:
         std::vector<int> label;
         model::connectedComponents(s->p, 1.5 * s->params.r0, &label);
         m_piece.clear();
-        for (int k = 0; k < s->size(); ++k)
-            if (label[k] == label[i]) m_piece.push_back(s->id[k]);
-        m_depth = c.depthOf(s->p[i]);
-        m_last = c.pointAtDepth(p.x, p.y, m_depth);
+        Vec3 normals = Vec3::Zero();
+        int oriented = 0;
+        for (int k = 0; k < s->size(); ++k) {
+            if (label[k] != label[i]) continue;
+            m_piece.push_back(s->id[k]);
+            if (s->flags[k] & model::ParticleFlag::Unoriented) continue;
+            normals += s->q[k] * Vec3::UnitZ();
+            ++oriented;
+        }
+        // a flat piece (its normals within about 25 degrees of their mean) has a plane to slide in
+        m_flat = oriented > 0 && normals.norm() >= kFlat * oriented;
+        m_plane = {s->p[i], m_flat ? Vec3(normals.normalized()) : Vec3::UnitZ()};
+        m_last = carriedTo(c, p);
         m_active = true;
         c.beginStroke("Weld");
-        c.edit(m_hold.pin(m_piece));   // held still while it is carried
+        c.edit(m_hold.pin(m_piece));   // held still while it is carried, apart from the rest
     }
     void move(ToolContext& c, const Pointer& p) override {
         if (!m_active) return;
-        const Vec3 now = c.pointAtDepth(p.x, p.y, m_depth), delta = now - m_last;
+        const Vec3 now = carriedTo(c, p), delta = now - m_last;
         m_last = now;
         c.edit([piece = m_piece, delta](World& w) { model::translate(w, piece, delta); });
     }
@@ -237,11 +246,28 @@ public:
     }
 
 private:
-    bool m_active = false;
-    double m_depth = 0;
+    /// Where the pointer carries the grabbed particle: a flat piece slides in
+    /// its own plane (through the grabbed particle, normal to the mean of
+    /// its normals) to the surface it is welded to; carried in the view
+    /// plane instead, from the orbited view a sheet's piece rose out of the
+    /// sheet's plane and was welded on 0.55 to 1.1 r0 above it. A curved
+    /// piece (a cap cut off a sphere) moves in the view plane at the grabbed
+    /// depth, and so does a flat one seen nearly edge on (onPlane).
+    Vec3 carriedTo(ToolContext& c, const Pointer& p) const {
+        return m_flat ? onPlane(c, p, m_plane) : c.pointAtDepth(p.x, p.y, c.depthOf(m_plane.point));
+    }
+    static constexpr double kFlat = 0.9;   // the mean of unit normals within about 25 degrees
+
+    bool m_active = false, m_flat = false;
+    TangentPlane m_plane;   // through the grabbed particle, normal to the piece's mean normal
     Vec3 m_last = Vec3::Zero();
     std::vector<model::ParticleId> m_piece;
-    Hold m_hold;
+    /// While carried the piece has no forces with the rest (ParticleFlag::
+    /// Carried): pinned and pushed into another surface, it ploughed it up
+    /// (two sheets 3 r0 apart, one carried 4 or 5.5 r0 towards the other,
+    /// were left in 4 to 16 pieces). Let go, where it overlaps the other
+    /// surface it gives way (weldSeam), and the forces join the two.
+    Hold m_hold{model::ParticleFlag::Fixed | model::ParticleFlag::Carried};
 };
 
 /// Pulls (or pushes) the surface with a soft falloff; the stretching rule

@@ -19,12 +19,6 @@ using model::Vec3;
 using model::World;
 using namespace helpers;
 
-/// The plane a stroke follows off the surface: the tangent plane where it
-/// last met the surface (or will first meet it).
-struct TangentPlane {
-    Vec3 point = Vec3::Zero(), normal = Vec3::UnitZ();
-};
-
 /// The surface's tangent plane at a point of it: the mean of the oriented
 /// frames' normals within 1.5 r0, each turned to face the viewer (so the two
 /// sides of a fold do not cancel); the view direction where there are none.
@@ -38,21 +32,6 @@ TangentPlane tangentPlaneAt(const model::Snapshot& s, const Vec3& at, const Vec3
         sum += n.dot(view) > 0 ? Vec3(-n) : n;
     }
     return {at, sum.norm() > 1e-9 ? Vec3(sum.normalized()) : Vec3(-view)};
-}
-
-/// Where the pointer's ray meets the plane; where it meets it too obliquely
-/// (beyond a sphere's outline the tangent plane runs almost along the view)
-/// or far beyond where the pointer is drawn, the point under the pointer at
-/// the plane's point's depth.
-Vec3 onPlane(const ToolContext& c, const Pointer& p, const TangentPlane& plane) {
-    const Vec3 flat = c.pointAtDepth(p.x, p.y, c.depthOf(plane.point));
-    const ToolContext::Ray r = c.ray(p.x, p.y);
-    const double facing = plane.normal.dot(r.direction);
-    if (std::abs(facing) < 0.2) return flat;
-    const double t = plane.normal.dot(plane.point - r.origin) / facing;
-    const Vec3 hit = r.origin + t * r.direction;
-    if (t < r.nearT || t > r.farT || (hit - plane.point).norm() > 3 * (flat - plane.point).norm()) return flat;
-    return hit;
 }
 
 /// Base of the brush strokes: press, moves and release become one undo step

@@ -24,4 +24,25 @@ inline double r0Of(const ToolContext& c) {
     return s ? s->params.r0 : 1.0;
 }
 
+/// A plane a tool carries the pointer in: for a stroke off the surface the
+/// tangent plane where it last met it, for a carried piece its own plane.
+struct TangentPlane {
+    model::Vec3 point = model::Vec3::Zero(), normal = model::Vec3::UnitZ();
+};
+
+/// Where the pointer's ray meets the plane; where it meets it too obliquely
+/// (beyond a sphere's outline the tangent plane runs almost along the view)
+/// or far beyond where the pointer is drawn, the point under the pointer at
+/// the plane's point's depth.
+inline model::Vec3 onPlane(const ToolContext& c, const Pointer& p, const TangentPlane& plane) {
+    const model::Vec3 flat = c.pointAtDepth(p.x, p.y, c.depthOf(plane.point));
+    const ToolContext::Ray r = c.ray(p.x, p.y);
+    const double facing = plane.normal.dot(r.direction);
+    if (std::abs(facing) < 0.2) return flat;
+    const double t = plane.normal.dot(plane.point - r.origin) / facing;
+    const model::Vec3 hit = r.origin + t * r.direction;
+    if (t < r.nearT || t > r.farT || (hit - plane.point).norm() > 3 * (flat - plane.point).norm()) return flat;
+    return hit;
+}
+
 }  // namespace surfel::tools::helpers

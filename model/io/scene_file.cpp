@@ -284,7 +284,7 @@ QByteArray serializeScene(const World& w) {
         mass.append(s.mass[i]);
         inertia.append(s.inertia[i]);
         heat.append(s.heat[i]);
-        flags.append(int(s.flags[i]));
+        flags.append(int(s.flags[i] & ~ParticleFlag::Carried));   // a tool's carry is not the scene's
     }
     QJsonObject particles{{"count", s.size()},   {"id", id},         {"position", pos},
                           {"orientation", ori},  {"velocity", vel},  {"angular_velocity", ang},

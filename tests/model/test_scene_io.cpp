@@ -133,6 +133,11 @@ void TestSceneIo::roundTripIsExact() {
         QCOMPARE(t.flags[i], s.flags[i]);
     }
     QCOMPARE(t.nextId(), s.nextId());
+    // a tool's carry (the Weld tool's piece in flight) is not written: a
+    // scene saved mid-drag loads with the piece interacting as before
+    World carried = w;
+    for (std::uint8_t& f : carried.particles().flags) f |= ParticleFlag::Carried;
+    QCOMPARE(io::serializeScene(carried), a);
     QCOMPARE(back.params().psiB, 0.4321);
     QVERIFY(back.params().spacing == SpacingKind::Morse);
     QVERIFY(back.params().integrator == IntegratorKind::VelocityVerlet);
