@@ -85,7 +85,13 @@ set_tests_properties(test_live_fit test_live_fit_open PROPERTIES COST 150)
 # by the release ctest with the rest
 surfel_test(test_tool_outcomes SOURCES tools/test_tool_outcomes.cpp LIBS surfel_document surfel_tools surfel_camera
   LABELS tools)
+target_compile_definitions(test_tool_outcomes PRIVATE SURFEL_SCENES="${PROJECT_SOURCE_DIR}/resources/scenes")
+surfel_test(test_tool_cut SOURCES tools/test_tool_cut.cpp LIBS surfel_document surfel_tools surfel_camera
+  LABELS tools)
 surfel_test(test_tool_drags SOURCES tools/test_tool_drags.cpp LIBS surfel_document surfel_tools surfel_camera
+  LABELS tools)
+target_compile_definitions(test_tool_drags PRIVATE SURFEL_SCENES="${PROJECT_SOURCE_DIR}/resources/scenes")
+surfel_test(test_tool_scale SOURCES tools/test_tool_scale.cpp LIBS surfel_document surfel_tools surfel_camera
   LABELS tools)
 surfel_test(test_soak SOURCES app/test_soak.cpp LIBS surfel_document LABELS stress)
 add_executable(crash_helper app/crash_helper.cpp)

@@ -166,6 +166,14 @@ public:
     void drag(tools::Tool& t, tools::Pointer from, tools::Pointer to, int moves = 12) {
         drag(t, from, to, moves, [] {});
     }
+    /// A drag whose edits are recorded: what each edit did, press to release.
+    std::vector<EditRecord> recordedDrag(tools::Tool& t, tools::Pointer from, tools::Pointer to, int moves) {
+        clearRecords();
+        record(true);
+        drag(t, from, to, moves);
+        record(false);
+        return records();
+    }
     void click(tools::Tool& t, tools::Pointer p) {
         m_read.reset();
         t.press(*this, p);

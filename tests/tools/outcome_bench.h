@@ -59,10 +59,12 @@ struct Bench {
     /// aims at, worked out without the tools' depth inference.
     Vec3 aimed(double x, double y) const {
         const tools::ToolContext::Ray r = ctx->ray(x, y);
-        // a sheet seen edge on shows its near edge under the pointer
-        if (shape == Shape::Sheet && std::abs(r.direction.z()) < 0.05)
-            return r.origin + (lo.y() - r.origin.y()) / r.direction.y() * r.direction;
-        if (shape == Shape::Sheet) return r.origin - r.origin.z() / r.direction.z() * r.direction;
+        if (shape == Shape::Sheet) {   // in the sheet's coordinates, its plane z = 0
+            const Vec3 o = local(r.origin), d = local(r.direction);
+            // a sheet seen edge on shows its near edge under the pointer
+            if (std::abs(d.z()) < 0.05) return pose * (o + (local(lo).y() - o.y()) / d.y() * d);
+            return pose * (o - o.z() / d.z() * d);
+        }
         const Vec3 oc = r.origin - centre;
         const double b = oc.dot(r.direction), c = oc.squaredNorm() - radius * radius;
         return r.origin + (-b - std::sqrt(std::max(0.0, b * b - c))) * r.direction;
@@ -74,6 +76,11 @@ struct Bench {
             if ((p[i] - at).norm() < (p[best] - at).norm()) best = i;
         return best;
     }
+    /// How the sheet was turned when opened (stood up to face the Front
+    /// view, or not at all); local() takes a world point into the sheet's own
+    /// coordinates, in which it lies in z = 0.
+    Quat pose = Quat::Identity();
+    Vec3 local(const Vec3& p) const { return pose.conjugate() * p; }
     bool undoAllRestores() {
         pause();
         while (doc->canUndo()) doc->undo();
@@ -87,11 +94,43 @@ struct Bench {
 inline World sheetWorld() { return scenes::hexSheet(400); }
 inline World sphereWorld() { return scenes::sphere(400); }
 
+/// The turn that stands a sheet in z = 0 up to face the Front view: a
+/// quarter turn about x, to the plane y = 0, its normal towards the camera.
+inline Quat standingPose() { return Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX())); }
+
+/// The world turned by q about the origin: its particles' places, frames
+/// and velocities, its springs and its solids.
+inline World turned(World w, const Quat& q) {
+    ParticleSet& s = w.particles();
+    for (int i = 0; i < s.size(); ++i) {
+        s.p[i] = q * s.p[i];
+        s.v[i] = q * s.v[i];
+        s.omega[i] = q * s.omega[i];
+        s.q[i] = (q * s.q[i]).normalized();
+    }
+    for (Vec3& x : s.restP) x = q * x;
+    for (Spring& sp : w.springs()) sp.anchor = q * sp.anchor;
+    std::vector<Solid> solids = w.solids();
+    for (Solid& so : solids) {
+        so.position = q * so.position;
+        so.frame = (q * so.frame).normalized();
+    }
+    w.setSolids(std::move(solids));
+    w.touch();
+    return w;
+}
+
 /// Opens a world in a document, the solver running, and lets it settle.
 /// With `lockstep` the solver steps only between pointer events, a fixed
-/// number each (FakeContext::setLockstep), and in Bench::run.
-inline std::unique_ptr<Bench> open(World w, Shape shape, ViewKind v, int settle = 200, int lockstep = 0) {
+/// number each (FakeContext::setLockstep), and in Bench::run. `standing`
+/// stands the sheet up to face the Front view (standingPose).
+inline std::unique_ptr<Bench> open(World w, Shape shape, ViewKind v, int settle = 200, int lockstep = 0,
+                                   bool standing = false) {
     auto b = std::make_unique<Bench>();
+    if (standing) {
+        b->pose = standingPose();
+        w = turned(std::move(w), b->pose);
+    }
     b->lockstep = lockstep > 0;
     b->shape = shape;
     Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
@@ -185,11 +224,18 @@ inline std::vector<tools::Pointer> samples(const tools::Pointer& from, const too
     return out;
 }
 
+/// The aimed path of a stroke (Bench::aimed at each pointer sample).
+inline std::vector<Vec3> aimedPath(const Bench& b, const tools::Pointer& from, const tools::Pointer& to, int moves) {
+    std::vector<Vec3> out;
+    for (const tools::Pointer& p : samples(from, to, moves)) out.push_back(b.aimed(p.x, p.y));
+    return out;
+}
+
 /// A stroke across the shape's visible face: on the sheet along the line
 /// y = 0 from x = -6.5 to 6.5, on the sphere through the middle of its
 /// drawn disc, across 60% of its radius either way.
 inline std::pair<tools::Pointer, tools::Pointer> strokeAcross(const Bench& b) {
-    if (b.shape == Shape::Sheet) return {b.ctx->at(Vec3(-6.5, 0, 0)), b.ctx->at(Vec3(6.5, 0, 0))};
+    if (b.shape == Shape::Sheet) return {b.ctx->at(b.pose * Vec3(-6.5, 0, 0)), b.ctx->at(b.pose * Vec3(6.5, 0, 0))};
     const views::Camera& cam = b.ctx->camera();
     const Vec3 c = cam.project(b.centre), right = cam.view().block<1, 3>(0, 0).transpose();
     const double r = (cam.project(b.centre + b.radius * right) - c).head<2>().norm();   // drawn radius
@@ -199,21 +245,27 @@ inline std::pair<tools::Pointer, tools::Pointer> strokeAcross(const Bench& b) {
 struct Case {
     Shape shape;
     ViewKind view;
+    bool standing = false;   ///< the sheet stood up to face the Front view
 };
+
+inline QString caseName(const Case& c) {
+    return QString("%1 %2%3").arg(c.shape == Shape::Sheet ? "sheet" : "sphere", viewName(c.view),
+                                  c.standing ? ", standing" : "");
+}
 
 inline void addCases(const std::vector<Case>& cases) {
     QTest::addColumn<int>("shape");
     QTest::addColumn<int>("view");
-    for (const Case& c : cases)
-        QTest::newRow(qPrintable(QString("%1 %2").arg(c.shape == Shape::Sheet ? "sheet" : "sphere", viewName(c.view))))
-            << int(c.shape) << int(c.view);
+    QTest::addColumn<bool>("standing");
+    for (const Case& c : cases) QTest::newRow(qPrintable(caseName(c))) << int(c.shape) << int(c.view) << c.standing;
 }
 
-// Front sees the sheet edge on: a stroke there has no surface to follow, so
-// the strokes on the sheet are tested from the top and the orbited view.
-inline const std::vector<Case> kStrokeCases = {{Shape::Sheet, ViewKind::Top},   {Shape::Sheet, ViewKind::Orbit},
-                                                  {Shape::Sphere, ViewKind::Top},  {Shape::Sphere, ViewKind::Front},
-                                                  {Shape::Sphere, ViewKind::Orbit}};
+// Front sees the sheet in z = 0 edge on: a stroke there has no surface to
+// follow, so the strokes on the sheet are drawn from Front on the sheet
+// stood up to face it, and from the top and the orbited view as it lies.
+inline const std::vector<Case> kStrokeCases = {{Shape::Sheet, ViewKind::Top},   {Shape::Sheet, ViewKind::Front, true},
+                                                  {Shape::Sheet, ViewKind::Orbit}, {Shape::Sphere, ViewKind::Top},
+                                                  {Shape::Sphere, ViewKind::Front}, {Shape::Sphere, ViewKind::Orbit}};
 inline const std::vector<Case> kAllCases = {{Shape::Sheet, ViewKind::Top},   {Shape::Sheet, ViewKind::Front},
                                                {Shape::Sheet, ViewKind::Orbit}, {Shape::Sphere, ViewKind::Top},
                                                {Shape::Sphere, ViewKind::Front}, {Shape::Sphere, ViewKind::Orbit}};

@@ -8,6 +8,8 @@
 // edit did, or with the solver paused.
 #include "outcome_bench.h"
 #include "model/scenes/figures.h"
+#include "model/sculpt.h"
+#include "model/io/scene_file.h"
 
 #include <QtTest>
 
@@ -18,12 +20,16 @@ using namespace surfel::test;
 class TestToolDrags : public QObject {
     Q_OBJECT
 private slots:
-    void selectBandStartsAnywhere_data() { addCases({{Shape::Sheet, ViewKind::Top}, {Shape::Sheet, ViewKind::Orbit}}); }
+    void selectBandStartsAnywhere_data() {
+        addCases({{Shape::Sheet, ViewKind::Top}, {Shape::Sheet, ViewKind::Front, true}, {Shape::Sheet, ViewKind::Orbit}});
+    }
     void selectBandStartsAnywhere();
     void moveFollowsTheDrag_data() { addCases(kAllCases); }
     void moveFollowsTheDrag();
     void weldJoins_data();
     void weldJoins();
+    void weldJoinsACutSheetAgain_data();
+    void weldJoinsACutSheetAgain();
     void weldJoinsACapToTheSphere_data() {
         addCases({{Shape::Sphere, ViewKind::Top}, {Shape::Sphere, ViewKind::Front}, {Shape::Sphere, ViewKind::Orbit}});
     }
@@ -102,36 +108,101 @@ void TestToolDrags::moveFollowsTheDrag() {
 }
 
 void TestToolDrags::weldJoins_data() {
-    addCases({{Shape::Sheet, ViewKind::Top}, {Shape::Sheet, ViewKind::Orbit}});
+    QTest::addColumn<int>("view");
+    QTest::addColumn<bool>("standing");
+    QTest::addColumn<double>("reach");   // how far the drag carries the piece (r0; the gap is 3)
+    for (const Case& c : std::vector<Case>{{Shape::Sheet, ViewKind::Top}, {Shape::Sheet, ViewKind::Front, true},
+                                           {Shape::Sheet, ViewKind::Orbit}})
+        for (double reach : {2.7, 4.0, 5.5})
+            QTest::newRow(qPrintable(QString("%1, carried %2 r0").arg(caseName(c)).arg(reach)))
+                << int(c.view) << c.standing << reach;
 }
 
 // Weld: two 8 x 8 sheets 3 r0 apart in one plane; the second is dragged by
-// a particle to where its edge meets the first (the drag's end is drawn at
-// 2.7 r0 towards the first sheet); once the solver has run on they are one
-// surface with even spacing, as in the weld figure, and nothing is left
-// pinned.
+// a particle towards the first, 2.7 r0 (to where its edge meets the first)
+// or on over it, 4 or 5.5 r0 (overlapping it by 1 or 2.5 r0, as by hand);
+// once the solver has run on they are one flat surface with even spacing,
+// as in the weld figure, having lost no more than the rows the overlap
+// covered, and nothing is left pinned. From Front, the two sheets stand up
+// to face it. (Before the carried piece left the others alone, carried over
+// the first sheet it ploughed it up: 4 to 16 pieces; before it slid in its
+// own plane, from the orbit it was welded on 0.55 to 1.1 r0 above it.)
 void TestToolDrags::weldJoins() {
     QFETCH(int, view);
+    QFETCH(bool, standing);
+    QFETCH(double, reach);
     World w;
     scenes::appendSheet(w, 8, 8, Vec3::Zero());
     scenes::appendSheet(w, 8, 8, Vec3(0, 8 * std::sqrt(3.0) / 2 + 3, 0));
-    auto b = open(std::move(w), Shape::Sheet, ViewKind(view), 50);
+    auto b = open(std::move(w), Shape::Sheet, ViewKind(view), 50, 0, standing);
     QCOMPARE(connectedComponents(b->doc->host().snapshot()->p, 1.5), 2);
     const SnapshotPtr s0 = b->doc->host().snapshot();
-    const Vec3 grab = s0->p[Bench::nearest(s0->p, Vec3(3.5, 8 * std::sqrt(3.0) / 2 + 4, 0))];   // of the second sheet
-    b->ctx->drag(b->tool("weld"), b->ctx->at(grab), b->ctx->at(grab - Vec3(0, 2.7, 0)), 12);
+    // a particle of the second sheet, dragged towards the first
+    const Vec3 grab = s0->p[Bench::nearest(s0->p, b->pose * Vec3(3.5, 8 * std::sqrt(3.0) / 2 + 4, 0))];
+    b->ctx->drag(b->tool("weld"), b->ctx->at(grab), b->ctx->at(grab - b->pose * Vec3(0, reach, 0)), 12);
     QCOMPARE(b->doc->undoStack().count(), 1);
     QVERIFY(b->run(600));
     const World after = b->pause();
     const SpacingStats st = spacingStats(nearestDistances(after.particles().p));
-    double zMax = 0;
-    for (const Vec3& p : after.particles().p) zMax = std::max(zMax, std::abs(p.z()));
+    double zMax = 0;   // out of the sheets' plane
+    for (const Vec3& p : after.particles().p) zMax = std::max(zMax, std::abs(b->local(p).z()));
     const int pieces = connectedComponents(after.particles().p, 1.5);
-    qInfo("weld %s: %d piece(s), spacing %.3f +- %.3f r0, widest %.3f, max |z| %.3f r0", QTest::currentDataTag(),
-          pieces, st.mean, st.stddev, st.max, zMax);
+    qInfo("weld %s: %d piece(s), %d particles, spacing %.3f +- %.3f r0, %.3f to %.3f, max |z| %.3f r0",
+          QTest::currentDataTag(), pieces, after.particles().size(), st.mean, st.stddev, st.min, st.max, zMax);
     QCOMPARE(pieces, 1);
-    QVERIFY(st.max < 1.5 && st.stddev < 0.1);
-    for (std::uint8_t f : after.particles().flags) QVERIFY(!(f & ParticleFlag::Fixed));
+    QVERIFY(st.max < 1.5 && st.stddev < 0.1 && st.min > 0.95);
+    QVERIFY(zMax < 0.05);
+    // what gave way: rows of 8, sqrt(3)/2 r0 apart, within the overlap and kWeldGap beyond it
+    const int rows = std::max(0, int(std::ceil((reach - 3 + kWeldGap) / (std::sqrt(3.0) / 2))));
+    QVERIFY(after.particles().size() >= 128 - 8 * rows);
+    for (std::uint8_t f : after.particles().flags) QVERIFY(!(f & (ParticleFlag::Fixed | ParticleFlag::Carried)));
+    QVERIFY(b->undoAllRestores());
+}
+
+void TestToolDrags::weldJoinsACutSheetAgain_data() {
+    QTest::addColumn<int>("view");
+    QTest::addColumn<double>("reach");   // how far the drag carries the piece (r0)
+    QTest::addColumn<int>("pace");       // solver steps between two events
+    for (ViewKind v : {ViewKind::Top, ViewKind::Orbit})
+        for (double reach : {3.0, 4.5})
+            for (int pace : {0, 100})
+                QTest::newRow(qPrintable(QString("%1, carried %2 r0, %3 steps an event").arg(viewName(v)).arg(reach).arg(pace)))
+                    << int(v) << reach << pace;
+}
+
+// As by hand in the editor: the default scene is cut across its middle,
+// then one piece is carried back across the slit with the Weld tool, to
+// the other's edge or over it, at an angle to the cut; the solver runs on.
+void TestToolDrags::weldJoinsACutSheetAgain() {
+    QFETCH(int, view);
+    QFETCH(double, reach);
+    QFETCH(int, pace);
+    World scene = io::loadScene(SURFEL_SCENES "/default.surfel");
+    auto b = open(std::move(scene), Shape::Sheet, ViewKind(view), 200, pace);
+    const Vec3 c = b->centre;
+    b->ctx->drag(b->tool("cut"), b->ctx->at(c + Vec3(0.3, -14, 0)), b->ctx->at(c + Vec3(0.3, 14, 0)), 30);
+    QVERIFY(b->run(300));
+    const World cut = b->pause();
+    const int before = cut.particles().size();
+    QCOMPARE(connectedComponents(cut.particles().p, 1.5), 2);
+    b->resume();
+    // a particle of the right-hand piece, 3 r0 from the slit, carried left and a little along it
+    const SnapshotPtr s0 = b->doc->host().snapshot();
+    const Vec3 grab = s0->p[Bench::nearest(s0->p, c + Vec3(4.2, 0.4, 0))];
+    b->ctx->drag(b->tool("weld"), b->ctx->at(grab), b->ctx->at(grab + Vec3(-reach, 1.0, 0)), 20);
+    QVERIFY(b->run(1500));
+    const World after = b->pause();
+    const SpacingStats st = spacingStats(nearestDistances(after.particles().p));
+    double zMax = 0;
+    for (const Vec3& p : after.particles().p) zMax = std::max(zMax, std::abs(p.z() - c.z()));
+    const int pieces = connectedComponents(after.particles().p, 1.5);
+    const TopologyReport mesh = analyze(triangulate(after));
+    qInfo("weld %s: %d piece(s), %d of %d particles, spacing %.3f +- %.3f r0 (%.3f to %.3f), max |z| %.3f r0; "
+          "mesh %d components, %d loops, genus %d", QTest::currentDataTag(), pieces, after.particles().size(), before,
+          st.mean, st.stddev, st.min, st.max, zMax, mesh.components, mesh.boundaryLoops, mesh.genus);
+    QCOMPARE(pieces, 1);
+    QVERIFY(zMax < 0.3);
+    QVERIFY(st.min > 0.9 && st.max < 1.5);
     QVERIFY(b->undoAllRestores());
 }
 
@@ -264,11 +335,12 @@ void TestToolDrags::solidPlacesMovesTurnsResizes() {
 void TestToolDrags::selectBandStartsAnywhere() {
     QFETCH(int, shape);
     QFETCH(int, view);
-    auto b = open(sheetWorld(), Shape(shape), ViewKind(view));
+    QFETCH(bool, standing);
+    auto b = open(sheetWorld(), Shape(shape), ViewKind(view), 200, 0, standing);
     tools::Tool& select = b->tool("select");
     bool onParticle = true;   // every band starts on a particle
     auto band = [&](const Vec3& lo, const Vec3& hi, bool shift) {
-        tools::Pointer from = b->ctx->at(lo), to = b->ctx->at(hi);
+        tools::Pointer from = b->ctx->at(b->pose * lo), to = b->ctx->at(b->pose * hi);
         from.shift = to.shift = shift;
         onParticle = onParticle && b->ctx->pickParticle(*b->doc->host().snapshot(), from.x, from.y) >= 0;
         b->ctx->drag(select, from, to, 6);
@@ -288,7 +360,7 @@ void TestToolDrags::selectBandStartsAnywhere() {
     b->ctx->click(select, b->ctx->at(Vec3(0, 0, 0)));
     QCOMPARE(int(b->doc->selection().size()), 1);
     const std::set<ParticleId> one = b->doc->selection();
-    select.press(*b->ctx, b->ctx->at(Vec3(-3, -2, 0)));
+    select.press(*b->ctx, b->ctx->at(b->pose * Vec3(-3, -2, 0)));
     select.cancel(*b->ctx);
     QCOMPARE(b->doc->selection(), one);
 }

@@ -8,10 +8,11 @@
 // the record of what a tool's edit did (taken around the edit itself), never
 // on a world the solver keeps stepping.
 #include "outcome_bench.h"
+#include "model/io/scene_file.h"
 #include "model/scenes/figures.h"
 
+#include <Eigen/Eigenvalues>
 #include <QtTest>
-#include <map>
 #include <set>
 
 using namespace surfel;
@@ -24,12 +25,10 @@ private slots:
     void creaseMarksTheRowOnly_data() { addCases(kStrokeCases); }
     void creaseMarksTheRowOnly();
     void creasedSheetFoldsSharply();
+    void creaseLeavesARumpledSheetAsItWas_data();
+    void creaseLeavesARumpledSheetAsItWas();
     void heatOnlyUnderTheBrush_data() { addCases(kStrokeCases); }
     void heatOnlyUnderTheBrush();
-    void cutLeavesTwoCleanPieces_data();
-    void cutLeavesTwoCleanPieces();
-    void cutSlitsTheSphere_data();
-    void cutSlitsTheSphere();
     void stretchFollowsTheCursor_data();
     void stretchFollowsTheCursor();
 };
@@ -62,12 +61,6 @@ std::set<ParticleId> changedBy(const std::vector<EditRecord>& rs, F&& differs) {
     return out;
 }
 
-/// The aimed path of a stroke (Bench::aimed at each pointer sample).
-std::vector<Vec3> aimedPath(const Bench& b, const tools::Pointer& from, const tools::Pointer& to, int moves) {
-    std::vector<Vec3> out;
-    for (const tools::Pointer& p : samples(from, to, moves)) out.push_back(b.aimed(p.x, p.y));
-    return out;
-}
 
 /// The angle (degrees) between the mean normals of two sets of particles.
 double angleBetween(const ParticleSet& s, auto&& inFirst, auto&& inSecond) {
@@ -89,102 +82,23 @@ World creaseSheet() {
 }
 int rowOf(ParticleId id) { return int((id - 1) / 14); }
 
-/// A straight cut's line in the sheet's plane z = 0: a point of it and its
-/// unit direction; side() is the signed distance from it.
-struct CutLine {
-    Vec3 origin, along;
-    double side(const Vec3& p) const { return (p - origin).dot(Vec3(-along.y(), along.x(), 0)); }
-};
-
-/// What a cut along a line left: the pieces of its triangulated surface
-/// and whether each lies wholly on one side; its two largest components
-/// (neighbours within 1.5 r0) and whether each lies wholly on one side, the particles
-/// in neither (strays) and how many of them the knife heated, the nearest
-/// particles of the two pieces, the nearest to the path, the particles
-/// lost, and the mesh.
-struct CutResult {
-    int components = 0, strays = 0, hotStrays = 0, lost = 0, count = 0, surfacePieces = 0, fragments = 0;
-    bool sidesApart = false, surfaceApart = false;
-    double gap = 1e9, closest = 1e9;
-    TopologyReport mesh;
-};
-CutResult measureCut(const World& w, const CutLine& line, int before) {
-    CutResult r;
-    const ParticleSet& s = w.particles();
-    std::vector<int> label;
-    r.components = connectedComponents(s.p, 1.5, &label);
-    std::vector<int> size(r.components, 0);
-    for (int l : label) ++size[l];
-    std::vector<int> order(r.components);
-    for (int c = 0; c < r.components; ++c) order[c] = c;
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return size[a] > size[b]; });
-    auto pieceOf = [&](int i) { return r.components < 2 ? -1 : label[i] == order[0] ? 0 : label[i] == order[1] ? 1 : -1; };
-    r.count = s.size();
-    r.lost = before - s.size();
-    int side[2] = {0, 0};
-    for (int i = 0; i < s.size(); ++i) {
-        const double x = line.side(s.p[i]);
-        r.closest = std::min(r.closest, std::abs(x));
-        const int k = pieceOf(i);
-        if (k < 0) {
-            ++r.strays;
-            r.hotStrays += s.heat[i] > 0;
-            continue;
-        }
-        side[k] |= x < 0 ? 1 : 2;
-        for (int j = 0; j < i; ++j)
-            if (pieceOf(j) >= 0 && pieceOf(j) != k) r.gap = std::min(r.gap, (s.p[i] - s.p[j]).norm());
-    }
-    r.sidesApart = r.components >= 2 && (side[0] == 1 || side[0] == 2) && (side[1] == 1 || side[1] == 2) && side[0] != side[1];
-    const Mesh m = triangulate(w);
-    r.mesh = analyze(m);
-    // the surface's pieces: the triangulation's, each wholly on one side
-    std::vector<int> parent(m.vertices.size());
-    for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = int(v);
-    auto root = [&](int v) {
-        while (parent[v] != v) v = parent[v] = parent[parent[v]];
-        return v;
-    };
-    for (const Face& f : m.faces)
-        for (int e = 1; e < 3; ++e) parent[root(f[e])] = root(f[0]);
-    std::map<int, int> surfaceSide;
-    std::map<int, std::set<int>> surfaceVertices;
-    for (const Face& f : m.faces)
-        for (int v : f) {
-            surfaceSide[root(v)] |= line.side(m.vertices[v]) < 0 ? 1 : 2;
-            surfaceVertices[root(v)].insert(v);
-        }
-    r.surfacePieces = int(surfaceSide.size());
-    // the two largest pieces, one wholly on each side
-    std::vector<std::pair<int, int>> bySize;   // vertices, root
-    for (const auto& [piece, vs] : surfaceVertices) bySize.push_back({int(vs.size()), piece});
-    std::sort(bySize.rbegin(), bySize.rend());
-    r.surfaceApart = bySize.size() >= 2 && surfaceSide[bySize[0].second] + surfaceSide[bySize[1].second] == 3 &&
-                     surfaceSide[bySize[0].second] != 3;
-    for (std::size_t k = 2; k < bySize.size(); ++k) r.fragments += bySize[k].first;
-    return r;
+/// How far the farthest particle lies from the least-squares plane of all.
+double outOfPlane(const std::vector<Vec3>& p) {
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& x : p) c += x / double(p.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const Vec3& x : p) cov += (x - c) * (x - c).transpose();
+    const Vec3 n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+    double worst = 0;
+    for (const Vec3& x : p) worst = std::max(worst, std::abs((x - c).dot(n)));
+    return worst;
 }
 
-
-/// The width of a slit cut along `path` on a sphere about `centre`: the
-/// nearest pair of particles on opposite sides of the path's middle three
-/// fifths (each within 3 r0 of it; the side by the cross of the path's
-/// direction and the sphere's normal there).
-double slitWidth(const std::vector<Vec3>& p, const std::vector<Vec3>& path, const Vec3& centre) {
-    const std::size_t skip = path.size() / 5;
-    std::vector<Vec3> side[2];
-    for (const Vec3& x : p) {
-        std::size_t k = 0;
-        for (std::size_t j = 1; j < path.size(); ++j)
-            if ((x - path[j]).norm() < (x - path[k]).norm()) k = j;
-        if (k < skip || k + skip >= path.size() || (x - path[k]).norm() > 3) continue;
-        const Vec3 across = (path[k + 1] - path[k - 1]).cross(path[k] - centre);
-        side[(x - path[k]).dot(across) < 0 ? 0 : 1].push_back(x);
-    }
-    double width = 1e9;
-    for (const Vec3& a : side[0])
-        for (const Vec3& c : side[1]) width = std::min(width, (a - c).norm());
-    return width;
+/// The sheet's extent along a direction.
+double extentAlong(const std::vector<Vec3>& p, const Vec3& d) {
+    double lo = 1e300, hi = -1e300;
+    for (const Vec3& x : p) lo = std::min(lo, x.dot(d)), hi = std::max(hi, x.dot(d));
+    return hi - lo;
 }
 
 }  // namespace
@@ -199,15 +113,14 @@ double slitWidth(const std::vector<Vec3>& p, const std::vector<Vec3>& path, cons
 void TestToolOutcomes::creaseMarksTheRowOnly() {
     QFETCH(int, shape);
     QFETCH(int, view);
-    auto b = open(Shape(shape) == Shape::Sheet ? creaseSheet() : sphereWorld(), Shape(shape), ViewKind(view));
+    QFETCH(bool, standing);
+    auto b = open(Shape(shape) == Shape::Sheet ? creaseSheet() : sphereWorld(), Shape(shape), ViewKind(view), 200, 0,
+                  standing);
     tools::Tool& crease = b->tool("crease");
     const double width = crease.param("width");
     const auto [from, to] = strokeAcross(*b);
     const int moves = 20;
-    b->ctx->record(true);
-    b->ctx->drag(crease, from, to, moves);
-    b->ctx->record(false);
-    const std::vector<EditRecord> rs = b->ctx->records();
+    const std::vector<EditRecord> rs = b->ctx->recordedDrag(crease, from, to, moves);
     QVERIFY(!rs.empty());
     for (const EditRecord& r : rs) {
         const QString other = changedBeyond(r, false, ParticleFlag::Unoriented);
@@ -251,7 +164,7 @@ void TestToolOutcomes::creaseMarksTheRowOnly() {
         QVERIFY(b->run(300));
         const World w = b->pause();
         double top = 0;
-        for (const Vec3& p : w.particles().p) top = std::max(top, std::abs(p.z()));
+        for (const Vec3& p : w.particles().p) top = std::max(top, std::abs(b->local(p).z()));
         qInfo("crease %s: flat after 300 steps to max |z| = %.2e r0", QTest::currentDataTag(), top);
         QVERIFY(top < 1e-3);
     }
@@ -282,6 +195,70 @@ void TestToolOutcomes::creasedSheetFoldsSharply() {
     QVERIFY(across > 45);
 }
 
+// By hand the crease is drawn on the sheet the editor opens: the default
+// scene, rumpled (its particles up to 0.1 r0 out of plane, frames tilted)
+// and with the default parameters (bending between all neighbours within
+// the cutoff). Creased along a row, between two rows (a band two rows wide),
+// down the columns (a zigzag) or at 30 degrees, and left to the solver for
+// 3000 steps, it must settle as the same sheet does uncreased: as flat and
+// as wide across the stroke. Without orientation terms between the crease
+// and its neighbours, the band was squeezed out of the sheet instead: 0.13
+// to 0.57 r0 out of plane, down the columns 7.5 r0 narrower.
+void TestToolOutcomes::creaseLeavesARumpledSheetAsItWas_data() {
+    QTest::addColumn<int>("view");
+    QTest::addColumn<double>("angle");    // of the stroke to the rows (degrees)
+    QTest::addColumn<double>("offset");   // of the stroke from the sheet's middle row (r0)
+    QTest::addColumn<bool>("standing");
+    QTest::newRow("top, along a row") << int(ViewKind::Top) << 0.0 << 0.0 << false;
+    QTest::newRow("top, between two rows") << int(ViewKind::Top) << 0.0 << 0.43 << false;
+    QTest::newRow("orbit, between two rows") << int(ViewKind::Orbit) << 0.0 << 0.43 << false;
+    QTest::newRow("top, down the columns") << int(ViewKind::Top) << 90.0 << 0.0 << false;
+    QTest::newRow("orbit, at 30 degrees") << int(ViewKind::Orbit) << 30.0 << 0.0 << false;
+    QTest::newRow("front, standing, at 30 degrees") << int(ViewKind::Front) << 30.0 << 0.0 << true;
+}
+
+void TestToolOutcomes::creaseLeavesARumpledSheetAsItWas() {
+    QFETCH(int, view);
+    QFETCH(double, angle);
+    QFETCH(double, offset);
+    QFETCH(bool, standing);
+    const World scene = io::loadScene(SURFEL_SCENES "/default.surfel");
+    QVERIFY(scene.particles().size() == 400 && scene.params().orientCutoff == 0);
+    const int settle = 200, pace = 20, steps = 3000;
+    auto b = open(scene, Shape::Sheet, ViewKind(view), settle, pace, standing);
+    auto twin = open(scene, Shape::Sheet, ViewKind(view), settle, pace, standing);
+    // the middle row of the sheet as it is now (in the sheet's coordinates)
+    const World now = b->pause();
+    std::vector<Vec3> p0;
+    for (const Vec3& p : now.particles().p) p0.push_back(b->local(p));
+    std::vector<double> ys;
+    for (const Vec3& p : p0) ys.push_back(p.y());
+    std::nth_element(ys.begin(), ys.begin() + ys.size() / 2, ys.end());
+    const double a = angle * M_PI / 180;
+    const Vec3 along(std::cos(a), std::sin(a), 0), across = b->pose * Vec3(-along.y(), along.x(), 0);
+    const Vec3 mid = p0[Bench::nearest(p0, Vec3(0, ys[ys.size() / 2], 0))] + offset * Vec3::UnitY();
+    b->resume();
+    const int moves = 20;
+    tools::Tool& crease = b->tool("crease");
+    const std::uint64_t before = b->doc->host().steps();
+    b->ctx->drag(crease, b->ctx->at(b->pose * (mid - 7 * along)), b->ctx->at(b->pose * (mid + 7 * along)), moves);
+    const World creased = b->pause();
+    int marked = 0;
+    for (int i = 0; i < creased.particles().size(); ++i) marked += creased.particles().has(i, ParticleFlag::Unoriented);
+    // the twin takes the same steps, uncreased
+    QVERIFY(b->run(steps) && twin->run(int(b->doc->host().steps() - before)));
+    const World w = b->pause(), u = twin->pause();
+    const double flat = outOfPlane(w.particles().p), flatTwin = outOfPlane(u.particles().p);
+    const double wide = extentAlong(w.particles().p, across), wideTwin = extentAlong(u.particles().p, across);
+    qInfo("crease %s: %d marked; after %d steps %.4f r0 out of plane (uncreased %.4f), %.3f r0 across (uncreased "
+          "%.3f, %.3f before)",
+          QTest::currentDataTag(), marked, steps, flat, flatTwin, wide, wideTwin, extentAlong(now.particles().p, across));
+    QVERIFY(marked >= 10);
+    QVERIFY(flat < flatTwin + 0.01);
+    QVERIFY(std::abs(wide - wideTwin) < 0.05);
+    QVERIFY(b->undoAllRestores());
+}
+
 // Heat only under the brush: each heat edit changes heat alone; the heated
 // particles lie within the brush radius of the aimed path (plus 0.25 r0,
 // the depth inference as above) and every particle within the radius less
@@ -289,15 +266,14 @@ void TestToolOutcomes::creasedSheetFoldsSharply() {
 void TestToolOutcomes::heatOnlyUnderTheBrush() {
     QFETCH(int, shape);
     QFETCH(int, view);
-    auto b = open(Shape(shape) == Shape::Sheet ? sheetWorld() : sphereWorld(), Shape(shape), ViewKind(view));
+    QFETCH(bool, standing);
+    auto b = open(Shape(shape) == Shape::Sheet ? sheetWorld() : sphereWorld(), Shape(shape), ViewKind(view), 200, 0,
+                  standing);
     tools::Tool& heat = b->tool("heat");
     QVERIFY(heat.setParam("radius", 1.5) && heat.setParam("amount", 0.8));
     const auto [from, to] = strokeAcross(*b);
     const int moves = 20;
-    b->ctx->record(true);
-    b->ctx->drag(heat, from, to, moves);
-    b->ctx->record(false);
-    const std::vector<EditRecord> rs = b->ctx->records();
+    const std::vector<EditRecord> rs = b->ctx->recordedDrag(heat, from, to, moves);
     QVERIFY(!rs.empty());
     for (const EditRecord& r : rs) {
         const QString other = changedBeyond(r, true, 0);
@@ -325,148 +301,6 @@ void TestToolOutcomes::heatOnlyUnderTheBrush() {
     QCOMPARE(stray, 0);
     QCOMPARE(wrong, 0);
     QVERIFY(hot > 20);
-    QCOMPARE(b->doc->undoStack().count(), 1);
-    QVERIFY(b->undoAllRestores());
-}
-
-void TestToolOutcomes::cutLeavesTwoCleanPieces_data() {
-    QTest::addColumn<int>("shape");
-    QTest::addColumn<int>("view");
-    QTest::addColumn<double>("off");
-    QTest::addColumn<double>("angle");
-    QTest::addColumn<int>("paced");
-    for (ViewKind v : {ViewKind::Top, ViewKind::Orbit}) {
-        const QString view = QString("sheet ") + viewName(v);
-        QTest::newRow(qPrintable(view + ", from 0.5 r0 off")) << int(Shape::Sheet) << int(v) << 0.5 << 0.0 << 0;
-        QTest::newRow(qPrintable(view + ", from 6 r0 off")) << int(Shape::Sheet) << int(v) << 6.0 << 0.0 << 0;
-        QTest::newRow(qPrintable(view + ", 40 degrees")) << int(Shape::Sheet) << int(v) << 6.0 << 40.0 << 0;
-        QTest::newRow(qPrintable(view + ", 300 steps an event")) << int(Shape::Sheet) << int(v) << 6.0 << 0.0 << 300;
-        QTest::newRow(qPrintable(view + ", 40 degrees, 300 steps an event"))
-            << int(Shape::Sheet) << int(v) << 6.0 << 40.0 << 300;
-    }
-}
-
-// Cut: a stroke across the sheet through (0.3, 0), along y or turned from it
-// by an angle, loses no more particles than lay within the blade's half
-// width of the stroke and leaves two clean pieces, one each side, beyond
-// each other's reach (below). The stroke starts and ends just off the
-// sheet's edges, or well off them, where no particle is drawn near the
-// pointer (as a person slices through a sheet; before the stroke followed
-// the sheet's plane there, a stroke from 6 r0 off in the orbited view took
-// 55 particles where the blade covered 50, and by hand in the editor a
-// diagonal one crumpled the sheet). The stroke is drawn as fast as the
-// events come, or paced: the solver takes 300 steps between two events, as
-// in the editor, where it runs at thousands of steps a second (before each
-// blade cleared its earlier ones again, the slit zipped shut behind the
-// knife: one piece at 50 steps an event, rims 1.9 r0 apart at 300).
-void TestToolOutcomes::cutLeavesTwoCleanPieces() {
-    QFETCH(int, shape);
-    QFETCH(int, view);
-    QFETCH(double, off);
-    QFETCH(double, angle);
-    QFETCH(int, paced);
-    auto b = open(sheetWorld(), Shape(shape), ViewKind(view), 200, paced);
-    tools::Tool& cut = b->tool("cut");
-    const double halfWidth = cut.param("width"), turn = angle * M_PI / 180;
-    const CutLine line{Vec3(0.3, 0, 0), Vec3(-std::sin(turn), std::cos(turn), 0)};
-    double lo = 1e9, hi = -1e9;   // where the line enters and leaves the sheet
-    for (const Vec3& p : b->doc->host().snapshot()->p)
-        if (std::abs(line.side(p)) < 1) {
-            lo = std::min(lo, (p - line.origin).dot(line.along));
-            hi = std::max(hi, (p - line.origin).dot(line.along));
-        }
-    b->ctx->record(true);
-    b->ctx->drag(cut, b->ctx->at(line.origin + (lo - off) * line.along), b->ctx->at(line.origin + (hi + off) * line.along), 30);
-    b->ctx->record(false);
-    const std::vector<EditRecord> rs = b->ctx->records();
-    QVERIFY(!rs.empty());
-    const ParticleSet& at = rs.front().before;
-    int covered = 0;
-    for (const Vec3& p : at.p) covered += std::abs(line.side(p)) < halfWidth;
-    // what the cut leaves, 100 steps on (the solver running), and later
-    QVERIFY(b->run(100));
-    const CutResult left = measureCut(b->pause(), line, at.size());
-    b->resume();
-    QVERIFY(b->run(300));
-    const CutResult later = measureCut(b->pause(), line, at.size());
-    for (const CutResult* r : {&left, &later})
-        qInfo("cut %s, %d steps on: surface in %d pieces (%s), %d components, %d strays (%d heated), %d lost, the "
-              "blade's width covered %d; gap %.3f r0 (cutoff 2.5), nearest to the path %.3f r0; mesh: %d of %d "
-              "particles, %d components, %d loops, %d non-manifold edges", QTest::currentDataTag(), r == &left ? 100 : 400, r->surfacePieces,
-              r->surfaceApart ? "one each side" : "not one each side", r->components, r->strays,
-              r->hotStrays, r->lost, covered, r->gap, r->closest, r->mesh.vertices, r->count, r->mesh.components,
-              r->mesh.boundaryLoops, r->mesh.nonManifoldEdges);
-    QVERIFY(left.lost >= 0 && left.lost <= covered);
-    // Two clean pieces, one each side, 100 and 400 steps on: the surface in
-    // exactly two pieces with a rim each, every particle in it, no stray,
-    // none within 0.5 r0 of the path, and the pieces beyond each other's reach
-    // (before the knife thinned what it pushed onto its faces, about one cut
-    // in 15 re-welded and most left 1-3 strays: the pushed band, squeezed
-    // into one row, buckled into the gap as it relaxed)
-    for (const CutResult* r : {&left, &later}) {
-        const QByteArray when = QByteArray::number(r == &left ? 100 : 400) + " steps on";
-        QVERIFY2(r->surfaceApart && r->sidesApart, when.constData());
-        QVERIFY2(r->components == 2 && r->strays == 0, when.constData());
-        QVERIFY2(r->surfacePieces == 2 && r->mesh.boundaryLoops == 2, when.constData());
-        QVERIFY2(r->mesh.vertices == r->count && r->mesh.nonManifoldEdges == 0, when.constData());
-        QVERIFY2(r->closest > 0.5 && r->gap > 2.5, when.constData());
-    }
-    QCOMPARE(b->doc->undoStack().count(), 1);
-    QVERIFY(b->undoAllRestores());
-}
-
-void TestToolOutcomes::cutSlitsTheSphere_data() {
-    addCases({{Shape::Sphere, ViewKind::Top}, {Shape::Sphere, ViewKind::Front}, {Shape::Sphere, ViewKind::Orbit}});
-}
-
-// Cut on the sphere: a stroke across its face (1.2 of its drawn radius)
-// opens a slit along the stroke: 100 steps on the surface (its
-// triangulation) is one piece with one rim, the slit, and no more particles
-// are lost than lay within the blade's half width of the aimed path, no
-// particle leaves the surface and the slit stays open (below).
-void TestToolOutcomes::cutSlitsTheSphere() {
-    QFETCH(int, shape);
-    QFETCH(int, view);
-    auto b = open(sphereWorld(), Shape(shape), ViewKind(view));
-    tools::Tool& cut = b->tool("cut");
-    const double halfWidth = cut.param("width");
-    const auto [from, to] = strokeAcross(*b);
-    const int moves = 20;
-    b->ctx->record(true);
-    b->ctx->drag(cut, from, to, moves);
-    b->ctx->record(false);
-    const std::vector<EditRecord> rs = b->ctx->records();
-    QVERIFY(!rs.empty());
-    const std::vector<Vec3> path = aimedPath(*b, from, to, moves);
-    int covered = 0;
-    for (const Vec3& p : rs.front().before.p) covered += distanceToPolyline(p, path) < halfWidth;
-    QVERIFY(b->run(100));
-    const World w = b->pause();
-    const double width = slitWidth(w.particles().p, path, b->centre);
-    const int pieces = connectedComponents(w.particles().p, 1.5);
-    const TopologyReport t = analyze(triangulate(w));
-    const int lost = rs.front().before.size() - w.particles().size();
-    b->resume();
-    QVERIFY(b->run(900));
-    const double widthLater = slitWidth(b->pause().particles().p, path, b->centre);
-    qInfo("cut %s: %d lost, the blade's width covered %d; the slit's middle %.3f r0 wide, %.3f 1000 steps on; %d "
-          "piece(s); mesh: %d of %d particles, %d components, %d loops, %d non-manifold edges", QTest::currentDataTag(),
-          lost, covered, width, widthLater, pieces, t.vertices, w.particles().size(), t.components, t.boundaryLoops,
-          t.nonManifoldEdges);
-    QCOMPARE(t.components, 1);
-    QCOMPARE(t.boundaryLoops, 1);
-    QCOMPARE(t.nonManifoldEdges, 0);
-    QVERIFY(lost >= 0 && lost <= covered);
-    // clean rims: nothing thrown off (before the knife thinned what it pushed
-    // onto its faces, 1-7 particles left the surface)
-    QCOMPARE(pieces, 1);
-    QCOMPARE(t.vertices, w.particles().size());
-    // The slit stays open: its rims never within a neighbour's reach. The
-    // sphere is made a little tight (0.975 r0), and the slit lets it out:
-    // the rims bulge in and back. Measured in 8 runs from the top: 2.75-3.0
-    // r0 wide 100 steps on, once 1.80 (then 2.52 1000 steps on).
-    QVERIFY2(width > 1.5, qPrintable(QString("the slit %1 r0 wide").arg(width)));
-    QVERIFY2(widthLater > 2, qPrintable(QString("the slit %1 r0 wide 1000 steps on").arg(widthLater)));
     QCOMPARE(b->doc->undoStack().count(), 1);
     QVERIFY(b->undoAllRestores());
 }
