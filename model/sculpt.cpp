@@ -109,19 +109,23 @@ int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double
     ParticleSet& s = w.particles();
     int moved = 0;
     std::vector<int> pushed;
+    std::vector<std::pair<ParticleId, Vec3>> by;
     for (int i = 0; i < s.size(); ++i) {
         if (s.has(i, ParticleFlag::Fixed)) continue;
         const Vec3 r = s.p[i] - a;
         const double across = r.dot(m), at = r.dot(t);
         if (std::abs(across) >= halfWidth || at < 0 || at > len || std::abs(r.dot(u)) > depth) continue;
-        s.p[i] += ((across < 0 ? -halfWidth : halfWidth) - across) * m;
+        const Vec3 push = ((across < 0 ? -halfWidth : halfWidth) - across) * m;
+        s.p[i] += push;
         s.v[i].setZero();
         s.heat[i] = std::max(s.heat[i], heat);
         pushed.push_back(i);
+        by.push_back({s.id[i], push});
         ++moved;
     }
     if (moved) {
         w.touch();
+        w.carrySprings(by);   // a held rim is held where the blade put it, or the spring closes the slit
         thinPushed(w, pushed, kRimSpacing);
     }
     return moved;
@@ -149,12 +153,15 @@ std::vector<ParticleId> pieceOf(const World& w, ParticleId seed) {
 
 void translate(World& w, const std::vector<ParticleId>& ids, const Vec3& delta) {
     ParticleSet& s = w.particles();
+    std::vector<std::pair<ParticleId, Vec3>> by;
     for (ParticleId id : ids) {
         const int k = s.indexOf(id);
         if (k < 0) continue;
         s.p[k] += delta;
         s.v[k].setZero();
+        by.push_back({id, delta});
     }
+    w.carrySprings(by);
     w.touch();
 }
 
@@ -219,6 +226,7 @@ int pull(World& w, ParticleId centre, const Vec3& delta, double radius, std::vec
     if (c < 0) return 0;
     const Vec3 at = s.p[c];
     int n = 0;
+    std::vector<std::pair<ParticleId, Vec3>> by;
     // distance across the pull, not along it: as the grabbed particle rises
     // its neighbours keep their weights, so the pull makes a smooth bump
     const Vec3 dir = delta.norm() > 0 ? Vec3(delta.normalized()) : Vec3::Zero();
@@ -242,9 +250,11 @@ int pull(World& w, ParticleId centre, const Vec3& delta, double radius, std::vec
         }
         s.p[i] += fall * delta;
         s.v[i].setZero();
-        if (moved) moved->push_back({s.id[i], fall * delta});
+        by.push_back({s.id[i], fall * delta});
         ++n;
     }
+    w.carrySprings(by);   // a spring on a pulled particle (an earlier pull's hold) goes with it
+    if (moved) moved->insert(moved->end(), by.begin(), by.end());
     w.touch();
     return n;
 }

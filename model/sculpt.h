@@ -53,7 +53,8 @@ private:
 /// The particles connected to `seed` by neighbours closer than 1.5 r0.
 std::vector<ParticleId> pieceOf(const World& w, ParticleId seed);
 
-/// Moves particles rigidly by `delta` (velocities cleared).
+/// Moves particles rigidly by `delta` (velocities cleared). Here and in
+/// pull and knifeCut a moved particle's spring moves with it (World::carrySprings).
 void translate(World& w, const std::vector<ParticleId>& ids, const Vec3& delta);
 
 /// How near (r0) a welded piece's particles may lie to the surface they are

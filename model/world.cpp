@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <unordered_map>
 
 namespace surfel::model {
 
@@ -192,6 +193,27 @@ void World::reorderIfStale() {
 }
 
 // --- solids, heat, timeline and creation ------------------------------------
+
+void World::carrySprings(const std::vector<std::pair<ParticleId, Vec3>>& moved) {
+    if (m_springs.empty() || moved.empty()) return;
+    std::unordered_map<ParticleId, Vec3> by(moved.begin(), moved.end());
+    for (Spring& sp : m_springs)
+        if (const auto it = by.find(sp.id); it != by.end()) sp.anchor += it->second;
+}
+
+void World::keepTethers() {
+    std::unordered_map<ParticleId, std::size_t> had;
+    for (std::size_t k = 0; k < m_springs.size(); ++k) had[m_springs[k].id] = k;
+    const double strength = tetherStrength();
+    for (Spring tie : m_tethers) {
+        tie.stiffness *= strength;
+        if (const auto it = had.find(tie.id); it != had.end())
+            m_springs[it->second] = tie;
+        else
+            m_springs.push_back(tie);
+    }
+    clearTethers();
+}
 
 void World::fadeTethers(std::uint64_t steps) {
     m_tethersFadeFrom = m_steps;

@@ -99,6 +99,10 @@ public:
 
     std::vector<Spring>& springs() { return m_springs; }
     const std::vector<Spring>& springs() const { return m_springs; }
+    /// Moves the anchors of the springs on moved particles with them (each
+    /// id with its displacement): a particle a tool moves by hand takes its
+    /// spring along, so the spring holds it where it was put.
+    void carrySprings(const std::vector<std::pair<ParticleId, Vec3>>& moved);
 
     // solids (paper section 6.2)
     const std::vector<Solid>& solids() const { return m_solids; }
@@ -121,6 +125,10 @@ public:
     void fadeTethers(std::uint64_t steps);
     /// The factor the tethers' stiffness has now (1 until they fade).
     double tetherStrength() const;
+    /// Makes the tethers springs of the world, at their anchors and
+    /// stiffness (a spring the particle had is replaced): what a tool held
+    /// stays held, saved with the scene and undone with the stroke.
+    void keepTethers();
     void clearTethers() {
         m_tethers.clear();
         m_tethersFadeFrom = m_tethersFadeUntil = 0;

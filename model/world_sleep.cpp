@@ -121,12 +121,16 @@ void World::updateSleep(StepResult& res) {
         const Params& p = m_params;
         const SceneUnits u = p.units();
         const double slow = p.sleepSpeed * u.speed(), still = p.sleepForce * u.energy / u.length;
+        // A tool's tethers keep their particles awake: they fade, and a
+        // particle asleep on one would stay where the tool left it. A spring
+        // of the world does not: its anchor moves only with its particle (a
+        // tool that moves one carries the other), which wakes it, so balanced
+        // on its spring a particle may sleep. (Kept awake, a tent Stretch
+        // left held by springs kept 211 of 412 particles of the default
+        // scene stepping for as long as the editor was open.)
         std::vector<std::uint8_t> sprung(n, 0);
-        // a tool's tethers too: they fade, and a particle asleep on one would
-        // stay where the tool left it
-        for (const std::vector<Spring>* springs : {&m_springs, &m_tethers})
-            for (const Spring& sp : *springs)
-                if (const int i = s.indexOf(sp.id); i >= 0) sprung[i] = 1;
+        for (const Spring& sp : m_tethers)
+            if (const int i = s.indexOf(sp.id); i >= 0) sprung[i] = 1;
         const bool haveForces = m_start.f.size() == std::size_t(n);
         constexpr std::uint8_t kKept = ParticleFlag::Fixed | ParticleFlag::Unoriented;
         for (int i = 0; i < n; ++i) {

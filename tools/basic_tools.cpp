@@ -3,6 +3,7 @@
 #include "tool.h"
 
 #include "hold.h"
+#include "model/sculpt.h"
 
 #include <cmath>
 
@@ -122,14 +123,9 @@ public:
         if (!m_active) return;
         const Vec3 now = c.pointAtDepth(p.x, p.y, m_depth), delta = now - m_last;
         m_last = now;
-        c.edit([ids = m_ids, delta](World& w) {
-            for (ParticleId id : ids) {
-                const int k = w.particles().indexOf(id);
-                if (k < 0) continue;
-                w.particles().p[k] += delta;
-                w.particles().v[k].setZero();
-            }
-            w.touch();
+        // a moved particle's spring goes with it (model::translate)
+        c.edit([ids = std::vector<ParticleId>(m_ids.begin(), m_ids.end()), delta](World& w) {
+            model::translate(w, ids, delta);
         });
     }
     void release(ToolContext& c, const Pointer& p) override {

@@ -1,15 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The shaping tools of paper sections 6.2-7: solids placed and moved by
-// direct manipulation, the weld and the stretch (the brush strokes, cut,
-// crease and heat, are in stroke_tools.cpp). Each turns pointer input into
-// edits of the model (model/sculpt.h); a stroke is one undo step.
+// direct manipulation and the weld (the brush strokes, cut, crease and
+// heat, are in stroke_tools.cpp, the stretch in stretch_tool.cpp). Each
+// turns pointer input into edits of the model (model/sculpt.h); a stroke is
+// one undo step.
 #include "tool.h"
 
 #include "hold.h"
+#include "stretch_tool.h"
 #include "stroke_tools.h"
 #include "tool_helpers.h"
 #include "model/analysis.h"
-#include "model/creation.h"
 #include "model/sculpt.h"
 
 #include <algorithm>
@@ -18,7 +19,6 @@
 #include <iterator>
 #include <numbers>
 #include <optional>
-#include <unordered_map>
 
 namespace surfel::tools {
 
@@ -270,158 +270,6 @@ private:
     Hold m_hold{model::ParticleFlag::Fixed | model::ParticleFlag::Carried};
 };
 
-/// Pulls (or pushes) the surface with a soft falloff; the stretching rule
-/// fills the openings as they appear (paper Figure 8).
-class StretchTool final : public Tool {
-public:
-    StretchTool() {
-        m_params = {number("radius", "radius (r0)", 3, 0.5, 50, 0.5),
-                    number("fill", "fill openings from (r0)", 1.5, 1.2, 2.5, 0.1)};
-    }
-    QString name() const override { return "stretch"; }
-    QString label() const override { return "Stretch"; }
-    void press(ToolContext& c, const Pointer& p) override {
-        const model::SnapshotPtr s = c.snapshot();
-        const int i = s ? c.pickParticle(*s, p.x, p.y) : -1;
-        if (i < 0) return;
-        m_id = s->id[i];
-        m_depth = c.depthOf(s->p[i]);
-        m_last = c.pointAtDepth(p.x, p.y, m_depth);
-        c.beginStroke("Stretch");
-        c.edit(m_hold.pin(std::vector{m_id}));   // held under the pointer while the simulation runs
-        m_from = s->p[i];
-    }
-    void move(ToolContext& c, const Pointer& p) override {
-        if (!m_id) return;
-        const Vec3 now = c.pointAtDepth(p.x, p.y, m_depth), delta = now - m_last;
-        m_last = now;
-        // large pointer jumps are taken in steps of a third of r0, so the rule
-        // sees each opening before it is wider than it can fill
-        const double r0 = r0Of(c);
-        const int pieces = std::max(1, int(std::ceil(delta.norm() / (r0 / 3))));
-        c.edit([id = m_id, step = Vec3(delta / pieces), pieces, r = param("radius") * r0, fill = param("fill")](World& w) {
-            const model::StretchRule rule = pullRule(w, fill);
-            std::vector<std::pair<ParticleId, Vec3>> moved;
-            for (int k = 0; k < pieces; ++k) {
-                moved.clear();
-                model::pull(w, id, step, r, &moved);
-                for (ParticleId made : model::stretch(w, rule)) moved.push_back({made, Vec3::Zero()});
-                tether(w, moved);
-            }
-        });
-    }
-    void release(ToolContext& c, const Pointer& p) override {
-        if (!m_id) return;
-        move(c, p);
-        c.edit(m_hold.release(std::vector{m_id}));
-        // The tent is let go gradually: the grabbed particle is tied where it
-        // is, and every tie fades out over kFadeSteps, so the tent sinks back
-        // slowly enough for the rule below to keep its openings filled.
-        c.edit([id = m_id](World& w) {
-            tether(w, {{id, Vec3::Zero()}});
-            w.fadeTethers(kFadeSteps);
-        });
-        // As it sinks back a rule keeps running there a while (settleRule).
-        c.edit([id = m_id, from = m_from, reach = reachOf(c)](World& w) {
-            const std::uint64_t now = w.stepCount();
-            w.setLocalStretch({id, from, reach, settleRule(w), now + kSettleSteps, now + kLatestSteps});
-        });
-        c.endStroke();
-        m_id = 0;
-    }
-    bool dragging() const override { return m_id != 0; }
-    void cancel(ToolContext& c) override {
-        if (m_id) c.cancelStroke();   // the pin goes with the rest of the stroke
-        m_id = 0;
-    }
-
-private:
-    /// Steps the rule runs on after the release, and longer while the region
-    /// still moves, up to kLatestSteps: a sphere pulled and let go beside a
-    /// busy process now and then opened a hole of 2.3 r0 200 steps after a
-    /// rule of a fixed 1000 steps had stopped.
-    static constexpr std::uint64_t kSettleSteps = 1000, kLatestSteps = 5000;
-    /// Steps the ties take to fade after the release (within kSettleSteps).
-    /// Let go at once (1 step), the sheet pulled up from the Front view tore
-    /// within 400 steps (a second piece, a hole of 3 r0); over 200 or 400
-    /// steps no case tore, with 0 to 300 solver steps between events.
-    static constexpr std::uint64_t kFadeSteps = 400;
-
-    /// The world's stretching rule with the tool's opening threshold: a pull
-    /// stretches smoothly, so openings are filled before they reach 2 r0.
-    static model::StretchRule pullRule(const World& w, double fill) {
-        model::StretchRule rule = w.params().stretchRule;
-        rule.dMin = fill;
-        rule.rEmpty = fill / 2;   // a child lands at least fill/2 from everyone, parents included
-        rule.dMax = std::max(rule.dMax, fill);
-        // A pulled tent is steep where its held top meets its wall, and the
-        // world's one-sheet test (chords within 30 degrees of the tangent
-        // plane) turned down the chords there: with 50 or more steps between
-        // events the top came away from the wall. Within the tool's radius
-        // there is one sheet, so chords within 44 degrees are let through.
-        rule.maxChordCos = std::max(rule.maxChordCos, kChordCos);
-        return rule;
-    }
-    /// How far from the pull the rule runs: the falloff's radius and a spacing.
-    double reachOf(ToolContext& c) const { return (param("radius") + 1) * r0Of(c); }
-    /// The rule left running after the release: the world's, filling pairs
-    /// from 1.8 r0 (not 2: a triangle of 2 r0 sides leaves a hole of 2.3 r0)
-    /// with the tool's chord test and normals within 60 degrees (the sinking
-    /// tent's frames are disturbed; at 45 degrees a sphere pulled beside a
-    /// busy process was left with a hole of 2.3 r0). Not the tool's 1.5: run
-    /// every few steps on a moving lattice it fires on second neighbours
-    /// (1.73 r0) and made thousands of particles.
-    static model::StretchRule settleRule(const World& w) {
-        model::StretchRule rule = w.params().stretchRule;
-        rule.dMin = std::min(rule.dMin, 1.8);
-        rule.rEmpty = std::min(rule.rEmpty, rule.dMin / 2);
-        rule.dMax = std::max(rule.dMax, rule.dMin);
-        rule.maxChordCos = std::max(rule.maxChordCos, kChordCos);
-        rule.minNormalCos = std::min(rule.minNormalCos, 0.5);
-        return rule;
-    }
-
-    /// Ties what the pull moved (by how much) and the rule made to where the
-    /// pull puts them, until the release: the world's tethers.
-    ///
-    /// Held only at the pointer, the tent sank between two events (the
-    /// solver flattens what is free), and with a hundred steps or more
-    /// between events, as in the editor, the pulled particle came loose from
-    /// its neighbours: the sheet pulled up from Front or the orbit was in two
-    /// pieces at the release, the sphere had holes of 2.4 r0. Pinned instead
-    /// of tied, the tent could not ease what the pull crowded (pairs 0.45 r0
-    /// apart on the sphere), and let go it burst into 3 to 16 pieces. A tie's
-    /// anchor moves with the pull, not to where the particle has eased to
-    /// (re-anchored there, the sag under the sheet's pull added up event by
-    /// event, and a cap broke off the tent).
-    static void tether(World& w, const std::vector<std::pair<ParticleId, Vec3>>& moved) {
-        std::vector<model::Spring>& ties = w.tethers();
-        std::unordered_map<ParticleId, std::size_t> tie;
-        for (std::size_t t = 0; t < ties.size(); ++t) tie[ties[t].id] = t;
-        for (const auto& [id, by] : moved) {
-            const int k = w.particles().indexOf(id);
-            if (k < 0 || w.particles().has(k, model::ParticleFlag::Fixed)) continue;   // the grabbed one is pinned
-            if (const auto t = tie.find(id); t != tie.end()) {
-                ties[t->second].anchor += by;
-                continue;
-            }
-            tie[id] = ties.size();
-            ties.push_back({id, w.particles().p[k], kTetherStiffness});
-        }
-    }
-    /// (epsilon / r0^2): several times the spacing bond's stiffness (about 57
-    /// at r0), and below the step's limit (omega dt = 0.57 at dt = 0.04).
-    static constexpr double kTetherStiffness = 200;
-    /// |n . chord| below this passes the one-sheet test (chords within 44
-    /// degrees of the tangent plane; the world's 0.5 is 30).
-    static constexpr double kChordCos = 0.7;
-
-    model::ParticleId m_id = 0;
-    double m_depth = 0;
-    Vec3 m_last = Vec3::Zero(), m_from = Vec3::Zero();
-    Hold m_hold;
-};
-
 }  // namespace
 
 void addShapingTools(std::vector<std::unique_ptr<Tool>>& t) {
@@ -429,7 +277,7 @@ void addShapingTools(std::vector<std::unique_ptr<Tool>>& t) {
     t.push_back(std::make_unique<WeldTool>());
     t.push_back(makeCutTool());
     t.push_back(makeCreaseTool());
-    t.push_back(std::make_unique<StretchTool>());
+    t.push_back(makeStretchTool());
     t.push_back(makeHeatTool());
 }
 

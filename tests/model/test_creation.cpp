@@ -49,6 +49,7 @@ private slots:
     void crowdedParticlesAreRemoved();
     void localStretchRunsOnWhileItsRegionMoves();
     void tethersHoldAndFade();
+    void keptTethersAreSpringsThatToolsCarry();
     void knifeStrokeClearsItsEarlierBlades();
 };
 
@@ -290,6 +291,53 @@ void TestCreation::tethersHoldAndFade() {
     QCOMPARE(w.tetherStrength(), 1.0);   // no fade once they are gone
 }
 
+// A tool's ties kept at the release are the world's springs (replacing the
+// spring a particle had, at the strength the ties have then), saved with
+// the scene; a particle a tool then moves (translate, pull, the knife)
+// takes its spring along, so the spring holds it where it was put.
+void TestCreation::keptTethersAreSpringsThatToolsCarry() {
+    World w = scenes::hexSheet(100);
+    const ParticleId a = w.particles().id[5], b = w.particles().id[6], c = w.particles().id[50];
+    w.springs().push_back({a, Vec3(9, 9, 9), 3});
+    w.tethers().push_back({a, w.particles().p[5], 200});
+    w.tethers().push_back({b, w.particles().p[6] + Vec3(0, 0, 1), 200});
+    w.fadeTethers(100);
+    for (int k = 0; k < 50; ++k) QVERIFY(w.step().ok);
+    w.keepTethers();
+    QVERIFY(w.tethers().empty());
+    QCOMPARE(int(w.springs().size()), 2);
+    QCOMPARE(w.springs()[0].id, a);   // replaced, not added
+    QVERIFY((w.springs()[0].anchor - Vec3(9, 9, 9)).norm() > 1);
+    QVERIFY(std::abs(w.springs()[0].stiffness - 100) < 1e-9);   // half faded
+    QCOMPARE(w.springs()[1].id, b);
+    const Vec3 anchorB = w.springs()[1].anchor;
+    translate(w, {b, c}, Vec3(0.5, 0, 0));
+    QVERIFY((w.springs()[1].anchor - anchorB - Vec3(0.5, 0, 0)).norm() < 1e-12);
+    const Vec3 anchorA = w.springs()[0].anchor;
+    std::vector<std::pair<ParticleId, Vec3>> moved;
+    pull(w, a, Vec3(0, 0, 0.3), 2.5, &moved);
+    const auto pulled = std::find_if(moved.begin(), moved.end(), [&](const auto& m) { return m.first == a; });
+    QVERIFY(pulled != moved.end());
+    QVERIFY((w.springs()[0].anchor - anchorA - pulled->second).norm() < 1e-12);
+    QVERIFY(pulled->second.norm() > 0.29);
+    // held everywhere where it is, the sheet cut across: every spring left
+    // still holds its particle where the blade put it
+    World held = scenes::hexSheet(400);
+    ParticleSet& s = held.particles();
+    for (int i = 0; i < s.size(); ++i) held.springs().push_back({s.id[i], s.p[i], 50});
+    const std::vector<Vec3> before = s.p;
+    const int cut = knifeCut(held, Vec3(0.4, -20, 0), Vec3(0.4, 20, 0), Vec3::UnitZ(), 1.3, 1, 0);
+    QVERIFY(cut > 5);
+    int carried = 0;
+    for (const Spring& sp : held.springs()) {
+        const int i = s.indexOf(sp.id);
+        if (i < 0) continue;
+        QVERIFY((sp.anchor - s.p[i]).norm() < 1e-12);
+        carried += (sp.anchor - before[std::size_t(&sp - held.springs().data())]).norm() > 0.1;
+    }
+    qInfo("knife: %d pushed, %d of them left and held where they were pushed", cut, carried);
+    QVERIFY(carried > 5);
+}
 
 // A knife stroke's later blades clear its earlier ones again: a particle
 // that crept back into the first blade's band (as a slit's tip pulls its

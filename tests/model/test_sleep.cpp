@@ -5,6 +5,7 @@
 // that; and a sheet slowly leaving an unstable balance (a compressed sheet
 // that buckles) must not be frozen on it, the known failure of sleeping.
 #include "model/scenes/generators.h"
+#include "model/sculpt.h"
 #include "model/stability.h"
 
 #include <QtTest>
@@ -99,6 +100,7 @@ private slots:
     void removalAndParametersWake();
     void aSheetLeavingAnUnstableBalanceIsNotFrozen();
     void aTetheredParticleStaysAwake();
+    void aSprungParticleSleepsAndWakesWhenMoved();
 };
 
 void TestSleep::settledResultMatchesTheRunWithout() {
@@ -288,8 +290,8 @@ void TestSleep::aSheetLeavingAnUnstableBalanceIsNotFrozen() {
 }
 
 // A tool's tether fades: a particle asleep on one would stay where the tool
-// left it, so, like a user spring's, it keeps its particle awake while the
-// rest of a settled sheet sleeps.
+// left it, so it keeps its particle awake while the rest of a settled sheet
+// sleeps.
 void TestSleep::aTetheredParticleStaysAwake() {
     World w = perturbedSheet(true, sheetSize(100));
     const ParticleId id = w.particles().id[0];
@@ -301,6 +303,32 @@ void TestSleep::aTetheredParticleStaysAwake() {
           w.particles().has(i, ParticleFlag::Asleep) ? "asleep" : "awake");
     QVERIFY(asleep(w) > w.particles().size() / 2);
     QVERIFY(!w.particles().has(i, ParticleFlag::Asleep));
+}
+
+// A spring of the world holds its particle where its anchor is: balanced
+// there, the particle sleeps with the rest; moved by a tool (which carries
+// the anchor along) it wakes, and the spring holds it where it was put.
+void TestSleep::aSprungParticleSleepsAndWakesWhenMoved() {
+    World w = perturbedSheet(true, sheetSize(100));
+    run(w, 3000);
+    const int k = w.particles().size() / 2;
+    const ParticleId id = w.particles().id[k];
+    w.springs().push_back({id, w.particles().p[k], 200});
+    run(w, 3000);
+    int i = w.particles().indexOf(id);
+    qInfo("%d of %d asleep; the sprung one %s", asleep(w), w.particles().size(),
+          w.particles().has(i, ParticleFlag::Asleep) ? "asleep" : "awake");
+    QVERIFY(w.particles().has(i, ParticleFlag::Asleep));
+    const Vec3 to = w.particles().p[i] + Vec3(0, 0, 0.3);
+    translate(w, {id}, Vec3(0, 0, 0.3));
+    QVERIFY(w.step().ok);
+    i = w.particles().indexOf(id);
+    QVERIFY(!w.particles().has(i, ParticleFlag::Asleep));
+    run(w, 3000);
+    i = w.particles().indexOf(id);
+    const double off = (w.particles().p[i] - to).norm();
+    qInfo("moved 0.3 r0 out of the sheet: 3,000 steps on %.3f r0 from where it was put", off);
+    QVERIFY(off < 0.1);
 }
 
 QTEST_GUILESS_MAIN(TestSleep)

@@ -12,6 +12,7 @@
 #include "model/scenes/figures.h"
 
 #include <Eigen/Eigenvalues>
+#include <numbers>
 #include <QtTest>
 #include <set>
 
@@ -307,14 +308,17 @@ void TestToolOutcomes::heatOnlyUnderTheBrush() {
 
 // Stretch: grab a particle and drag it 4 r0 (on the sheet: sideways from
 // the top, up from the front and the orbit; on the sphere: outwards on
-// screen). The grabbed particle moves with the cursor at its depth; each
-// other particle is moved by the tool's edits by the stated falloff,
-// delta (1 - (d/R)^2)^2 with d its distance across the pull; as the stroke
-// leaves it (the solver paused before the release) the surface is one
-// piece with no hole wider than 2 r0 (widestHole: the largest empty circle
-// through three particles around its centre; 1.15 r0 on the settled
-// lattice) and the rule has added particles. What the surface does after
-// the release is measured and reported (below).
+// screen). The grabbed particle moves with the cursor, on the plane
+// through it that holds the surface's normal and faces the view (within 45
+// degrees of the normal, at its depth); each other particle is moved by
+// the tool's edits by the stated falloff, delta (1 - (d/R)^2)^2 with d its
+// distance across the pull and R the tool's radius, widened as the pull
+// grows to 2 sqrt(3 r0 |pull|); as the stroke leaves it (the solver paused
+// before the release) the surface is one piece with no hole wider than
+// 2 r0 (widestHole: the largest empty circle through three particles
+// around its centre; 1.15 r0 on the settled lattice) and the rule has
+// added particles where it was stretched. Let go, it keeps its shape and
+// its mesh stays clean (below).
 void TestToolOutcomes::stretchFollowsTheCursor_data() {
     QTest::addColumn<int>("shape");
     QTest::addColumn<int>("view");
@@ -354,11 +358,11 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     }
     const tools::Pointer from = b->ctx->at(grab), to = b->ctx->at(grab + 4 * dir);
     b->ctx->record(true);
-    double cursorError = -1, openingAtRelease = 360, holeAtRelease = 1e9;
+    double cursorError = -1, offPull = 0, heightAtRelease = 0, openingAtRelease = 360, holeAtRelease = 1e9;
     int piecesAtRelease = 0, countAtRelease = 0;
     double closestAtRelease = 0;
     ParticleId grabbed = 0;
-    Vec3 pinnedAt = Vec3::Zero();
+    Vec3 pinnedAt = Vec3::Zero(), pressNormal = Vec3::Zero();
     b->ctx->drag(stretch, from, to, 24, [&] {
         // the grabbed particle is the one the press pinned
         const std::vector<EditRecord> rs = b->ctx->records();
@@ -371,10 +375,37 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
         const auto k = std::find(s->id.begin(), s->id.end(), grabbed) - s->id.begin();
         const auto j = std::find(read->id.begin(), read->id.end(), grabbed) - read->id.begin();
         if (!grabbed || k == std::ptrdiff_t(s->id.size()) || j == std::ptrdiff_t(read->id.size())) return;
-        // at the depth the press read it at
+        // moved by the pointer's move on the plane through it (as the press
+        // read it) that holds the surface's normal there, the mean of its
+        // neighbours' within 1.5 r0, and faces the view; seen within 45
+        // degrees of that normal, at the depth the press read it at
+        Vec3 normal = Vec3::Zero();
+        for (int m = 0; m < read->size(); ++m)
+            if ((read->p[m] - read->p[j]).norm() <= 1.5) {
+                const Vec3 nm = read->q[m] * Vec3::UnitZ();
+                normal += nm.dot(read->q[j] * Vec3::UnitZ()) < 0 ? Vec3(-nm) : nm;
+            }
+        normal.normalize();
+        pressNormal = normal;
+        Vec3 eye, look;
+        cam.ray(from.x, from.y, eye, look);
+        const Vec3 facing = look - look.dot(normal) * normal;
         const double depth = cam.project(read->p[j]).z();
-        const Vec3 cursor = views::pointAtDepth(cam, to.x, to.y, depth) - views::pointAtDepth(cam, from.x, from.y, depth);
-        cursorError = (s->p[k] - pinnedAt - cursor).norm();
+        const auto onDragPlane = [&](const tools::Pointer& at) -> Vec3 {
+            if (facing.norm() < 0.7) return views::pointAtDepth(cam, at.x, at.y, depth);
+            Vec3 o, d;
+            cam.ray(at.x, at.y, o, d);
+            return o + facing.dot(read->p[j] - o) / facing.dot(d) * d;
+        };
+        const Vec3 pulled = s->p[k] - pinnedAt;
+        cursorError = (pulled - (onDragPlane(to) - onDragPlane(from))).norm();
+        const Vec3 seen = cam.project(s->p[k]), was = cam.project(read->p[j]);
+        if (sheet && ViewKind(view) == ViewKind::Top)
+            offPull = std::abs(seen.z() - was.z());
+        else if (sheet)
+            offPull = std::acos(std::min(1.0, std::abs(pulled.z()) / pulled.norm())) * 180 / std::numbers::pi;
+        heightAtRelease = 0;
+        for (const Vec3& q : s->p) heightAtRelease = std::max(heightAtRelease, std::abs(q.z()));
         // the surface as the stroke leaves it
         const World w = b->pause();
         openingAtRelease = widestOpening(w, pinnedAt, sheet ? 7 : 0);
@@ -387,7 +418,7 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     b->ctx->record(false);
     QVERIFY(grabbed);
     // the falloff, edit by edit, over the particles that were there before each
-    double worst = 0;
+    double worst = 0, widest = 0;
     int pulled = 0;
     const std::vector<EditRecord> rs = b->ctx->records();
     const int before = rs.front().before.size();
@@ -400,12 +431,16 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
         const Vec3 delta = r.after.p[cAfter] - r.before.p[c];
         if (delta.norm() == 0) continue;
         const Vec3 along = delta.normalized();
+        // widened as the pull rises, so the tip is no sharper than 1.5 r0
+        const double height = (r.after.p[cAfter] - pinnedAt).norm();
+        const double R = std::max(radius, 2 * std::sqrt(3 * height));
+        widest = std::max(widest, R);
         for (int i = 0; i < r.before.size(); ++i) {
             const int k = r.after.indexOf(r.before.id[i]);
             if (i == c || k < 0 || pinnedBefore.count(r.before.id[i])) continue;
             Vec3 across = r.before.p[i] - r.before.p[c];
             across -= across.dot(along) * along;
-            const double u = std::min(1.0, across.norm() / radius), fall = (1 - u * u) * (1 - u * u);
+            const double u = std::min(1.0, across.norm() / R), fall = (1 - u * u) * (1 - u * u);
             worst = std::max(worst, (r.after.p[k] - r.before.p[i] - fall * delta).norm() / delta.norm());
             pulled += u < 0.5;
         }
@@ -419,19 +454,17 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     QVERIFY(b->run(800));
     const World settled = b->pause();
     const int piecesSettled = connectedComponents(settled.particles().p, 1.5);
-    if (sheet) {
-        // Printed, not asserted (still open): a sheet pulled out of its plane
-        // sinks back with the particles the pull made and settles crumpled.
-        double height = 0;
-        for (const Vec3& p : settled.particles().p) height = std::max(height, std::abs(p.z()));
-        const TopologyReport t = analyze(triangulate(settled));
-        qInfo("stretch %s: 1200 steps on the sheet is %.2f r0 out of its plane; its mesh has genus %d, %d loops, %d "
-              "non-manifold vertices", QTest::currentDataTag(), height, t.genus, t.boundaryLoops, t.nonManifoldVertices);
-    }
+    double heightSettled = 0;
+    for (const Vec3& p : settled.particles().p) heightSettled = std::max(heightSettled, std::abs(p.z()));
+    const TopologyReport topo = analyze(triangulate(settled));
+    qInfo("stretch %s: out of the sheet's plane %.2f r0 at the release, %.2f 1200 steps on; the mesh then has %d "
+          "component(s), genus %d, %d loop(s), %d non-manifold vertices; grabbed particle %.2e %s off the pull",
+          QTest::currentDataTag(), heightAtRelease, heightSettled, topo.components, topo.genus, topo.boundaryLoops,
+          topo.nonManifoldVertices, offPull, sheet && ViewKind(view) != ViewKind::Top ? "degrees" : "r0");
     Vec3 holeAt = Vec3::Zero();
     const double holeSettled = widestHole(settled.particles().p, &holeAt);
-    qInfo("stretch %s: cursor error %.2e r0; falloff: worst deviation %.2e of the step over %d pulls within R/2",
-          QTest::currentDataTag(), cursorError, worst, pulled);
+    qInfo("stretch %s: cursor error %.2e r0; falloff (R up to %.2f r0): worst deviation %.2e of the step over %d "
+          "pulls within R/2", QTest::currentDataTag(), cursorError, widest, worst, pulled);
     qInfo("stretch %s: at release %d -> %d particles, %d piece(s), widest opening %.0f deg, widest hole %.2f r0, "
           "closest pair %.3f r0", QTest::currentDataTag(), before, countAtRelease, piecesAtRelease, openingAtRelease,
           holeAtRelease, closestAtRelease);
@@ -449,7 +482,12 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     QVERIFY(pulled > 10);
     QCOMPARE(piecesAtRelease, 1);
     QVERIFY(holeAtRelease < 2);
-    QVERIFY(countAtRelease > before);
+    // the rule fills pairs from `fill` apart: where it made none, no
+    // triangle of the surface has sides that long, so no hole is wider than
+    // such a triangle's circumcircle (a gentle tent pulled fast stretches
+    // the lattice short of that)
+    const double fill = stretch.param("fill");
+    QVERIFY(countAtRelease > before || holeAtRelease < 2 * fill / std::sqrt(3.0));
     // Let go, the tent sinks back as the ties fade, and stays whole: one
     // piece with no hole of 2 r0, 400 steps on and 1200 (past the fade and
     // the rule). Before the ties, with only the grabbed particle held, the
@@ -464,6 +502,22 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     QVERIFY(hole < vacancy);
     QCOMPARE(piecesSettled, 1);
     QVERIFY(holeSettled < vacancy);
+    // Let go, the tent stays where it was let go (its ties are kept as the
+    // world's springs), and its mesh is a clean disc (the sheet) or sphere.
+    // Let go over 400 steps instead, a sheet pulled out of its plane sank
+    // back with the particles the pull had made and settled crumpled (2.2 to
+    // 3.8 r0 out of its plane, genus 7 to 12).
+    QCOMPARE(topo.components, 1);
+    QCOMPARE(topo.genus, 0);
+    QCOMPARE(topo.boundaryLoops, sheet ? 1 : 0);
+    QCOMPARE(topo.nonManifoldVertices, 0);
+    if (sheet && ViewKind(view) == ViewKind::Top) {
+        QVERIFY(heightSettled < 0.05);   // slid within its plane, it stays flat
+        QVERIFY(offPull < 1e-4);         // at the press's depth
+    } else if (sheet) {
+        QVERIFY(heightAtRelease > 3.9 && heightSettled > 0.95 * heightAtRelease);
+        QVERIFY(offPull < 1);   // degrees: pulled out along the sheet's normal
+    }
     QCOMPARE(b->doc->undoStack().count(), 1);
     QVERIFY(b->undoAllRestores());
 }
