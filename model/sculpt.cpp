@@ -6,7 +6,9 @@
 #include "spatial_index.h"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
+#include <unordered_map>
 #include <unordered_set>
 
 namespace surfel::model {
@@ -97,15 +99,33 @@ int creaseAlong(World& w, const Vec3& a, const Vec3& b, double radius, bool crea
     return n;
 }
 
-int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double halfWidth, double depth,
-             double heat) {
+namespace {
+
+/// A blade from a to b holding `viewDir`: its length, the stroke's unit
+/// direction t, the normal m of its faces and u, the view direction made
+/// orthogonal to the stroke. None for a click or a stroke along the view.
+struct BladeFrame {
+    double len;
+    Vec3 t, m, u;
+};
+std::optional<BladeFrame> bladeFrame(const Vec3& a, const Vec3& b, const Vec3& viewDir) {
     const Vec3 along = b - a;
     const double len = along.norm();
-    const Vec3 d = viewDir.normalized();
-    Vec3 m = along.cross(d);
-    if (len < 1e-12 || m.norm() < 1e-9 * len) return 0;   // no blade: a click, or a stroke along the view
+    Vec3 m = along.cross(viewDir.normalized());
+    if (len < 1e-12 || m.norm() < 1e-9 * len) return std::nullopt;
     m.normalize();
-    const Vec3 t = along / len, u = m.cross(t);   // u: the view direction made orthogonal to the stroke
+    const Vec3 t = along / len;
+    return BladeFrame{len, t, m, m.cross(t)};
+}
+
+}  // namespace
+
+int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double halfWidth, double depth,
+             double heat, std::vector<ParticleId>* pushedOut, double slack) {
+    const std::optional<BladeFrame> f = bladeFrame(a, b, viewDir);
+    if (!f) return 0;
+    const double len = f->len;
+    const Vec3 &t = f->t, &m = f->m, &u = f->u;
     ParticleSet& s = w.particles();
     int moved = 0;
     std::vector<int> pushed;
@@ -114,7 +134,7 @@ int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double
         if (s.has(i, ParticleFlag::Fixed)) continue;
         const Vec3 r = s.p[i] - a;
         const double across = r.dot(m), at = r.dot(t);
-        if (std::abs(across) >= halfWidth || at < 0 || at > len || std::abs(r.dot(u)) > depth) continue;
+        if (std::abs(across) >= halfWidth - slack || at < 0 || at > len || std::abs(r.dot(u)) > depth) continue;
         const Vec3 push = ((across < 0 ? -halfWidth : halfWidth) - across) * m;
         s.p[i] += push;
         s.v[i].setZero();
@@ -127,6 +147,9 @@ int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double
         w.touch();
         w.carrySprings(by);   // a held rim is held where the blade put it, or the spring closes the slit
         thinPushed(w, pushed, kRimSpacing);
+        if (pushedOut)
+            for (const auto& [id, push] : by)
+                if (s.indexOf(id) >= 0) pushedOut->push_back(id);
     }
     return moved;
 }
@@ -134,9 +157,41 @@ int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double
 int KnifeStroke::cut(World& w, const Vec3& a, const Vec3& b, const Vec3& normal) {
     m_blades.push_back({a, b, normal});
     int moved = 0;
+    std::vector<ParticleId> pushed;
+    const double creep = kCreep * w.params().r0;
     for (auto blade = m_blades.rbegin(); blade != m_blades.rend(); ++blade)
-        moved += knifeCut(w, blade->a, blade->b, blade->normal, m_halfWidth, m_depth, m_heat);
+        moved += knifeCut(w, blade->a, blade->b, blade->normal, m_halfWidth, m_depth, m_heat, &pushed,
+                          blade == m_blades.rbegin() ? 0.0 : creep);
+    tieRims(w, pushed);
     return moved;
+}
+
+void KnifeStroke::tieRims(World& w, const std::vector<ParticleId>& pushed) const {
+    const ParticleSet& s = w.particles();
+    std::vector<Spring>& ties = w.tethers();
+    std::unordered_map<ParticleId, std::size_t> tie;
+    for (std::size_t k = 0; k < ties.size(); ++k) tie[ties[k].id] = k;
+    std::vector<char> inRim(s.size(), 0);
+    const double rim = m_halfWidth + kRimWidth * w.params().r0;
+    for (const Blade& blade : m_blades) {
+        const std::optional<BladeFrame> f = bladeFrame(blade.a, blade.b, blade.normal);
+        if (!f) continue;
+        for (int i = 0; i < s.size(); ++i) {
+            const Vec3 r = s.p[i] - blade.a;
+            const double at = r.dot(f->t);
+            inRim[i] |= std::abs(r.dot(f->m)) < rim && at >= 0 && at <= f->len && std::abs(r.dot(f->u)) <= m_depth;
+        }
+    }
+    std::unordered_set<ParticleId> moved(pushed.begin(), pushed.end());
+    for (int i = 0; i < s.size(); ++i) {
+        if (!inRim[i]) continue;
+        if (const auto it = tie.find(s.id[i]); it != tie.end()) {
+            if (moved.count(s.id[i])) ties[it->second].anchor = s.p[i];   // pushed out again: held there
+            continue;
+        }
+        tie[s.id[i]] = ties.size();
+        ties.push_back({s.id[i], s.p[i], kTieStiffness});
+    }
 }
 
 std::vector<ParticleId> pieceOf(const World& w, ParticleId seed) {

@@ -26,26 +26,51 @@ int creaseAlong(World& w, const Vec3& a, const Vec3& b, double radius, bool crea
 /// band (which buckled back into the gap). With
 /// 2 halfWidth beyond the cutoff the two sides no longer interact (note 6.4).
 /// Returns how many particles were moved.
+/// Adds the ids of the pushed particles that are left to `pushed` when
+/// given. Particles within `slack` of a face stay where they are (a blade
+/// passed again leaves what its rims' ties let drift a little).
 int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double halfWidth, double depth,
-             double heat);
+             double heat, std::vector<ParticleId>* pushed = nullptr, double slack = 0);
 
 /// One knife stroke: its blades so far. Each new blade also clears again
-/// what crept back into the earlier ones. While a stroke is drawn its slit
-/// ends in a tip, where the two rims are still in reach of each other; the
-/// tip pulls them together and the slit zips shut behind a slow stroke (in
-/// the editor, where the solver takes hundreds of steps between two pointer
-/// events, a stroke across a sheet left it in one piece, crumpled).
+/// what crept back into the earlier ones, and what a blade pushed is tied
+/// where it was pushed (the world's tethers, kTieStiffness) until the stroke
+/// lets them go. While a stroke is drawn its slit ends in a tip, where the
+/// two rims are still in reach of each other; the tip pulls them together
+/// and the slit zips shut behind a slow stroke (in the editor, where the
+/// solver takes hundreds of steps between two pointer events, a stroke
+/// across a sheet left it in one piece, crumpled). Cleared again only, the
+/// rims crept back a little between every two events and each blade pushed
+/// them out once more, squeezing them: at 1,000 steps an event a stroke
+/// along an edge of the default sheet lost 87 particles and one at 2,000
+/// buckled it 1.4 r0 out of its plane.
 class KnifeStroke {
 public:
     KnifeStroke(double halfWidth, double depth, double heat) : m_halfWidth(halfWidth), m_depth(depth), m_heat(heat) {}
     /// Cuts from a to b with a blade holding `normal` (knifeCut's `viewDir`),
     /// then along every earlier blade again. Returns how many particles moved.
     int cut(World& w, const Vec3& a, const Vec3& b, const Vec3& normal);
+    /// (epsilon / r0^2), as the Stretch tool's ties.
+    static constexpr double kTieStiffness = 200;
+    /// (r0) How far into an earlier blade a particle must creep before that
+    /// blade pushes it out again. Pushed again however little it had crept,
+    /// a rim particle was thinned away now and then beside its neighbours on
+    /// the face (a stroke at 40 degrees, 2,000 steps an event, lost 76
+    /// where its blade covered 73).
+    static constexpr double kCreep = 0.1;
+
+    /// (r0) How far beyond the blade's faces its rims are tied: the row
+    /// the thinning keeps next to each face (1.73 r0 from a row along the
+    /// stroke, the pushed rows being thinned away).
+    static constexpr double kRimWidth = 0.75;
 
 private:
     struct Blade {
         Vec3 a, b, normal;
     };
+    /// Ties the particles within kRimWidth beyond the faces of every blade
+    /// where they are (and those `pushed` again where they were pushed to).
+    void tieRims(World& w, const std::vector<ParticleId>& pushed) const;
     std::vector<Blade> m_blades;
     double m_halfWidth, m_depth, m_heat;
 };

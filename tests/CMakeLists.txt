@@ -88,6 +88,7 @@ surfel_test(test_tool_outcomes SOURCES tools/test_tool_outcomes.cpp LIBS surfel_
 target_compile_definitions(test_tool_outcomes PRIVATE SURFEL_SCENES="${PROJECT_SOURCE_DIR}/resources/scenes")
 surfel_test(test_tool_cut SOURCES tools/test_tool_cut.cpp LIBS surfel_document surfel_tools surfel_camera
   LABELS tools)
+target_compile_definitions(test_tool_cut PRIVATE SURFEL_SCENES="${PROJECT_SOURCE_DIR}/resources/scenes")
 surfel_test(test_tool_drags SOURCES tools/test_tool_drags.cpp LIBS surfel_document surfel_tools surfel_camera
   LABELS tools)
 target_compile_definitions(test_tool_drags PRIVATE SURFEL_SCENES="${PROJECT_SOURCE_DIR}/resources/scenes")

@@ -43,7 +43,12 @@ public:
         m_last = m_start = pointerAt(c, p);
         m_widest = param("radius") * r0Of(c);
         c.beginStroke("Stretch");
-        c.edit(m_hold.pin(std::vector{m_id}));   // held under the pointer while the simulation runs
+        // held under the pointer while the simulation runs; an earlier
+        // stroke's ties, still fading (Cut's), go
+        c.edit([pin = m_hold.pin(std::vector{m_id})](World& w) {
+            w.clearTethers();
+            pin(w);
+        });
         m_from = s->p[i];
     }
     void move(ToolContext& c, const Pointer& p) override {

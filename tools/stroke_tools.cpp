@@ -58,6 +58,7 @@ public:
     void release(ToolContext& c, const Pointer& p) override {
         if (!m_active) return;
         add(c, p);
+        end(c);
         c.endStroke();
         m_active = false;
     }
@@ -68,8 +69,9 @@ public:
     }
 
 protected:
-    /// A new stroke begins (before its first segment).
+    /// A new stroke begins (before its first segment), or ends (after its last).
     virtual void begin(ToolContext&) {}
+    virtual void end(ToolContext&) {}
     virtual void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer& p) = 0;
 
 private:
@@ -164,6 +166,13 @@ protected:
         const double r0 = r0Of(c);
         // touched only by the stroke's edits, on the solver thread
         m_knife = std::make_shared<model::KnifeStroke>(param("width") * r0, param("depth") * r0, param("heat"));
+        c.edit([](World& w) { w.clearTethers(); });   // an earlier stroke's, fading
+    }
+    /// The knife tied what it pushed while the stroke was drawn; now the
+    /// slit runs its whole length, its rims beyond each other's reach, and
+    /// the ties let go over kFadeSteps.
+    void end(ToolContext& c) override {
+        c.edit([](World& w) { w.fadeTethers(kFadeSteps); });
     }
     void segment(ToolContext& c, const Vec3& from, const Vec3& to, const Pointer&) override {
         if ((to - from).norm() < 1e-9) return;
@@ -179,6 +188,7 @@ protected:
     }
 
 private:
+    static constexpr std::uint64_t kFadeSteps = 200;
     std::shared_ptr<model::KnifeStroke> m_knife;
 };
 

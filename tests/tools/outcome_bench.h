@@ -8,6 +8,7 @@
 #include "model/scenes/generators.h"
 #include "model/triangulate.h"
 
+#include <Eigen/Eigenvalues>
 #include <QElapsedTimer>
 #include <QThread>
 #include <QtTest>
@@ -90,6 +91,18 @@ struct Bench {
         return same && !ctx->startBytes().isEmpty();
     }
 };
+
+/// How far the farthest particle lies from the least-squares plane of all.
+inline double outOfPlane(const std::vector<Vec3>& p) {
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& x : p) c += x / double(p.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const Vec3& x : p) cov += (x - c) * (x - c).transpose();
+    const Vec3 n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+    double worst = 0;
+    for (const Vec3& x : p) worst = std::max(worst, std::abs((x - c).dot(n)));
+    return worst;
+}
 
 inline World sheetWorld() { return scenes::hexSheet(400); }
 inline World sphereWorld() { return scenes::sphere(400); }

@@ -4,6 +4,7 @@
 // losing no more than the blade's width covers; a stroke over the sphere
 // slits it. Measured on the solver paused.
 #include "outcome_bench.h"
+#include "model/io/scene_file.h"
 
 #include <QtTest>
 #include <map>
@@ -45,7 +46,7 @@ struct CutLine {
 struct CutResult {
     int components = 0, strays = 0, hotStrays = 0, lost = 0, count = 0, surfacePieces = 0, fragments = 0;
     bool sidesApart = false, surfaceApart = false;
-    double gap = 1e9, closest = 1e9;
+    double gap = 1e9, closest = 1e9, flat = 0;
     TopologyReport mesh;
 };
 CutResult measureCut(const World& w, const CutLine& line, int before) {
@@ -61,6 +62,7 @@ CutResult measureCut(const World& w, const CutLine& line, int before) {
     auto pieceOf = [&](int i) { return r.components < 2 ? -1 : label[i] == order[0] ? 0 : label[i] == order[1] ? 1 : -1; };
     r.count = s.size();
     r.lost = before - s.size();
+    r.flat = outOfPlane(s.p);
     int side[2] = {0, 0};
     for (int i = 0; i < s.size(); ++i) {
         const double x = line.side(s.p[i]);
@@ -136,21 +138,35 @@ void TestToolCut::cutLeavesTwoCleanPieces_data() {
     QTest::addColumn<double>("angle");
     QTest::addColumn<int>("paced");
     QTest::addColumn<bool>("standing");
+    QTest::addColumn<int>("moves");
+    QTest::addColumn<bool>("rumpled");
+    const int sheet = int(Shape::Sheet);
+    auto row = [](const QString& name, int shape, int view, double off, double angle, int paced, bool standing,
+                  int moves = 30, bool rumpled = false) {
+        QTest::newRow(qPrintable(name)) << shape << view << off << angle << paced << standing << moves << rumpled;
+    };
     for (ViewKind v : {ViewKind::Top, ViewKind::Orbit}) {
         const QString view = QString("sheet ") + viewName(v);
-        QTest::newRow(qPrintable(view + ", from 0.5 r0 off")) << int(Shape::Sheet) << int(v) << 0.5 << 0.0 << 0 << false;
-        QTest::newRow(qPrintable(view + ", from 6 r0 off")) << int(Shape::Sheet) << int(v) << 6.0 << 0.0 << 0 << false;
-        QTest::newRow(qPrintable(view + ", 40 degrees")) << int(Shape::Sheet) << int(v) << 6.0 << 40.0 << 0 << false;
-        QTest::newRow(qPrintable(view + ", 300 steps an event"))
-            << int(Shape::Sheet) << int(v) << 6.0 << 0.0 << 300 << false;
-        QTest::newRow(qPrintable(view + ", 40 degrees, 300 steps an event"))
-            << int(Shape::Sheet) << int(v) << 6.0 << 40.0 << 300 << false;
+        row(view + ", from 0.5 r0 off", sheet, int(v), 0.5, 0, 0, false);
+        row(view + ", from 6 r0 off", sheet, int(v), 6, 0, 0, false);
+        row(view + ", 40 degrees", sheet, int(v), 6, 40, 0, false);
+        row(view + ", 300 steps an event", sheet, int(v), 6, 0, 300, false);
+        row(view + ", 40 degrees, 300 steps an event", sheet, int(v), 6, 40, 300, false);
     }
+    // As by hand in the editor: the default scene (rumpled, asleep), the
+    // solver taking 1,000 or 2,000 steps between two events (it runs at
+    // 30,000 steps a second beside the smooth render, whose events come
+    // 30 to 60 times a second), and a stroke of 6 events
+    const int orbit = int(ViewKind::Orbit);
+    row("default scene orbit, 1000 steps an event", sheet, orbit, 6, 0, 1000, false, 30, true);
+    row("default scene orbit, 40 degrees, 2000 steps an event", sheet, orbit, 6, 40, 2000, false, 30, true);
+    row("default scene orbit, 6 events, 1000 steps an event", sheet, orbit, 6, 0, 1000, false, 6, true);
+    row("default scene orbit, 40 degrees, 6 events, 2000 steps an event", sheet, orbit, 6, 40, 2000, false, 6, true);
     // from Front, on the sheet stood up to face it
-    const int front = int(ViewKind::Front), sheet = int(Shape::Sheet);
-    QTest::newRow("sheet front, standing, from 0.5 r0 off") << sheet << front << 0.5 << 0.0 << 0 << true;
-    QTest::newRow("sheet front, standing, 40 degrees") << sheet << front << 6.0 << 40.0 << 0 << true;
-    QTest::newRow("sheet front, standing, 40 degrees, 300 steps an event") << sheet << front << 6.0 << 40.0 << 300 << true;
+    const int front = int(ViewKind::Front);
+    row("sheet front, standing, from 0.5 r0 off", sheet, front, 0.5, 0, 0, true);
+    row("sheet front, standing, 40 degrees", sheet, front, 6, 40, 0, true);
+    row("sheet front, standing, 40 degrees, 300 steps an event", sheet, front, 6, 40, 300, true);
 }
 
 // Cut: a stroke across the sheet through (0.3, 0), along y or turned from it
@@ -165,7 +181,13 @@ void TestToolCut::cutLeavesTwoCleanPieces_data() {
 // events come, or paced: the solver takes 300 steps between two events, as
 // in the editor, where it runs at thousands of steps a second (before each
 // blade cleared its earlier ones again, the slit zipped shut behind the
-// knife: one piece at 50 steps an event, rims 1.9 r0 apart at 300).
+// knife: one piece at 50 steps an event, rims 1.9 r0 apart at 300). The
+// default scene rows pace it as the editor does beside its smooth render
+// (1,000 or 2,000 steps an event, 30 or 6 events): before the knife tied
+// its rims while the stroke was drawn, the rims crept back between events
+// and each blade pushed and thinned them again (105 lost where the blade
+// covered 73; by hand a stroke along an edge crumpled the sheet). The
+// pieces lie as flat as the sheet did (0.1 r0).
 void TestToolCut::cutLeavesTwoCleanPieces() {
     QFETCH(int, shape);
     QFETCH(int, view);
@@ -173,7 +195,10 @@ void TestToolCut::cutLeavesTwoCleanPieces() {
     QFETCH(double, angle);
     QFETCH(int, paced);
     QFETCH(bool, standing);
-    auto b = open(sheetWorld(), Shape(shape), ViewKind(view), 200, paced, standing);
+    QFETCH(int, moves);
+    QFETCH(bool, rumpled);
+    auto b = open(rumpled ? io::loadScene(SURFEL_SCENES "/default.surfel") : sheetWorld(), Shape(shape), ViewKind(view),
+                  200, paced, standing);
     tools::Tool& cut = b->tool("cut");
     const double halfWidth = cut.param("width"), turn = angle * M_PI / 180;
     const CutLine line{Vec3(0.3, 0, 0), Vec3(-std::sin(turn), std::cos(turn), 0), b->pose};
@@ -184,7 +209,7 @@ void TestToolCut::cutLeavesTwoCleanPieces() {
             hi = std::max(hi, line.at(p));
         }
     const std::vector<EditRecord> rs =
-        b->ctx->recordedDrag(cut, b->ctx->at(line.point(lo - off)), b->ctx->at(line.point(hi + off)), 30);
+        b->ctx->recordedDrag(cut, b->ctx->at(line.point(lo - off)), b->ctx->at(line.point(hi + off)), moves);
     QVERIFY(!rs.empty());
     const ParticleSet& at = rs.front().before;
     int covered = 0;
@@ -198,10 +223,10 @@ void TestToolCut::cutLeavesTwoCleanPieces() {
     for (const CutResult* r : {&left, &later})
         qInfo("cut %s, %d steps on: surface in %d pieces (%s), %d components, %d strays (%d heated), %d lost, the "
               "blade's width covered %d; gap %.3f r0 (cutoff 2.5), nearest to the path %.3f r0; mesh: %d of %d "
-              "particles, %d components, %d loops, %d non-manifold edges", QTest::currentDataTag(), r == &left ? 100 : 400, r->surfacePieces,
+              "particles, %d components, %d loops, %d non-manifold edges; %.3f r0 out of plane", QTest::currentDataTag(), r == &left ? 100 : 400, r->surfacePieces,
               r->surfaceApart ? "one each side" : "not one each side", r->components, r->strays,
               r->hotStrays, r->lost, covered, r->gap, r->closest, r->mesh.vertices, r->count, r->mesh.components,
-              r->mesh.boundaryLoops, r->mesh.nonManifoldEdges);
+              r->mesh.boundaryLoops, r->mesh.nonManifoldEdges, r->flat);
     QVERIFY(left.lost >= 0 && left.lost <= covered);
     // Two clean pieces, one each side, 100 and 400 steps on: the surface in
     // exactly two pieces with a rim each, every particle in it, no stray,
@@ -213,6 +238,7 @@ void TestToolCut::cutLeavesTwoCleanPieces() {
         const QByteArray when = QByteArray::number(r == &left ? 100 : 400) + " steps on";
         QVERIFY2(r->surfaceApart && r->sidesApart, when.constData());
         QVERIFY2(r->components == 2 && r->strays == 0, when.constData());
+        QVERIFY2(r->flat < 0.1, when.constData());   // the pieces lie flat where the sheet did
         QVERIFY2(r->surfacePieces == 2 && r->mesh.boundaryLoops == 2, when.constData());
         QVERIFY2(r->mesh.vertices == r->count && r->mesh.nonManifoldEdges == 0, when.constData());
         QVERIFY2(r->closest > 0.5 && r->gap > 2.5, when.constData());

@@ -83,18 +83,6 @@ World creaseSheet() {
 }
 int rowOf(ParticleId id) { return int((id - 1) / 14); }
 
-/// How far the farthest particle lies from the least-squares plane of all.
-double outOfPlane(const std::vector<Vec3>& p) {
-    Vec3 c = Vec3::Zero();
-    for (const Vec3& x : p) c += x / double(p.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const Vec3& x : p) cov += (x - c) * (x - c).transpose();
-    const Vec3 n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
-    double worst = 0;
-    for (const Vec3& x : p) worst = std::max(worst, std::abs((x - c).dot(n)));
-    return worst;
-}
-
 /// The sheet's extent along a direction.
 double extentAlong(const std::vector<Vec3>& p, const Vec3& d) {
     double lo = 1e300, hi = -1e300;
