@@ -6,8 +6,8 @@
 #include "spatial_index.h"
 
 #include <algorithm>
-#include <optional>
 #include <cmath>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 

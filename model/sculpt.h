@@ -33,17 +33,17 @@ int knifeCut(World& w, const Vec3& a, const Vec3& b, const Vec3& viewDir, double
              double heat, std::vector<ParticleId>* pushed = nullptr, double slack = 0);
 
 /// One knife stroke: its blades so far. Each new blade also clears again
-/// what crept back into the earlier ones, and what a blade pushed is tied
-/// where it was pushed (the world's tethers, kTieStiffness) until the stroke
-/// lets them go. While a stroke is drawn its slit ends in a tip, where the
+/// what crept back into the earlier ones, and the rims along every blade
+/// are tied where they are (the world's tethers, kTieStiffness) until the
+/// stroke lets them go. While a stroke is drawn its slit ends in a tip, where the
 /// two rims are still in reach of each other; the tip pulls them together
 /// and the slit zips shut behind a slow stroke (in the editor, where the
 /// solver takes hundreds of steps between two pointer events, a stroke
-/// across a sheet left it in one piece, crumpled). Cleared again only, the
-/// rims crept back a little between every two events and each blade pushed
-/// them out once more, squeezing them: at 1,000 steps an event a stroke
-/// along an edge of the default sheet lost 87 particles and one at 2,000
-/// buckled it 1.4 r0 out of its plane.
+/// across a sheet left it in one piece, crumpled). Cleared again but not
+/// tied, the rims crept back between every two events and each blade pushed
+/// and thinned them once more: at 2,000 steps an event a stroke at 40
+/// degrees lost 105 particles where its blade covered 73, and one along an
+/// edge of the default sheet buckled it 1.4 r0 out of its plane.
 class KnifeStroke {
 public:
     KnifeStroke(double halfWidth, double depth, double heat) : m_halfWidth(halfWidth), m_depth(depth), m_heat(heat) {}
