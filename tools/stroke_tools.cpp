@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <utility>
+#include <vector>
 
 namespace surfel::tools {
 
@@ -40,8 +42,9 @@ TangentPlane tangentPlaneAt(const model::Snapshot& s, const Vec3& at, const Vec3
 /// (a stroke begun beside a sheet, or leaving it) the stroke follows the
 /// surface's tangent plane where it meets it, so a knife drawn across a
 /// sheet from outside enters at its edge, in its plane. Before the stroke
-/// first meets the surface its points wait; a stroke that never meets it
-/// does nothing.
+/// first meets the surface its points wait (it meets it also where the
+/// pointer passed over it between two events); a stroke that never meets
+/// it does nothing.
 class StrokeTool : public Tool {
 public:
     void press(ToolContext& c, const Pointer& p) override {
@@ -78,27 +81,75 @@ private:
     void add(ToolContext& c, const Pointer& p) {
         const model::SnapshotPtr s = c.snapshot();
         const std::optional<Vec3> under = s ? c.surfaceUnder(*s, p.x, p.y) : std::nullopt;
-        if (!under && !m_onSurface) {
-            m_waiting.push_back(p);
-            return;
+        if (!m_onSurface) {
+            if (under) {
+                meet(c, *s, p, *under);
+                return;
+            }
+            // a stroke fast enough to cross the surface between two events:
+            // it meets it where the pointer first passed over it, and runs on
+            // over it as the pointer did
+            const std::vector<std::pair<Pointer, Vec3>> over =
+                s && !m_waiting.empty() ? passedOver(c, *s, m_waiting.back(), p) : std::vector<std::pair<Pointer, Vec3>>{};
+            if (over.empty()) {
+                m_waiting.push_back(p);
+                return;
+            }
+            meet(c, *s, over.front().first, over.front().second);
+            for (std::size_t k = 1; k < over.size(); ++k) {
+                m_plane = tangentPlaneAt(*s, over[k].second, c.viewDirection());
+                segment(c, m_last, over[k].second, over[k].first);
+                m_last = over[k].second;
+            }
         }
         if (under) m_plane = tangentPlaneAt(*s, *under, c.viewDirection());
         const Vec3 now = under ? *under : onPlane(c, p, m_plane);
-        if (!m_onSurface) {
-            m_onSurface = true;
-            // the part drawn before the surface was reached, on its plane
-            m_last = m_waiting.empty() ? now : onPlane(c, m_waiting.front(), m_plane);
-            segment(c, m_last, m_last, m_waiting.empty() ? p : m_waiting.front());
-            for (std::size_t k = 1; k < m_waiting.size(); ++k) {
-                const Vec3 at = onPlane(c, m_waiting[k], m_plane);
-                segment(c, m_last, at, m_waiting[k]);
-                m_last = at;
-            }
-            m_waiting.clear();
-        }
         segment(c, m_last, now, p);
         m_last = now;
     }
+    /// The stroke first meets the surface at `point`, under the pointer at
+    /// `at`: what was drawn before, on the surface's tangent plane there,
+    /// then on to the point.
+    void meet(ToolContext& c, const model::Snapshot& s, const Pointer& at, const Vec3& point) {
+        m_onSurface = true;
+        m_plane = tangentPlaneAt(s, point, c.viewDirection());
+        m_last = m_waiting.empty() ? point : onPlane(c, m_waiting.front(), m_plane);
+        segment(c, m_last, m_last, m_waiting.empty() ? at : m_waiting.front());
+        for (std::size_t k = 1; k < m_waiting.size(); ++k) {
+            const Vec3 q = onPlane(c, m_waiting[k], m_plane);
+            segment(c, m_last, q, m_waiting[k]);
+            m_last = q;
+        }
+        m_waiting.clear();
+        segment(c, m_last, point, at);
+        m_last = point;
+    }
+    /// Where the pointer, moved straight from `a` to `b` on the screen,
+    /// passed over the surface (every kProbe pixels). Drawn fast, a stroke's
+    /// events may all lie off the surface: a flick across a sheet came as a
+    /// press beside it and one move past its other side, and cut nothing.
+    static std::vector<std::pair<Pointer, Vec3>> passedOver(ToolContext& c, const model::Snapshot& s, const Pointer& a,
+                                                            const Pointer& b) {
+        std::vector<std::pair<Pointer, Vec3>> over;
+        const int samples = int(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / kProbe));
+        for (int k = 1; k < samples; ++k) {
+            Pointer q = b;
+            q.x = a.x + (b.x - a.x) * k / samples;
+            q.y = a.y + (b.y - a.y) * k / samples;
+            const std::optional<Vec3> at = c.surfaceUnder(s, q.x, q.y);
+            if (at && onTheSurface(s, *at)) over.push_back({q, *at});
+        }
+        return over;
+    }
+    /// Within half a spacing of a particle: over the surface itself. Passing
+    /// beside a sheet seen from the orbit, the pointer's ray came within r0
+    /// of its edge particles half r0 above the sheet and 0.85 r0 aside, and a
+    /// stroke met the sheet there, kinked at its entry.
+    static bool onTheSurface(const model::Snapshot& s, const Vec3& at) {
+        const double near = 0.5 * s.params.r0;
+        return std::any_of(s.p.begin(), s.p.end(), [&](const Vec3& p) { return (p - at).squaredNorm() < near * near; });
+    }
+    static constexpr double kProbe = 3;   // pixels
 
     Vec3 m_last = Vec3::Zero();
     TangentPlane m_plane;

@@ -82,6 +82,8 @@ public:
     /// The snapshot the tool last read during the latest press (what it
     /// picked in and took depths from).
     const model::SnapshotPtr& pressSnapshot() const { return m_pressRead; }
+    /// The snapshot the tool read last (at a release, what it selected in).
+    const model::SnapshotPtr& lastSnapshot() const { return m_read; }
     std::set<model::ParticleId>& selection() override { return m_doc.selection(); }
     void selectionChanged() override {}
 

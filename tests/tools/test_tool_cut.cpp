@@ -153,6 +153,13 @@ void TestToolCut::cutLeavesTwoCleanPieces_data() {
         row(view + ", 300 steps an event", sheet, int(v), 6, 0, 300, false);
         row(view + ", 40 degrees, 300 steps an event", sheet, int(v), 6, 40, 300, false);
     }
+    // A flick: the press beside the sheet and one move past its other side
+    // (as Qt merges the moves of a fast stroke), the pointer over the sheet
+    // at no event
+    for (ViewKind v : {ViewKind::Top, ViewKind::Orbit})
+        row(QString("sheet %1, a flick of one event").arg(viewName(v)), sheet, int(v), 3, 0, 0, false, 1);
+    row("sheet orbit, a flick of one event at 40 degrees, 300 steps an event", sheet, int(ViewKind::Orbit), 3, 40, 300,
+        false, 1);
     // As by hand in the editor: the default scene (rumpled, asleep), the
     // solver taking 1,000 or 2,000 steps between two events (it runs at
     // 30,000 steps a second beside the smooth render, whose events come

@@ -344,8 +344,10 @@ void TestToolDrags::selectBandStartsAnywhere() {
         from.shift = to.shift = shift;
         onParticle = onParticle && b->ctx->pickParticle(*b->doc->host().snapshot(), from.x, from.y) >= 0;
         b->ctx->drag(select, from, to, 6);
+        // in the snapshot the release read: the solver runs on, and beside
+        // a busy process a particle at the band's edge had crossed it since
         std::set<ParticleId> inside;
-        const SnapshotPtr s = b->doc->host().snapshot();
+        const SnapshotPtr s = b->ctx->lastSnapshot();
         for (int i : b->ctx->particlesInRect(*s, from.x, from.y, to.x, to.y)) inside.insert(s->id[i]);
         return inside;
     };
