@@ -116,24 +116,11 @@ private:
     /// of the normal (the top of a sheet) that plane is edge on, and the
     /// drag stays in the view plane: there it slides the surface in its plane.
     static std::optional<TangentPlane> dragPlane(ToolContext& c, const model::Snapshot& s, int i, const Pointer& p) {
-        const Vec3 n = surfaceNormal(s, i);
+        const Vec3 n = meanNormalNear(s, s.p[i], s.q[i] * Vec3::UnitZ());   // turned to the grabbed one's side
         const Vec3 view = c.ray(p.x, p.y).direction.normalized();
         const Vec3 facing = view - view.dot(n) * n;
         if (n.isZero() || facing.norm() < kEdgeOn) return std::nullopt;
         return TangentPlane{s.p[i], facing.normalized()};
-    }
-    /// The mean normal of the oriented particles within 1.5 r0 of particle
-    /// i, turned to i's side (zero where none is oriented).
-    static Vec3 surfaceNormal(const model::Snapshot& s, int i) {
-        const double reach = 1.5 * s.params.r0;
-        const Vec3 own = s.q[i] * Vec3::UnitZ();
-        Vec3 sum = Vec3::Zero();
-        for (int k = 0; k < s.size(); ++k) {
-            if ((s.flags[k] & model::ParticleFlag::Unoriented) || (s.p[k] - s.p[i]).norm() > reach) continue;
-            const Vec3 n = s.q[k] * Vec3::UnitZ();
-            sum += n.dot(own) < 0 ? Vec3(-n) : n;
-        }
-        return sum.norm() > 0 ? Vec3(sum.normalized()) : Vec3::Zero();
     }
     Vec3 pointerAt(ToolContext& c, const Pointer& p) const {
         return m_plane ? onPlane(c, p, *m_plane) : c.pointAtDepth(p.x, p.y, m_depth);

@@ -21,19 +21,11 @@ using model::Vec3;
 using model::World;
 using namespace helpers;
 
-/// The surface's tangent plane at a point of it: the mean of the oriented
-/// frames' normals within 1.5 r0, each turned to face the viewer (so the two
-/// sides of a fold do not cancel); the view direction where there are none.
+/// The surface's tangent plane at a point of it: the mean normal there,
+/// turned to face the viewer; the view direction where there is none.
 TangentPlane tangentPlaneAt(const model::Snapshot& s, const Vec3& at, const Vec3& view) {
-    const double reach = 1.5 * s.params.r0;
-    Vec3 sum = Vec3::Zero();
-    for (int i = 0; i < s.size(); ++i) {
-        if ((s.flags[i] & model::ParticleFlag::Unoriented) || (s.p[i] - at).squaredNorm() > reach * reach)
-            continue;
-        const Vec3 n = s.q[i] * Vec3::UnitZ();
-        sum += n.dot(view) > 0 ? Vec3(-n) : n;
-    }
-    return {at, sum.norm() > 1e-9 ? Vec3(sum.normalized()) : Vec3(-view)};
+    const Vec3 n = meanNormalNear(s, at, -view);
+    return {at, n.isZero() ? Vec3(-view) : n};
 }
 
 /// Base of the brush strokes: press, moves and release become one undo step

@@ -30,6 +30,20 @@ struct TangentPlane {
     model::Vec3 point = model::Vec3::Zero(), normal = model::Vec3::UnitZ();
 };
 
+/// The mean of the oriented frames' normals within 1.5 r0 of `at`, each
+/// turned to `side` (so the two sides of a fold do not cancel); zero where
+/// none is oriented.
+inline model::Vec3 meanNormalNear(const model::Snapshot& s, const model::Vec3& at, const model::Vec3& side) {
+    const double reach = 1.5 * s.params.r0;
+    model::Vec3 sum = model::Vec3::Zero();
+    for (int i = 0; i < s.size(); ++i) {
+        if ((s.flags[i] & model::ParticleFlag::Unoriented) || (s.p[i] - at).squaredNorm() > reach * reach) continue;
+        const model::Vec3 n = s.q[i] * model::Vec3::UnitZ();
+        sum += n.dot(side) < 0 ? model::Vec3(-n) : n;
+    }
+    return sum.norm() > 1e-9 ? model::Vec3(sum.normalized()) : model::Vec3::Zero();
+}
+
 /// Where the pointer's ray meets the plane; where it meets it too obliquely
 /// (beyond a sphere's outline the tangent plane runs almost along the view)
 /// or far beyond where the pointer is drawn, the point under the pointer at
