@@ -150,6 +150,7 @@ void MainWindow::buildMenus() {
     add(file, "file.exportMesh", "&Export Mesh…", QKeySequence("Ctrl+E"), [this] { m_jobs->exportMesh(); });
     QMenu* surface = menuBar()->addMenu("S&urface");
     add(surface, "surface.fit", "&Fit to Points", QKeySequence("Ctrl+Shift+F"), [this] { m_jobs->fitPoints(); });
+    add(surface, "surface.releaseHolds", "&Release Holds", QKeySequence(), [this] { releaseHolds(); });
     file->addSeparator();
     add(file, "file.quit", "&Quit", QKeySequence::Quit, [this] { close(); });
     rebuildRecentMenu();
@@ -477,6 +478,23 @@ void MainWindow::deleteSelection() {
     m_doc->commit(QString("Delete %1 particles").arg(ids.size()), [ids](World& w) {
         for (ParticleId id : ids) w.remove(id);
     });
+}
+
+// What Stretch let go of stays held by springs (saved with the scene); this
+// lets the selection's go, or every one when nothing is selected, as one
+// undo step.
+void MainWindow::releaseHolds() {
+    const std::vector<ParticleId> ids(m_doc->selection().begin(), m_doc->selection().end());
+    const World now = m_doc->worldNow();
+    int held = 0;
+    for (const model::Spring& sp : now.springs())
+        held += ids.empty() || m_doc->selection().count(sp.id);
+    if (!held) {
+        statusBar()->showMessage(ids.empty() ? "Nothing is held" : "No selected particle is held", 4000);
+        return;
+    }
+    m_doc->commit(QString("Release %1 holds").arg(held), [ids](World& w) { w.releaseSprings(ids); });
+    statusBar()->showMessage(QString("Released %1 holds").arg(held), 4000);
 }
 
 void MainWindow::rememberRecent(const QString& path) {

@@ -87,6 +87,7 @@ private:
     void rebuildRecentMenu();
     bool maybeSave();
     void deleteSelection();
+    void releaseHolds();
 
     std::unique_ptr<Document> m_doc;
     views::SceneView* m_view = nullptr;

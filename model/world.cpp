@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace surfel::model {
 
@@ -199,6 +200,15 @@ void World::carrySprings(const std::vector<std::pair<ParticleId, Vec3>>& moved) 
     std::unordered_map<ParticleId, Vec3> by(moved.begin(), moved.end());
     for (Spring& sp : m_springs)
         if (const auto it = by.find(sp.id); it != by.end()) sp.anchor += it->second;
+}
+
+int World::releaseSprings(const std::vector<ParticleId>& ids) {
+    const std::unordered_set<ParticleId> which(ids.begin(), ids.end());
+    const std::size_t had = m_springs.size();
+    std::erase_if(m_springs, [&](const Spring& sp) { return which.empty() || which.count(sp.id); });
+    const int released = int(had - m_springs.size());
+    if (released) wakeAll();   // a sleeper keeps the forces it fell asleep with
+    return released;
 }
 
 void World::keepTethers() {

@@ -103,6 +103,10 @@ public:
     /// id with its displacement): a particle a tool moves by hand takes its
     /// spring along, so the spring holds it where it was put.
     void carrySprings(const std::vector<std::pair<ParticleId, Vec3>>& moved);
+    /// Lets held particles go: removes the springs on `ids`, or every
+    /// spring when `ids` is empty, and wakes the world so it relaxes what
+    /// they held. Returns how many springs went.
+    int releaseSprings(const std::vector<ParticleId>& ids = {});
 
     // solids (paper section 6.2)
     const std::vector<Solid>& solids() const { return m_solids; }

@@ -54,6 +54,7 @@ private slots:
     void badFilesGiveAnErrorAndKeepTheScene();
     void solverPanelPlotsAndTheAdaptiveStepFollowsTheLimit();
     void adaptiveSpacingIsSetInTheWorldDockAndUndone();
+    void releaseHoldsLetsTheSelectionGo();
 
 private:
     /// Applies pending edits and lets the view take the newest snapshot.
@@ -182,6 +183,41 @@ void TestEditor::deleteUndoRedoRestoreExactly() {
     QCOMPARE(io::serializeScene(doc.worldNow()), start);
     for (int k = 0; k < 3; ++k) m_window->action("edit.redo")->trigger();
     QCOMPARE(io::serializeScene(doc.worldNow()), finish);
+}
+
+// Stretch leaves what it pulled held by springs; Surface > Release Holds
+// lets the selection's go, then (nothing selected) every one, each one
+// undo step, and the particles let go move again with the solver.
+void TestEditor::releaseHoldsLetsTheSelectionGo() {
+    app::Document& doc = m_window->document();
+    m_window->selectTool("stretch");
+    drag(m_window->view().widget(), pixelOf(210), pixelOf(210) + QPointF(0, -60));
+    settle();
+    const std::vector<Spring> held = doc.worldNow().springs();
+    QVERIFY(held.size() > 10);
+    doc.selection() = {held[3].id, held[4].id};
+    m_window->action("surface.releaseHolds")->trigger();
+    std::vector<Spring> left = doc.worldNow().springs();
+    QCOMPARE(left.size(), held.size() - 2);
+    for (const Spring& sp : left) QVERIFY(sp.id != held[3].id && sp.id != held[4].id);
+    doc.selection().clear();
+    m_window->action("surface.releaseHolds")->trigger();
+    QVERIFY(doc.worldNow().springs().empty());
+    QCOMPARE(doc.undoStack().count(), 3);   // the pull and the two releases
+    m_window->action("surface.releaseHolds")->trigger();   // nothing held: no step
+    QCOMPARE(doc.undoStack().count(), 3);
+    // let go, the pulled sheet moves again: its top sinks
+    auto top = [&] {
+        const World w = doc.worldNow();
+        double z = -1e300;
+        for (const Vec3& p : w.particles().p) z = std::max(z, p.z());
+        return z;
+    };
+    const double topHeld = top();
+    doc.host().runSteps(300);
+    QVERIFY(top() < topHeld - 0.1);
+    for (int k = 0; k < 2; ++k) m_window->action("edit.undo")->trigger();
+    QCOMPARE(int(doc.worldNow().springs().size()), int(held.size()));
 }
 
 void TestEditor::saveOpenRoundTrip() {
