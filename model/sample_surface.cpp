@@ -235,7 +235,12 @@ Vec3 SampleSurface::hold(Vec3& x, const Vec3& facing) const {
         normal = turned.normalized();
         x -= (off / total) * normal;
     }
-    contain(x);
+    // x moved a fraction of the spacing: when one of the samples it was
+    // held by is within the containment, so is the nearest, and the search
+    // for it (a third of a hold's k-d tree time) is not needed
+    double nearest = 1e300;
+    for (int j : near) nearest = std::min(nearest, (x - m_p[j]).squaredNorm());
+    if (!(nearest <= m_contain * m_contain)) contain(x);
     return normal;
 }
 
