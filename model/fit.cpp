@@ -22,6 +22,8 @@ constexpr int kSpacingNeighbours = 10;
 constexpr int kNormalNeighbours = 12;
 constexpr int kBoundaryNeighbours = 16;
 constexpr int kSurfaceNeighbours = 40;
+constexpr int kMostSurfaceNeighbours = 400;
+constexpr double kNoiseSpacing = 2.5;   // the finest spacing, in units of the samples' noise
 /// (r0) no particle is made farther than this from the nearest sample
 /// (or half the largest gap to bridge, when one is given).
 constexpr double kContainment = 2.0;
@@ -181,6 +183,28 @@ double estimateSpacing(const std::vector<Vec3>& points) {
     return spacing[spacing.size() / 2];
 }
 
+double estimateNoise(const std::vector<Vec3>& points) {
+    const int n = int(points.size()), k = std::min(kNormalNeighbours, n);
+    if (k < 4) return 0;
+    const SpatialIndex index(points);
+    std::vector<double> sigma(n);
+    std::vector<int> near;
+    for (int i = 0; i < n; ++i) {
+        index.nearestK(points[i], k, near);
+        Vec3 mean = Vec3::Zero();
+        for (int j : near) mean += points[j];
+        mean /= double(near.size());
+        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+        for (int j : near) cov += (points[j] - mean) * (points[j] - mean).transpose();
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+        eig.computeDirect(cov, Eigen::EigenvaluesOnly);
+        // a plane fitted through k points takes 3 of their degrees of freedom
+        sigma[i] = std::sqrt(std::max(0.0, eig.eigenvalues()[0]) / double(near.size() - 3));
+    }
+    std::nth_element(sigma.begin(), sigma.begin() + n / 2, sigma.end());
+    return sigma[n / 2];
+}
+
 std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points) {
     const int n = int(points.size());
     const SpatialIndex index(points);
@@ -285,7 +309,17 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     if (pts.size() < 4) throw FitError("needs at least 4 distinct points, got " + std::to_string(pts.size()));
 
     const double sampleSpacing = estimateSpacing(pts);
-    const double r0 = o.spacing > 0 ? o.spacing : sampleSpacing;
+    // No finer than the noise allows: particles closer than a few times the
+    // noise follow its wiggles, fold and tear. 10,000 points of nine of
+    // CGAL's models with noise of 1% of the diagonal (about 0.8 of the
+    // samples' spacing) fitted with genus 8 to 335 where the source has 0 to
+    // 2, in 4.2 to 12.7 s; at 2.5 times the noise, genus 1 to 99 in 2.3 to
+    // 5.8 s, each nearer its source (median chamfer 3.12e-3 against
+    // 3.42e-3). At three times, 2,000 noisy points of the thin models lost
+    // detail (the elk's chamfer 7.6e-3 against 6.1e-3); at 2.5 they fit as
+    // before.
+    st.noise = estimateNoise(pts);
+    const double r0 = o.spacing > 0 ? o.spacing : std::max(sampleSpacing, kNoiseSpacing * st.noise);
     if (!(r0 > 0) || !std::isfinite(r0)) throw FitError("cannot find a spacing in these points");
     const double particlesNeeded = double(pts.size()) * (sampleSpacing / r0) * (sampleSpacing / r0);
     if (particlesNeeded > kMaxFitParticles)
@@ -329,7 +363,14 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     Params relaxing = fitParams(r0, o.threads);
     relaxing.alphaP = relaxing.alphaN = relaxing.alphaC = 0;
     w = World(relaxing);
-    SampleSurface surface(pts, normals, kSurfaceNeighbours, o.threads);
+    // A spacing coarser than the samples' keeps the surface's reach in
+    // spacings: as many more samples shape a particle's surface as the
+    // coarser lattice has fewer particles (at 1% noise, median normal
+    // consistency 0.930 against 0.894 with the 40 samples of the samples'
+    // spacing)
+    const double coarser = r0 / sampleSpacing;
+    const int surfaceK = std::clamp(int(std::lround(kSurfaceNeighbours * coarser * coarser)), kSurfaceNeighbours, kMostSurfaceNeighbours);
+    SampleSurface surface(pts, normals, surfaceK, o.threads);
     if (!st.closed) surface.setRegion(st.maxGap, 0.5 * r0);
     // a gap the user asked to bridge has its middle half its width from the samples
     const double containment = std::max(kContainment * r0, o.maxGap > 0 ? 0.5 * st.maxGap : 0.0);

@@ -59,6 +59,7 @@ struct FitStats {
     bool closed = false;       ///< the topology fitted
     double farthest = 0;       ///< (r0) the largest distance from a particle of the result to its nearest sample
     double r0 = 0, maxGap = 0;
+    double noise = 0;          ///< (absolute) the samples' noise across the surface, as estimateNoise finds it
 };
 
 struct FitResult {
@@ -79,6 +80,13 @@ double estimateSpacing(const std::vector<Vec3>& points);
 /// neighbour graph (Hoppe et al. 1992), each connected part outwards from its
 /// centroid on balance.
 std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points);
+
+/// The samples' noise across the surface: the median over samples of the
+/// standard deviation of their 12 nearest neighbours from the plane fitted
+/// through them (corrected for the plane's three degrees of freedom). On
+/// clean samples of a smooth surface it is what the curvature bends them
+/// by, a small fraction of the spacing.
+double estimateNoise(const std::vector<Vec3>& points);
 
 /// Samples on a boundary of the point set: an angular gap of more than
 /// `gapDegrees` among their nearest neighbours in the tangent plane.

@@ -6,8 +6,11 @@
 // the same points. Writes CSVs and charts of accuracy against time.
 //
 // usage: bench_fit [--quick] [--csv FILE] [--chart FILE.png] [--no-torus] [--no-models]
+//                  [--points N,...] [--noise PERCENT,...] [--no-peers]
 //   --quick: 1k and 10k torus points, three spacings; models at 2,000 points,
 //            clean and with 1% noise
+//   --points, --noise: the models' sample sizes and noise levels (of the
+//            diagonal, in percent) instead; --no-peers: Surfel alone
 //   the models' CSV and chart are FILE and FILE.png with "-models" before the extension
 
 #include "model/fit.h"
@@ -135,6 +138,13 @@ int main(int argc, char** argv) {
     if (!args.contains("--no-models")) {
         surfel::bench::ModelBenchOptions mo;
         mo.quick = quick;
+        const auto list = [&](const QString& flag) {
+            const int i = args.indexOf(flag);
+            return i >= 0 && i + 1 < args.size() ? args[i + 1].split(',') : QStringList();
+        };
+        for (const QString& n : list("--points")) mo.sizes.push_back(n.toInt());
+        for (const QString& x : list("--noise")) mo.noises.push_back(x.toDouble() / 100);
+        mo.peers = !args.contains("--no-peers");
         mo.csv = withModels(csvPath);
         mo.chart = withModels(chartPath);
         surfel::bench::runModelBenchmark(mo);

@@ -208,8 +208,10 @@ bool runModelBenchmark(const ModelBenchOptions& options) {
         return false;
     }
     if (!havePeers()) std::printf("CGAL is not installed: Surfel runs without its peers\n");
-    const std::vector<int> sizes = options.quick ? std::vector<int>{2000} : std::vector<int>{500, 2000, 10000};
-    const std::vector<double> noises = options.quick ? std::vector<double>{0, 0.01} : std::vector<double>{0, 0.005, 0.01};
+    std::vector<int> sizes = options.quick ? std::vector<int>{2000} : std::vector<int>{500, 2000, 10000};
+    std::vector<double> noises = options.quick ? std::vector<double>{0, 0.01} : std::vector<double>{0, 0.005, 0.01};
+    if (!options.sizes.empty()) sizes = options.sizes;
+    if (!options.noises.empty()) noises = options.noises;
     std::vector<std::pair<Case, Outcome>> runs;
     for (const char* name : kModels) {
         const Mesh source = testing::normalised(model::io::importMesh(dir.filePath(QString("data/meshes/%1.off").arg(name))));
@@ -220,9 +222,12 @@ bool runModelBenchmark(const ModelBenchOptions& options) {
             for (double noise : noises) {
                 const Case c{name, n, noise};
                 const std::vector<Vec3> points = testing::sampleSurface(source, n, 1000u + unsigned(n), noise).points;
-                for (Outcome o : {runSurfel(points, source, truth),
-                                  runPeer("cgal-poisson", poisson(points), source, truth),
-                                  runPeer("cgal-adv-front", advancingFront(points), source, truth)}) {
+                std::vector<Outcome> outcomes{runSurfel(points, source, truth)};
+                if (options.peers) {
+                    outcomes.push_back(runPeer("cgal-poisson", poisson(points), source, truth));
+                    outcomes.push_back(runPeer("cgal-adv-front", advancingFront(points), source, truth));
+                }
+                for (Outcome& o : outcomes) {
                     print(c, o);
                     runs.emplace_back(c, std::move(o));
                 }

@@ -7,12 +7,16 @@
 /// the source mesh.
 
 #include <QString>
+#include <vector>
 
 namespace surfel::bench {
 
 struct ModelBenchOptions {
     QString archive = "/usr/share/doc/libcgal-dev/data.tar.gz";
     bool quick = false;     ///< 2,000 points, clean and 1% noise
+    std::vector<int> sizes;        ///< points per sample; empty: 500, 2,000 and 10,000 (quick: 2,000)
+    std::vector<double> noises;    ///< of the diagonal; empty: 0, 0.5% and 1% (quick: 0 and 1%)
+    bool peers = true;      ///< CGAL's reconstructions beside Surfel's
     QString csv, chart;     ///< where the rows and the chart go
 };
 

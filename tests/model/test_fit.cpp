@@ -57,6 +57,7 @@ private slots:
     void holeAgainstMaxGap_data();
     void holeAgainstMaxGap();
     void spacingIsScaleInvariant();
+    void noiseSetsTheFinestSpacing();
     void distanceToMeshIsExact();
     void pointSetsWithNoSurface_data();
     void pointSetsWithNoSurface();
@@ -159,6 +160,44 @@ void TestFit::spacingIsScaleInvariant() {
     const std::vector<Vec3> blue = thinned(project(sphereShape(), 40000, rng), 0.9 * hexSpacing);
     const double hexBlue = std::sqrt(4 * M_PI / (blue.size() * std::sqrt(3.0) / 2));
     QVERIFY2(std::abs(estimateSpacing(blue) / hexBlue - 1) < 0.15, qPrintable(QString::number(estimateSpacing(blue) / hexBlue)));
+}
+
+// The samples' noise is measured across the surface (scale invariant, a
+// small fraction of the spacing on clean samples, near the noise where it
+// is below the spacing), and a fit is no finer than 2.5 times it: 10,000
+// points of a sphere with noise of 1% of the diagonal (0.9 of their
+// spacing) fit at a coarser spacing, closed and of genus 0, where the clean
+// points fit at their own.
+void TestFit::noiseSetsTheFinestSpacing() {
+    const Shape sphere = sphereShape();
+    const std::vector<Vec3> clean = sample(sphere, {10000, true, 0.0, 21});
+    const double spacing = estimateSpacing(clean), cleanNoise = estimateNoise(clean);
+    std::vector<Vec3> big;
+    for (const Vec3& p : clean) big.push_back(1000 * p);
+    QVERIFY(std::abs(estimateNoise(big) / cleanNoise - 1000) < 1e-6 * 1000);
+    double last = cleanNoise;
+    for (double sigma : {0.1, 0.25, 0.5}) {   // of the spacing
+        const std::vector<Vec3> noisy = sample(sphere, {10000, true, sigma * spacing / sphere.diagonal(), 21});
+        const double found = estimateNoise(noisy);
+        qInfo("noise %.2f of the spacing: measured %.3f (clean %.3f)", sigma, found / spacing, cleanNoise / spacing);
+        QVERIFY(found > last);
+        QVERIFY2(std::abs(found / (sigma * spacing) - 1) < 0.25, qPrintable(QString::number(found / (sigma * spacing))));
+        last = found;
+    }
+    QVERIFY(cleanNoise < 0.05 * spacing);
+
+    const FitResult fine = fit(clean);
+    QCOMPARE(fine.stats.r0, spacing);
+    const std::vector<Vec3> noisy = sample(sphere, {10000, true, 0.01, 21});
+    const FitResult coarse = fit(noisy);
+    qInfo("1%% noise: spacing %.4f (the samples' %.4f, the noise %.4f), %d particles; %d component(s), %d loop(s), "
+          "genus %d", coarse.stats.r0, estimateSpacing(noisy), coarse.stats.noise, coarse.stats.particles,
+          coarse.topology.components, coarse.topology.boundaryLoops, coarse.topology.genus);
+    QVERIFY(std::abs(coarse.stats.r0 - 2.5 * coarse.stats.noise) < 1e-12 * coarse.stats.r0);
+    QVERIFY(coarse.stats.r0 > 1.1 * estimateSpacing(noisy));
+    QCOMPARE(coarse.topology.components, 1);
+    QCOMPARE(coarse.topology.boundaryLoops, 0);
+    QCOMPARE(coarse.topology.genus, 0);
 }
 
 void TestFit::distanceToMeshIsExact() {
