@@ -154,7 +154,7 @@ int cmdFit(const QStringList& args) {
     const FitStats& st = r.stats;
     const QJsonObject report{
         {"input", pos[0]}, {"output", output}, {"columns", columns}, {"normals_given", !fo.normals.empty()}, {"input_points", st.samples}, {"distinct_points", st.distinctSamples},
-        {"topology", st.closed ? "closed" : "open"}, {"spacing", st.r0}, {"max_gap", st.maxGap},
+        {"topology", st.closed ? "closed" : "open"}, {"spacing", st.r0}, {"noise", st.noise}, {"max_gap", st.maxGap},
         {"particles", st.particles}, {"seeds", st.seeds}, {"grown", st.grown}, {"farthest_from_samples_r0", st.farthest},
         {"vertices", t.vertices}, {"faces", t.faces}, {"seconds", seconds}, {"peak_memory_mib", peakMemoryMiB()},
         {"mean_distance", d.mean / diag}, {"max_distance", d.max / diag}, {"components", t.components},
@@ -162,14 +162,14 @@ int cmdFit(const QStringList& args) {
         {"non_manifold_vertices", t.nonManifoldVertices}, {"flipped_faces", t.flippedFaces}};
     out() << QString("read %1 points with columns %2 (%3)\n")
                  .arg(points.size()).arg(columns, fo.normals.empty() ? "normals estimated" : "normals as given");
-    out() << QString("fitted %1 points (%2 surface, spacing %3) in %4 s, peak memory %5 MiB\n"
+    out() << QString("fitted %1 points (%2 surface, spacing %3, noise %16) in %4 s, peak memory %5 MiB\n"
                      "wrote %6: %7 vertices, %8 faces, %9 components, %10 boundary loops, genus %11, "
                      "%12 non-manifold edges, %13 flipped faces\n"
                      "distance from the points to the surface: mean %14, max %15 of the bounding-box diagonal\n")
                  .arg(st.samples).arg(st.closed ? "closed" : "open").arg(st.r0, 0, 'g', 4).arg(seconds, 0, 'f', 2)
                  .arg(peakMemoryMiB(), 0, 'f', 0).arg(output).arg(t.vertices).arg(t.faces).arg(t.components)
                  .arg(t.boundaryLoops).arg(t.genus).arg(t.nonManifoldEdges).arg(t.flippedFaces)
-                 .arg(d.mean / diag, 0, 'e', 2).arg(d.max / diag, 0, 'e', 2);
+                 .arg(d.mean / diag, 0, 'e', 2).arg(d.max / diag, 0, 'e', 2).arg(st.noise, 0, 'g', 2);
     if (p.isSet("report")) io::writeFileAtomically(p.value("report"), QJsonDocument(report).toJson());
     return 0;
 }

@@ -161,7 +161,7 @@ void TestCli::fitPointsToAMeshWithAReport() {
     const QJsonObject j = QJsonDocument::fromJson(f.readAll()).object();
     for (const char* key : {"input_points", "vertices", "faces", "seconds", "peak_memory_mib", "mean_distance",
                             "max_distance", "components", "boundary_loops", "genus", "non_manifold_edges",
-                            "flipped_faces", "spacing", "topology"})
+                            "flipped_faces", "spacing", "noise", "topology"})
         QVERIFY2(j.contains(key), key);
     QCOMPARE(j["input_points"].toInt(), 1500);
     QCOMPARE(j["topology"].toString(), QString("closed"));
