@@ -94,6 +94,9 @@ surfel_test(test_tool_drags SOURCES tools/test_tool_drags.cpp LIBS surfel_docume
 target_compile_definitions(test_tool_drags PRIVATE SURFEL_SCENES="${PROJECT_SOURCE_DIR}/resources/scenes")
 surfel_test(test_tool_scale SOURCES tools/test_tool_scale.cpp LIBS surfel_document surfel_tools surfel_camera
   LABELS tools)
+# the whole chain on a real scan: fit, tool strokes, export, read back
+surfel_test(test_chain SOURCES tools/test_chain.cpp LIBS surfel_document surfel_tools surfel_camera surfel_model_io
+  LABELS tools)
 surfel_test(test_soak SOURCES app/test_soak.cpp LIBS surfel_document LABELS stress)
 add_executable(crash_helper app/crash_helper.cpp)
 target_link_libraries(crash_helper PRIVATE surfel_editor)
