@@ -313,7 +313,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     // noise follow its wiggles, fold and tear. 10,000 points of nine of
     // CGAL's models with noise of 1% of the diagonal (about 0.8 of the
     // samples' spacing) fitted with genus 8 to 335 where the source has 0 to
-    // 2, in 4.2 to 12.7 s; at 2.5 times the noise, genus 1 to 99 in 2.3 to
+    // 2, in 4.0 to 12.7 s; at 2.5 times the noise, genus 1 to 99 in 2.3 to
     // 5.8 s, each nearer its source (median chamfer 3.12e-3 against
     // 3.42e-3). At three times, 2,000 noisy points of the thin models lost
     // detail (the elk's chamfer 7.6e-3 against 6.1e-3); at 2.5 they fit as
