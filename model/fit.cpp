@@ -37,9 +37,14 @@ constexpr std::size_t kSmallHole = 12;
 /// A surface needing more particles than this is a mistaken spacing, not a fit.
 constexpr double kMaxFitParticles = 4e6;
 
-/// Unit normal of the best plane through the points (smallest-eigenvalue
-/// direction of their covariance).
-Vec3 planeNormal(const std::vector<Vec3>& p, const std::vector<int>& idx) {
+/// The best plane through the points: its unit normal (the smallest-
+/// eigenvalue direction of their covariance) and the sum of their squared
+/// distances from it (that eigenvalue).
+struct Plane {
+    Vec3 normal;
+    double residual;
+};
+Plane fitPlane(const std::vector<Vec3>& p, const std::vector<int>& idx) {
     Vec3 mean = Vec3::Zero();
     for (int j : idx) mean += p[j];
     mean /= double(idx.size());
@@ -50,7 +55,7 @@ Vec3 planeNormal(const std::vector<Vec3>& p, const std::vector<int>& idx) {
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
     eig.computeDirect(cov);
-    return eig.eigenvectors().col(0).normalized();
+    return {eig.eigenvectors().col(0).normalized(), std::max(0.0, eig.eigenvalues()[0])};
 }
 
 void validate(const std::vector<Vec3>& p) {
@@ -191,15 +196,8 @@ double estimateNoise(const std::vector<Vec3>& points) {
     std::vector<int> near;
     for (int i = 0; i < n; ++i) {
         index.nearestK(points[i], k, near);
-        Vec3 mean = Vec3::Zero();
-        for (int j : near) mean += points[j];
-        mean /= double(near.size());
-        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-        for (int j : near) cov += (points[j] - mean) * (points[j] - mean).transpose();
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-        eig.computeDirect(cov, Eigen::EigenvaluesOnly);
         // a plane fitted through k points takes 3 of their degrees of freedom
-        sigma[i] = std::sqrt(std::max(0.0, eig.eigenvalues()[0]) / double(near.size() - 3));
+        sigma[i] = std::sqrt(fitPlane(points, near).residual / double(near.size() - 3));
     }
     std::nth_element(sigma.begin(), sigma.begin() + n / 2, sigma.end());
     return sigma[n / 2];
@@ -214,7 +212,7 @@ std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points) {
     std::vector<int> near;
     for (int i = 0; i < n; ++i) {
         index.nearestK(points[i], k, near);
-        normal[i] = planeNormal(points, near);
+        normal[i] = fitPlane(points, near).normal;
         for (int j : near)
             if (j != i) {
                 graph[i].push_back(j);
