@@ -3,6 +3,7 @@ add_library(surfel_model STATIC
   params.cpp
   param_table.cpp
   pair_kernel.cpp
+  pair_batch.cpp
   particles.cpp
   neighbours.cpp
   force_field.cpp
@@ -44,3 +45,7 @@ add_library(surfel_model_io STATIC
   io/safe_file.cpp
 )
 target_link_libraries(surfel_model_io PUBLIC surfel_model Qt6::Core assimp::assimp)
+# the chunked pair kernel: without errno from sqrt and with selects in place
+# of branches the loop vectorises (no argument is negative; IEEE results are
+# unchanged)
+set_source_files_properties(pair_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "force_field.h"
 
+#include "pair_batch.h"
 #include "particles.h"
 
 #include <algorithm>
@@ -48,6 +49,7 @@ void ForceField::stepTook(int n, double seconds) {
 
 const std::vector<int>& ForceField::rebuild(const std::vector<Vec3>& p) {
     m_builtScale = m_listScale;
+    m_orderApplied = false;
     m_list.build(p, (m_params.cutoff * m_listScale + m_params.skin) * m_params.r0);
     return m_list.order();
 }
@@ -176,6 +178,100 @@ double ForceField::evaluateBlock(int b, const ConfigView& c, ForceResult& out) c
     return energy;
 }
 
+// The loop of evaluateBlock in three passes per chunk of pairs: gather the
+// pairs' vectors (applying the mask and the spacing factor as there), run
+// the chunk kernel, then add the results in the pairs' order. The owner's
+// sums are flushed when its last pair is added, as evaluateBlock does, so
+// every addition happens in the same order and the forces are the same to
+// the bit. A pair with a crease particle takes evaluatePair at its turn.
+template <bool Melting, bool Masked, bool Scaled>
+double ForceField::evaluateBlockChunked(int b, const ConfigView& c, ForceResult& out) const {
+    const auto& order = m_list.order();
+    const auto& offset = m_list.offset();
+    const auto& partner = m_list.partner();
+    PairChunk chunk;
+    int ownerOf[PairChunk::kCapacity], partnerOf[PairChunk::kCapacity];
+    std::uint8_t bothOriented[PairChunk::kCapacity];
+    [[maybe_unused]] double invOf[PairChunk::kCapacity];
+    Vec3* const f = out.f.data();
+    Vec3* const t = out.t.data();
+    double energy = 0;
+    int owner = -1;   // the particle whose sums fi, ti are open
+    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    auto addChunk = [&](int count) {
+        chunk.count = count;
+        evaluateChunk(m_k, chunk);
+        for (int p = 0; p < count; ++p) {
+            const int i = ownerOf[p], j = partnerOf[p];
+            if (i != owner) {
+                if (owner >= 0) {
+                    f[owner] += fi;
+                    t[owner] += ti;
+                }
+                owner = i;
+                fi.setZero();
+                ti.setZero();
+            }
+            PairResult r;
+            if (bothOriented[p]) {
+                if (!chunk.in(m_k, p)) continue;
+                r = chunk.result(p);
+            } else if (!evaluatePair<false>(m_k, Vec3(chunk.rx[p], chunk.ry[p], chunk.rz[p]), m_normals[i],
+                                            m_normals[j], {oriented(c.flags[i]), oriented(c.flags[j])}, r)) {
+                continue;
+            }
+            if constexpr (Scaled) r.f *= invOf[p];
+            if constexpr (Melting) {
+                if constexpr (Scaled) melt(c, i, j, r, invOf[p]);
+                else melt(c, i, j, r);
+            }
+            fi += r.f;
+            ti += r.ti;
+            f[j] -= r.f;
+            t[j] += r.tj;
+            energy += r.e;
+        }
+    };
+    int n = 0;   // pairs in the chunk
+    for (int k = m_list.blockBegin()[b]; k < m_list.blockBegin()[b + 1]; ++k) {
+        const int i = order[k];
+        const Vec3 pi = c.p[i], ni = m_normals[i];
+        const bool oi = oriented(c.flags[i]);
+        [[maybe_unused]] const bool iAsleep = m_skipSleepers && (c.flags[i] & ParticleFlag::Asleep);
+        [[maybe_unused]] const std::uint8_t iCarried = c.flags[i] & ParticleFlag::Carried;
+        for (int e = offset[k]; e < offset[k + 1]; ++e) {
+            const int j = partner[e];
+            if constexpr (Masked) {
+                if (iAsleep && (c.flags[j] & ParticleFlag::Asleep)) continue;
+                if (iCarried != (c.flags[j] & ParticleFlag::Carried)) continue;
+            }
+            Vec3 rij = c.p[j] - pi;
+            if constexpr (Scaled) {
+                const double inv = 2 / ((*c.scale)[i] + (*c.scale)[j]);
+                rij *= inv;
+                invOf[n] = inv;
+            }
+            const Vec3& nj = m_normals[j];
+            chunk.rx[n] = rij.x(), chunk.ry[n] = rij.y(), chunk.rz[n] = rij.z();
+            chunk.nix[n] = ni.x(), chunk.niy[n] = ni.y(), chunk.niz[n] = ni.z();
+            chunk.njx[n] = nj.x(), chunk.njy[n] = nj.y(), chunk.njz[n] = nj.z();
+            ownerOf[n] = i;
+            partnerOf[n] = j;
+            bothOriented[n] = oi && oriented(c.flags[j]);
+            if (++n == PairChunk::kCapacity) {
+                addChunk(n);
+                n = 0;
+            }
+        }
+    }
+    addChunk(n);
+    if (owner >= 0) {
+        f[owner] += fi;
+        t[owner] += ti;
+    }
+    return energy;
+}
+
 void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     ++m_evaluations;
     if (m_bruteForce) return evaluateBruteForce(c, out);
@@ -186,14 +282,16 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     const bool sleeping = markAwakeBlocks(c);
     m_skipSleepers = sleeping;
     const bool carried = std::any_of(c.flags.begin(), c.flags.end(), [](std::uint8_t f) { return f & ParticleFlag::Carried; });
-    const Block block =
-        pickBlock(c.heat != nullptr, m_k.orientTaper, sleeping || carried, c.scale != nullptr, m_params.floatKernel);
+    const bool masked = sleeping || carried;
+    const Block block = m_chunked && !m_params.floatKernel && chunkCovers(m_k)
+                            ? pickChunkedBlock(c.heat != nullptr, masked, c.scale != nullptr)
+                            : pickBlock(c.heat != nullptr, m_k.orientTaper, masked, c.scale != nullptr, m_params.floatKernel);
     m_blockEnergy.assign(blocks, 0.0);
     // a block whose pairs all join two sleepers is skipped whole: its pairs
     // reach into the next block only, so both must be asleep
     auto needed = [&](int b) { return !sleeping || m_blockAwake[b] || (b + 1 < blocks && m_blockAwake[b + 1]); };
     for (int phase = 0; phase < 2; ++phase) {
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1 && blocks > 2)
+#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1 && blocks > 2)
         for (int b = phase; b < blocks; b += 2)
             if (needed(b)) m_blockEnergy[b] = (this->*block)(b, c, out);
     }
@@ -214,6 +312,14 @@ ForceField::Block ForceField::pickBlock(bool melting, bool orientTaper, bool mas
         return &ForceField::evaluateBlock<bool(I & 16), bool(I & 8), bool(I & 4), bool(I & 2), bool(I & 1)>;
     });
     return kTable[melting * 16 + orientTaper * 8 + masked * 4 + scaled * 2 + single];
+}
+
+ForceField::Block ForceField::pickChunkedBlock(bool melting, bool masked, bool scaled) {
+    using Table = std::array<Block, 8>;
+    static constexpr Table kTable = blockTable<Table>(std::make_index_sequence<8>{}, []<std::size_t I>() {
+        return &ForceField::evaluateBlockChunked<bool(I & 4), bool(I & 2), bool(I & 1)>;
+    });
+    return kTable[melting * 4 + masked * 2 + scaled];
 }
 
 bool ForceField::markAwakeBlocks(const ConfigView& c) {

@@ -50,6 +50,9 @@ public:
     /// brute-force mode (benchmarks) this evaluates all pairs instead.
     void evaluate(const ConfigView& c, ForceResult& out);
     void setBruteForce(bool on) { m_bruteForce = on; }
+    /// Whether passes the chunked kernel covers use it (the default); off,
+    /// every pair goes through evaluatePair (tests and benchmarks compare).
+    void setChunked(bool on) { m_chunked = on; }
     /// O(N^2) reference over all pairs (tests and benchmarks).
     void evaluateBruteForce(const ConfigView& c, ForceResult& out) const;
 
@@ -66,6 +69,14 @@ public:
     /// (see NeighbourList::order) for the caller to apply with relabel().
     const std::vector<int>& rebuild(const std::vector<Vec3>& p);
     void relabel(const std::vector<int>& order) { m_list.relabel(order); }
+    /// Whether the particles have been put in the current list's order
+    /// (the caller says so with markOrderApplied). A list that evaluate()
+    /// rebuilt outside a step is not: left so, a scene evaluated before its
+    /// first step kept its file's order, in which one block's particles lie
+    /// all over the arrays and two threads write the same cache lines
+    /// (10,000 particles: 1.2 times one thread's speed on two, not 1.7).
+    bool orderApplied() const { return m_orderApplied; }
+    void markOrderApplied() { m_orderApplied = true; }
     const NeighbourList& list() const { return m_list; }
     /// Evaluations since construction (the cost unit of the benchmarks).
     std::uint64_t evaluations() const { return m_evaluations; }
@@ -90,8 +101,13 @@ private:
     bool markAwakeBlocks(const ConfigView& c);
     template <bool Melting, bool OrientTaper, bool Masked, bool Scaled, bool Single>
     double evaluateBlock(int b, const ConfigView& c, ForceResult& out) const;
+    /// evaluateBlock with the pairs evaluated in chunks (pair_batch.h):
+    /// the same results, bit for bit, where chunkCovers(m_k).
+    template <bool Melting, bool Masked, bool Scaled>
+    double evaluateBlockChunked(int b, const ConfigView& c, ForceResult& out) const;
     using Block = double (ForceField::*)(int, const ConfigView&, ForceResult&) const;
     static Block pickBlock(bool melting, bool orientTaper, bool masked, bool scaled, bool single);
+    static Block pickChunkedBlock(bool melting, bool masked, bool scaled);
     /// Strength of a bond between particles of these heats: 1 cold, 0 molten,
     /// smooth in between. Depends on heat only, so forces stay conservative.
     double bondStrength(const ConfigView& c, int i, int j) const;
@@ -108,6 +124,8 @@ private:
     std::vector<std::uint8_t> m_blockAwake;
     double m_listScale = 1, m_builtScale = 1;
     bool m_bruteForce = false;
+    bool m_chunked = true;
+    bool m_orderApplied = false;
     bool m_skipSleepers = false;   ///< this pass: a pair of two sleepers is left out
     std::uint64_t m_evaluations = 0;
 };

@@ -183,8 +183,10 @@ static bool finite(const Motion& m, int threads) {
 void World::reorderIfStale() {
     const auto& p = m_particles.p;
     m_field.setListScale(maxSpacingScale(*this));
-    if (!m_field.listStale(p)) return;
-    const std::vector<int> order = m_field.rebuild(p);
+    if (m_field.listStale(p)) m_field.rebuild(p);
+    else if (m_field.orderApplied()) return;
+    const std::vector<int> order = m_field.list().order();   // a copy: relabel renames it
+    m_field.markOrderApplied();
     bool identity = true;
     for (std::size_t k = 0; k < order.size() && identity; ++k) identity = order[k] == int(k);
     if (identity) return;

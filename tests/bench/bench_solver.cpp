@@ -2,7 +2,9 @@
 // Solver throughput: steps/s and particle-steps/s for hexagonal sheets of
 // 1k, 10k and 100k particles with the full model (all four potentials,
 // anisotropic psi): 1 thread, 2 threads, the default (the thread governor's
-// choice), and neighbour list vs O(N^2) brute force. Variants of one size
+// choice), neighbour list vs O(N^2) brute force, and the chunked pair
+// kernel (pair_batch.h, the default) vs every pair through the scalar
+// evaluatePair (the kernel before it; the same forces). Variants of one size
 // run interleaved, three rounds, median reported, so machine noise hits all
 // of them alike. Then the cost of each term, in ns per pair.
 //
@@ -41,6 +43,7 @@ struct Variant {
     const char* name;
     int threads;
     bool brute;
+    bool scalar = false;   ///< every pair through evaluatePair, not the chunked kernel
 };
 
 struct Result {
@@ -113,6 +116,7 @@ std::vector<Result> measure(int n, const std::vector<Variant>& variants, bool qu
         scenes::perturb(w, 0.05);
         worlds.push_back(std::move(w));
         worlds.back().forceField().setBruteForce(v.brute);
+        worlds.back().forceField().setChunked(!v.scalar);
         for (int s = 0; s < 20; ++s) worlds.back().step();   // first lists, caches
         if (v.threads == 0) warmUp(worlds.back(), 1.0);
         active.push_back(v);
@@ -140,10 +144,13 @@ void termTable(bool quick, const std::string& csvPath) {
         const char* name;
         double aP, aN, aC;
         bool anisotropic;
+        bool scalar = false;
     };
     const Term terms[] = {{"spacing only", 0, 0, 0, true},       {"+ co-planarity", 1, 0, 0, true},
                           {"+ co-normality", 0, 1, 0, true},     {"+ co-circularity", 0, 0, 0.5, true},
-                          {"all, isotropic psi", 1, 1, 0.5, false}, {"all, anisotropic psi", 1, 1, 0.5, true}};
+                          {"all, isotropic psi", 1, 1, 0.5, false}, {"all, anisotropic psi", 1, 1, 0.5, true},
+                          {"spacing only, scalar kernel", 0, 0, 0, true, true},
+                          {"all, scalar kernel", 1, 1, 0.5, true, true}};
     const int n = 10000, steps = quick ? 20 : 200;
     std::vector<World> worlds;
     for (const Term& t : terms) {
@@ -151,6 +158,7 @@ void termTable(bool quick, const std::string& csvPath) {
         p.alphaP = t.aP, p.alphaN = t.aN, p.alphaC = t.aC, p.anisotropic = t.anisotropic;
         World w = scenes::hexSheet(n, p);
         scenes::perturb(w, 0.05);
+        w.forceField().setChunked(!t.scalar);
         for (int s = 0; s < 20; ++s) w.step();
         worlds.push_back(std::move(w));
     }
@@ -164,7 +172,7 @@ void termTable(bool quick, const std::string& csvPath) {
         std::sort(times[k].begin(), times[k].end());
         const std::size_t pairs = worlds[k].forceField().list().pairCount();
         const double ns = times[k][1] * 1e9 / double(pairs);
-        std::printf("  %-22s %8zu pairs %8.1f ns\n", terms[k].name, pairs, ns);
+        std::printf("  %-28s %8zu pairs %8.1f ns\n", terms[k].name, pairs, ns);
         csv << "\"" << terms[k].name << "\"," << pairs << "," << ns << "\n";
     }
 }
@@ -188,12 +196,14 @@ void writeChart(const std::vector<Result>& results, const QString& path) {
             s->setName(QString::fromStdString(name));
             s->setPointsVisible(true);
             // one colour per variant; beside the busy process dashed
-            const QColor colour = r.variant.brute ? QColor(120, 120, 120)
+            const QColor colour = r.variant.brute    ? QColor(120, 120, 120)
+                                  : r.variant.scalar ? QColor(r.variant.threads == 1 ? 148 : 255, 103, 189)
                                   : r.variant.threads == 1 ? QColor(31, 119, 180)
                                   : r.variant.threads == 2 ? QColor(214, 39, 40)
                                                            : QColor(44, 160, 44);
             QPen pen(colour, 2);
             if (r.loaded) pen.setStyle(Qt::DashLine);
+            if (r.variant.scalar) pen.setStyle(Qt::DotLine);
             s->setPen(pen);
         }
         s->append(r.particles, sps);
@@ -232,7 +242,9 @@ int main(int argc, char** argv) {
     const std::vector<Variant> quiet = {{"neighbour list, 1 thread", 1, false},
                                         {"neighbour list, 2 threads", 2, false},
                                         {"neighbour list, default", 0, false},
-                                        {"brute force, 1 thread", 1, true}};
+                                        {"brute force, 1 thread", 1, true},
+                                        {"scalar kernel, 1 thread", 1, false, true},
+                                        {"scalar kernel, 2 threads", 2, false, true}};
     const std::vector<Variant> threaded(quiet.begin(), quiet.begin() + 3);
     std::vector<Result> results;
     for (int n : {1000, 10000, 100000}) {
@@ -256,8 +268,9 @@ int main(int argc, char** argv) {
         csv << r.particles << ",\"" << r.variant.name << "\"," << (r.loaded ? 1 : 0) << "," << r.variant.threads
             << "," << (r.variant.brute ? 1 : 0) << "," << r.steps << "," << r.seconds << "," << sps << "," << pps
             << "," << ns << "\n";
-        if (!r.variant.brute) rate[{r.particles, r.loaded}][r.variant.threads] = sps;
-        if (!r.variant.brute && !r.loaded && r.variant.threads > 0) {
+        if (r.variant.brute || r.variant.scalar) continue;
+        rate[{r.particles, r.loaded}][r.variant.threads] = sps;
+        if (!r.loaded && r.variant.threads > 0) {
             if (r.particles < 5000) perParticle1k[r.variant.threads] = ns;
             if (r.particles > 50000) perParticle100k[r.variant.threads] = ns;
         }

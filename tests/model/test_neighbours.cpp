@@ -42,6 +42,8 @@ private slots:
     void rebuildsOnlyPastHalfSkin();
     void blocksTouchOnlyTheirNeighbour();
     void resultsIndependentOfThreadCount();
+    void chunkedKernelIsTheScalarOne_data();
+    void chunkedKernelIsTheScalarOne();
 };
 
 void TestNeighbours::listEqualsBruteForce_data() {
@@ -142,6 +144,61 @@ void TestNeighbours::resultsIndependentOfThreadCount() {
         }
         QCOMPARE(one.lastStep().potential, other.lastStep().potential);
     }
+}
+
+void TestNeighbours::chunkedKernelIsTheScalarOne_data() {
+    QTest::addColumn<QString>("variant");
+    for (const char* v : {"full model", "spacing only", "squeezed", "isotropic psi", "crease particles", "sleepers",
+                          "carried", "heat", "spacing factors", "everything"})
+        QTest::newRow(v) << v;
+}
+
+// The chunked kernel (pair_batch.h) must give the scalar kernel's forces,
+// torques and energy to the bit, in every pass it covers: it replaces it.
+void TestNeighbours::chunkedKernelIsTheScalarOne() {
+    QFETCH(QString, variant);
+    const bool all = variant == "everything";
+    World w = noisySheet(3000, 7, variant == "squeezed" ? 0.35 : 0.1);
+    Params p = w.params();
+    p.alphaC = 0.5;
+    p.alphaP = p.alphaN = 0.7;
+    if (variant == "spacing only") p.alphaP = p.alphaN = p.alphaC = 0;
+    if (variant == "isotropic psi") p.anisotropic = false;
+    w.setParams(p);
+    ParticleSet& s = w.particles();
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<double> heat(s.size(), 0), scale(s.size(), 1);
+    for (int i = 0; i < s.size(); ++i) {
+        if ((variant == "crease particles" || all) && i % 5 == 0) s.flags[i] |= ParticleFlag::Unoriented;
+        if ((variant == "sleepers" || all) && u(rng) < 0.6) s.flags[i] |= ParticleFlag::Asleep;
+        if ((variant == "carried" || all) && s.p[i].x() > 0) s.flags[i] |= ParticleFlag::Carried;
+        heat[i] = 2 * p.meltFull * u(rng);
+        scale[i] = 0.7 + 0.6 * u(rng);
+    }
+    if (variant == "sleepers" || all) {
+        p.sleeping = true;
+        w.setParams(p);
+    }
+    // one coincident pair: both kernels leave it out
+    s.p[1] = s.p[0];
+    ConfigView c{s.p, s.q, s.flags};
+    if (variant == "heat" || all) c.heat = &heat;
+    if (variant == "spacing factors" || all) {
+        c.scale = &scale;
+        w.forceField().setListScale(1.3);
+    }
+    ForceField& ff = w.forceField();
+    ForceResult chunked, scalar;
+    ff.setChunked(true);
+    ff.evaluate(c, chunked);
+    ff.setChunked(false);
+    ff.evaluate(c, scalar);
+    QVERIFY(std::abs(scalar.energy) > 0);
+    int differ = 0;
+    for (int i = 0; i < s.size(); ++i) differ += chunked.f[i] != scalar.f[i] || chunked.t[i] != scalar.t[i];
+    QVERIFY2(differ == 0, qPrintable(QString("%1 of %2 particles differ").arg(differ).arg(s.size())));
+    QCOMPARE(chunked.energy, scalar.energy);
 }
 
 QTEST_GUILESS_MAIN(TestNeighbours)
