@@ -258,7 +258,10 @@ double ForceField::evaluateBlockChunked(int b, const ConfigView& c, ForceResult&
             ownerOf[n] = i;
             partnerOf[n] = j;
             bothOriented[n] = oi && oriented(c.flags[j]);
-            if (++n == PairChunk::kCapacity) {
+            // a pair beyond the cutoff (a fifth of the list, in the skin) is
+            // left out by the next pair overwriting it, without a branch
+            n += rij.squaredNorm() < m_k.rc2;
+            if (n == PairChunk::kCapacity) {
                 addChunk(n);
                 n = 0;
             }

@@ -12,15 +12,19 @@ Quat rotateBy(const Quat& q, const Vec3& w) {
     if (t2 < 0.01) {
         // series to theta^8 (error < 1e-14 for theta < 0.1): per-step rotations are
         // small, and avoiding libm here keeps the step loop free of calls
-        c = 1 - t2 / 8 * (1 - t2 / 48 * (1 - t2 / 120 * (1 - t2 / 224)));
-        k = 0.5 * (1 - t2 / 24 * (1 - t2 / 80 * (1 - t2 / 168 * (1 - t2 / 288))));
+        // (the divisors as reciprocal products: eight divisions were a tenth
+        // of a step's time)
+        c = 1 - t2 * (1.0 / 8) * (1 - t2 * (1.0 / 48) * (1 - t2 * (1.0 / 120) * (1 - t2 * (1.0 / 224))));
+        k = 0.5 * (1 - t2 * (1.0 / 24) * (1 - t2 * (1.0 / 80) * (1 - t2 * (1.0 / 168) * (1 - t2 * (1.0 / 288)))));
     } else {
         const double theta = std::sqrt(t2);
         c = std::cos(0.5 * theta);
         k = std::sin(0.5 * theta) / theta;
     }
     const Quat dq(c, k * w.x(), k * w.y(), k * w.z());
-    return (dq * q).normalized();
+    Quat r = dq * q;
+    r.coeffs() *= 1 / r.coeffs().norm();   // normalized(), with one division in place of four
+    return r;
 }
 
 namespace {

@@ -6,7 +6,10 @@
 
 // One clone of the chunk loop per instruction set, picked at load time.
 // GCC only: clang's target_clones does not take these names everywhere.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SURFEL_NO_CLONES)
+// Not under the sanitizers: a ThreadSanitizer build crashes in the loader's
+// ifunc resolution (and the sanitizer builds check logic, not speed).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__) && \
+    !defined(__SANITIZE_ADDRESS__)
 #define SURFEL_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define SURFEL_CLONES

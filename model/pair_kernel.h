@@ -71,7 +71,7 @@ extern const Exp2Table kExp2Table;
 /// when a library left the upper vector state dirty: 37 ns a call measured).
 /// Table of 2^(j/64) plus a degree-5 polynomial in Estrin form, so the
 /// dependency chain is short (the loop is latency-bound).
-[[gnu::always_inline]] inline double fastExp(double x) {
+inline double fastExp(double x) {
     if (x < -700) return 0;
     if (x > 700) x = 700;
     constexpr double kInvLn2x64 = 92.332482616893656;               // 64 / ln 2
@@ -98,7 +98,7 @@ extern const Exp2TableF kExp2TableF;
 
 /// expf(x) for |x| <= 87 (clamped beyond), relative error below 2e-7: the
 /// same scheme as fastExp with a degree-3 polynomial (|r| <= ln2 / 128).
-[[gnu::always_inline]] inline float fastExp(float x) {
+inline float fastExp(float x) {
     if (x < -87.f) return 0;
     if (x > 87.f) x = 87.f;
     constexpr float kInvLn2x64 = 92.332482616893656f;
