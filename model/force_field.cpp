@@ -232,6 +232,7 @@ double ForceField::evaluateBlockChunked(int b, const ConfigView& c, ForceResult&
             energy += r.e;
         }
     };
+    const bool orientation = m_k.orientation;
     int n = 0;   // pairs in the chunk
     for (int k = m_list.blockBegin()[b]; k < m_list.blockBegin()[b + 1]; ++k) {
         const int i = order[k];
@@ -251,10 +252,12 @@ double ForceField::evaluateBlockChunked(int b, const ConfigView& c, ForceResult&
                 rij *= inv;
                 invOf[n] = inv;
             }
-            const Vec3& nj = m_normals[j];
             chunk.rx[n] = rij.x(), chunk.ry[n] = rij.y(), chunk.rz[n] = rij.z();
-            chunk.nix[n] = ni.x(), chunk.niy[n] = ni.y(), chunk.niz[n] = ni.z();
-            chunk.njx[n] = nj.x(), chunk.njy[n] = nj.y(), chunk.njz[n] = nj.z();
+            if (orientation) {   // the spacing-only kernel reads no normals
+                const Vec3& nj = m_normals[j];
+                chunk.nix[n] = ni.x(), chunk.niy[n] = ni.y(), chunk.niz[n] = ni.z();
+                chunk.njx[n] = nj.x(), chunk.njy[n] = nj.y(), chunk.njz[n] = nj.z();
+            }
             ownerOf[n] = i;
             partnerOf[n] = j;
             bothOriented[n] = oi && oriented(c.flags[j]);
