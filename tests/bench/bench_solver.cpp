@@ -186,9 +186,11 @@ void writeChart(const std::vector<Result>& results, const QString& path) {
         const double sps = r.steps / r.seconds;
         lo = std::min(lo, sps);
         hi = std::max(hi, sps);
-        // the variant's name without "neighbour list, " (the legend cuts long names)
+        // short names: the legend cuts long ones
         std::string name = r.variant.name;
         if (name.rfind("neighbour list, ", 0) == 0) name = name.substr(16);
+        if (name.rfind("scalar kernel, ", 0) == 0) name = "scalar, " + name.substr(15);
+        if (r.variant.brute) name = "brute force";
         if (r.loaded) name += ", loaded";
         auto*& s = series[name];
         if (!s) {
@@ -225,7 +227,7 @@ void writeChart(const std::vector<Result>& results, const QString& path) {
         s->attachAxis(x);
         s->attachAxis(y);
     }
-    surfel::bench::saveChart(chart, path, 1000, 600);
+    surfel::bench::saveChart(chart, path, 1200, 600);
 }
 
 }  // namespace
