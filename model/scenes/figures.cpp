@@ -136,7 +136,10 @@ World stretchScene() {
     Params p;
     p.stretchEvery = 2;
     p.crowdEvery = 10;
-    p.stretchRule.dMin = 1.5;   // candidates from 1.5 r0, kept once their midpoint is r_empty = 1 r0 clear
+    // the paper's d_min = 2 r0 (the default). The scene had 1.5, which changed
+    // nothing: the midpoint must be r_empty = 1 r0 clear of the parents too,
+    // so no pair closer than 2 r0 qualifies (the same counts and topology at
+    // 1,000 to 4,001 steps)
     World w(p);
     w.setPlaying(true);
     const int rows = 24, cols = 21;

@@ -221,6 +221,7 @@ void TestFigures::creaseKeepsTheFoldSharp() {
 
 void TestFigures::stretchGrowsWithoutTearing() {
     World w = scenes::stretchScene();
+    QCOMPARE(w.params().stretchRule.dMin, 2.0);   // the paper's threshold, as Figure 8 has it
     const Solid& ball = w.solids().front();
     const int before = w.particles().size();
     // at every step until the ball's lowest point has passed the rim's plane
