@@ -51,6 +51,14 @@ const std::vector<int>& ForceField::rebuild(const std::vector<Vec3>& p) {
     m_builtScale = m_listScale;
     m_orderApplied = false;
     m_list.build(p, (m_params.cutoff * m_listScale + m_params.skin) * m_params.r0);
+    const auto& begin = m_list.blockBegin();
+    auto pairsOf = [&](int b) { return m_list.offset()[begin[b + 1]] - m_list.offset()[begin[b]]; };
+    for (int phase = 0; phase < 2; ++phase) {
+        std::vector<int>& todo = m_phaseOrder[phase];
+        todo.clear();
+        for (int b = phase; b < m_list.blockCount(); b += 2) todo.push_back(b);
+        std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) { return pairsOf(a) > pairsOf(b); });
+    }
     return m_list.order();
 }
 
@@ -296,10 +304,14 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     // a block whose pairs all join two sleepers is skipped whole: its pairs
     // reach into the next block only, so both must be asleep
     auto needed = [&](int b) { return !sleeping || m_blockAwake[b] || (b + 1 < blocks && m_blockAwake[b + 1]); };
+    // each phase's blocks largest first, handed out one at a time: the last
+    // to finish is a small one, so the other thread waits less at the phase's
+    // end (and a thread the system deschedules holds up one block, not half)
     for (int phase = 0; phase < 2; ++phase) {
-#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1 && blocks > 2)
-        for (int b = phase; b < blocks; b += 2)
-            if (needed(b)) m_blockEnergy[b] = (this->*block)(b, c, out);
+        const std::vector<int>& todo = m_phaseOrder[phase];
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1 && blocks > 2)
+        for (std::size_t k = 0; k < todo.size(); ++k)
+            if (const int b = todo[k]; needed(b)) m_blockEnergy[b] = (this->*block)(b, c, out);
     }
     out.energy = 0;
     for (double e : m_blockEnergy) out.energy += e;   // fixed order: deterministic

@@ -121,6 +121,7 @@ private:
     NeighbourList m_list;
     std::vector<Vec3> m_normals;
     std::vector<double> m_blockEnergy;
+    std::vector<int> m_phaseOrder[2];   ///< each phase's blocks, most pairs first
     std::vector<std::uint8_t> m_blockAwake;
     double m_listScale = 1, m_builtScale = 1;
     bool m_bruteForce = false;
