@@ -34,11 +34,13 @@ constexpr int kBlend = 8;
 /// and particles up to 1.9 r0 off.
 constexpr double kDisagreement = 0.1;
 
-/// True when a segment between two of the samples `near`, at most `gap`
-/// long, passes within `reach` of the point.
-bool anySegmentNear(const Vec3& at, const std::vector<Vec3>& p, const std::vector<int>& near, double gap, double reach) {
-    for (std::size_t a = 0; a < near.size(); ++a)
-        for (std::size_t b = a + 1; b < near.size(); ++b) {
+/// True when a segment between two of the first `count` samples `near`
+/// (all when count < 0), at most `gap` long, passes within `reach` of the point.
+bool anySegmentNear(const Vec3& at, const std::vector<Vec3>& p, const std::vector<int>& near, double gap, double reach,
+                    int count = -1) {
+    const std::size_t m = count < 0 ? near.size() : std::min(near.size(), std::size_t(count));
+    for (std::size_t a = 0; a < m; ++a)
+        for (std::size_t b = a + 1; b < m; ++b) {
             const Vec3 ab = p[near[b]] - p[near[a]];
             const double len2 = ab.squaredNorm();
             if (len2 > gap * gap || len2 == 0) continue;
@@ -192,7 +194,6 @@ Vec3 SampleSurface::project(Vec3& x, const Vec3* facing) const {
 }
 
 Vec3 SampleSurface::hold(Vec3& x, const Vec3& facing) const {
-    keepInRegion(x);
     // The zero set of a partition of unity over the nearest samples' fields:
     // their signed distances, weighted by (1 - d^2/R^2)^2 falling to zero at
     // the next sample out (so the surface does not jump where one sample
@@ -205,6 +206,14 @@ Vec3 SampleSurface::hold(Vec3& x, const Vec3& facing) const {
     std::vector<int> near;
     std::vector<double> dist;
     m_index.nearestK(x, kBlend + 1, near, &dist);
+    // keepInRegion's first test is on these same nearest kBlend: when it
+    // passes, keepInRegion would leave x alone (its own search for them was
+    // a sixth of a 10,000-point fit); otherwise it decides, and the search
+    // is redone where it put x
+    if (m_gap > 0 && !anySegmentNear(x, m_p, near, m_gap, m_reach, kBlend)) {
+        keepInRegion(x);
+        m_index.nearestK(x, kBlend + 1, near, &dist);
+    }
     const double r2 = std::max(dist.back() * dist.back(), 1e-300);
     if (near.size() > 1) {
         near.pop_back();
