@@ -50,7 +50,7 @@ void ForceField::stepTook(int n, double seconds) {
 const std::vector<int>& ForceField::rebuild(const std::vector<Vec3>& p) {
     m_builtScale = m_listScale;
     m_orderApplied = false;
-    m_list.build(p, (m_params.cutoff * m_listScale + m_params.skin) * m_params.r0);
+    m_list.build(p, (m_params.cutoff * m_listScale + m_params.skin) * m_params.r0, 64, threadsFor(int(p.size())));
     const auto& begin = m_list.blockBegin();
     auto pairsOf = [&](int b) { return m_list.offset()[begin[b + 1]] - m_list.offset()[begin[b]]; };
     for (int phase = 0; phase < 2; ++phase) {

@@ -33,7 +33,7 @@ std::vector<Cell> forwardOffsets() {
 
 }  // namespace
 
-void NeighbourList::build(const std::vector<Eigen::Vector3d>& p, double radius, int targetBlocks) {
+void NeighbourList::build(const std::vector<Eigen::Vector3d>& p, double radius, int targetBlocks, int threads) {
     const int n = int(p.size());
     m_order.resize(n);
     m_offset.assign(n + 1, 0);
@@ -78,27 +78,45 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& p, double radius, 
         return it != cells.end() && it->cell == c ? &*it : nullptr;
     };
 
+    // The pairs, cell by cell, in `parts` contiguous runs of cells, each on
+    // its own thread into its own list; the lists are then joined in order,
+    // so the result is the serial one for any thread count.
     static const std::vector<Cell> offsets = forwardOffsets();
     const double r2 = radius * radius;
-    std::vector<const CellRange*> stencil;
-    m_partner.reserve(std::size_t(n) * 16);
-    for (const CellRange& cr : cells) {
-        stencil.clear();
-        for (const Cell& d : offsets)
-            if (const CellRange* other =
-                    findCell({cr.cell[0] + d[0], cr.cell[1] + d[1], cr.cell[2] + d[2]}))
-                stencil.push_back(other);
-        for (int k = cr.begin; k < cr.end; ++k) {
-            const int i = m_order[k];
-            const Eigen::Vector3d pi = p[i];
-            for (int l = k + 1; l < cr.end; ++l)
-                if ((p[m_order[l]] - pi).squaredNorm() < r2) m_partner.push_back(m_order[l]);
-            for (const CellRange* o : stencil)
-                for (int l = o->begin; l < o->end; ++l)
-                    if ((p[m_order[l]] - pi).squaredNorm() < r2) m_partner.push_back(m_order[l]);
-            m_offset[k + 1] = int(m_partner.size());
+    const int parts = std::max(1, std::min<int>(threads, int(cells.size())));
+    std::vector<std::vector<int>> found(parts);
+#pragma omp parallel for schedule(static, 1) num_threads(parts) if (parts > 1)
+    for (int t = 0; t < parts; ++t) {
+        std::vector<int>& out = found[t];
+        const std::size_t c0 = cells.size() * t / parts, c1 = cells.size() * (t + 1) / parts;
+        out.reserve(std::size_t(cells[c1 - 1].end - cells[c0].begin) * 16);
+        std::vector<const CellRange*> stencil;
+        for (std::size_t c = c0; c < c1; ++c) {
+            const CellRange& cr = cells[c];
+            stencil.clear();
+            for (const Cell& d : offsets)
+                if (const CellRange* other = findCell({cr.cell[0] + d[0], cr.cell[1] + d[1], cr.cell[2] + d[2]}))
+                    stencil.push_back(other);
+            for (int k = cr.begin; k < cr.end; ++k) {
+                const int i = m_order[k];
+                const Eigen::Vector3d pi = p[i];
+                for (int l = k + 1; l < cr.end; ++l)
+                    if ((p[m_order[l]] - pi).squaredNorm() < r2) out.push_back(m_order[l]);
+                for (const CellRange* o : stencil)
+                    for (int l = o->begin; l < o->end; ++l)
+                        if ((p[m_order[l]] - pi).squaredNorm() < r2) out.push_back(m_order[l]);
+                m_offset[k + 1] = int(out.size());   // within this run; shifted below
+            }
         }
     }
+    std::size_t total = 0;
+    for (int t = 0; t < parts; ++t) {
+        const std::size_t c0 = cells.size() * t / parts, c1 = cells.size() * (t + 1) / parts;
+        for (int k = cells[c0].begin; k < cells[c1 - 1].end; ++k) m_offset[k + 1] += int(total);
+        total += found[t].size();
+    }
+    m_partner.reserve(total);
+    for (const std::vector<int>& f : found) m_partner.insert(m_partner.end(), f.begin(), f.end());
 
     // Blocks are runs of whole slabs (cells with one major coordinate), closed
     // once they hold about n / targetBlocks particles. Partners are in the same

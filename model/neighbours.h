@@ -18,7 +18,8 @@ public:
     /// Builds the list of unordered pairs closer than `radius`. Each pair is
     /// stored once, under its owner: the particle in the lower cell along the
     /// major axis (or the earlier one in the same cell).
-    void build(const std::vector<Eigen::Vector3d>& p, double radius, int targetBlocks = 64);
+    /// `threads` search the cells' pairs (the list is the same for any count).
+    void build(const std::vector<Eigen::Vector3d>& p, double radius, int targetBlocks = 64, int threads = 1);
 
     /// True when some particle has moved more than `halfSkin` since the build
     /// (or the particle count changed), so a pair may have entered the cutoff.

@@ -41,6 +41,7 @@ private slots:
     void listEqualsBruteForce();
     void rebuildsOnlyPastHalfSkin();
     void blocksTouchOnlyTheirNeighbour();
+    void listIndependentOfThreadCount();
     void resultsIndependentOfThreadCount();
     void chunkedKernelIsTheScalarOne_data();
     void chunkedKernelIsTheScalarOne();
@@ -114,6 +115,23 @@ void TestNeighbours::blocksTouchOnlyTheirNeighbour() {
                 const int bj = blockOf[l.partner()[e]];
                 QVERIFY(bj == b || bj == b + 1);
             }
+}
+
+// The cells' pairs are searched in runs of cells, one per thread, and joined
+// in order: the same list for any count, uneven splits included.
+void TestNeighbours::listIndependentOfThreadCount() {
+    const World w = noisySheet(5000, 13);
+    NeighbourList one;
+    one.build(w.particles().p, 2.8, 64, 1);
+    QVERIFY(one.pairCount() > 10 * std::size_t(w.particles().size()));
+    for (int threads : {2, 3, 7, 1000}) {
+        NeighbourList other;
+        other.build(w.particles().p, 2.8, 64, threads);
+        QCOMPARE(other.order(), one.order());
+        QCOMPARE(other.offset(), one.offset());
+        QCOMPARE(other.partner(), one.partner());
+        QCOMPARE(other.blockBegin(), one.blockBegin());
+    }
 }
 
 // Any thread count, not only the machine's: 2 and 4 split the slabs evenly,
