@@ -14,8 +14,19 @@ using Cell = std::array<std::int64_t, 3>;   // (major, second, third) axis
 
 struct CellRange {
     Cell cell;
-    int begin, end;   // traversal positions
+    std::uint64_t key;   // pack(cell)
+    int begin, end;      // traversal positions
 };
+
+/// Cells as one integer, 21 bits an axis, major axis highest: the integers
+/// sort as the cells do lexicographically. Sorting and finding cells by
+/// std::array compared with memcmp was a third of a build. A scene longer
+/// than 2^21 cells along an axis has its far cells merged into the last
+/// (still correct: the search checks distances; only slower).
+constexpr std::int64_t kLastCell = (std::int64_t(1) << 21) - 1;
+std::uint64_t pack(const Cell& c) {
+    return std::uint64_t(c[0]) << 42 | std::uint64_t(c[1]) << 21 | std::uint64_t(c[2]);
+}
 
 /// The 13 neighbour offsets lexicographically after (0, 0, 0): visiting
 /// them (plus the own cell) from every cell meets each pair of adjacent
@@ -56,26 +67,29 @@ void NeighbourList::build(const std::vector<Eigen::Vector3d>& p, double radius, 
 
     const double inv = 1.0 / radius;
     std::vector<Cell> cellOf(n);
-    for (int i = 0; i < n; ++i)
+    std::vector<std::pair<std::uint64_t, int>> sorted(n);   // (cell key, particle): ties by index
+    for (int i = 0; i < n; ++i) {
         for (int d = 0; d < 3; ++d)
             cellOf[i][d] = std::int64_t(
-                std::clamp(std::floor((p[i][axis[d]] - lo[axis[d]]) * inv), 0.0, 1e15));
-
-    for (int i = 0; i < n; ++i) m_order[i] = i;
-    std::sort(m_order.begin(), m_order.end(), [&](int a, int b) {
-        return cellOf[a] != cellOf[b] ? cellOf[a] < cellOf[b] : a < b;
-    });
+                std::clamp(std::floor((p[i][axis[d]] - lo[axis[d]]) * inv), 0.0, double(kLastCell)));
+        sorted[i] = {pack(cellOf[i]), i};
+    }
+    std::sort(sorted.begin(), sorted.end());
+    for (int k = 0; k < n; ++k) m_order[k] = sorted[k].second;
 
     std::vector<CellRange> cells;
     for (int k = 0; k < n; ++k) {
-        const Cell& c = cellOf[m_order[k]];
-        if (cells.empty() || cells.back().cell != c) cells.push_back({c, k, k});
+        const std::uint64_t key = sorted[k].first;
+        if (cells.empty() || cells.back().key != key) cells.push_back({cellOf[m_order[k]], key, k, k});
         cells.back().end = k + 1;
     }
     auto findCell = [&](const Cell& c) -> const CellRange* {
-        auto it = std::lower_bound(cells.begin(), cells.end(), c,
-                                   [](const CellRange& r, const Cell& x) { return r.cell < x; });
-        return it != cells.end() && it->cell == c ? &*it : nullptr;
+        for (std::int64_t x : c)
+            if (x < 0 || x > kLastCell) return nullptr;
+        const std::uint64_t key = pack(c);
+        auto it = std::lower_bound(cells.begin(), cells.end(), key,
+                                   [](const CellRange& r, std::uint64_t x) { return r.key < x; });
+        return it != cells.end() && it->key == key ? &*it : nullptr;
     };
 
     // The pairs, cell by cell, in `parts` contiguous runs of cells, each on
