@@ -1,6 +1,8 @@
 #version 330 core
 // Instanced particle icons: points, axes (three segments along the frame)
-// and discs (a fan in the tangent plane), paper Figure 4a/b.
+// and discs (a square in the tangent plane cut round by the fragment shader,
+// two triangles a disc where a 16-triangle fan made 100,000 discs
+// vertex-bound on a software rasteriser), paper Figure 4a/b.
 layout(location = 0) in vec3 aLocal;        // icon geometry in the particle frame, units of r0
 layout(location = 1) in vec3 aLocalColour;  // per icon vertex (axes: x red, y green, z blue)
 layout(location = 2) in vec3 iPosition;
@@ -15,6 +17,7 @@ uniform int uUseLocalColour;
 
 out vec3 vColour;
 out vec3 vNormalView;
+out vec2 vLocal;             // icon coordinates in the tangent plane, units of r0
 
 vec3 rotate(vec4 q, vec3 v) {
     return v + 2.0 * cross(q.xyz, cross(q.xyz, v) + q.w * v);
@@ -27,4 +30,5 @@ void main() {
     gl_PointSize = uPointSize;
     vColour = uUseLocalColour == 1 ? mix(aLocalColour, iColour, 0.25) : iColour;
     vNormalView = mat3(uView) * rotate(iQuat, vec3(0.0, 0.0, 1.0));
+    vLocal = aLocal.xy;
 }

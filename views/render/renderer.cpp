@@ -4,7 +4,6 @@
 #include "shaders.inc"   // generated from resources/shaders by CMake
 
 #include <cmath>
-#include <numbers>
 
 namespace surfel::render {
 
@@ -34,14 +33,9 @@ std::vector<float> iconGeometry(Icon icon) {
         add(0, 0, 0, 0.2f, 0.9f, 0.2f), add(0, s, 0, 0.2f, 0.9f, 0.2f);
         add(0, 0, 0, 0.3f, 0.4f, 1), add(0, 0, s, 0.3f, 0.4f, 1);
     }
-    if (icon == DiscIcon) {   // triangles of a fan, radius r0 / 2
-        const int segments = 16;
-        for (int k = 0; k < segments; ++k) {
-            const double a0 = 2 * std::numbers::pi * k / segments, a1 = 2 * std::numbers::pi * (k + 1) / segments;
-            add(0, 0, 0, 1, 1, 1);
-            add(0.5f * float(std::cos(a0)), 0.5f * float(std::sin(a0)), 0, 1, 1, 1);
-            add(0.5f * float(std::cos(a1)), 0.5f * float(std::sin(a1)), 0, 1, 1, 1);
-        }
+    if (icon == DiscIcon) {   // a square of side r0 as a strip; the shader keeps the disc of radius r0 / 2
+        add(-0.5f, -0.5f, 0, 1, 1, 1), add(0.5f, -0.5f, 0, 1, 1, 1);
+        add(-0.5f, 0.5f, 0, 1, 1, 1), add(0.5f, 0.5f, 0, 1, 1, 1);
     }
     return v;
 }
@@ -238,9 +232,10 @@ void Renderer::drawParticles(const RenderScene& s, RenderMode mode) {
     m_gl.Uniform1f(m_gl.GetUniformLocation(prog, "uPointSize"), 5.0f);
     m_gl.Uniform1i(m_gl.GetUniformLocation(prog, "uUseLocalColour"), icon == AxesIcon);
     m_gl.Uniform1i(m_gl.GetUniformLocation(prog, "uShade"), icon == DiscIcon);
+    m_gl.Uniform1i(m_gl.GetUniformLocation(prog, "uRound"), icon == DiscIcon);
     if (icon == PointIcon) m_gl.Enable(GL_PROGRAM_POINT_SIZE);
     m_gl.BindVertexArray(m_iconVao[icon]);
-    const GLenum prim = icon == PointIcon ? GL_POINTS : icon == AxesIcon ? GL_LINES : GL_TRIANGLES;
+    const GLenum prim = icon == PointIcon ? GL_POINTS : icon == AxesIcon ? GL_LINES : GL_TRIANGLE_STRIP;
     m_gl.DrawArraysInstanced(prim, 0, m_iconVertices[icon], n);
 }
 
