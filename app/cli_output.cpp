@@ -4,6 +4,7 @@
 
 #include "model/analysis.h"
 #include "model/fit.h"
+#include "model/guarded_run.h"
 #include "model/io/mesh_io.h"
 #include "model/io/safe_file.h"
 #include "model/triangulate.h"
@@ -15,6 +16,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <cmath>
+#include <cstring>
 
 namespace surfel::app::cli {
 
@@ -34,18 +36,20 @@ void parseSize(const QString& text, int& w, int& h) {
         throw UsageError{QString("--size must be WxH with 1..8192 pixels, got '%1'").arg(text)};
 }
 
-/// Frames the particles, then applies "--camera yaw,pitch[,zoom]" (degrees,
+/// The box around the particles (a point at the origin when there are none).
+Eigen::AlignedBox3d boxOf(const ParticleSet& s) {
+    Eigen::AlignedBox3d box(Vec3::Zero(), Vec3::Zero());
+    for (int i = 0; i < s.size(); ++i) i ? box.extend(s.p[i]) : box = Eigen::AlignedBox3d(s.p[i], s.p[i]);
+    return box;
+}
+
+/// Frames the box, then applies "--camera yaw,pitch[,zoom]" (degrees,
 /// zoom multiplies the framing distance).
-views::Camera cameraFor(const ParticleSet& s, int w, int h, const QString& spec) {
+views::Camera cameraFor(const Eigen::AlignedBox3d& box, int w, int h, const QString& spec) {
     views::Camera cam;
     cam.width = w;
     cam.height = h;
-    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
-    for (int i = 0; i < s.size(); ++i) {
-        lo = i ? lo.cwiseMin(s.p[i]) : s.p[i];
-        hi = i ? hi.cwiseMax(s.p[i]) : s.p[i];
-    }
-    cam.frame(lo, hi);
+    cam.frame(box.min(), box.max());
     if (spec.isEmpty()) return cam;
     const QStringList parts = spec.split(',');
     bool ok = parts.size() == 2 || parts.size() == 3;
@@ -59,6 +63,43 @@ views::Camera cameraFor(const ParticleSet& s, int w, int h, const QString& spec)
     cam.pitch = std::clamp(v[1], -89.0, 89.0) * M_PI / 180;
     cam.zoom(v[2]);
     return cam;
+}
+
+/// What one picture of a sequence shows.
+struct Frame {
+    ParticleSet particles;
+    Mesh mesh;                  ///< for the mesh modes
+    std::vector<Mesh> solids;   ///< outlines
+    long long step = 0;         ///< steps played before it
+};
+
+Frame frameOf(const World& w, render::RenderMode mode, long long step) {
+    return {w.particles(), render::needsMesh(mode) ? triangulate(w) : Mesh{}, render::solidOutlines(w.solids(), w.params().r0),
+            step};
+}
+
+/// --sequence N: plays the scene's timeline (or --steps N steps of it, or of
+/// a scene without one) and keeps N frames evenly spaced from start to end.
+std::vector<Frame> playFrames(World& w, const QCommandLineParser& p, const QString& name, render::RenderMode mode) {
+    const int count = positiveInt(p, "sequence", 4, 8);
+    if (count < 2) throw UsageError{"--sequence needs at least 2 frames"};
+    const bool timeline = !w.timeline().empty() && !w.timelineDone();
+    if (!timeline && !p.isSet("steps"))
+        throw UsageError{name + ": the scene has no timeline left to play; give --steps N to spread the frames over N steps"};
+    const long long total = p.isSet("steps") ? positiveInt(p, "steps", 1, 100'000'000)
+                                             : (long long)(w.timeline().end() + 1 - w.timelineClock());
+    if (total > 100'000'000) throw UsageError{name + ": the timeline is too long for a sequence; give --steps N"};
+    if (timeline) w.setPlaying(true);
+    std::vector<Frame> frames{frameOf(w, mode, 0)};
+    long long done = 0;
+    for (int k = 1; k < count; ++k) {
+        const long long target = std::llround(double(k) * double(total) / double(count - 1));
+        const RunReport run = runGuarded(w, target - done);
+        if (run.failed) throw Diverged{name + ": " + QString::fromStdString(run.error) + "; nothing written"};
+        done = target;
+        frames.push_back(frameOf(w, mode, done));
+    }
+    return frames;
 }
 
 }  // namespace
@@ -103,7 +144,9 @@ int cmdFit(const QStringList& args) {
     p.addOption({"max-gap", "Largest gap an open surface bridges (default: 5 r0).", "G"});
     p.addOption({"report", "Write the figures printed as JSON.", "REPORT"});
     p.addOption({"threads", "Solver threads (default: all cores, or one while that measures faster).", "T"});
-    const QString usage = "surfel fit POINTS -o MESH [--open|--closed] [--spacing R] [--max-gap G] [--report REPORT.json]";
+    p.addOption({"paper", "The paper's method: a fixed particle at every point, the surface potentials on, "
+                          "the growing rule (closed) or the stretching rule (open); for comparison."});
+    const QString usage = "surfel fit POINTS -o MESH [--open|--closed] [--spacing R] [--max-gap G] [--paper] [--report REPORT.json]";
     const QStringList pos = parse(p, args, usage, 1);
     const QString output = requiredOutput(p, "MESH", usage);
     if (p.isSet("open") && p.isSet("closed")) throw UsageError{"--open and --closed exclude each other"};
@@ -134,7 +177,7 @@ int cmdFit(const QStringList& args) {
     };
     FitResult r;
     try {
-        r = fit(points, fo);
+        r = p.isSet("paper") ? fitPaper(points, fo) : fit(points, fo);
         progress.finish();
     } catch (const FitError& e) {
         throw UsageError{pos[0] + ": " + QString::fromStdString(e.what())};
@@ -153,7 +196,7 @@ int cmdFit(const QStringList& args) {
     const TopologyReport& t = r.topology;
     const FitStats& st = r.stats;
     const QJsonObject report{
-        {"input", pos[0]}, {"output", output}, {"columns", columns}, {"normals_given", !fo.normals.empty()}, {"input_points", st.samples}, {"distinct_points", st.distinctSamples},
+        {"input", pos[0]}, {"output", output}, {"method", p.isSet("paper") ? "paper" : "surfel"}, {"columns", columns}, {"normals_given", !fo.normals.empty()}, {"input_points", st.samples}, {"distinct_points", st.distinctSamples},
         {"topology", st.closed ? "closed" : "open"}, {"spacing", st.r0}, {"noise", st.noise}, {"max_gap", st.maxGap},
         {"particles", st.particles}, {"seeds", st.seeds}, {"grown", st.grown}, {"farthest_from_samples_r0", st.farthest},
         {"vertices", t.vertices}, {"faces", t.faces}, {"seconds", seconds}, {"peak_memory_mib", peakMemoryMiB()},
@@ -162,14 +205,15 @@ int cmdFit(const QStringList& args) {
         {"non_manifold_vertices", t.nonManifoldVertices}, {"flipped_faces", t.flippedFaces}};
     out() << QString("read %1 points with columns %2 (%3)\n")
                  .arg(points.size()).arg(columns, fo.normals.empty() ? "normals estimated" : "normals as given");
-    out() << QString("fitted %1 points (%2 surface, spacing %3, noise %16) in %4 s, peak memory %5 MiB\n"
+    out() << QString("fitted %1 points (%2 surface, spacing %3, noise %16%17) in %4 s, peak memory %5 MiB\n"
                      "wrote %6: %7 vertices, %8 faces, %9 components, %10 boundary loops, genus %11, "
                      "%12 non-manifold edges, %13 flipped faces\n"
                      "distance from the points to the surface: mean %14, max %15 of the bounding-box diagonal\n")
                  .arg(st.samples).arg(st.closed ? "closed" : "open").arg(st.r0, 0, 'g', 4).arg(seconds, 0, 'f', 2)
                  .arg(peakMemoryMiB(), 0, 'f', 0).arg(output).arg(t.vertices).arg(t.faces).arg(t.components)
                  .arg(t.boundaryLoops).arg(t.genus).arg(t.nonManifoldEdges).arg(t.flippedFaces)
-                 .arg(d.mean / diag, 0, 'e', 2).arg(d.max / diag, 0, 'e', 2).arg(st.noise, 0, 'g', 2);
+                 .arg(d.mean / diag, 0, 'e', 2).arg(d.max / diag, 0, 'e', 2).arg(st.noise, 0, 'g', 2)
+                 .arg(p.isSet("paper") ? ", the paper's method" : "");
     if (p.isSet("report")) io::writeFileAtomically(p.value("report"), QJsonDocument(report).toJson());
     return 0;
 }
@@ -182,7 +226,10 @@ int cmdRender(const QStringList& args) {
     p.addOption({"steps", "Relax this many steps first.", "N"});
     p.addOption({"camera", "Orbit angles in degrees and a zoom factor.", "YAW,PITCH[,ZOOM]"});
     p.addOption({"no-solids", "Leave the solids (tools) out of the picture."});
-    const QString usage = "surfel render SCENE -o out.png [--mode M] [--size WxH] [--steps N] [--camera YAW,PITCH[,ZOOM]] [--no-solids]";
+    p.addOption({"sequence", "N frames (2 to 8) side by side, evenly spaced from the scene as it is to the end of "
+                             "its timeline, or over --steps N steps of it.", "N"});
+    const QString usage = "surfel render SCENE -o out.png [--mode M] [--size WxH] [--steps N] [--camera YAW,PITCH[,ZOOM]] "
+                          "[--no-solids] [--sequence N]";
     const QStringList pos = parse(p, args, usage, 1);
     const QString output = requiredOutput(p, "PNG", usage);
     render::RenderMode mode;
@@ -191,30 +238,47 @@ int cmdRender(const QStringList& args) {
     int w = 0, h = 0;
     parseSize(p.value("size"), w, h);
     World world = load(pos[0]);
-    views::Camera cam = cameraFor(world.particles(), w, h, p.value("camera"));   // a bad --camera fails before the steps
-    relaxFor(world, p, pos[0]);
-    const ParticleSet& s = world.particles();
-    cam = cameraFor(s, w, h, p.value("camera"));
-    Mesh mesh;
-    if (render::needsMesh(mode)) mesh = triangulate(world);
-    std::vector<float> heat;
-    render::RenderScene scene = render::sceneOf(s, world.params().r0, &mesh, heat);
-    const std::vector<Mesh> solids = render::solidOutlines(world.solids(), world.params().r0);
-    if (!p.isSet("no-solids")) scene.solids = &solids;
-    std::vector<std::uint8_t> rgba;
-    std::string error;
-    if (!render::renderOffscreen(scene, cam, mode, rgba, &error)) {
-        std::fprintf(stderr, "surfel: headless rendering failed: %s\n", error.c_str());
-        return 1;
+    (void)cameraFor(boxOf(world.particles()), w, h, p.value("camera"));   // a bad --camera fails before the steps
+    std::vector<Frame> frames;
+    if (p.isSet("sequence")) {
+        frames = playFrames(world, p, pos[0], mode);
+    } else {
+        relaxFor(world, p, pos[0]);
+        frames.push_back(frameOf(world, mode, 0));
     }
-    const QImage image(rgba.data(), w, h, 4 * w, QImage::Format_RGBA8888);
+    // one camera for every frame: the sequence's motion shows, not the framing's
+    Eigen::AlignedBox3d box = boxOf(frames.front().particles);
+    for (const Frame& f : frames) box.extend(boxOf(f.particles));
+    const views::Camera cam = cameraFor(box, w, h, p.value("camera"));
+    QImage strip(w * int(frames.size()), h, QImage::Format_RGBA8888);
+    const double r0 = world.params().r0;
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+        const Frame& f = frames[k];
+        std::vector<float> heat;
+        render::RenderScene scene = render::sceneOf(f.particles, r0, &f.mesh, heat);
+        if (!p.isSet("no-solids")) scene.solids = &f.solids;
+        std::vector<std::uint8_t> rgba;
+        std::string error;
+        if (!render::renderOffscreen(scene, cam, mode, rgba, &error)) {
+            std::fprintf(stderr, "surfel: headless rendering failed: %s\n", error.c_str());
+            return 1;
+        }
+        for (int y = 0; y < h; ++y)   // frames side by side, left to right in time
+            std::memcpy(strip.scanLine(y) + 4 * w * k, rgba.data() + std::size_t(4 * w) * y, std::size_t(4 * w));
+    }
     // encoded in memory, then staged: a full disk gives its reason in one line
     QByteArray png;
     QBuffer buffer(&png);
     buffer.open(QIODevice::WriteOnly);
-    if (!image.save(&buffer, "PNG")) throw UsageError{output + ": cannot encode the image as PNG"};
+    if (!strip.save(&buffer, "PNG")) throw UsageError{output + ": cannot encode the image as PNG"};
     io::writeFileAtomically(output, png);
-    out() << "wrote " << output << " (" << w << "x" << h << ", " << render::toString(mode) << ")\n";
+    out() << "wrote " << output << " (" << strip.width() << "x" << h << ", " << render::toString(mode);
+    if (frames.size() > 1) {
+        QStringList steps;
+        for (const Frame& f : frames) steps << QString::number(f.step);
+        out() << ", " << frames.size() << " frames at steps " << steps.join(", ");
+    }
+    out() << ")\n";
     return 0;
 }
 

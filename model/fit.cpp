@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "fit.h"
+#include "fit_stages.h"
 
 #include "analysis.h"
 #include "creation.h"
@@ -15,7 +16,7 @@
 
 namespace surfel::model {
 
-namespace {
+namespace fitting {
 
 constexpr double kPi = std::numbers::pi;
 constexpr int kSpacingNeighbours = 10;
@@ -166,7 +167,9 @@ bool relaxOnSurface(World& w, const SampleSurface& surface, int steps, const Fit
     return true;
 }
 
-}  // namespace
+}  // namespace fitting
+
+using namespace fitting;
 
 double estimateSpacing(const std::vector<Vec3>& points) {
     const SpatialIndex index(points);
@@ -290,23 +293,86 @@ std::vector<bool> boundarySamples(const std::vector<Vec3>& points, const std::ve
     return out;
 }
 
-FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
-    validate(input);
-    FitResult res;
-    FitStats& st = res.stats;
-    st.samples = int(input.size());
-    if (!report(o, "analysing the points", 0)) return res.cancelled = true, res;
+namespace fitting {
 
+SampleAnalysis analyseSamples(const std::vector<Vec3>& input, const FitOptions& o, FitStats& st) {
+    SampleAnalysis a;
+    st.samples = int(input.size());
     // duplicates carry no information and would fake a higher density
     Eigen::AlignedBox3d box;
     for (const Vec3& x : input) box.extend(x);
     const double diag = box.diagonal().norm();
     const std::vector<int> distinct = thin(input, 1e-9 * diag);
-    const std::vector<Vec3> pts = pick(input, distinct);
+    a.points = pick(input, distinct);
+    const std::vector<Vec3>& pts = a.points;
     st.distinctSamples = int(pts.size());
     if (pts.size() < 4) throw FitError("needs at least 4 distinct points, got " + std::to_string(pts.size()));
+    a.spacing = estimateSpacing(pts);
+    st.noise = estimateNoise(pts);
+    a.normals = o.normals.size() == input.size() ? givenNormals(pick(o.normals, distinct), pts) : estimateNormals(pts);
+    a.onBoundary = boundarySamples(pts, a.normals);
+    std::vector<Vec3> rim;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        if (a.onBoundary[i]) rim.push_back(pts[i]);
+    st.boundarySamples = int(rim.size());
+    // a boundary is a run of boundary samples, not a few strays of noise
+    // (noise makes compact clusters; a boundary runs along the surface)
+    std::vector<int> label;
+    const int runs = connectedComponents(rim, 2.5 * a.spacing, &label);
+    std::vector<Eigen::AlignedBox3d> extent(runs);
+    std::vector<int> size(runs, 0);
+    for (std::size_t i = 0; i < rim.size(); ++i) {
+        ++size[label[i]];
+        extent[label[i]].extend(rim[i]);
+    }
+    // with as many samples as a real boundary has: its length over the
+    // spacing is at least 3.5 sqrt(N) for a disc of N samples, while gaps
+    // in white-noise sampling of a closed surface stay a few samples long
+    const int enough = std::max(kBoundaryRun, int(0.25 * std::sqrt(double(pts.size()))));
+    for (int r = 0; r < runs; ++r)
+        if (size[r] >= enough && extent[r].diagonal().norm() >= kBoundaryRun * a.spacing) ++st.boundaryChains;
+    st.closed = o.topology == FitTopology::Closed || (o.topology == FitTopology::Auto && st.boundaryChains == 0);
+    return a;
+}
 
-    const double sampleSpacing = estimateSpacing(pts);
+void setSpacing(double r0, const SampleAnalysis& a, const FitOptions& o, FitStats& st) {
+    if (!(r0 > 0) || !std::isfinite(r0)) throw FitError("cannot find a spacing in these points");
+    const double particlesNeeded = double(a.points.size()) * (a.spacing / r0) * (a.spacing / r0);
+    if (particlesNeeded > kMaxFitParticles)
+        throw FitError("a spacing of " + std::to_string(r0) + " would need about " + std::to_string(std::llround(particlesNeeded)) +
+                       " particles; choose a larger spacing");
+    st.r0 = r0;
+    st.maxGap = o.maxGap > 0 ? o.maxGap : kDefaultGap * r0;
+}
+
+void finish(FitResult& res, const SpatialIndex& samples) {
+    ParticleSet& s = res.world.particles();
+    FitStats& st = res.stats;
+    for (int i = 0; i < s.size(); ++i) s.flags[i] &= ~ParticleFlag::Fixed;
+    res.world.touch();
+    st.particles = s.size();
+    for (int i = 0; i < s.size(); ++i) {
+        double d = 0;
+        samples.nearest(s.p[i], &d);
+        st.farthest = std::max(st.farthest, d / st.r0);
+    }
+    res.topology = analyze(res.mesh);
+    if (res.mesh.faces.empty())
+        throw FitError("no surface came out: the points are too few or too scattered for a spacing of " + std::to_string(st.r0));
+}
+
+}  // namespace fitting
+
+FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
+    validate(input);
+    FitResult res;
+    FitStats& st = res.stats;
+    if (!report(o, "analysing the points", 0)) return res.cancelled = true, res;
+    const SampleAnalysis a = analyseSamples(input, o, st);
+    const std::vector<Vec3>& pts = a.points;
+    const std::vector<Vec3>& normals = a.normals;
+    const std::vector<bool>& onBoundary = a.onBoundary;
+    const double sampleSpacing = a.spacing;
     // No finer than the noise allows: particles closer than a few times the
     // noise follow its wiggles, fold and tear. 10,000 points of nine of
     // CGAL's models with noise of 1% of the diagonal (about 0.8 of the
@@ -316,42 +382,8 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     // 3.42e-3). At three times, 2,000 noisy points of the thin models lost
     // detail (the elk's chamfer 7.6e-3 against 6.1e-3); at 2.5 they fit as
     // before.
-    st.noise = estimateNoise(pts);
     const double r0 = o.spacing > 0 ? o.spacing : std::max(sampleSpacing, kNoiseSpacing * st.noise);
-    if (!(r0 > 0) || !std::isfinite(r0)) throw FitError("cannot find a spacing in these points");
-    const double particlesNeeded = double(pts.size()) * (sampleSpacing / r0) * (sampleSpacing / r0);
-    if (particlesNeeded > kMaxFitParticles)
-        throw FitError("a spacing of " + std::to_string(r0) + " would need about " + std::to_string(std::llround(particlesNeeded)) +
-                       " particles; choose a larger spacing");
-    st.r0 = r0;
-    st.maxGap = o.maxGap > 0 ? o.maxGap : kDefaultGap * r0;
-
-    const std::vector<Vec3> normals = o.normals.size() == input.size() ? givenNormals(pick(o.normals, distinct), pts)
-                                                                        : estimateNormals(pts);
-    const std::vector<bool> onBoundary = boundarySamples(pts, normals);
-    std::vector<Vec3> rim;
-    for (std::size_t i = 0; i < pts.size(); ++i)
-        if (onBoundary[i]) rim.push_back(pts[i]);
-    st.boundarySamples = int(rim.size());
-    {
-        // a boundary is a run of boundary samples, not a few strays of noise
-        // (noise makes compact clusters; a boundary runs along the surface)
-        std::vector<int> label;
-        const int runs = connectedComponents(rim, 2.5 * sampleSpacing, &label);
-        std::vector<Eigen::AlignedBox3d> extent(runs);
-        std::vector<int> size(runs, 0);
-        for (std::size_t i = 0; i < rim.size(); ++i) {
-            ++size[label[i]];
-            extent[label[i]].extend(rim[i]);
-        }
-        // with as many samples as a real boundary has: its length over the
-        // spacing is at least 3.5 sqrt(N) for a disc of N samples, while gaps
-        // in white-noise sampling of a closed surface stay a few samples long
-        const int enough = std::max(kBoundaryRun, int(0.25 * std::sqrt(double(pts.size()))));
-        for (int r = 0; r < runs; ++r)
-            if (size[r] >= enough && extent[r].diagonal().norm() >= kBoundaryRun * sampleSpacing) ++st.boundaryChains;
-    }
-    st.closed = o.topology == FitTopology::Closed || (o.topology == FitTopology::Auto && st.boundaryChains == 0);
+    setSpacing(r0, a, o, st);
     if (!report(o, "placing particles", 0)) return res.cancelled = true, res;
 
     // The paper's start: a fixed particle at each sample of a thinning (no
@@ -481,16 +513,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
         if (!relaxOnSurface(w, surface, o.settleSteps, o, "closing holes")) return res.cancelled = true, res;
         w.setParams(fitParams(r0, o.threads));
     }
-    for (int i = 0; i < s.size(); ++i) s.flags[i] &= ~ParticleFlag::Fixed;
-    w.touch();
-    st.particles = s.size();
-    for (int i = 0; i < s.size(); ++i) {
-        double d = 0;
-        sampleIndex.nearest(s.p[i], &d);
-        st.farthest = std::max(st.farthest, d / r0);
-    }
-    res.topology = analyze(res.mesh);
-    if (res.mesh.faces.empty()) throw FitError("no surface came out: the points are too few or too scattered for a spacing of " + std::to_string(r0));
+    finish(res, sampleIndex);
     report(o, "done", 1);
     return res;
 }

@@ -98,6 +98,15 @@ std::vector<bool> boundarySamples(const std::vector<Vec3>& points, const std::ve
 /// an absurd number of particles).
 FitResult fit(const std::vector<Vec3>& points, const FitOptions& options = {});
 
+/// The paper's fit (note 7.3-7.4): a fixed particle at every distinct sample,
+/// oriented by its normal, with the surface potentials on throughout; the
+/// growing rule fills closed data and the stretching rule, limited to the
+/// largest gap, open data; then the samples are released and the surface
+/// relaxes. No sampled surface holds the particles and nothing keeps them
+/// near the samples: it is the method as published, for comparison with
+/// fit(). r0 is the samples' spacing unless options.spacing is given.
+FitResult fitPaper(const std::vector<Vec3>& points, const FitOptions& options = {});
+
 /// The point of triangle abc nearest to q.
 Vec3 closestPointOnTriangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c);
 

@@ -6,11 +6,12 @@
 // the same points. Writes CSVs and charts of accuracy against time.
 //
 // usage: bench_fit [--quick] [--csv FILE] [--chart FILE.png] [--no-torus] [--no-models]
-//                  [--points N,...] [--noise PERCENT,...] [--no-peers]
+//                  [--points N,...] [--noise PERCENT,...] [--no-peers] [--no-paper]
 //   --quick: 1k and 10k torus points, three spacings; models at 2,000 points,
 //            clean and with 1% noise
 //   --points, --noise: the models' sample sizes and noise levels (of the
-//            diagonal, in percent) instead; --no-peers: Surfel alone
+//            diagonal, in percent) instead; --no-peers: Surfel alone;
+//   --no-paper: without the paper's method (fit --paper) beside Surfel's
 //   the models' CSV and chart are FILE and FILE.png with "-models" before the extension
 
 #include "model/fit.h"
@@ -145,6 +146,7 @@ int main(int argc, char** argv) {
         for (const QString& n : list("--points")) mo.sizes.push_back(n.toInt());
         for (const QString& x : list("--noise")) mo.noises.push_back(x.toDouble() / 100);
         mo.peers = !args.contains("--no-peers");
+        mo.paper = !args.contains("--no-paper");
         mo.csv = withModels(csvPath);
         mo.chart = withModels(chartPath);
         surfel::bench::runModelBenchmark(mo);

@@ -70,17 +70,19 @@ Outcome measure(std::string method, const Mesh& result, const Mesh& source, cons
     return o;
 }
 
-Outcome runSurfel(const std::vector<Vec3>& points, const Mesh& source, const TopologyReport& truth) {
+/// Surfel's fit, or the paper's method as Surfel implements it.
+Outcome runSurfel(const std::vector<Vec3>& points, const Mesh& source, const TopologyReport& truth, bool paper = false) {
+    const char* method = paper ? "paper" : "surfel";
     const auto t0 = std::chrono::steady_clock::now();
     try {
-        const model::FitResult f = model::fit(points);
+        const model::FitResult f = paper ? model::fitPaper(points) : model::fit(points);
         const double seconds = since(t0);
-        Outcome o = measure("surfel", f.mesh, source, truth);
+        Outcome o = measure(method, f.mesh, source, truth);
         o.seconds = seconds;
         return o;
     } catch (const std::exception& e) {
         Outcome o;
-        o.method = "surfel";
+        o.method = method;
         o.error = e.what();
         o.seconds = since(t0);
         return o;
@@ -223,6 +225,7 @@ bool runModelBenchmark(const ModelBenchOptions& options) {
                 const Case c{name, n, noise};
                 const std::vector<Vec3> points = testing::sampleSurface(source, n, 1000u + unsigned(n), noise).points;
                 std::vector<Outcome> outcomes{runSurfel(points, source, truth)};
+                if (options.paper) outcomes.push_back(runSurfel(points, source, truth, /*paper=*/true));
                 if (options.peers) {
                     outcomes.push_back(runPeer("cgal-poisson", poisson(points), source, truth));
                     outcomes.push_back(runPeer("cgal-adv-front", advancingFront(points), source, truth));

@@ -17,6 +17,7 @@ struct ModelBenchOptions {
     std::vector<int> sizes;        ///< points per sample; empty: 500, 2,000 and 10,000 (quick: 2,000)
     std::vector<double> noises;    ///< of the diagonal; empty: 0, 0.5% and 1% (quick: 0 and 1%)
     bool peers = true;      ///< CGAL's reconstructions beside Surfel's
+    bool paper = true;      ///< the paper's method (model::fitPaper) beside Surfel's
     QString csv, chart;     ///< where the rows and the chart go
 };
 

@@ -25,9 +25,9 @@ bool quick() { return qEnvironmentVariableIsSet("SURFEL_QUICK_TESTS"); }
 /// Point counts: halved there (the sanitizers run the fit about 3x slower).
 int points(int n) { return quick() ? n / 2 : n; }
 
-Outcome fitShape(const Shape& shape, const SampleOptions& so, const FitOptions& fo = {}) {
+Outcome fitShape(const Shape& shape, const SampleOptions& so, const FitOptions& fo = {}, bool paper = false) {
     const std::vector<Vec3> pts = sample(shape, so);
-    Outcome out{fit(pts, fo)};
+    Outcome out{paper ? fitPaper(pts, fo) : fit(pts, fo)};
     const Mesh& m = out.fit.mesh;
     double sum = 0;
     for (const Vec3& v : m.vertices) {
@@ -62,6 +62,8 @@ private slots:
     void pointSetsWithNoSurface_data();
     void pointSetsWithNoSurface();
     void cancels();
+    void paperMethod_data();
+    void paperMethod();
 };
 
 void TestFit::closedShapes_data() {
@@ -248,6 +250,35 @@ void TestFit::cancels() {
     const FitResult r = fit(sample(sphereShape(), {800, true, 0.0, 6}), fo);
     QVERIFY(r.cancelled);
     QCOMPARE(calls, 5);
+}
+
+void TestFit::paperMethod_data() {
+    QTest::addColumn<int>("shape");
+    QTest::addRow("sphere") << 0;
+    QTest::addRow("hemisphere") << 1;
+}
+
+// The paper's method (fit --paper): a fixed particle at every sample, the
+// growing rule on closed data and the stretching rule on open data, then the
+// samples released. It leaves holes that Surfel's fit closes (1,000 points
+// of the sphere: none; 2,000: 8 boundary loops; the hemisphere: 46), so
+// what is asserted is the method, one piece and the accuracy.
+void TestFit::paperMethod() {
+    QFETCH(int, shape);
+    const Shape s = shape == 0 ? sphereShape() : hemisphereShape();
+    const Outcome o = fitShape(s, {points(1000), true, 0.0, 5}, {}, /*paper=*/true);
+    const FitStats& st = o.fit.stats;
+    const TopologyReport& t = o.fit.topology;
+    QCOMPARE(st.closed, shape == 0);
+    QCOMPARE(st.seeds, st.distinctSamples);   // a particle at every sample, none thinned
+    QVERIFY(st.grown > st.seeds);             // the samples' nearest distance as r0: gaps to grow into
+    QCOMPARE(st.particles, o.fit.world.particles().size());
+    for (std::uint8_t f : o.fit.world.particles().flags) QVERIFY(!(f & ParticleFlag::Fixed));   // free to edit
+    QCOMPARE(t.components, 1);
+    if (shape == 0) QCOMPARE(t.genus, 0);   // (the hemisphere's holes leave genus 6 among 46 loops)
+    if (shape == 1) QVERIFY(t.boundaryLoops >= 1);   // the rim stays open
+    QCOMPARE(t.nonManifoldEdges, 0);
+    QVERIFY2(o.meanToTruth < 0.005, qPrintable(QString::number(o.meanToTruth)));
 }
 
 QTEST_GUILESS_MAIN(TestFit)

@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The stages that Surfel's fit and the paper's fit share (fit.cpp,
+/// fit_paper.cpp): the analysis of the samples, the choice of spacing and
+/// the result's statistics. Internal to the model library.
+
+#include "fit.h"
+#include "spatial_index.h"
+
+#include <string>
+#include <vector>
+
+namespace surfel::model::fitting {
+
+/// The samples as both fits start from them: duplicates joined, with their
+/// normals (given or estimated), boundary flags and spacing.
+struct SampleAnalysis {
+    std::vector<Vec3> points, normals;
+    std::vector<bool> onBoundary;
+    double spacing = 0;   ///< of a hexagonal lattice as dense as the samples
+};
+
+/// Throws FitError for points with no surface (too few, not finite, identical, collinear).
+void validate(const std::vector<Vec3>& points);
+/// Reports progress; false when the caller cancels.
+bool report(const FitOptions& o, const std::string& stage, double fraction);
+/// The editable surface's parameters: spacing, co-normality and co-circularity.
+Params fitParams(double r0, int threads);
+/// Fills the stats' sample counts, noise, boundaries and the topology to fit.
+SampleAnalysis analyseSamples(const std::vector<Vec3>& input, const FitOptions& o, FitStats& st);
+/// Checks r0 and sets it and the largest gap in the stats; throws FitError
+/// for a spacing that would need an absurd number of particles.
+void setSpacing(double r0, const SampleAnalysis& a, const FitOptions& o, FitStats& st);
+/// Frees every particle of the result, counts it and measures how far it
+/// reaches from the samples; analyses res.mesh (made by the caller).
+void finish(FitResult& res, const SpatialIndex& samples);
+
+}  // namespace surfel::model::fitting
