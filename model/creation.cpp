@@ -43,17 +43,29 @@ ParticleId addLike(World& w, int parent, const Vec3& at, const Quat& q, const Ve
 // Distances are in units of the local spacing: r0 times the pair's (or the
 // particle's) spacing factor, 1 without adaptive spacing.
 std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHeat, const PlacementFilter& accept,
-                                std::size_t limit) {
+                                std::size_t limit, const Ball* region) {
     const double base = w.params().r0, most = maxSpacingScale(w);
     ParticleSet& s = w.particles();
-    const int n = s.size();
-    Occupancy occ(s.p, rule.rEmpty * base * most);
-    const SpatialIndex index(s.p);
+    // what the pass looks at: every particle, or those a pair with its
+    // midpoint in the region can involve, with their neighbours within the
+    // emptiness radius of such a midpoint
+    std::vector<int> look;
+    std::vector<Vec3> at;
+    const double reach = region ? region->radius + (0.5 * rule.dMax + rule.rEmpty) * base * most : 0;
+    for (int i = 0; i < s.size(); ++i)
+        if (!region || (s.p[i] - region->centre).squaredNorm() <= reach * reach) {
+            look.push_back(i);
+            at.push_back(s.p[i]);
+        }
+    Occupancy occ(at, rule.rEmpty * base * most);
+    const SpatialIndex index(at);
     std::vector<ParticleId> created;
     std::vector<int> near;
-    for (int i = 0; i < n && created.size() < limit; ++i) {
+    for (int a = 0; a < int(look.size()) && created.size() < limit; ++a) {
+        const int i = look[a];
         if (s.heat[i] < minHeat) continue;
-        index.within(s.p[i], rule.dMax * base * most, near);
+        index.within(at[a], rule.dMax * base * most, near);
+        for (int& b : near) b = look[b];
         std::sort(near.begin(), near.end());
         for (int j : near) {
             if (j <= i || s.heat[j] < minHeat) continue;
@@ -61,6 +73,7 @@ std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHea
             const Vec3 r = s.p[j] - s.p[i];
             const double d = r.norm();
             if (d < rule.dMin * r0 || d > rule.dMax * r0) continue;
+            if (region && (0.5 * (s.p[i] + s.p[j]) - region->centre).squaredNorm() > region->radius * region->radius) continue;
             // one sheet: normals agree and the chord lies in i's tangent plane
             // (the mean normal instead let through pairs that tear the Figure 8 tent)
             const Vec3 ni = s.normal(i), nj = s.normal(j), rh = r / d;

@@ -23,12 +23,25 @@ using PlacementFilter = std::function<bool(Vec3& at, Vec3& normal)>;
 /// bound their own rules).
 inline constexpr std::size_t kUnlimited = std::numeric_limits<std::size_t>::max();
 
+/// A ball a pass of a rule is confined to: only candidates inside it are
+/// made, and the pass costs what lies near it, not the whole world.
+struct Ball {
+    Vec3 centre = Vec3::Zero();
+    double radius = 0;
+};
+
 /// Applies the stretching rule once over all neighbour pairs; returns the
 /// ids of the particles created. Only particles with heat >= minHeat are
 /// parents (the heat gate of note 6.5); `accept` as for grow(). At most
 /// `limit` particles are made (World::step gives each pass a budget).
+/// With a `region`, only pairs whose midpoint lies in it are looked at:
+/// the same particles as a pass over the world whose `accept` turns down
+/// every midpoint outside it, at the cost of the region (the Stretch tool
+/// runs the rule at every pointer event; over a 100,000-particle sheet a
+/// pass over the world took longer than a solver step).
 std::vector<ParticleId> stretch(World& w, const StretchRule& rule = {}, double minHeat = -1,
-                                const PlacementFilter& accept = {}, std::size_t limit = kUnlimited);
+                                const PlacementFilter& accept = {}, std::size_t limit = kUnlimited,
+                                const Ball* region = nullptr);
 /// Applies the growing rule once over all particles; returns the new ids.
 /// Candidates that `accept` (when given) turns down are not created.
 std::vector<ParticleId> grow(World& w, const GrowRule& rule = {}, double minHeat = -1,

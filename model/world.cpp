@@ -274,7 +274,8 @@ void World::applyLocalStretches(double minHeat, const std::function<void(std::si
         if (r.every <= 0 || m_steps % std::uint64_t(r.every) != 0) continue;
         const Vec3 b = m_particles.p[m_particles.indexOf(r.around)];
         auto near = [&](Vec3& at, Vec3&) { return inRegion(r, b, at); };
-        spend(stretch(*this, r.rule, minHeat, near, budget).size());
+        const Ball around{0.5 * (r.from + b), 0.5 * (b - r.from).norm() + r.reach};   // holds the capsule
+        spend(stretch(*this, r.rule, minHeat, near, budget, &around).size());
     }
 }
 

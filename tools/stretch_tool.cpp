@@ -67,7 +67,9 @@ public:
             for (int k = 0; k < pieces; ++k) {
                 moved.clear();
                 model::pull(w, id, step, r, &moved);
-                for (ParticleId made : model::stretch(w, rule)) moved.push_back({made, Vec3::Zero()});
+                const model::Ball region = around(w, moved, rule.dMax * w.params().r0);
+                for (ParticleId made : model::stretch(w, rule, -1, {}, model::kUnlimited, &region))
+                    moved.push_back({made, Vec3::Zero()});
                 tether(w, moved);
             }
         });
@@ -126,6 +128,19 @@ private:
         return m_plane ? onPlane(c, p, *m_plane) : c.pointAtDepth(p.x, p.y, m_depth);
     }
     static constexpr double kEdgeOn = 0.7;   // sin 45 degrees
+
+    /// A ball holding every particle the pull moved, `margin` wider: the
+    /// openings a pull makes are there (a pass of the rule over the world
+    /// cost more than the solver's step on a 100,000-particle sheet, at
+    /// every pointer event).
+    static model::Ball around(const World& w, const std::vector<std::pair<ParticleId, Vec3>>& moved, double margin) {
+        const model::ParticleSet& s = w.particles();
+        Eigen::AlignedBox3d box;
+        for (const auto& [pid, by] : moved)
+            if (const int i = s.indexOf(pid); i >= 0) box.extend(s.p[i]);
+        if (box.isEmpty()) return {};
+        return {box.center(), 0.5 * box.diagonal().norm() + margin};
+    }
 
     /// The world's stretching rule with the tool's opening threshold: a pull
     /// stretches smoothly, so openings are filled before they reach 2 r0.

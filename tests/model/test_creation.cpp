@@ -45,6 +45,7 @@ private slots:
     void holeIsFilled();
     void stretchIsIdleOnARestingSheet();
     void stretchFillsAnOpenedSheet();
+    void stretchInARegionIsTheFilteredPass();
     void localStretchFillsOnlyNearItsParticleAndEnds();
     void crowdedParticlesAreRemoved();
     void localStretchRunsOnWhileItsRegionMoves();
@@ -144,6 +145,28 @@ void TestCreation::stretchFillsAnOpenedSheet() {
     QVERIFY(closestPair(w) >= 1.0 - 1e-9);
     // new particles face like their parents
     for (ParticleId id : created) QVERIFY(w.particles().normal(w.particles().indexOf(id)).z() > 0.999);
+}
+
+// A pass confined to a ball makes exactly the particles of a pass over the
+// world whose filter turns down every midpoint outside the ball, in the same
+// order, however little of the world the ball holds.
+void TestCreation::stretchInARegionIsTheFilteredPass() {
+    World opened = scenes::hexSheet(900);
+    for (Vec3& p : opened.particles().p) p *= 2.1;   // every bond opened to 2.1 r0
+    opened.touch();
+    const Vec3 centre = opened.particles().p[450];
+    for (double radius : {0.0, 3.0, 9.5, 200.0}) {
+        const Ball ball{centre, radius};
+        World filtered = opened, confined = opened;
+        const PlacementFilter inside = [&](Vec3& at, Vec3&) { return (at - centre).norm() <= radius; };
+        const auto a = stretch(filtered, {}, -1, inside);
+        const auto b = stretch(confined, {}, -1, {}, kUnlimited, &ball);
+        qInfo("a ball of %.1f r0: %d and %d created", radius, int(a.size()), int(b.size()));
+        QCOMPARE(b.size(), a.size());
+        QCOMPARE(filtered.particles().p, confined.particles().p);
+        if (radius >= 9.5) QVERIFY(b.size() > 20);
+        if (radius == 0) QVERIFY(b.empty());
+    }
 }
 
 // A local rule (what Stretch leaves running after its release) fills the
