@@ -4,6 +4,7 @@
 #include "shaders.inc"   // generated from resources/shaders by CMake
 
 #include <cmath>
+#include <numbers>
 
 namespace surfel::render {
 
@@ -33,9 +34,11 @@ std::vector<float> iconGeometry(Icon icon) {
         add(0, 0, 0, 0.2f, 0.9f, 0.2f), add(0, s, 0, 0.2f, 0.9f, 0.2f);
         add(0, 0, 0, 0.3f, 0.4f, 1), add(0, 0, s, 0.3f, 0.4f, 1);
     }
-    if (icon == DiscIcon) {   // a square of side r0 as a strip; the shader keeps the disc of radius r0 / 2
-        add(-0.5f, -0.5f, 0, 1, 1, 1), add(0.5f, -0.5f, 0, 1, 1, 1);
-        add(-0.5f, 0.5f, 0, 1, 1, 1), add(0.5f, 0.5f, 0, 1, 1, 1);
+    if (icon == DiscIcon) {   // a triangle around the disc of radius r0 / 2, which the shader cuts round
+        for (int k = 0; k < 3; ++k) {
+            const double a = 2 * std::numbers::pi * k / 3 + std::numbers::pi / 2;
+            add(float(std::cos(a)), float(std::sin(a)), 0, 1, 1, 1);   // at twice the inradius
+        }
     }
     return v;
 }
@@ -235,7 +238,7 @@ void Renderer::drawParticles(const RenderScene& s, RenderMode mode) {
     m_gl.Uniform1i(m_gl.GetUniformLocation(prog, "uRound"), icon == DiscIcon);
     if (icon == PointIcon) m_gl.Enable(GL_PROGRAM_POINT_SIZE);
     m_gl.BindVertexArray(m_iconVao[icon]);
-    const GLenum prim = icon == PointIcon ? GL_POINTS : icon == AxesIcon ? GL_LINES : GL_TRIANGLE_STRIP;
+    const GLenum prim = icon == PointIcon ? GL_POINTS : icon == AxesIcon ? GL_LINES : GL_TRIANGLES;
     m_gl.DrawArraysInstanced(prim, 0, m_iconVertices[icon], n);
 }
 
