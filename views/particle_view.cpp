@@ -119,6 +119,7 @@ void ParticleView::paintGL() {
         mode = render::RenderMode::Discs;
     m_renderer.draw(scene, m_state.camera, mode);
     m_drawnRevision = m_state.snapshot->revision;
+    ++m_framesDrawn;
     m_frameMs = clock.nsecsElapsed() * 1e-6;   // CPU side; the GPU finishes asynchronously
 }
 

@@ -48,6 +48,8 @@ public:
     std::shared_ptr<const SurfaceMesh> mesh() const { return m_meshes.latest(); }
     /// Revision of the snapshot drawn last (0: none yet).
     std::uint64_t drawnRevision() const { return m_drawnRevision; }
+    /// Frames drawn since the view was made (for the editor benchmark).
+    std::uint64_t framesDrawn() const { return m_framesDrawn; }
 
 protected:
     void initializeGL() override;
@@ -63,7 +65,7 @@ private:
     render::Renderer m_renderer;
     QTimer m_timer;
     QString m_glStatus = "OpenGL not initialised yet";
-    std::uint64_t m_drawnRevision = 0;
+    std::uint64_t m_drawnRevision = 0, m_framesDrawn = 0;
     double m_frameMs = 0;
 };
 

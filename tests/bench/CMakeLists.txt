@@ -23,6 +23,10 @@ else()
 endif()
 target_link_libraries(bench_fit PRIVATE surfel_model_io Qt6::Widgets Qt6::Charts)
 
+# the editor at scale (needs a display with OpenGL: run under xvfb-run)
+add_executable(bench_editor bench_editor.cpp)
+target_link_libraries(bench_editor PRIVATE surfel_editor)
+
 add_executable(bench_integrators bench_integrators.cpp)
 target_link_libraries(bench_integrators PRIVATE surfel_model Qt6::Widgets Qt6::Charts)
 
