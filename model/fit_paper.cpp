@@ -11,6 +11,8 @@ namespace surfel::model {
 
 namespace {
 
+constexpr double kMostGrowth = 6;   // particles grown a sample, at most
+
 /// The median distance from a sample to its nearest other sample: with a
 /// fixed particle at every sample, a spacing that the samples themselves
 /// keep. (The lattice spacing of the samples' density, Surfel's r0, is about
@@ -73,11 +75,18 @@ FitResult fitPaper(const std::vector<Vec3>& input, const FitOptions& o) {
     // search range (the largest gap) decides which gaps fill (note 7.4).
     StretchRule bridge;
     bridge.dMax = std::max(bridge.dMin, st.maxGap / r0);
-    const int few = 1;   // until nothing more grows
+    // Until nothing more grows, or the growth has made kMostGrowth particles
+    // a sample: nothing in the method keeps it near the samples, and where
+    // the normals of real data disagree it grows sheets without end (CGAL's
+    // bunny at 2,000 points: 1,519 pieces after 507 s). A uniform sample of
+    // a sphere needs 2.9 a sample at this spacing.
+    const std::size_t most = std::size_t(kMostGrowth * st.seeds);
     for (st.rounds = 0; st.rounds < o.maxRounds; ++st.rounds) {
-        const int made = int(st.closed ? grow(w, GrowRule{}).size() : stretch(w, bridge).size());
+        const std::size_t room = most > std::size_t(st.grown) ? most - std::size_t(st.grown) : 0;
+        const int made = room == 0 ? 0 : int(st.closed ? grow(w, GrowRule{}, -1, {}, room).size()
+                                                       : stretch(w, bridge, -1, {}, room).size());
         st.grown += made;
-        if (made < few) break;
+        if (made == 0) break;
         if (!relax(w, o.settleSteps, o, "growing")) return res.cancelled = true, res;
     }
 
