@@ -49,23 +49,29 @@ std::vector<ParticleId> stretch(World& w, const StretchRule& rule, double minHea
     // what the pass looks at: every particle, or those a pair with its
     // midpoint in the region can involve, with their neighbours within the
     // emptiness radius of such a midpoint
+    // (no copy of the positions for a pass over the world: the step runs it)
     std::vector<int> look;
-    std::vector<Vec3> at;
-    const double reach = region ? region->radius + (0.5 * rule.dMax + rule.rEmpty) * base * most : 0;
-    for (int i = 0; i < s.size(); ++i)
-        if (!region || (s.p[i] - region->centre).squaredNorm() <= reach * reach) {
-            look.push_back(i);
-            at.push_back(s.p[i]);
-        }
+    std::vector<Vec3> local;
+    if (region) {
+        const double reach = region->radius + (0.5 * rule.dMax + rule.rEmpty) * base * most;
+        for (int i = 0; i < s.size(); ++i)
+            if ((s.p[i] - region->centre).squaredNorm() <= reach * reach) {
+                look.push_back(i);
+                local.push_back(s.p[i]);
+            }
+    }
+    const std::vector<Vec3>& at = region ? local : s.p;
+    const int count = int(at.size());
     Occupancy occ(at, rule.rEmpty * base * most);
     const SpatialIndex index(at);
     std::vector<ParticleId> created;
     std::vector<int> near;
-    for (int a = 0; a < int(look.size()) && created.size() < limit; ++a) {
-        const int i = look[a];
+    for (int a = 0; a < count && created.size() < limit; ++a) {
+        const int i = region ? look[a] : a;
         if (s.heat[i] < minHeat) continue;
         index.within(at[a], rule.dMax * base * most, near);
-        for (int& b : near) b = look[b];
+        if (region)
+            for (int& b : near) b = look[b];
         std::sort(near.begin(), near.end());
         for (int j : near) {
             if (j <= i || s.heat[j] < minHeat) continue;
