@@ -73,6 +73,7 @@ struct Solid {
     double margin = 0.5;       ///< (r0) shaper keeps particle centres this far outside
     double reach = 2;          ///< (r0) attractor range
     double friction = 0;       ///< shaper: share of its own motion it gives the particles it touches (0..1)
+    bool traps = true;         ///< shaper: what it pinches against another trapping shaper is deleted; else squeezed out
     double heat = 0;           ///< particles within heatReach are raised to this heat
     double heatReach = 1;      ///< (r0)
     bool active = true;

@@ -372,7 +372,7 @@ int World::apply(const TimelineAction& a) {
             s.flags[i] = a.kind == ActionKind::Pin ? s.flags[i] | ParticleFlag::Fixed : s.flags[i] & ~ParticleFlag::Fixed;
         break;
     case ActionKind::Erase: {
-        std::vector<ParticleId> doomed;
+        std::vector<ParticleId> doomed = trappedBetweenShapers();
         for (int i : hit) doomed.push_back(s.id[i]);
         for (ParticleId id : doomed) s.remove(id);
         m_deleted += doomed.size();
@@ -425,7 +425,7 @@ void World::markFrozen() {
 void World::applySolids(StepResult& res) {
     ParticleSet& s = m_particles;
     const double r0 = m_params.r0;
-    std::vector<ParticleId> doomed;
+    std::vector<ParticleId> doomed = trappedBetweenShapers();
     for (const Solid& so : m_solids) {
         if (!so.active) continue;
         if (so.heat > 0)
@@ -446,10 +446,9 @@ void World::applySolids(StepResult& res) {
             for (int i : particlesInside(s, so, 0)) doomed.push_back(s.id[i]);
         }
     }
-    // trapped: pushed out of one shaper into another (two tools closing on
-    // it, paper Figure 12), a particle has nowhere to go and is deleted
+    // pushed out of one shaper deep into another, a particle has nowhere to go
     for (const Solid& so : m_solids) {
-        if (!so.active || so.role != SolidRole::Shaper) continue;
+        if (!so.active || so.role != SolidRole::Shaper || !so.traps) continue;
         for (int i : particlesInside(s, so, 0.5 * so.margin * r0))
             if (!(s.flags[i] & ParticleFlag::Fixed)) doomed.push_back(s.id[i]);
     }
@@ -458,6 +457,30 @@ void World::applySolids(StepResult& res) {
     for (ParticleId id : doomed) s.remove(id);
     if (!doomed.empty()) touch();
     res.deleted += int(doomed.size());
+}
+
+// Trapped between two tools closing on it (paper Figure 12): a particle
+// inside the margins of two trapping shapers that push it opposite ways (more
+// than 120 degrees apart) has no place near it that keeps clear of both, so
+// it is deleted before either pushes it into the other. Two shapers side by
+// side (a seam, a concave corner) push it the same way or across: it stays.
+std::vector<ParticleId> World::trappedBetweenShapers() const {
+    const ParticleSet& s = m_particles;
+    std::vector<ParticleId> trapped;
+    auto trapping = [](const Solid& so) { return so.active && so.role == SolidRole::Shaper && so.traps; };
+    if (std::count_if(m_solids.begin(), m_solids.end(), trapping) < 2) return trapped;
+    std::vector<Vec3> firstPush(std::size_t(s.size()), Vec3::Zero());   // zero: in no margin yet
+    for (const Solid& so : m_solids) {
+        if (!trapping(so)) continue;
+        for (int i : particlesInside(s, so, so.margin * m_params.r0)) {
+            Vec3 g;
+            so.signedDistance(s.p[i], g);
+            Vec3& first = firstPush[std::size_t(i)];
+            if (first.isZero()) first = g;
+            else if (first.dot(g) < -0.5 && !(s.flags[i] & ParticleFlag::Fixed)) trapped.push_back(s.id[i]);
+        }
+    }
+    return trapped;
 }
 
 void World::applyHeat() {

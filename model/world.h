@@ -202,6 +202,7 @@ private:
     void advanceTimeline();
     void markFrozen();
     void applySolids(StepResult& res);
+    std::vector<ParticleId> trappedBetweenShapers() const;
     void applyHeat();
     void applyCreation(StepResult& res);
     void applyLocalStretches(double minHeat, const std::function<void(std::size_t)>& spend, std::size_t& budget);

@@ -63,6 +63,7 @@ QJsonObject solidToJson(const Solid& so, const ParticleSet& s) {
     o["margin"] = so.margin;
     o["reach"] = so.reach;
     o["friction"] = so.friction;
+    o["traps"] = so.traps;
     o["heat"] = so.heat;
     o["heat_reach"] = so.heatReach;
     o["active"] = so.active;
@@ -197,6 +198,7 @@ public:
         opt("heat", so.heat);
         opt("heat_reach", so.heatReach);
         if (o.contains("active")) so.active = boolean(o["active"], what + " active");
+        if (o.contains("traps")) so.traps = boolean(o["traps"], what + " traps");
         for (const QJsonValue v : o["held"].toArray()) so.held.push_back(ParticleId(step(v, what + " held id")));
         const auto problems = so.problems();
         if (!problems.empty()) fail(QString::fromStdString(problems.front()));

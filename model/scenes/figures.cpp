@@ -145,8 +145,10 @@ World stretchScene() {
     const int rows = 24, cols = 21;
     appendSheet(w, rows, cols, Vec3::Zero());
     const Vec3 centre(10.25, 11.5 * kRow, 0);
-    // pin the rim
-    Solid rim = makeSolid(SolidShape::Box, SolidRole::Shaper, centre, Vec3(9.2, 10.5 * kRow, 1));
+    // pin the rim: rows 1 to 21 and columns 1.5 to 19 stay free. The box's
+    // edges lie half a row from any particle, so no rounding of the scene
+    // (scaled by 1e-3, say) decides whether a row is pinned
+    Solid rim = makeSolid(SolidShape::Box, SolidRole::Shaper, Vec3(centre.x(), 11 * kRow, 0), Vec3(9.2, 10.5 * kRow, 1));
     action(w, 0, ActionKind::Pin, makeSolid(SolidShape::Box, SolidRole::Shaper, centre, Vec3(20, 20, 1)));
     action(w, 0, ActionKind::Unpin, rim);
     Solid ball = makeSolid(SolidShape::Sphere, SolidRole::Shaper, centre - Vec3(0, 0, 4), Vec3(3, 3, 3));
@@ -203,6 +205,10 @@ World handleScene() {
                                Vec3(tool, tool, tool));
         ball.name = side < 0 ? "lower press" : "upper press";
         ball.friction = 1;   // the layers go in with the balls rather than sliding off them
+        // what the presses pinch is squeezed out into the rims that fuse, not
+        // deleted: with the 3 particles they trap deleted, the tunnel wall
+        // tore within 4,000 steps of relaxing (2 components, 4 loops)
+        ball.traps = false;
         const std::uint32_t id = w.addSolid(ball);
         const Vec3 pressed(xh, 0, bend + side * (tool - 1)), drawnBack(xh, 0, bend + side * (tool + 2.5));
         key(w, id, 0, ball.position);
@@ -243,7 +249,9 @@ World torusScene() {
     p.crowdEvery = 5;
     World w = sphere(800, p);
     w.setPlaying(true);
-    const double R = sphereRadius(800, p.r0), tool = 0.45 * R, start = R + tool + 1, end = tool + 0.2;
+    // the tools close until they overlap by 1 r0: what lies between them
+    // then is trapped (inside both margins) and deleted, as in the paper
+    const double R = sphereRadius(800, p.r0), tool = 0.45 * R, start = R + tool + 1, end = tool - 0.5;
     for (int side = -1; side <= 1; side += 2) {
         Solid s = makeSolid(SolidShape::Sphere, SolidRole::Shaper, Vec3(0, 0, side * start), Vec3(tool, tool, tool));
         s.name = side < 0 ? "lower tool" : "upper tool";

@@ -326,14 +326,19 @@ void scaleScene(World& w, double s) {
     for (Vec3& x : ps.restP) x *= s;
     for (Vec3& wv : ps.omega) wv /= s;
     for (Spring& sp : w.springs()) sp.anchor *= s;
-    std::vector<Solid> solids = w.solids();
-    for (Solid& so : solids) {
+    auto scaleSolid = [s](Solid& so) {
         so.position *= s;
+        so.lastMove *= s;
         const double sweep = so.size.z();
         so.size *= s;
-        if (so.shape == SolidShape::Torus) so.size.z() = sweep;
-    }
+        if (so.shape == SolidShape::Torus) so.size.z() = sweep;   // degrees, not a length
+    };
+    std::vector<Solid> solids = w.solids();
+    for (Solid& so : solids) scaleSolid(so);
     w.setSolids(std::move(solids));
+    // the timeline moves the solids to places and acts in regions: both are lengths
+    for (SolidKey& k : w.timeline().keys) k.position *= s;
+    for (TimelineAction& a : w.timeline().actions) scaleSolid(a.region);
     w.touch();
 }
 

@@ -63,7 +63,7 @@ World roundedDisc(const RoundedDisc& shape, double spacing, const Params& params
 void perturb(World& w, double amplitude, unsigned seed = 1);
 
 /// The same scene s times larger: positions, r0, spring anchors, solids'
-/// positions and sizes (a torus's sweep stays), and the angular velocities
+/// positions and sizes (a torus's sweep stays), the timeline's keys and regions, and the angular velocities
 /// 1 / s (time goes with r0: speeds stay). In the scene's own units nothing
 /// else changes, so the scaled world steps as the original does.
 void scaleScene(World& w, double s);

@@ -98,11 +98,20 @@ void TestFigures::sphereBecomesATorus() {
     TopologyReport t = analyze(triangulate(w.particles(), w.params().r0));
     QCOMPARE(t.genus, 0);
     QCOMPARE(t.boundaryLoops, 0);
+    const std::vector<ParticleId> sphere = w.particles().id;
     play(w);
     t = analyze(triangulate(w.particles(), w.params().r0));
-    qInfo("sphere -> torus: %d particles (%llu created, %llu deleted), %d components, genus %d, %d boundary loops, "
-          "chi %d", w.particles().size(), (unsigned long long)w.createdCount(), (unsigned long long)w.deletedCount(),
+    int sphereGone = 0;   // old sphere particles trapped between the tools
+    for (ParticleId id : sphere) sphereGone += w.particles().indexOf(id) < 0;
+    qInfo("sphere -> torus: %d particles (%llu created, %llu deleted, %d of them the sphere's), %d components, genus %d, "
+          "%d boundary loops, chi %d",
+          w.particles().size(), (unsigned long long)w.createdCount(), (unsigned long long)w.deletedCount(), sphereGone,
           t.components, t.genus, t.boundaryLoops, t.eulerCharacteristic);
+    // paper Figure 12: particles are made by stretching as the torus forms, and
+    // old sphere particles are deleted when trapped between the two tools
+    QVERIFY(w.createdCount() > 0);
+    QVERIFY(w.deletedCount() > 0);
+    QVERIFY(sphereGone > 0);
     QCOMPARE(t.components, 1);
     QCOMPARE(t.boundaryLoops, 0);   // closed
     QCOMPARE(t.genus, 1);           // with one handle: a torus

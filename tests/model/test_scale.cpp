@@ -5,9 +5,12 @@
 // r / r0, so nothing but rounding differs between the scales. Checked on a
 // perturbed sheet, a sphere and a fitted torus at 1e-3 and 1e3, through the
 // guarded run the command line uses (its stability cap must agree too).
+// Every figure of the paper also plays its timeline the same at 1e-3 and
+// 1e3: solids moved by keys, regions acted on, particles made and deleted.
 #include "model/analysis.h"
 #include "model/fit.h"
 #include "model/guarded_run.h"
+#include "model/scenes/figures.h"
 #include "model/scenes/generators.h"
 #include "model/triangulate.h"
 #include "samplers.h"
@@ -61,6 +64,22 @@ double relativeDifference(const World& a, const World& b, double scale) {
     return worst / box.diagonal().norm();
 }
 
+struct Played {
+    World world;
+    TopologyReport topology;
+};
+
+/// Plays a figure's timeline on one thread, to its end or to step `until`.
+Played played(World w, std::uint64_t until) {
+    Params p = w.params();
+    p.threads = 1;
+    w.setParams(p);
+    while (w.playing() && w.timelineClock() < until)
+        if (!w.step().ok) qFatal("a figure's step failed");
+    Played out{w, analyze(triangulate(w))};
+    return out;
+}
+
 }  // namespace
 
 class TestScale : public QObject {
@@ -71,6 +90,42 @@ private slots:
         QTest::addColumn<double>("s");
         for (const char* scene : {"sheet", "sphere", "fitted torus"})
             for (double s : {1e-3, 1e3}) QTest::newRow(qPrintable(QString("%1 x%2").arg(scene).arg(s))) << QString(scene) << s;
+    }
+    void scaledFiguresPlayAlike_data() {
+        QTest::addColumn<QString>("figure");
+        QTest::addColumn<double>("s");
+        for (const std::string& name : scenes::figureNames())
+            for (double s : {1e-3, 1e3}) QTest::newRow(qPrintable(QString("%1 x%2").arg(name.c_str()).arg(s))) << QString(name.c_str()) << s;
+    }
+    void scaledFiguresPlayAlike() {
+        QFETCH(QString, figure);
+        QFETCH(double, s);
+        World base;
+        QVERIFY(scenes::figureByName(figure.toStdString(), base));
+        World scaled = base;
+        scenes::scaleScene(scaled, s);
+        // the stretch figure is followed to step 2,500: past it the tearing front
+        // amplifies rounding (5e-9 of the extent at 2,500, a particle made one step
+        // sooner at 3,140), as any perturbation of the scene would
+        std::uint64_t until = figure == "stretch" ? 2500 : UINT64_MAX;
+        if (quick()) until = std::min<std::uint64_t>(until, 600);
+        const Played a = played(base, until), b = played(scaled, until);
+        const double diff = relativeDifference(a.world, b.world, s);
+        qInfo("%s x%g: %llu steps, %d particles (%llu made, %llu deleted), genus %d, %d loops; differs by %.3g of the extent",
+              qPrintable(figure), s, (unsigned long long)a.world.timelineClock(), a.world.particles().size(),
+              (unsigned long long)a.world.createdCount(), (unsigned long long)a.world.deletedCount(), a.topology.genus,
+              a.topology.boundaryLoops, diff);
+        QCOMPARE(b.world.timelineClock(), a.world.timelineClock());
+        QCOMPARE(b.world.particles().size(), a.world.particles().size());
+        QCOMPARE(b.world.createdCount(), a.world.createdCount());
+        QCOMPARE(b.world.deletedCount(), a.world.deletedCount());
+        QVERIFY2(diff < 1e-6, qPrintable(QString::number(diff)));
+        QCOMPARE(b.topology.components, a.topology.components);
+        QCOMPARE(b.topology.boundaryLoops, a.topology.boundaryLoops);
+        QCOMPARE(b.topology.genus, a.topology.genus);
+        // every solid where the timeline put it, to scale
+        for (std::size_t k = 0; k < a.world.solids().size(); ++k)
+            QVERIFY((b.world.solids()[k].position / s - a.world.solids()[k].position).norm() <= 1e-9 * (1 + a.world.solids()[k].position.norm()));
     }
     void scaledScenesStepAlike() {
         QFETCH(QString, scene);

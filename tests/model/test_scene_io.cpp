@@ -71,6 +71,7 @@ World richScene() {
     needle.size = Vec3(4, 0.75, 2.5);
     needle.frame = randomRotation(rng);
     needle.friction = 0.5;
+    needle.traps = false;   // squeezes out what it pinches
     w.addSolid(needle);
     w.timeline().keys.push_back({boxId, 5, Vec3(1, 1, 1), randomRotation(rng)});
     w.timeline().keys.push_back({boxId, 50, Vec3(2, 1, 1), Quat::Identity()});
@@ -150,6 +151,7 @@ void TestSceneIo::roundTripIsExact() {
     QVERIFY(back.solids()[0].frame.coeffs() == w.solids()[0].frame.coeffs());
     QCOMPARE(back.solids()[2].mesh->triangles().size(), std::size_t(4));
     QVERIFY(!back.solids()[1].active);
+    QVERIFY(back.solids()[0].traps && !back.solids()[3].traps);
     QCOMPARE(back.timeline().keys.size(), std::size_t(2));
     QCOMPARE(back.timeline().actions.size(), std::size_t(2));
     QCOMPARE(back.timeline().end(), std::uint64_t(80));

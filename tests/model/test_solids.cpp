@@ -61,6 +61,8 @@ private slots:
     void frictionFollowsATurningSolid();
     void badMeshesAreRefused();
     void shaperIsImpenetrable();
+    void shapersClosingTrapWhatLiesBetween();
+    void shapersSideBySideTrapNothing();
     void attractorPullsParticlesOntoItsSurface();
     void moverCarriesWhatIsInside();
     void eraserDeletesWhatIsInside();
@@ -238,6 +240,69 @@ void TestSolids::shaperIsImpenetrable() {
     for (const Vec3& p : w.particles().p) lifted += p.z() > 1;
     qInfo("%d particles lifted above z = 1", lifted);
     QVERIFY(lifted >= 10);
+}
+
+void TestSolids::shapersClosingTrapWhatLiesBetween() {
+    // two balls close on a sheet from either side until their margins overlap
+    // around the axis: what lies in both margins is deleted, nothing else is
+    World w = scenes::hexSheet(400);
+    const double r0 = w.params().r0;
+    for (int i = 0; i < w.particles().size(); ++i)
+        if (w.particles().p[i].head<2>().norm() > 7) w.particles().flags[i] |= ParticleFlag::Fixed;
+    const std::uint32_t below = w.addSolid(solidOf(SolidShape::Sphere, SolidRole::Shaper, Vec3(0, 0, -3), Vec3(2, 2, 2)));
+    const std::uint32_t above = w.addSolid(solidOf(SolidShape::Sphere, SolidRole::Shaper, Vec3(0, 0, 3), Vec3(2, 2, 2)));
+    const double reach = 2 + 0.5 * r0;   // a ball's radius and its margin
+    std::vector<ParticleId> trapped;
+    double farthest = 0;
+    for (int k = 1; k <= 80; ++k) {   // to 2.2 r0 from the sheet: the margins overlap within 1.19 r0 of the axis
+        const double z = 3 - 0.01 * k;
+        w.placeSolid(below, Vec3(0, 0, -z), Quat::Identity());
+        w.placeSolid(above, Vec3(0, 0, z), Quat::Identity());
+        const ParticleSet before = w.particles();
+        QVERIFY(w.step().ok);
+        for (int i = 0; i < before.size(); ++i) {
+            if (w.particles().indexOf(before.id[i]) >= 0) continue;
+            trapped.push_back(before.id[i]);
+            const Vec3& p = before.p[i];   // where it was when the step began: in both margins
+            QVERIFY((p - Vec3(0, 0, -z)).norm() < reach + 0.02 && (p - Vec3(0, 0, z)).norm() < reach + 0.02);
+            farthest = std::max(farthest, p.head<2>().norm());
+        }
+    }
+    qInfo("%zu particles trapped and deleted, the farthest %.2f r0 from the axis", trapped.size(), farthest);
+    QVERIFY(trapped.size() >= 3);
+    QCOMPARE(w.particles().size(), 400 - int(trapped.size()));
+    QCOMPARE(w.deletedCount(), std::uint64_t(trapped.size()));
+    QVERIFY(farthest < 1.25 * r0);
+    // shapers that do not trap squeeze the same particles out instead
+    World squeezed = scenes::hexSheet(400);
+    for (int i = 0; i < squeezed.particles().size(); ++i)
+        if (squeezed.particles().p[i].head<2>().norm() > 7) squeezed.particles().flags[i] |= ParticleFlag::Fixed;
+    for (double side : {-1.0, 1.0}) {
+        Solid ball = solidOf(SolidShape::Sphere, SolidRole::Shaper, Vec3(0, 0, side * 2.2), Vec3(2, 2, 2));
+        ball.traps = false;
+        squeezed.addSolid(ball);
+    }
+    for (int k = 0; k < 80; ++k) QVERIFY(squeezed.step().ok);
+    QCOMPARE(squeezed.deletedCount(), std::uint64_t(0));
+}
+
+void TestSolids::shapersSideBySideTrapNothing() {
+    // a sheet pressed onto two boxes that meet under it: over the seam it lies in
+    // both margins, but both push it up, and it has a place clear of both
+    World w = scenes::hexSheet(400);
+    double seam = 1e9;   // under a column of particles
+    for (const Vec3& p : w.particles().p) seam = std::abs(p.x()) < std::abs(seam) ? p.x() : seam;
+    w.addSolid(solidOf(SolidShape::Box, SolidRole::Shaper, Vec3(seam - 11.8, 0, -1.4), Vec3(12, 12, 1)));
+    w.addSolid(solidOf(SolidShape::Box, SolidRole::Shaper, Vec3(seam + 11.8, 0, -1.4), Vec3(12, 12, 1)));
+    int overSeam = 0;
+    for (const Vec3& p : w.particles().p) overSeam += std::abs(p.x() - seam) < 0.2;
+    QVERIFY(overSeam >= 5);
+    for (int k = 0; k < 50; ++k) QVERIFY(w.step().ok);
+    QCOMPARE(w.deletedCount(), std::uint64_t(0));
+    QCOMPARE(w.particles().size(), 400);
+    double lowest = 1e9;
+    for (const Vec3& p : w.particles().p) lowest = std::min(lowest, p.z());
+    QVERIFY(lowest >= -0.4 + 0.5 - 1e-9);   // lifted onto the margin above the boxes' tops
 }
 
 void TestSolids::attractorPullsParticlesOntoItsSurface() {
