@@ -71,13 +71,18 @@ int ForceField::threadsFor(int n) const {
     return n < kParallelMinParticles ? 1 : threadCount();
 }
 
-void ForceField::prepare(const ConfigView& c, ForceResult& out) {
-    const int n = int(c.p.size());
-    const int threads = threadsFor(n);
+void ForceField::resize(const ConfigView& c, ForceResult& out) {
+    const std::size_t n = c.p.size();
     m_normals.resize(n);
     out.f.resize(n);
     out.t.resize(n);
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+}
+
+// A work-sharing loop: called inside the evaluation's parallel region (or
+// outside one, by a single thread).
+void ForceField::prepare(const ConfigView& c, ForceResult& out) {
+    const int n = int(c.p.size());
+#pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
         m_normals[i] = c.q[i] * Vec3::UnitZ();
         out.f[i].setZero();
@@ -290,8 +295,8 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     ++m_evaluations;
     if (m_bruteForce) return evaluateBruteForce(c, out);
     const int threads = threadsFor(int(c.p.size()));
-    if (listStale(c.p)) rebuild(c.p);
-    prepare(c, out);
+    const bool checked = std::exchange(m_checkedFor, nullptr) == c.p.data() && m_builtScale >= m_listScale;
+    if (!checked && listStale(c.p)) rebuild(c.p);
     const int blocks = m_list.blockCount();
     const bool sleeping = markAwakeBlocks(c);
     m_skipSleepers = sleeping;
@@ -307,11 +312,19 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     // each phase's blocks largest first, handed out one at a time: the last
     // to finish is a small one, so the other thread waits less at the phase's
     // end (and a thread the system deschedules holds up one block, not half)
-    for (int phase = 0; phase < 2; ++phase) {
-        const std::vector<int>& todo = m_phaseOrder[phase];
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1 && blocks > 2)
-        for (std::size_t k = 0; k < todo.size(); ++k)
-            if (const int b = todo[k]; needed(b)) m_blockEnergy[b] = (this->*block)(b, c, out);
+    // one parallel region for the whole evaluation, its stages parted by the
+    // loops' barriers: a region's start wakes the other thread, which on a
+    // small world costs as much as the work it then shares
+    resize(c, out);
+#pragma omp parallel num_threads(threads) if (threads > 1 && blocks > 2)
+    {
+        prepare(c, out);
+        for (int phase = 0; phase < 2; ++phase) {
+            const std::vector<int>& todo = m_phaseOrder[phase];
+#pragma omp for schedule(dynamic, 1)
+            for (std::size_t k = 0; k < todo.size(); ++k)
+                if (const int b = todo[k]; needed(b)) m_blockEnergy[b] = (this->*block)(b, c, out);
+        }
     }
     out.energy = 0;
     for (double e : m_blockEnergy) out.energy += e;   // fixed order: deterministic

@@ -63,6 +63,12 @@ public:
     /// their count changed or the list is shorter than the factor needs.
     bool listStale(const std::vector<Vec3>& p) const;
 
+    /// The caller has just checked the list against `p` (and rebuilt it if
+    /// stale): the next evaluation, if it is of these very positions, skips
+    /// the check. One pass over the particles and one parallel region fewer
+    /// a step, which is what a step of a thousand particles costs.
+    void listCheckedFor(const std::vector<Vec3>& p) { m_checkedFor = p.data(); }
+
     /// Forces a rebuild before the next evaluation (after edits).
     void invalidate() { m_list.invalidate(); }
     /// Rebuilds now; returns the cache-friendly order of the particles
@@ -96,6 +102,7 @@ public:
 
 private:
     /// Normals of the configuration, zeroed outputs.
+    void resize(const ConfigView& c, ForceResult& out);
     void prepare(const ConfigView& c, ForceResult& out);
     /// Marks the blocks holding an awake particle; true when any particle sleeps.
     bool markAwakeBlocks(const ConfigView& c);
@@ -127,6 +134,7 @@ private:
     bool m_bruteForce = false;
     bool m_chunked = true;
     bool m_orderApplied = false;
+    const Vec3* m_checkedFor = nullptr;   ///< positions the list was last checked against (one evaluation)
     bool m_skipSleepers = false;   ///< this pass: a pair of two sleepers is left out
     std::uint64_t m_evaluations = 0;
 };

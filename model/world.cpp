@@ -166,16 +166,28 @@ double World::kineticEnergy() const {
     });
 }
 
-/// True when every value of a proposed next state is finite.
-static bool finite(const Motion& m, int threads) {
+namespace {
+
+struct NextCheck {
+    bool finite = true;     ///< every value of the proposed next state is
+    double maxForce = 0;    ///< largest force on a particle free to move, at the step's start
+};
+
+/// Both in one pass (one parallel region, not two).
+NextCheck check(const Motion& m, const ParticleSet& s, const ForceResult& start, int threads) {
     const int n = int(m.p.size());
     int bad = 0;
-#pragma omp parallel for reduction(+ : bad) schedule(static) num_threads(threads) if (threads > 1)
-    for (int i = 0; i < n; ++i)
-        bad += !(m.p[i].allFinite() && m.v[i].allFinite() && m.omega[i].allFinite() &&
-                 m.q[i].coeffs().allFinite());
-    return bad == 0;
+    double maxForce2 = 0;
+#pragma omp parallel for reduction(+ : bad) reduction(max : maxForce2) schedule(static) num_threads(threads) if (threads > 1)
+    for (int i = 0; i < n; ++i) {
+        bad += !(m.p[i].allFinite() && m.v[i].allFinite() && m.omega[i].allFinite() && m.q[i].coeffs().allFinite());
+        if (!(s.flags[i] & (ParticleFlag::Fixed | ParticleFlag::Frozen)))
+            maxForce2 = std::max(maxForce2, start.f[i].squaredNorm());
+    }
+    return {bad == 0, std::sqrt(maxForce2)};
 }
+
+}  // namespace
 
 // Rebuild the neighbour list at the start of a step (not mid-step, where the
 // integrator holds per-index state) and move particles into the list's cell
@@ -528,6 +540,7 @@ StepResult World::advance() {
     StepResult res;
     advanceTimeline();
     reorderIfStale();
+    m_field.listCheckedFor(m_particles.p);   // fresh for these positions: the step's first evaluation need not check again
     noticeOutsideChanges(res);
     if (res.woke > 0) m_integrator->reset();   // cached forces left out the sleeper pairs of the woken
     markFrozen();
@@ -542,7 +555,8 @@ StepResult World::advance() {
 
     // Divergence guard: the next state is only adopted when it is finite,
     // so a rejected step leaves the world exactly as it was.
-    if (!finite(m_next, threads) || !std::isfinite(res.potential)) {
+    const NextCheck next = check(m_next, s, m_start, threads);
+    if (!next.finite || !std::isfinite(res.potential)) {
         m_integrator->reset();
         ++m_rolledBack;
         res.ok = false;
@@ -556,12 +570,7 @@ StepResult World::advance() {
     s.v.swap(m_next.v);
     s.omega.swap(m_next.omega);
     s.q.swap(m_next.q);
-    double maxForce2 = 0;
-#pragma omp parallel for reduction(max : maxForce2) schedule(static) num_threads(threads) if (threads > 1)
-    for (int i = 0; i < s.size(); ++i)
-        if (!(s.flags[i] & (ParticleFlag::Fixed | ParticleFlag::Frozen)))
-            maxForce2 = std::max(maxForce2, m_start.f[i].squaredNorm());
-    res.maxForce = std::sqrt(maxForce2);
+    res.maxForce = next.maxForce;
     ++m_steps;
     const int wokeBefore = res.woke;
     if (m_params.sleeping) {
