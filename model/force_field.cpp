@@ -295,7 +295,8 @@ void ForceField::evaluate(const ConfigView& c, ForceResult& out) {
     ++m_evaluations;
     if (m_bruteForce) return evaluateBruteForce(c, out);
     const int threads = threadsFor(int(c.p.size()));
-    const bool checked = std::exchange(m_checkedFor, nullptr) == c.p.data() && m_builtScale >= m_listScale;
+    const Vec3* const checkedFor = std::exchange(m_checkedFor, nullptr);
+    const bool checked = checkedFor && checkedFor == c.p.data() && m_builtScale >= m_listScale;
     if (!checked && listStale(c.p)) rebuild(c.p);
     const int blocks = m_list.blockCount();
     const bool sleeping = markAwakeBlocks(c);

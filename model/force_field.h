@@ -67,7 +67,9 @@ public:
     /// stale): the next evaluation, if it is of these very positions, skips
     /// the check. One pass over the particles and one parallel region fewer
     /// a step, which is what a step of a thousand particles costs.
-    void listCheckedFor(const std::vector<Vec3>& p) { m_checkedFor = p.data(); }
+    void listCheckedFor(const std::vector<Vec3>& p) { m_checkedFor = p.empty() ? nullptr : p.data(); }
+    /// Withdraws listCheckedFor (the step's evaluations are done).
+    void forgetListCheck() { m_checkedFor = nullptr; }
 
     /// Forces a rebuild before the next evaluation (after edits).
     void invalidate() { m_list.invalidate(); }

@@ -551,6 +551,7 @@ StepResult World::advance() {
                           m_params.maxStep * u.length, threads, u.inertia(), u.length};
     auto source = [this](const ConfigView& c, ForceResult& out) { evaluate(c, out); };
     res.clamped = m_integrator->advance(s, m_next, source, st, m_start);
+    m_field.forgetListCheck();   // edits after the step may move particles in place
     res.potential = m_start.energy;
 
     // Divergence guard: the next state is only adopted when it is finite,
