@@ -45,6 +45,7 @@ private slots:
     void resultsIndependentOfThreadCount();
     void chunkedKernelIsTheScalarOne_data();
     void chunkedKernelIsTheScalarOne();
+    void emptyWorldsStepAndFindWhatIsAdded();
 };
 
 void TestNeighbours::listEqualsBruteForce_data() {
@@ -217,6 +218,31 @@ void TestNeighbours::chunkedKernelIsTheScalarOne() {
     for (int i = 0; i < s.size(); ++i) differ += chunked.f[i] != scalar.f[i] || chunked.t[i] != scalar.t[i];
     QVERIFY2(differ == 0, qPrintable(QString("%1 of %2 particles differ").arg(differ).arg(s.size())));
     QCOMPARE(chunked.energy, scalar.energy);
+}
+
+// A world evaluated and stepped empty, then given particles, then emptied again: the
+// list is built for what is added (the pair repels), with every integrator
+// and two threads (an empty world's positions have no storage at all).
+void TestNeighbours::emptyWorldsStepAndFindWhatIsAdded() {
+    for (IntegratorKind kind : kIntegrators) {
+        Params p;
+        p.integrator = kind;
+        p.threads = 2;
+        World w(p);
+        QCOMPARE(w.potentialEnergy(), 0.0);   // evaluated before any step (as `info` does)
+        for (int k = 0; k < 3; ++k) QVERIFY(w.step().ok);
+        ParticleInit a, b;
+        b.p = Vec3(0.9, 0, 0);
+        const ParticleId ia = w.add(a), ib = w.add(b);
+        for (int k = 0; k < 20; ++k) QVERIFY(w.step().ok);
+        const ParticleSet& s = w.particles();
+        const double apart = (s.p[s.indexOf(ib)] - s.p[s.indexOf(ia)]).norm();
+        QVERIFY2(apart > 0.95, qPrintable(QString("%1: %2 r0 apart").arg(toString(kind)).arg(apart)));
+        w.remove(ia);
+        w.remove(ib);
+        for (int k = 0; k < 3; ++k) QVERIFY(w.step().ok);
+        QCOMPARE(w.particles().size(), 0);
+    }
 }
 
 QTEST_GUILESS_MAIN(TestNeighbours)
