@@ -384,7 +384,7 @@ int World::apply(const TimelineAction& a) {
             s.flags[i] = a.kind == ActionKind::Pin ? s.flags[i] | ParticleFlag::Fixed : s.flags[i] & ~ParticleFlag::Fixed;
         break;
     case ActionKind::Erase: {
-        std::vector<ParticleId> doomed = trappedBetweenShapers();
+        std::vector<ParticleId> doomed;
         for (int i : hit) doomed.push_back(s.id[i]);
         for (ParticleId id : doomed) s.remove(id);
         m_deleted += doomed.size();

@@ -284,6 +284,17 @@ void TestSolids::shapersClosingTrapWhatLiesBetween() {
     }
     for (int k = 0; k < 80; ++k) QVERIFY(squeezed.step().ok);
     QCOMPARE(squeezed.deletedCount(), std::uint64_t(0));
+    // an erase action deletes what lies in its region and nothing else, even
+    // with two tools closed on the sheet (trapping is the step's, not the action's)
+    World closed = scenes::hexSheet(400);
+    for (double side : {-1.0, 1.0})
+        closed.addSolid(solidOf(SolidShape::Sphere, SolidRole::Shaper, Vec3(0, 0, side * 2.2), Vec3(2, 2, 2)));
+    TimelineAction erase;
+    erase.kind = ActionKind::Erase;
+    erase.region = solidOf(SolidShape::Sphere, SolidRole::Eraser, Vec3(0, 0, 50), Vec3(1, 1, 1));   // holds nothing
+    QCOMPARE(closed.apply(erase), 0);
+    QCOMPARE(closed.particles().size(), 400);
+    QCOMPARE(closed.deletedCount(), std::uint64_t(0));
 }
 
 void TestSolids::shapersSideBySideTrapNothing() {
