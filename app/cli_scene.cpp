@@ -63,6 +63,8 @@ void addTopology(QJsonObject& o, const Mesh& m) {
     o["non_manifold_vertices"] = t.nonManifoldVertices;
     o["flipped_faces"] = t.flippedFaces;
     o["inconsistent_edges"] = t.inconsistentEdges;
+    o["degenerate_faces"] = t.degenerateFaces;
+    o["duplicate_faces"] = t.duplicateFaces;
     o["area"] = t.area;
 }
 

@@ -18,6 +18,8 @@ add_library(surfel_model STATIC
   stability.cpp
   spatial_index.cpp
   triangulate.cpp
+  umbrella.cpp
+  mesh_repair.cpp
   creation.cpp
   adaptive_spacing.cpp
   fit.cpp

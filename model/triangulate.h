@@ -6,11 +6,17 @@
 /// The paper's rule: a triangle of neighbouring particles is kept when the
 /// smallest sphere through its corners (centred on its circumcentre) holds no
 /// other particle (facing the triangle's way: one facing away is the far
-/// side of a part thinner than the sphere). Beyond the paper: triangles are wound so their normals
-/// agree with the particle normals (unoriented particles take the winding of
-/// neighbouring faces), slivers and gap-spanning triangles are dropped by a
-/// circumradius bound, and edges shared by more than two triangles keep the
-/// two smallest, so the output is edge-manifold.
+/// side of a part thinner than the sphere). Beyond the paper: triangles are
+/// wound so their normals agree with the particle normals (unoriented
+/// particles take the winding of neighbouring faces), slivers and
+/// gap-spanning triangles are dropped by a circumradius bound, and each
+/// particle's umbrella is reconciled with its neighbours': triangles are
+/// taken best-shaped first, and one that would overlap another at a corner,
+/// seen in that corner's tangent plane, is refused. Small holes are filled,
+/// and where a particle's triangles still form several fans the gaps between
+/// them are closed where a triangle fits, or the smaller fans dropped (their
+/// holes are boundary loops). The output is edge- and vertex-manifold and
+/// consistently wound.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -52,6 +58,8 @@ struct TopologyReport {
     int nonManifoldVertices = 0;   ///< vertices whose faces do not form one fan
     int flippedFaces = 0;          ///< faces whose normal disagrees with their vertex normals
     int inconsistentEdges = 0;     ///< interior edges run the same way by both faces
+    int degenerateFaces = 0;       ///< a corner repeated, or corners on one line
+    int duplicateFaces = 0;        ///< faces on the corners of an earlier face
     int eulerCharacteristic = 0;   ///< V - E + F
     int genus = 0;                 ///< (2C - chi - B) / 2, for orientable surfaces
     double area = 0;

@@ -58,6 +58,7 @@ surfel_test(test_sample_surface SOURCES model/test_sample_surface.cpp LIBS surfe
 surfel_test(test_fit_scans SOURCES model/test_fit_scans.cpp LIBS surfel_model_io LABELS "unit;long")
 target_compile_definitions(test_fit_scans PRIVATE SURFEL_SAMPLES="${PROJECT_SOURCE_DIR}/resources/samples")
 surfel_test(test_triangulate SOURCES model/test_triangulate.cpp LIBS surfel_model LABELS unit)
+surfel_test(test_exports SOURCES model/test_exports.cpp LIBS surfel_model_io LABELS "unit;long")
 surfel_test(test_mesh_io SOURCES model/test_mesh_io.cpp LIBS surfel_model_io LABELS unit)
 target_compile_definitions(test_mesh_io PRIVATE SURFEL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 surfel_test(test_bad_input SOURCES model/test_bad_input.cpp LIBS surfel_model_io LABELS unit)

@@ -101,6 +101,8 @@ void TestFit::closedShapes() {
     QCOMPARE(t.boundaryLoops, 0);
     QCOMPARE(t.genus, s.genus);
     QCOMPARE(t.nonManifoldEdges, 0);
+    QCOMPARE(t.nonManifoldVertices, 0);
+    QCOMPARE(t.inconsistentEdges, 0);
     QCOMPARE(t.flippedFaces, 0);
     QVERIFY2(o.meanToTruth < (noise > 0 ? 0.015 : 0.005), qPrintable(QString::number(o.meanToTruth)));
 }

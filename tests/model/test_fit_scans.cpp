@@ -129,7 +129,12 @@ void TestFitScans::realModelsStayOnTheirSamples() {
     QVERIFY2(r.stats.particles < 1.25 * 2000, qPrintable(QString("%1 particles").arg(r.stats.particles)));
     const MeshDistance d = distanceToMesh(samples, r.mesh);   // the samples' diagonal is 1
     QVERIFY2(d.mean < 5e-3, qPrintable(QString("mean distance %1").arg(d.mean)));
+    // what an importer checks: one fan a vertex, one winding, no empty faces
     QCOMPARE(r.topology.nonManifoldEdges, 0);
+    QCOMPARE(r.topology.nonManifoldVertices, 0);
+    QCOMPARE(r.topology.inconsistentEdges, 0);
+    QCOMPARE(r.topology.degenerateFaces, 0);
+    QCOMPARE(r.topology.duplicateFaces, 0);
     // the README's table: the source's topology against the fit's
     const TopologyReport truth = analyze(source);
     const TopologyReport& t = r.topology;

@@ -3,6 +3,7 @@
 // the genus, components and boundaries of generated surfaces.
 #include "test_util.h"
 
+#include "model/scenes/figures.h"
 #include "model/scenes/generators.h"
 #include "model/triangulate.h"
 
@@ -25,6 +26,8 @@ void verifyClean(const TopologyReport& t) {
     QCOMPARE(t.nonManifoldVertices, 0);
     QCOMPARE(t.flippedFaces, 0);
     QCOMPARE(t.inconsistentEdges, 0);
+    QCOMPARE(t.degenerateFaces, 0);
+    QCOMPARE(t.duplicateFaces, 0);
 }
 
 }  // namespace
@@ -43,6 +46,9 @@ private slots:
     void aVacancyIsNoHoleButAGapIs();
     void aLonePatchIsNotClosedOnItself();
     void vacanciesMeetingAtACornerAreNoHoles();
+    void aBentQuadKeepsOneSplit();
+    void fansMeetingAtAParticleAreJoinedOrParted();
+    void aStretchedSheetTriangulatesManifold();
 };
 
 void TestTriangulate::sphereIsClosedGenusZero() {
@@ -215,6 +221,75 @@ void TestTriangulate::vacanciesMeetingAtACornerAreNoHoles() {
     const TopologyReport t = topologyOf(w);
     verifyClean(t);
     QCOMPARE(t.boundaryLoops, 1);   // the sheet's rim only
+    QCOMPARE(t.genus, 0);
+}
+
+// A square twisted out of its plane (two opposite corners raised and
+// lowered by 0.2 r0): each corner lies outside the smallest sphere of the
+// other three, so all four triangles pass the empty-sphere rule, and both
+// splits overlap. Kept, they ran every rim edge the same way twice (4
+// inconsistent edges, each corner's faces overlapping). One split must stay.
+void TestTriangulate::aBentQuadKeepsOneSplit() {
+    const std::vector<Vec3> p{{0, 0, 0}, {1, 0, 0}, {1, 1, 0.2}, {0, 1, -0.2}};
+    const std::vector<Vec3> n(4, Vec3::UnitZ());
+    const Mesh m = triangulate(p, n, std::vector<bool>(4, true), 1.0);
+    const TopologyReport t = analyze(m);
+    QCOMPARE(t.faces, 2);
+    QCOMPARE(t.boundaryLoops, 1);
+    QCOMPARE(t.boundaryEdges, 4);   // the square's sides; the split's diagonal has two faces
+    QCOMPARE(t.genus, 0);
+    verifyClean(t);
+    // the two faces cover the square once (1.06 r0^2 with the twist; all
+    // four covered it twice)
+    QVERIFY(std::abs(t.area - 1) < 0.1);
+}
+
+// Two triangles that meet only at a particle (a bow tie: the triangles
+// between them are too wide for the candidate reach) give that particle two
+// fans, which an importer reports as a non-manifold vertex. Where the gap
+// between the fans is under 120 degrees and its far side within reach, a
+// face closes it; where not, the smaller fan goes and leaves a hole.
+void TestTriangulate::fansMeetingAtAParticleAreJoinedOrParted() {
+    auto bowTie = [](double gap, double spoke) {
+        auto at = [](double degrees, double r) {
+            const double a = degrees * std::numbers::pi / 180;
+            return Vec3(r * std::cos(a), r * std::sin(a), 0);
+        };
+        // fan one from 0 to 50 degrees, fan two from 190 to 360 - gap: the
+        // far gap (140 degrees, its ends 1.88 r0 apart) never closes
+        const std::vector<Vec3> p{Vec3::Zero(), at(0, spoke), at(50, 1), at(190, 1), at(360 - gap, spoke)};
+        const std::vector<Vec3> n(p.size(), Vec3::UnitZ());
+        return triangulate(p, n, std::vector<bool>(p.size(), true), 1.0);
+    };
+    // 115 degrees between spokes of 1.2 r0: ends 2.02 r0 apart, past the
+    // candidate reach (1.8 r0) but within a hole's (2.25 r0)
+    const Mesh joined = bowTie(115, 1.2);
+    TopologyReport t = analyze(joined);
+    verifyClean(t);
+    QCOMPARE(t.faces, 3);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 1);
+    // 125 degrees: the gap is too wide to close; one fan of the two is left
+    const Mesh parted = bowTie(125, 1.2);
+    t = analyze(parted);
+    verifyClean(t);
+    QCOMPARE(t.faces, 1);
+    QCOMPARE(t.boundaryLoops, 1);
+}
+
+// The stretch figure, played to the end of its timeline: where the ball has
+// broken through, the sheet crowds and folds, and particles stand off a
+// common plane. Triangulated there, overlapping faces had given 24
+// non-manifold vertices and 22 inconsistent edges.
+void TestTriangulate::aStretchedSheetTriangulatesManifold() {
+    World w = scenes::stretchScene();
+    while (w.playing()) QVERIFY(w.step().ok);
+    const TopologyReport t = analyze(triangulate(w));
+    qInfo("stretch at step %llu: %d faces, %d component(s), %d loop(s), genus %d",
+          (unsigned long long)w.stepCount(), t.faces, t.components, t.boundaryLoops, t.genus);
+    verifyClean(t);
+    QCOMPARE(t.degenerateFaces, 0);
+    QCOMPARE(t.duplicateFaces, 0);
     QCOMPARE(t.genus, 0);
 }
 

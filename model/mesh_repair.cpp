@@ -1,0 +1,315 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "mesh_repair.h"
+
+#include "mesh_edges.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <unordered_set>
+
+namespace surfel::model::meshing {
+
+namespace {
+
+constexpr std::size_t kMaxHoleCorners = 12;
+
+/// Triangulates a hole, its corners in order, by cutting off the ear of the
+/// shortest diagonal each time; false (nothing made) where a diagonal is an
+/// edge already or one `spans` refuses.
+bool clipEars(const std::vector<Vec3>& p, std::vector<int> v,
+              const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
+              const std::function<bool(int, int)>& spans, std::vector<Face>& out) {
+    while (v.size() > 3) {
+        const int n = int(v.size());
+        int best = -1;
+        double bestLength = 0;
+        for (int i = 0; i < n; ++i) {
+            const int a = v[(i + n - 1) % n], b = v[(i + 1) % n];
+            const double length = (p[a] - p[b]).squaredNorm();
+            if (best < 0 || length < bestLength) best = i, bestLength = length;
+        }
+        const int a = v[(best + n - 1) % n], c = v[best], b = v[(best + 1) % n];
+        if (adj.count(edgeKey(a, b)) || !spans(a, b)) return false;
+        out.push_back({a, c, b});
+        v.erase(v.begin() + best);
+    }
+    out.push_back({v[0], v[1], v[2]});
+    return true;
+}
+
+/// The walks round the holes of a mesh, each hole's corners in order. A
+/// hole runs each of its edges against the one face on it, with the hole on
+/// its left. Where holes meet at a corner (two vacancies in a row of a
+/// lattice pinch the corner between them) the walk goes on along the edge
+/// that turns least to the right, the hole's own, so that each hole is one
+/// walk rather than the two a dead end.
+std::vector<std::vector<int>> holeWalks(const Mesh& mesh, const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
+                                        std::size_t maxCorners) {
+    const std::vector<Face>& faces = mesh.faces;
+    const std::vector<Vec3>& p = mesh.vertices;
+    auto directed = [](int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); };
+    struct Out {
+        int to, face;
+    };
+    std::unordered_map<int, std::vector<Out>> leaving;   // hole edges from each corner
+    for (const auto& [key, list] : adj) {
+        if (list.size() != 1) continue;
+        const int a = int(key >> 32), b = int(key & 0xffffffffu);
+        const bool ab = direction(faces[list[0]], a, b) > 0;
+        leaving[ab ? b : a].push_back({ab ? a : b, list[0]});
+    }
+    // nullptr where no hole edge leaves `to` (the faces' winding flips there)
+    auto after = [&](int from, int to, int face) -> const Out* {
+        const auto found = leaving.find(to);
+        if (found == leaving.end()) return nullptr;
+        const std::vector<Out>& out = found->second;
+        if (out.size() == 1) return &out[0];
+        const Face& f = faces[face];
+        const Vec3 n = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);
+        const Vec3 u = p[from] - p[to];
+        const Out* best = nullptr;
+        double bestTurn = 0;
+        for (const Out& o : out) {
+            const Vec3 w = p[o.to] - p[to];
+            double ccw = std::atan2(n.dot(u.cross(w)) / std::max(n.norm(), 1e-300), u.dot(w));
+            const double cw = ccw <= 0 ? -ccw : 2 * std::numbers::pi - ccw;   // clockwise from u
+            if (!best || cw < bestTurn) best = &o, bestTurn = cw;
+        }
+        return best;
+    };
+    std::vector<std::vector<int>> walks;
+    std::unordered_set<std::uint64_t> walked;
+    for (const auto& [start, out] : leaving)
+        for (const Out& o : out) {
+            if (walked.count(directed(start, o.to))) continue;
+            std::vector<int> v{start};
+            int from = start;
+            const Out* at = &o;
+            bool closed = false;
+            while (at && v.size() <= maxCorners && walked.insert(directed(from, at->to)).second) {
+                if (at->to == start) {
+                    closed = true;
+                    break;
+                }
+                v.push_back(at->to);
+                const Out* next = after(from, at->to, at->face);
+                from = at->to;
+                at = next;
+            }
+            if (closed && v.size() >= 3) walks.push_back(std::move(v));
+        }
+    return walks;
+}
+
+/// Face f's corners after v, in its winding: the rays (v, x) and (v, y) it spans.
+std::pair<int, int> raysAt(const Face& f, int v) {
+    const int k = f[0] == v ? 0 : f[1] == v ? 1 : 2;
+    return {f[(k + 1) % 3], f[(k + 2) % 3]};
+}
+
+/// How many fans the k faces at v make (faces joined through edges at v).
+int fanCount(const std::vector<Face>& faces, const int* at, int k, int v) {
+    constexpr int kSmall = 32;
+    if (k < 2) return k;
+    std::array<int, kSmall> small;
+    std::vector<int> large;
+    int* parent = small.data();
+    if (k > kSmall) {
+        large.resize(k);
+        parent = large.data();
+    }
+    std::iota(parent, parent + k, 0);
+    auto find = [&](int x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    int fans = k;
+    for (int a = 0; a < k; ++a) {
+        const auto [ax, ay] = raysAt(faces[at[a]], v);
+        for (int b = a + 1; b < k; ++b) {
+            const auto [bx, by] = raysAt(faces[at[b]], v);
+            if (ax != bx && ax != by && ay != bx && ay != by) continue;
+            const int ra = find(a), rb = find(b);
+            if (ra != rb) parent[ra] = rb, --fans;
+        }
+    }
+    return fans;
+}
+
+/// One fan of faces about a vertex. An open fan's faces run from the ray to
+/// `first` round to the ray to `last`.
+struct Fan {
+    std::vector<int> faces;
+    int first = -1, last = -1;   // -1 for a closed fan
+};
+
+/// The fans of vertex v, given the (live) faces at it.
+std::vector<Fan> fansAt(const std::vector<Face>& faces, const std::vector<int>& at, int v) {
+    UnionFind join(int(at.size()));
+    for (std::size_t a = 0; a < at.size(); ++a)
+        for (std::size_t b = a + 1; b < at.size(); ++b) {
+            const auto [ax, ay] = raysAt(faces[at[a]], v);
+            const auto [bx, by] = raysAt(faces[at[b]], v);
+            if (ax == bx || ax == by || ay == bx || ay == by) join.join(int(a), int(b));
+        }
+    std::vector<Fan> out;
+    std::vector<int> fanOf(at.size(), -1);
+    for (std::size_t a = 0; a < at.size(); ++a) {
+        int& slot = fanOf[join.find(int(a))];
+        if (slot < 0) slot = int(out.size()), out.emplace_back();
+        out[slot].faces.push_back(at[a]);
+    }
+    for (Fan& fan : out)
+        for (int f : fan.faces) {
+            const auto [x, y] = raysAt(faces[f], v);
+            bool arrives = false, leaves = false;   // does another face of the fan end at x, start at y?
+            for (int g : fan.faces) {
+                const auto [gx, gy] = raysAt(faces[g], v);
+                arrives = arrives || gy == x;
+                leaves = leaves || gx == y;
+            }
+            if (!arrives) fan.first = x;
+            if (!leaves) fan.last = y;
+        }
+    return out;
+}
+
+/// The repair of the vertices of several fans, face by face.
+class FanRepair {
+public:
+    FanRepair(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans)
+        : m_faces(mesh.faces), m_frames(frames), m_spans(spans), m_alive(m_faces.size(), 1), m_at(mesh.vertices.size()) {
+        for (int f = 0; f < int(m_faces.size()); ++f)
+            for (int v : m_faces[f]) m_at[v].push_back(f);
+    }
+
+    void repair(std::vector<int> work) {
+        while (!work.empty()) {
+            const int v = work.back();
+            work.pop_back();
+            std::vector<Fan> fans = fansAt(m_faces, live(v), v);
+            while (fans.size() > 1 && closeAGap(v, fans)) fans = fansAt(m_faces, live(v), v);
+            if (fans.size() < 2) continue;
+            const auto largest = std::max_element(fans.begin(), fans.end(), [](const Fan& a, const Fan& b) {
+                return a.faces.size() < b.faces.size();
+            });
+            for (auto fan = fans.begin(); fan != fans.end(); ++fan)
+                if (fan != largest)
+                    for (int f : fan->faces) {
+                        m_alive[f] = 0;
+                        for (int c : m_faces[f])
+                            if (c != v) work.push_back(c);   // its other corners may part now
+                    }
+        }
+        std::vector<Face> kept;
+        for (std::size_t f = 0; f < m_faces.size(); ++f)
+            if (m_alive[f]) kept.push_back(m_faces[f]);
+        m_faces = std::move(kept);
+    }
+
+private:
+    const std::vector<int>& live(int v) {
+        std::vector<int>& list = m_at[v];
+        list.erase(std::remove_if(list.begin(), list.end(), [&](int f) { return !m_alive[f]; }), list.end());
+        return list;
+    }
+
+    // closes the narrowest gap that a face can close; false where none can
+    bool closeAGap(int v, const std::vector<Fan>& fans) {
+        if (!m_frames.oriented(v)) return false;
+        std::optional<Face> best;
+        double bestGap = 2 * std::numbers::pi / 3;
+        for (const Fan& from : fans)
+            for (const Fan& to : fans) {
+                const int b = from.last, a = to.first;
+                if (&from == &to || a < 0 || b < 0 || a == b) continue;
+                double gap = std::fmod(m_frames.angle(v, a) - m_frames.angle(v, b), 2 * std::numbers::pi);
+                if (gap < 0) gap += 2 * std::numbers::pi;
+                const Face f{v, b, a};
+                if (gap < bestGap && m_spans(a, b) && edgeFree(b, a) && fits(f)) best = f, bestGap = gap;
+            }
+        if (!best) return false;
+        const int id = int(m_faces.size());
+        m_faces.push_back(*best);
+        m_alive.push_back(1);
+        for (int c : *best) m_at[c].push_back(id);
+        return true;
+    }
+
+    // the face (v, b, a) may close a gap when its edge b-a has no face, or
+    // one that runs it a -> b
+    bool edgeFree(int b, int a) {
+        int count = 0;
+        bool against = true;
+        for (int f : live(a))
+            if (const int d = direction(m_faces[f], a, b)) {
+                ++count;
+                against = against && d == 1;
+            }
+        return count == 0 || (count == 1 && against);
+    }
+
+    bool fits(const Face& f) {
+        for (int k = 0; k < 3; ++k) {
+            const int c = f[k];
+            if (!m_frames.oriented(c)) continue;
+            const Sector s = m_frames.sector(f, k);
+            if (s.span >= std::numbers::pi) return false;
+            for (int g : live(c)) {
+                const Face& other = m_faces[g];
+                const int at = other[0] == c ? 0 : other[1] == c ? 1 : 2;
+                if (overlap(s, m_frames.sector(other, at))) return false;
+            }
+        }
+        return true;
+    }
+
+    std::vector<Face>& m_faces;
+    const TangentFrames& m_frames;
+    const std::function<bool(int, int)>& m_spans;
+    std::vector<char> m_alive;
+    std::vector<std::vector<int>> m_at;
+};
+
+}  // namespace
+
+void joinFans(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans) {
+    // the faces at each vertex as compressed rows: a clean mesh (almost
+    // every one) is checked without a list per vertex
+    const int nv = int(mesh.vertices.size());
+    std::vector<int> start(nv + 1, 0), list(3 * mesh.faces.size());
+    for (const Face& f : mesh.faces)
+        for (int v : f) ++start[v + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (int f = 0; f < int(mesh.faces.size()); ++f)
+        for (int v : mesh.faces[f]) list[next[v]++] = f;
+    std::vector<int> work;
+    for (int v = 0; v < nv; ++v)
+        if (fanCount(mesh.faces, list.data() + start[v], start[v + 1] - start[v], v) > 1) work.push_back(v);
+    if (work.empty()) return;
+    FanRepair(mesh, frames, spans).repair(std::move(work));
+}
+
+void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans) {
+    const auto adj = edgeFaces(mesh.faces);
+    std::vector<Face> extra;
+    for (const std::vector<int>& v : holeWalks(mesh, adj, kMaxHoleCorners)) {
+        // the rim of a lone patch (its faces all on the loop's corners) is
+        // no hole: filling it would close the patch on itself
+        bool lonePatch = true;
+        for (std::size_t i = 0; i < v.size(); ++i)
+            for (int f : adj.at(edgeKey(v[i], v[(i + 1) % v.size()])))
+                for (int c : mesh.faces[f])
+                    lonePatch = lonePatch && std::find(v.begin(), v.end(), c) != v.end();
+        if (lonePatch) continue;
+        std::vector<Face> fill;
+        if (clipEars(mesh.vertices, v, adj, spans, fill)) extra.insert(extra.end(), fill.begin(), fill.end());
+    }
+    mesh.faces.insert(mesh.faces.end(), extra.begin(), extra.end());
+}
+
+}  // namespace surfel::model::meshing

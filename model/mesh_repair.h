@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The triangulation's repairs of what the candidate triangles leave: small
+/// holes, and particles whose triangles form several fans.
+
+#include "triangulate.h"
+#include "umbrella.h"
+
+#include <functional>
+
+namespace surfel::model::meshing {
+
+/// Fills the holes of three to six corners, wound against their neighbours.
+/// Where the manifold rule dropped a triangle whose edges each still have
+/// one face, a three-corner hole is left. Four corners are left
+/// where both splits of a bent, nearly co-circular quad pass the empty-sphere
+/// rule (on a curved surface each split's fourth corner lies off the other's
+/// plane, outside its sphere), so all four triangles overlap and the manifold
+/// rule drops some; or where a quad's diagonals are just past the candidate
+/// reach; five and six where such gaps meet a lattice defect. A hole is cut
+/// into triangles along its shortest diagonals when `spans` allows each.
+void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans);
+
+
+/// Makes every vertex's faces one fan. Where a vertex's faces form several
+/// (holes meeting at it, which an importer reports as a non-manifold
+/// vertex), the gap from one fan's last ray to the next fan's first is
+/// closed with a face when one fits: under 120 degrees about the vertex in
+/// its tangent plane, its far edge within `spans` and free, overlapping no
+/// corner's faces. What is still more than one fan keeps its largest; the
+/// others' faces are dropped, and the holes they leave are boundary loops
+/// of the mesh, reported as such.
+void joinFans(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans);
+
+}  // namespace surfel::model::meshing

@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "umbrella.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace surfel::model::meshing {
+
+namespace {
+
+double wrap(double a) {
+    a = std::fmod(a, 2 * std::numbers::pi);
+    return a < 0 ? a + 2 * std::numbers::pi : a;
+}
+
+}  // namespace
+
+bool overlap(const Sector& a, const Sector& b) {
+    // the faces of one fan share the rays between them exactly; a margin
+    // far below any real overlap keeps rounding from parting them
+    constexpr double kMargin = 1e-9;
+    return wrap(b.from - a.from) < a.span - kMargin || wrap(a.from - b.from) < b.span - kMargin;
+}
+
+TangentFrames::TangentFrames(const std::vector<Vec3>& p, const std::vector<Vec3>& n, std::vector<char> oriented)
+    : m_p(p), m_t1(p.size(), Vec3::Zero()), m_t2(p.size(), Vec3::Zero()), m_oriented(std::move(oriented)) {
+    m_oriented.resize(p.size(), 0);
+    for (std::size_t v = 0; v < p.size(); ++v) {
+        if (!m_oriented[v] || v >= n.size() || n[v].squaredNorm() == 0) {
+            m_oriented[v] = 0;
+            continue;
+        }
+        const Vec3 normal = n[v].normalized();
+        m_t1[v] = normal.unitOrthogonal();
+        m_t2[v] = normal.cross(m_t1[v]);
+    }
+}
+
+double TangentFrames::angle(int v, int w) const {
+    const Vec3 d = m_p[w] - m_p[v];
+    return std::atan2(d.dot(m_t2[v]), d.dot(m_t1[v]));
+}
+
+Sector TangentFrames::sector(const Face& f, int k) const {
+    const int v = f[k];
+    const double from = angle(v, f[(k + 1) % 3]);
+    return {from, wrap(angle(v, f[(k + 2) % 3]) - from)};
+}
+
+bool Umbrellas::fits(const Face& f) const {
+    for (int k = 0; k < 3; ++k) {
+        if (!m_frames.oriented(f[k])) continue;
+        const Sector s = m_frames.sector(f, k);
+        if (s.span >= std::numbers::pi) return false;   // seen from behind
+        for (int node = m_head[f[k]]; node >= 0; node = m_nodes[node].next)
+            if (overlap(s, m_nodes[node].sector)) return false;
+    }
+    return true;
+}
+
+void Umbrellas::add(const Face& f) {
+    for (int k = 0; k < 3; ++k) {
+        const int v = f[k];
+        if (!m_frames.oriented(v)) continue;
+        m_nodes.push_back({m_frames.sector(f, k), m_head[v]});
+        m_head[v] = int(m_nodes.size()) - 1;
+    }
+}
+
+}  // namespace surfel::model::meshing
