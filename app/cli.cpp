@@ -49,7 +49,7 @@ int runCli(const QStringList& args) {
         "  relax SCENE --steps N [-o OUT] [--threads T]\n"
         "  run SCENE [--steps N] -o OUT   play the scene's timeline to its end\n"
         "  info SCENE|MESH [--json]\n"
-        "  export SCENE -o MESH [--format F] [--steps N] [--heat-colours]\n"
+        "  export SCENE -o MESH [--format F] [--steps N] [--heat-colours] [--subdivide discs|loop] [--scale S]\n"
         "  fit POINTS -o MESH|SCENE [--open|--closed] [--spacing R] [--max-gap G] [--report REPORT.json]\n"
         "  render SCENE -o out.png [--mode points|axes|discs|wireframe|flat|smooth] [--size WxH]\n"
         "         [--steps N] [--camera YAW,PITCH[,ZOOM]] [--no-solids]\n"

@@ -7,6 +7,7 @@
 #include "model/guarded_run.h"
 #include "model/io/mesh_io.h"
 #include "model/io/safe_file.h"
+#include "model/subdivide.h"
 #include "model/triangulate.h"
 #include "views/render/osmesa_context.h"
 #include "views/render/renderer.h"
@@ -104,25 +105,51 @@ std::vector<Frame> playFrames(World& w, const QCommandLineParser& p, const QStri
 
 }  // namespace
 
-int cmdExport(const QStringList& args) {
-    QCommandLineParser p;
-    p.addOption({{"o", "output"}, "Mesh file to write; the extension picks the format.", "MESH"});
-    p.addOption({"format", "Force a format: objnomtl, ply, plyb, stl, stlb, gltf2, glb2, collada, 3mf.", "F"});
-    p.addOption({"steps", "Relax this many steps first.", "N"});
-    p.addOption({"heat-colours", "Colour vertices by heat (PLY, glTF, COLLADA)."});
-    const QString usage = "surfel export SCENE -o MESH [--format F] [--steps N] [--heat-colours]";
-    const QStringList pos = parse(p, args, usage, 1);
-    const QString output = requiredOutput(p, "MESH", usage);
-    if (!p.isSet("format") && !io::formatForPath(output))
-        throw UsageError{output + ": unknown mesh extension (use .obj, .ply, .stl, .gltf, .glb, .dae or .3mf)"};
-    World w = load(pos[0]);
-    relaxFor(w, p, pos[0]);
+namespace {
+
+/// The triangulated surface as exported: coloured by heat, subdivided and
+/// scaled as the options ask.
+Mesh exportedMesh(const World& w, const QCommandLineParser& p) {
     Mesh m = triangulate(w);
     if (p.isSet("heat-colours"))
         for (double h : w.particles().heat) {
             const float t = float(std::clamp(h, 0.0, 1.0));   // cold blue to hot red
             m.colours.push_back((1 - t) * Eigen::Vector3f(0.45f, 0.65f, 0.9f) + t * Eigen::Vector3f(0.95f, 0.15f, 0.1f));
         }
+    if (p.isSet("subdivide")) {
+        const QString scheme = p.value("subdivide");
+        if (scheme != "discs" && scheme != "loop")
+            throw UsageError{"--subdivide: '" + scheme + "' is not a scheme (use discs or loop)"};
+        std::vector<char> sharp(w.particles().size());
+        for (int i = 0; i < w.particles().size(); ++i) sharp[i] = w.particles().has(i, ParticleFlag::Unoriented);
+        m = subdivide(m, scheme == "loop" ? Subdivision::Loop : Subdivision::Discs, sharp);
+    }
+    const double scale = positiveNumber(p, "scale", 1);
+    for (Vec3& v : m.vertices) v *= scale;
+    return m;
+}
+
+}  // namespace
+
+int cmdExport(const QStringList& args) {
+    QCommandLineParser p;
+    p.addOption({{"o", "output"}, "Mesh file to write; the extension picks the format.", "MESH"});
+    p.addOption({"format", "Force a format: objnomtl, ply, plyb, stl, stlb, gltf2, glb2, collada, 3mf.", "F"});
+    p.addOption({"steps", "Relax this many steps first.", "N"});
+    p.addOption({"heat-colours", "Colour vertices by heat (PLY, glTF, COLLADA)."});
+    p.addOption({"subdivide", "One level of subdivision: discs (through the particles, tangent to their discs) or "
+                              "loop (Loop's, smoother, a little inside).", "SCHEME"});
+    p.addOption({"scale", "Multiply coordinates by S (scene units to the file's: glTF's are metres, 3MF's "
+                          "millimetres).", "S"});
+    const QString usage =
+        "surfel export SCENE -o MESH [--format F] [--steps N] [--heat-colours] [--subdivide discs|loop] [--scale S]";
+    const QStringList pos = parse(p, args, usage, 1);
+    const QString output = requiredOutput(p, "MESH", usage);
+    if (!p.isSet("format") && !io::formatForPath(output))
+        throw UsageError{output + ": unknown mesh extension (use .obj, .ply, .stl, .gltf, .glb, .dae or .3mf)"};
+    World w = load(pos[0]);
+    relaxFor(w, p, pos[0]);
+    const Mesh m = exportedMesh(w, p);
     try {
         io::exportMesh(m, p.value("output"), p.value("format"));
     } catch (const io::MeshError& e) {

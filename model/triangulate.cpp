@@ -9,6 +9,7 @@
 #include "world.h"
 
 #include <Eigen/Geometry>
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -55,15 +56,14 @@ void propagateWinding(std::vector<Candidate>& c) {
     }
 }
 
-/// The triangles of neighbouring particles that pass the paper's rule,
-/// wound along their oriented corners' normals.
-std::vector<Candidate> candidates(const std::vector<Vec3>& p, const std::vector<Vec3>& n,
-                                  const std::vector<char>& isOriented, double r0, const TriangulationOptions& opt,
-                                  const std::vector<double>* scale) {
-    const SpatialIndex index(p);
+/// The triangles of neighbouring particles whose first corner is in
+/// [begin, end) that pass the paper's rule, wound along their oriented
+/// corners' normals.
+void candidatesFrom(int begin, int end, const SpatialIndex& index, const std::vector<Vec3>& p,
+                    const std::vector<Vec3>& n, const std::vector<char>& isOriented, double r0,
+                    const TriangulationOptions& opt, const std::vector<double>* scale, std::vector<Candidate>& found) {
     const double maxScale = scale ? *std::max_element(scale->begin(), scale->end()) : 1.0;
     const double reach = opt.candidateRadius * r0 * maxScale;
-    std::vector<Candidate> found;
     std::vector<int> near;
     // the candidate's normal, for the empty-sphere test's filter (made once:
     // a std::function per candidate would allocate for its captures)
@@ -72,7 +72,7 @@ std::vector<Candidate> candidates(const std::vector<Vec3>& p, const std::vector<
     const std::function<bool(int)> sameSide = [&](int m) {
         return !hasNormal || !isOriented[m] || normal.dot(n[m]) > 0;
     };
-    for (int i = 0; i < int(p.size()); ++i) {
+    for (int i = begin; i < end; ++i) {
         index.within(p[i], reach, near);
         near.erase(std::remove_if(near.begin(), near.end(), [i](int j) { return j <= i; }), near.end());
         std::sort(near.begin(), near.end());
@@ -117,7 +117,29 @@ std::vector<Candidate> candidates(const std::vector<Vec3>& p, const std::vector<
                 found.push_back({face, R, hasNormal});
             }
     }
-    return found;
+}
+
+/// Every candidate, in the order of their first corner: blocks of particles
+/// are searched on all threads and their candidates joined in block order,
+/// so the result is the same for any thread count.
+std::vector<Candidate> candidates(const std::vector<Vec3>& p, const std::vector<Vec3>& n,
+                                  const std::vector<char>& isOriented, double r0, const TriangulationOptions& opt,
+                                  const std::vector<double>* scale) {
+    const SpatialIndex index(p);
+    constexpr int kBlock = 1024;
+    const int count = int(p.size()), blocks = (count + kBlock - 1) / kBlock;
+    std::vector<std::vector<Candidate>> found(blocks);
+    // dynamic blocks: a thread another process holds up leaves the rest to the others
+    const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1 && threads > 1)
+    for (int b = 0; b < blocks; ++b)
+        candidatesFrom(b * kBlock, std::min(count, (b + 1) * kBlock), index, p, n, isOriented, r0, opt, scale, found[b]);
+    std::vector<Candidate> all;
+    std::size_t total = 0;
+    for (const auto& f : found) total += f.size();
+    all.reserve(total);
+    for (const auto& f : found) all.insert(all.end(), f.begin(), f.end());
+    return all;
 }
 
 /// Each particle's umbrella, reconciled with its neighbours': candidates

@@ -43,6 +43,9 @@ struct TriangulationOptions {
     /// Per-vertex spacing factors (adaptive spacing): the radii above are in
     /// units of r0 times a triangle's mean factor. Null: every factor is 1.
     const std::vector<double>* scale = nullptr;
+    /// Threads for the candidate search (the same mesh for any count); 0:
+    /// OMP_NUM_THREADS, or every core.
+    int threads = 0;
 };
 
 /// `oriented[i]` false marks crease particles, whose normals are ignored.

@@ -14,6 +14,9 @@ model::Mesh triangulateSnapshot(const model::Snapshot& s) {
     }
     model::TriangulationOptions opt;
     if (!s.scale.empty()) opt.scale = &s.scale;
+    // the editor's solver has every core but one, the interface that one:
+    // a mesh made beside them on more threads would take from both
+    opt.threads = 1;
     return model::triangulate(s.p, normals, oriented, s.params.r0, opt);
 }
 

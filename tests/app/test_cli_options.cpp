@@ -108,6 +108,7 @@ private slots:
     void threadsChangeNoResult();
     void exportFormatOverridesTheExtension();
     void exportStepsRelaxFirst();
+    void exportSubdividesAndScales();
     void heatColoursFollowTheHeat();
     void fitTopologyOptions();
     void renderModesCameraAndSolids();
@@ -183,6 +184,37 @@ void TestCliOptions::exportStepsRelaxFirst() {
     QCOMPARE(surfel({"export", file("n.surfel"), "-o", file("unrelaxed.ply")}).code, 0);
     QCOMPARE(bytes(file("direct.ply")), bytes(file("later.ply")));
     QVERIFY(bytes(file("direct.ply")) != bytes(file("unrelaxed.ply")));
+}
+
+void TestCliOptions::exportSubdividesAndScales() {
+    // one level of either scheme: four faces for one, the same closed genus-0
+    // surface, manifold; --scale multiplies coordinates (the area by its square)
+    QCOMPARE(surfel({"new", "sphere", "--count", "300", "-o", file("s.surfel")}).code, 0);
+    QCOMPARE(surfel({"export", file("s.surfel"), "-o", file("coarse.obj")}).code, 0);
+    const QJsonObject coarse = info(file("coarse.obj"));
+    for (const QString scheme : {"discs", "loop"}) {
+        const QString path = file("fine-" + scheme + ".obj");
+        QCOMPARE(surfel({"export", file("s.surfel"), "--subdivide", scheme, "-o", path}).code, 0);
+        const QJsonObject fine = info(path);
+        QCOMPARE(fine["faces"].toInt(), 4 * coarse["faces"].toInt());
+        QCOMPARE(fine["vertices"].toInt(), coarse["vertices"].toInt() + coarse["edges"].toInt());
+        QCOMPARE(fine["genus"].toInt(), 0);
+        QCOMPARE(fine["boundary_loops"].toInt(), 0);
+        QCOMPARE(fine["non_manifold_vertices"].toInt(), 0);
+        QCOMPARE(fine["inconsistent_edges"].toInt(), 0);
+    }
+    // the discs' surface passes through the particles and bulges past the
+    // flat faces between them; Loop's lies inside
+    QVERIFY(info(file("fine-discs.obj"))["area"].toDouble() > coarse["area"].toDouble());
+    QVERIFY(info(file("fine-loop.obj"))["area"].toDouble() < coarse["area"].toDouble());
+    QCOMPARE(surfel({"export", file("s.surfel"), "--scale", "1000", "-o", file("mm.obj")}).code, 0);
+    const double ratio = info(file("mm.obj"))["area"].toDouble() / coarse["area"].toDouble();
+    QVERIFY2(std::abs(ratio / 1e6 - 1) < 1e-6, qPrintable(QString::number(ratio)));
+    const Run bad = surfel({"export", file("s.surfel"), "--subdivide", "butterfly", "-o", file("x.obj")});
+    QCOMPARE(bad.code, 2);
+    QVERIFY2(bad.err.contains("butterfly"), qPrintable(bad.err));
+    QCOMPARE(surfel({"export", file("s.surfel"), "--scale", "-1", "-o", file("x.obj")}).code, 2);
+    QVERIFY(!QFile::exists(file("x.obj")));
 }
 
 void TestCliOptions::heatColoursFollowTheHeat() {

@@ -66,9 +66,15 @@ int main(int argc, char** argv) {
         const World w = scenes::sphere(n);
         const ParticleSet& s = w.particles();
         Mesh mesh;
+        // on one thread and on the default (every core): the same mesh
+        TriangulationOptions one;
+        one.threads = 1;
+        const double tri1 = medianSeconds(3, [&] { mesh = triangulate(s, w.params().r0, one); });
         const double tri = medianSeconds(3, [&] { mesh = triangulate(s, w.params().r0); });
-        std::printf("%9d  %-14s %-10s %12.2f\n", n, "triangulate", "-", 1e3 * tri);
-        csv << n << ",triangulate,," << tri << "\n";
+        std::printf("%9d  %-14s %-10s %12.2f\n", n, "triangulate", "1 thread", 1e3 * tri1);
+        std::printf("%9d  %-14s %-10s %12.2f\n", n, "triangulate", "default", 1e3 * tri);
+        csv << n << ",triangulate,1 thread," << tri1 << "\n";
+        csv << n << ",triangulate,default," << tri << "\n";
 
         const double R = scenes::sphereRadius(n, w.params().r0);
         cam.frame(Vec3::Constant(-R), Vec3::Constant(R));

@@ -49,6 +49,7 @@ private slots:
     void aBentQuadKeepsOneSplit();
     void fansMeetingAtAParticleAreJoinedOrParted();
     void aStretchedSheetTriangulatesManifold();
+    void theMeshIsTheSameOnAnyThreads();
 };
 
 void TestTriangulate::sphereIsClosedGenusZero() {
@@ -291,6 +292,22 @@ void TestTriangulate::aStretchedSheetTriangulatesManifold() {
     QCOMPARE(t.degenerateFaces, 0);
     QCOMPARE(t.duplicateFaces, 0);
     QCOMPARE(t.genus, 0);
+}
+
+// The candidates are searched in blocks of particles on every thread and
+// joined in block order: the faces, in order, are the same on 1, 2 or 3.
+void TestTriangulate::theMeshIsTheSameOnAnyThreads() {
+    World w = scenes::sphere(5000);
+    relax(w, 20);
+    TriangulationOptions one;
+    one.threads = 1;
+    const Mesh reference = triangulate(w, one);
+    QVERIFY(reference.faces.size() > 9000);
+    for (int threads : {2, 3}) {
+        TriangulationOptions opt;
+        opt.threads = threads;
+        QVERIFY(triangulate(w, opt).faces == reference.faces);
+    }
 }
 
 QTEST_GUILESS_MAIN(TestTriangulate)
