@@ -26,8 +26,17 @@ namespace {
 // one position (STL has no shared vertices) are merged first, as a user
 // would, by a distance far below the spacing.
 const char* kScript = R"PY(
-import bpy, bmesh, json, sys
+import bpy, bmesh, importlib.util, json, sys
 files = sys.argv[sys.argv.index("--") + 1:]
+# Blender's glTF importer needs numpy (Debian's blender recommends it), and
+# Debian 12's (Blender 3.4) still calls np.bool, which numpy 1.24 removed
+if importlib.util.find_spec("numpy") is None:
+    print("SURFEL-NO-NUMPY")
+    files = [f for f in files if not f.endswith((".gltf", ".glb"))]
+else:
+    import numpy
+    if "bool" not in numpy.__dict__:
+        numpy.bool = bool
 importers = {
     "obj": lambda f: bpy.ops.wm.obj_import(filepath=f),
     "ply": lambda f: bpy.ops.import_mesh.ply(filepath=f),
@@ -135,7 +144,10 @@ void TestBlender::blenderFindsTheExportsManifold() {
         QVERIFY2(b["components"].toInt() == own.components && b["loops"].toInt() == own.boundaryLoops, qPrintable(what));
         // the same genus follows from the same counts: (2C - V + E - F - B) / 2
     }
-    QVERIFY2(reports == files.size(), qPrintable(output.right(2000) + QString::fromUtf8(blender.readAllStandardError()).right(2000)));
+    const bool noNumpy = output.contains("SURFEL-NO-NUMPY");
+    QVERIFY2(reports == files.size() - (noNumpy ? 2 : 0),
+             qPrintable(output.right(2000) + QString::fromUtf8(blender.readAllStandardError()).right(2000)));
+    if (noNumpy) QSKIP("glTF and GLB not checked: Blender's glTF importer needs numpy (apt install python3-numpy)");
 }
 
 QTEST_GUILESS_MAIN(TestBlender)
