@@ -238,9 +238,11 @@ void TestFigures::stretchGrowsWithoutTearing() {
     // widest opening, and the longest run of steps with a hole of 2 r0 open
     constexpr double kHole = 150;
     double worstWhilePushing = 0, openingAtEnd = 0;
-    int worstAt = 0, pushing = 0, holeOpenFor = 0, longestHole = 0;
+    int worstAt = 0, pushing = 0, holeOpenFor = 0, longestHole = 0, parted = 0;
     while (w.playing()) {
         QVERIFY(w.step().ok);
+        // one sheet at every step of the whole timeline, the ball's passing too
+        parted += connectedComponents(w.particles().p, 1.5 * w.params().r0) != 1;
         if (ball.position.z() >= ball.size.x()) continue;
         ++pushing;
         const double opening = widestOpening(w);
@@ -266,6 +268,7 @@ void TestFigures::stretchGrowsWithoutTearing() {
     QVERIFY2(worstWhilePushing < 165, qPrintable(QString("widest opening %1").arg(worstWhilePushing)));
     QVERIFY2(openingAtEnd < kHole, qPrintable(QString("opening at the end %1").arg(openingAtEnd)));
     QCOMPARE(connectedComponents(w.particles().p, 1.5 * w.params().r0), 1);
+    QCOMPARE(parted, 0);
     // no two particles crowd each other
     QVERIFY(spacingMin > 0.8 * w.params().r0);
 }

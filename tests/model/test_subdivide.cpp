@@ -3,6 +3,7 @@
 // four faces for one, the same topology, a surface that bends more gently
 // (and, through the discs, nearer the smooth one the particles sample),
 // flat sheets flat, rims and creases kept where they are.
+#include "mesh_checks.h"
 #include "model/scenes/figures.h"
 #include "model/scenes/generators.h"
 #include "model/subdivide.h"
@@ -16,15 +17,6 @@
 using namespace surfel::model;
 
 namespace {
-
-void verifyManifold(const TopologyReport& t) {
-    QCOMPARE(t.nonManifoldEdges, 0);
-    QCOMPARE(t.nonManifoldVertices, 0);
-    QCOMPARE(t.inconsistentEdges, 0);
-    QCOMPARE(t.flippedFaces, 0);
-    QCOMPARE(t.degenerateFaces, 0);
-    QCOMPARE(t.duplicateFaces, 0);
-}
 
 /// The largest distance from a sphere of radius R about the origin, over
 /// the mesh's vertices and face centres.
@@ -67,7 +59,7 @@ void TestSubdivide::keepsTheTopology() {
         const TopologyReport before = analyze(coarse);
         const Mesh fine = subdivide(coarse, scheme);
         const TopologyReport after = analyze(fine);
-        verifyManifold(after);
+        surfel::test::verifyCleanMesh(after);
         QCOMPARE(after.faces, 4 * before.faces);
         QCOMPARE(after.vertices, before.vertices + before.edges);
         QCOMPARE(after.components, before.components);
@@ -147,7 +139,7 @@ void TestSubdivide::creasesStaySharp() {
     qInfo("crease row off its line: %.2e r0 as played, %.2e subdivided sharp, %.3f r0 without", straight, kept, rounded);
     QVERIFY(kept <= straight + 1e-9);
     QVERIFY(rounded > 0.05);
-    verifyManifold(analyze(withCrease));
+    surfel::test::verifyCleanMesh(analyze(withCrease));
 }
 
 QTEST_GUILESS_MAIN(TestSubdivide)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Triangulation by the empty-circumsphere rule and the topology report:
 // the genus, components and boundaries of generated surfaces.
+#include "mesh_checks.h"
 #include "test_util.h"
 
 #include "model/scenes/figures.h"
@@ -19,15 +20,6 @@ TopologyReport topologyOf(const World& w) { return analyze(triangulate(w.particl
 
 void relax(World& w, int steps) {
     for (int s = 0; s < steps; ++s) QVERIFY(w.step().ok);
-}
-
-void verifyClean(const TopologyReport& t) {
-    QCOMPARE(t.nonManifoldEdges, 0);
-    QCOMPARE(t.nonManifoldVertices, 0);
-    QCOMPARE(t.flippedFaces, 0);
-    QCOMPARE(t.inconsistentEdges, 0);
-    QCOMPARE(t.degenerateFaces, 0);
-    QCOMPARE(t.duplicateFaces, 0);
 }
 
 }  // namespace
@@ -61,7 +53,7 @@ void TestTriangulate::sphereIsClosedGenusZero() {
     QCOMPARE(t.eulerCharacteristic, 2);
     QCOMPARE(t.genus, 0);
     QCOMPARE(t.vertices, w.particles().size());   // every particle is on the surface
-    verifyClean(t);
+    verifyCleanMesh(t);
 }
 
 void TestTriangulate::torusHasGenusOne() {
@@ -71,7 +63,7 @@ void TestTriangulate::torusHasGenusOne() {
     QCOMPARE(t.boundaryLoops, 0);
     QCOMPARE(t.eulerCharacteristic, 0);   // V - E + F = 0
     QCOMPARE(t.genus, 1);
-    verifyClean(t);
+    verifyCleanMesh(t);
 }
 
 void TestTriangulate::sheetHasOneBoundaryLoop() {
@@ -83,7 +75,7 @@ void TestTriangulate::sheetHasOneBoundaryLoop() {
     QCOMPARE(t.boundaryLoops, 1);
     QCOMPARE(t.genus, 0);
     QCOMPARE(t.eulerCharacteristic, 1);
-    verifyClean(t);
+    verifyCleanMesh(t);
 }
 
 void TestTriangulate::cylinderHasTwoBoundaryLoops() {
@@ -91,7 +83,7 @@ void TestTriangulate::cylinderHasTwoBoundaryLoops() {
     QCOMPARE(t.components, 1);
     QCOMPARE(t.boundaryLoops, 2);
     QCOMPARE(t.genus, 0);
-    verifyClean(t);
+    verifyCleanMesh(t);
 }
 
 void TestTriangulate::separateSheetsAreSeparateComponents() {
@@ -104,7 +96,7 @@ void TestTriangulate::separateSheetsAreSeparateComponents() {
     const TopologyReport t = topologyOf(a);
     QCOMPARE(t.components, 2);
     QCOMPARE(t.boundaryLoops, 2);
-    verifyClean(t);
+    verifyCleanMesh(t);
 }
 
 void TestTriangulate::creaseParticlesTakeTheirNeighboursWinding() {
@@ -178,12 +170,12 @@ void TestTriangulate::aVacancyIsNoHoleButAGapIs() {
     const auto [vacancy, one] = withoutNear(0.6);
     QCOMPARE(one, 1);
     const TopologyReport a = topologyOf(vacancy);
-    verifyClean(a);
+    verifyCleanMesh(a);
     QCOMPARE(a.boundaryLoops, 1);
     const auto [gap, seven] = withoutNear(1.1);
     QCOMPARE(seven, 7);
     const TopologyReport b = topologyOf(gap);
-    verifyClean(b);
+    verifyCleanMesh(b);
     QCOMPARE(b.boundaryLoops, 2);
 }
 
@@ -220,7 +212,7 @@ void TestTriangulate::vacanciesMeetingAtACornerAreNoHoles() {
     w.remove(a);
     w.remove(b);
     const TopologyReport t = topologyOf(w);
-    verifyClean(t);
+    verifyCleanMesh(t);
     QCOMPARE(t.boundaryLoops, 1);   // the sheet's rim only
     QCOMPARE(t.genus, 0);
 }
@@ -239,7 +231,7 @@ void TestTriangulate::aBentQuadKeepsOneSplit() {
     QCOMPARE(t.boundaryLoops, 1);
     QCOMPARE(t.boundaryEdges, 4);   // the square's sides; the split's diagonal has two faces
     QCOMPARE(t.genus, 0);
-    verifyClean(t);
+    verifyCleanMesh(t);
     // the two faces cover the square once (1.06 r0^2 with the twist; all
     // four covered it twice)
     QVERIFY(std::abs(t.area - 1) < 0.1);
@@ -266,14 +258,14 @@ void TestTriangulate::fansMeetingAtAParticleAreJoinedOrParted() {
     // candidate reach (1.8 r0) but within a hole's (2.25 r0)
     const Mesh joined = bowTie(115, 1.2);
     TopologyReport t = analyze(joined);
-    verifyClean(t);
+    verifyCleanMesh(t);
     QCOMPARE(t.faces, 3);
     QCOMPARE(t.components, 1);
     QCOMPARE(t.boundaryLoops, 1);
     // 125 degrees: the gap is too wide to close; one fan of the two is left
     const Mesh parted = bowTie(125, 1.2);
     t = analyze(parted);
-    verifyClean(t);
+    verifyCleanMesh(t);
     QCOMPARE(t.faces, 1);
     QCOMPARE(t.boundaryLoops, 1);
 }
@@ -288,7 +280,7 @@ void TestTriangulate::aStretchedSheetTriangulatesManifold() {
     const TopologyReport t = analyze(triangulate(w));
     qInfo("stretch at step %llu: %d faces, %d component(s), %d loop(s), genus %d",
           (unsigned long long)w.stepCount(), t.faces, t.components, t.boundaryLoops, t.genus);
-    verifyClean(t);
+    verifyCleanMesh(t);
     QCOMPARE(t.degenerateFaces, 0);
     QCOMPARE(t.duplicateFaces, 0);
     QCOMPARE(t.genus, 0);

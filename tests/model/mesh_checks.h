@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// What an importer checks of a mesh, asserted from the topology report.
+
+#include "model/triangulate.h"
+
+#include <QtTest>
+
+namespace surfel::test {
+
+/// Edge- and vertex-manifold, consistently wound along its normals, no
+/// degenerate or duplicate face.
+inline void verifyCleanMesh(const model::TopologyReport& t) {
+    QCOMPARE(t.nonManifoldEdges, 0);
+    QCOMPARE(t.nonManifoldVertices, 0);
+    QCOMPARE(t.flippedFaces, 0);
+    QCOMPARE(t.inconsistentEdges, 0);
+    QCOMPARE(t.degenerateFaces, 0);
+    QCOMPARE(t.duplicateFaces, 0);
+}
+
+}  // namespace surfel::test
