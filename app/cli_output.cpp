@@ -118,15 +118,23 @@ Mesh exportedMesh(const World& w, const QCommandLineParser& p) {
         }
     if (p.isSet("subdivide")) {
         const QString scheme = p.value("subdivide");
-        if (scheme != "discs" && scheme != "loop")
-            throw UsageError{"--subdivide: '" + scheme + "' is not a scheme (use discs or loop)"};
         std::vector<char> sharp(w.particles().size());
         for (int i = 0; i < w.particles().size(); ++i) sharp[i] = w.particles().has(i, ParticleFlag::Unoriented);
         m = subdivide(m, scheme == "loop" ? Subdivision::Loop : Subdivision::Discs, sharp);
     }
     const double scale = positiveNumber(p, "scale", 1);
-    for (Vec3& v : m.vertices) v *= scale;
+    for (Vec3& v : m.vertices) {
+        v *= scale;
+        if (!v.allFinite()) throw UsageError{QString("--scale %1 takes the model past the range of numbers").arg(scale)};
+    }
     return m;
+}
+
+/// The export options' values, checked before any work is done.
+void checkExportOptions(const QCommandLineParser& p) {
+    if (p.isSet("subdivide") && p.value("subdivide") != "discs" && p.value("subdivide") != "loop")
+        throw UsageError{"--subdivide: '" + p.value("subdivide") + "' is not a scheme (use discs or loop)"};
+    positiveNumber(p, "scale", 1);
 }
 
 }  // namespace
@@ -147,6 +155,7 @@ int cmdExport(const QStringList& args) {
     const QString output = requiredOutput(p, "MESH", usage);
     if (!p.isSet("format") && !io::formatForPath(output))
         throw UsageError{output + ": unknown mesh extension (use .obj, .ply, .stl, .gltf, .glb, .dae or .3mf)"};
+    checkExportOptions(p);
     World w = load(pos[0]);
     relaxFor(w, p, pos[0]);
     const Mesh m = exportedMesh(w, p);

@@ -210,7 +210,8 @@ void TestCliOptions::exportSubdividesAndScales() {
     QCOMPARE(surfel({"export", file("s.surfel"), "--scale", "1000", "-o", file("mm.obj")}).code, 0);
     const double ratio = info(file("mm.obj"))["area"].toDouble() / coarse["area"].toDouble();
     QVERIFY2(std::abs(ratio / 1e6 - 1) < 1e-6, qPrintable(QString::number(ratio)));
-    const Run bad = surfel({"export", file("s.surfel"), "--subdivide", "butterfly", "-o", file("x.obj")});
+    // refused before the scene is read or relaxed: a scene that does not exist gives the option's error
+    const Run bad = surfel({"export", file("none.surfel"), "--steps", "100000", "--subdivide", "butterfly", "-o", file("x.obj")});
     QCOMPARE(bad.code, 2);
     QVERIFY2(bad.err.contains("butterfly"), qPrintable(bad.err));
     QCOMPARE(surfel({"export", file("s.surfel"), "--scale", "-1", "-o", file("x.obj")}).code, 2);
