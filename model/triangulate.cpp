@@ -9,7 +9,6 @@
 #include "world.h"
 
 #include <Eigen/Geometry>
-#include <omp.h>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -18,6 +17,10 @@
 #include <optional>
 #include <unordered_map>
 #include <unordered_set>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace surfel::model {
 
@@ -130,7 +133,10 @@ std::vector<Candidate> candidates(const std::vector<Vec3>& p, const std::vector<
     const int count = int(p.size()), blocks = (count + kBlock - 1) / kBlock;
     std::vector<std::vector<Candidate>> found(blocks);
     // dynamic blocks: a thread another process holds up leaves the rest to the others
-    const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+    int threads = opt.threads > 0 ? opt.threads : 1;
+#ifdef _OPENMP
+    if (opt.threads <= 0) threads = omp_get_max_threads();
+#endif
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1 && threads > 1)
     for (int b = 0; b < blocks; ++b)
         candidatesFrom(b * kBlock, std::min(count, (b + 1) * kBlock), index, p, n, isOriented, r0, opt, scale, found[b]);
