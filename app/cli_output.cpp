@@ -18,6 +18,7 @@
 #include <QJsonObject>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 namespace surfel::app::cli {
 
@@ -107,34 +108,46 @@ std::vector<Frame> playFrames(World& w, const QCommandLineParser& p, const QStri
 
 namespace {
 
+/// What `export` makes of the surface besides triangulating it.
+struct ExportChoices {
+    bool heatColours = false;
+    std::optional<Subdivision> subdivision;
+    double scale = 1;
+};
+
+/// The export options, read and checked before any work is done.
+ExportChoices exportChoices(const QCommandLineParser& p) {
+    ExportChoices c;
+    c.heatColours = p.isSet("heat-colours");
+    if (p.isSet("subdivide")) {
+        const QString scheme = p.value("subdivide");
+        if (scheme != "discs" && scheme != "loop")
+            throw UsageError{"--subdivide: '" + scheme + "' is not a scheme (use discs or loop)"};
+        c.subdivision = scheme == "loop" ? Subdivision::Loop : Subdivision::Discs;
+    }
+    c.scale = positiveNumber(p, "scale", 1);
+    return c;
+}
+
 /// The triangulated surface as exported: coloured by heat, subdivided and
-/// scaled as the options ask.
-Mesh exportedMesh(const World& w, const QCommandLineParser& p) {
+/// scaled as chosen.
+Mesh exportedMesh(const World& w, const ExportChoices& c) {
     Mesh m = triangulate(w);
-    if (p.isSet("heat-colours"))
+    if (c.heatColours)
         for (double h : w.particles().heat) {
             const float t = float(std::clamp(h, 0.0, 1.0));   // cold blue to hot red
             m.colours.push_back((1 - t) * Eigen::Vector3f(0.45f, 0.65f, 0.9f) + t * Eigen::Vector3f(0.95f, 0.15f, 0.1f));
         }
-    if (p.isSet("subdivide")) {
-        const QString scheme = p.value("subdivide");
+    if (c.subdivision) {
         std::vector<char> sharp(w.particles().size());
         for (int i = 0; i < w.particles().size(); ++i) sharp[i] = w.particles().has(i, ParticleFlag::Unoriented);
-        m = subdivide(m, scheme == "loop" ? Subdivision::Loop : Subdivision::Discs, sharp);
+        m = subdivide(m, *c.subdivision, sharp);
     }
-    const double scale = positiveNumber(p, "scale", 1);
     for (Vec3& v : m.vertices) {
-        v *= scale;
-        if (!v.allFinite()) throw UsageError{QString("--scale %1 takes the model past the range of numbers").arg(scale)};
+        v *= c.scale;
+        if (!v.allFinite()) throw UsageError{QString("--scale %1 takes the model past the range of numbers").arg(c.scale)};
     }
     return m;
-}
-
-/// The export options' values, checked before any work is done.
-void checkExportOptions(const QCommandLineParser& p) {
-    if (p.isSet("subdivide") && p.value("subdivide") != "discs" && p.value("subdivide") != "loop")
-        throw UsageError{"--subdivide: '" + p.value("subdivide") + "' is not a scheme (use discs or loop)"};
-    positiveNumber(p, "scale", 1);
 }
 
 }  // namespace
@@ -155,10 +168,10 @@ int cmdExport(const QStringList& args) {
     const QString output = requiredOutput(p, "MESH", usage);
     if (!p.isSet("format") && !io::formatForPath(output))
         throw UsageError{output + ": unknown mesh extension (use .obj, .ply, .stl, .gltf, .glb, .dae or .3mf)"};
-    checkExportOptions(p);
+    const ExportChoices choices = exportChoices(p);
     World w = load(pos[0]);
     relaxFor(w, p, pos[0]);
-    const Mesh m = exportedMesh(w, p);
+    const Mesh m = exportedMesh(w, choices);
     try {
         io::exportMesh(m, p.value("output"), p.value("format"));
     } catch (const io::MeshError& e) {

@@ -476,7 +476,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     // the middle of each small boundary loop the surface should not have.
     for (int pass = 0;; ++pass) {
         if (!report(o, "triangulating", 0)) return res.cancelled = true, res;
-        res.mesh = triangulate(s, r0);
+        res.mesh = triangulate(s, r0, TriangulationOptions{.threads = o.threads});
         if (pass == 3) break;
         int filled = 0;
         for (const std::vector<int>& loop : boundaryLoops(res.mesh)) {

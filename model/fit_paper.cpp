@@ -97,7 +97,7 @@ FitResult fitPaper(const std::vector<Vec3>& input, const FitOptions& o) {
     w.touch();
     if (!relax(w, o.releaseSteps, o, "smoothing")) return res.cancelled = true, res;
     if (!report(o, "triangulating", 0)) return res.cancelled = true, res;
-    res.mesh = triangulate(s, r0);
+    res.mesh = triangulate(s, r0, TriangulationOptions{.threads = o.threads});
     finish(res, SpatialIndex(a.points));
     report(o, "done", 1);
     return res;

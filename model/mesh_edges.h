@@ -21,7 +21,12 @@ inline std::uint64_t edgeKey(int a, int b) {
 
 struct UnionFind {
     std::vector<int> parent;
-    explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    explicit UnionFind(int n) { reset(n); }
+    /// n singletons again, keeping the storage.
+    void reset(int n) {
+        parent.resize(n);
+        std::iota(parent.begin(), parent.end(), 0);
+    }
     int find(int x) {
         while (parent[x] != x) x = parent[x] = parent[parent[x]];
         return x;

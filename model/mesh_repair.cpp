@@ -4,7 +4,6 @@
 #include "mesh_edges.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -110,33 +109,20 @@ std::pair<int, int> raysAt(const Face& f, int v) {
     return {f[(k + 1) % 3], f[(k + 2) % 3]};
 }
 
-/// How many fans the k faces at v make (faces joined through edges at v).
-int fanCount(const std::vector<Face>& faces, const int* at, int k, int v) {
-    constexpr int kSmall = 32;
-    if (k < 2) return k;
-    std::array<int, kSmall> small;
-    std::vector<int> large;
-    int* parent = small.data();
-    if (k > kSmall) {
-        large.resize(k);
-        parent = large.data();
-    }
-    std::iota(parent, parent + k, 0);
-    auto find = [&](int x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    };
-    int fans = k;
-    for (int a = 0; a < k; ++a) {
-        const auto [ax, ay] = raysAt(faces[at[a]], v);
-        for (int b = a + 1; b < k; ++b) {
-            const auto [bx, by] = raysAt(faces[at[b]], v);
-            if (ax != bx && ax != by && ay != bx && ay != by) continue;
-            const int ra = find(a), rb = find(b);
-            if (ra != rb) parent[ra] = rb, --fans;
-        }
-    }
-    return fans;
+/// Whether faces f and g at v share a ray from v (an edge at v).
+bool shareARay(const Face& f, const Face& g, int v) {
+    const auto [fx, fy] = raysAt(f, v);
+    const auto [gx, gy] = raysAt(g, v);
+    return fx == gx || fx == gy || fy == gx || fy == gy;
+}
+
+/// Groups the k faces at[0..k) of v into fans: `join` ends up with one
+/// root per fan.
+void groupFans(const std::vector<Face>& faces, const int* at, int k, int v, UnionFind& join) {
+    join.reset(k);
+    for (int a = 0; a < k; ++a)
+        for (int b = a + 1; b < k; ++b)
+            if (shareARay(faces[at[a]], faces[at[b]], v)) join.join(a, b);
 }
 
 /// One fan of faces about a vertex. An open fan's faces run from the ray to
@@ -148,13 +134,8 @@ struct Fan {
 
 /// The fans of vertex v, given the (live) faces at it.
 std::vector<Fan> fansAt(const std::vector<Face>& faces, const std::vector<int>& at, int v) {
-    UnionFind join(int(at.size()));
-    for (std::size_t a = 0; a < at.size(); ++a)
-        for (std::size_t b = a + 1; b < at.size(); ++b) {
-            const auto [ax, ay] = raysAt(faces[at[a]], v);
-            const auto [bx, by] = raysAt(faces[at[b]], v);
-            if (ax == bx || ax == by || ay == bx || ay == by) join.join(int(a), int(b));
-        }
+    UnionFind join(0);
+    groupFans(faces, at.data(), int(at.size()), v, join);
     std::vector<Fan> out;
     std::vector<int> fanOf(at.size(), -1);
     for (std::size_t a = 0; a < at.size(); ++a) {
@@ -181,9 +162,12 @@ std::vector<Fan> fansAt(const std::vector<Face>& faces, const std::vector<int>& 
 class FanRepair {
 public:
     FanRepair(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans)
-        : m_faces(mesh.faces), m_frames(frames), m_spans(spans), m_alive(m_faces.size(), 1), m_at(mesh.vertices.size()) {
-        for (int f = 0; f < int(m_faces.size()); ++f)
+        : m_faces(mesh.faces), m_frames(frames), m_spans(spans), m_alive(m_faces.size(), 1),
+          m_at(mesh.vertices.size()), m_umbrellas(frames, int(mesh.vertices.size())) {
+        for (int f = 0; f < int(m_faces.size()); ++f) {
             for (int v : m_faces[f]) m_at[v].push_back(f);
+            m_umbrellas.add(m_faces[f]);
+        }
     }
 
     void repair(std::vector<int> work) {
@@ -200,6 +184,7 @@ public:
                 if (fan != largest)
                     for (int f : fan->faces) {
                         m_alive[f] = 0;
+                        m_umbrellas.remove(m_faces[f]);
                         for (int c : m_faces[f])
                             if (c != v) work.push_back(c);   // its other corners may part now
                     }
@@ -226,16 +211,16 @@ private:
             for (const Fan& to : fans) {
                 const int b = from.last, a = to.first;
                 if (&from == &to || a < 0 || b < 0 || a == b) continue;
-                double gap = std::fmod(m_frames.angle(v, a) - m_frames.angle(v, b), 2 * std::numbers::pi);
-                if (gap < 0) gap += 2 * std::numbers::pi;
+                const double gap = m_frames.turn(v, b, a);
                 const Face f{v, b, a};
-                if (gap < bestGap && m_spans(a, b) && edgeFree(b, a) && fits(f)) best = f, bestGap = gap;
+                if (gap < bestGap && m_spans(a, b) && edgeFree(b, a) && m_umbrellas.fits(f)) best = f, bestGap = gap;
             }
         if (!best) return false;
         const int id = int(m_faces.size());
         m_faces.push_back(*best);
         m_alive.push_back(1);
         for (int c : *best) m_at[c].push_back(id);
+        m_umbrellas.add(*best);
         return true;
     }
 
@@ -252,26 +237,12 @@ private:
         return count == 0 || (count == 1 && against);
     }
 
-    bool fits(const Face& f) {
-        for (int k = 0; k < 3; ++k) {
-            const int c = f[k];
-            if (!m_frames.oriented(c)) continue;
-            const Sector s = m_frames.sector(f, k);
-            if (s.span >= std::numbers::pi) return false;
-            for (int g : live(c)) {
-                const Face& other = m_faces[g];
-                const int at = other[0] == c ? 0 : other[1] == c ? 1 : 2;
-                if (overlap(s, m_frames.sector(other, at))) return false;
-            }
-        }
-        return true;
-    }
-
     std::vector<Face>& m_faces;
     const TangentFrames& m_frames;
     const std::function<bool(int, int)>& m_spans;
     std::vector<char> m_alive;
     std::vector<std::vector<int>> m_at;
+    Umbrellas m_umbrellas;   // the live faces' sectors
 };
 
 }  // namespace
@@ -288,8 +259,16 @@ void joinFans(Mesh& mesh, const TangentFrames& frames, const std::function<bool(
     for (int f = 0; f < int(mesh.faces.size()); ++f)
         for (int v : mesh.faces[f]) list[next[v]++] = f;
     std::vector<int> work;
-    for (int v = 0; v < nv; ++v)
-        if (fanCount(mesh.faces, list.data() + start[v], start[v + 1] - start[v], v) > 1) work.push_back(v);
+    UnionFind join(0);   // reused: no allocation a vertex
+    for (int v = 0; v < nv; ++v) {
+        const int k = start[v + 1] - start[v];
+        groupFans(mesh.faces, list.data() + start[v], k, v, join);
+        for (int a = 1; a < k; ++a)
+            if (join.find(a) != join.find(0)) {
+                work.push_back(v);
+                break;
+            }
+    }
     if (work.empty()) return;
     FanRepair(mesh, frames, spans).repair(std::move(work));
 }

@@ -84,19 +84,20 @@ Mesh subdivide(const Mesh& coarse, Subdivision scheme, const std::vector<char>& 
     if (colours) out.c.resize(total);
     Mixer mix(m, out);
 
-    // crease edges (a rim, or between two sharp vertices) and each vertex's
-    // neighbours along them and along all its edges
+    // Loop's: crease edges (a rim, or between two sharp vertices) and each
+    // vertex's neighbours along them and along all its edges
     std::vector<std::vector<int>> ring(nv), creaseRing(nv);
     auto isCrease = [&](std::uint64_t key, const std::vector<int>& faces) {
         const int a = int(key >> 32), b = int(key & 0xffffffffu);
         return faces.size() != 2 || (isSharp(a) && isSharp(b));
     };
-    for (const auto& [key, faces] : edges) {
-        const int a = int(key >> 32), b = int(key & 0xffffffffu);
-        ring[a].push_back(b);
-        ring[b].push_back(a);
-        if (isCrease(key, faces)) creaseRing[a].push_back(b), creaseRing[b].push_back(a);
-    }
+    if (scheme == Subdivision::Loop)
+        for (const auto& [key, faces] : edges) {
+            const int a = int(key >> 32), b = int(key & 0xffffffffu);
+            ring[a].push_back(b);
+            ring[b].push_back(a);
+            if (isCrease(key, faces)) creaseRing[a].push_back(b), creaseRing[b].push_back(a);
+        }
 
     // edge vertices: the midpoint of a crease edge, else 3/8 of each end
     // and 1/8 of each opposite corner

@@ -236,6 +236,7 @@ Mesh triangulate(const ParticleSet& s, double r0, const TriangulationOptions& op
 
 Mesh triangulate(const World& w, TriangulationOptions opt) {
     if (w.params().adaptiveSpacing) opt.scale = &w.particles().scale;
+    if (opt.threads <= 0) opt.threads = w.params().threads;   // --threads, where it was given
     return triangulate(w.particles(), w.params().r0, opt);
 }
 

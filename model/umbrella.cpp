@@ -41,10 +41,11 @@ double TangentFrames::angle(int v, int w) const {
     return std::atan2(d.dot(m_t2[v]), d.dot(m_t1[v]));
 }
 
+double TangentFrames::turn(int v, int a, int b) const { return wrap(angle(v, b) - angle(v, a)); }
+
 Sector TangentFrames::sector(const Face& f, int k) const {
-    const int v = f[k];
-    const double from = angle(v, f[(k + 1) % 3]);
-    return {from, wrap(angle(v, f[(k + 2) % 3]) - from)};
+    const int v = f[k], a = f[(k + 1) % 3], b = f[(k + 2) % 3];
+    return {angle(v, a), turn(v, a, b)};
 }
 
 bool Umbrellas::fits(const Face& f) const {
@@ -64,6 +65,20 @@ void Umbrellas::add(const Face& f) {
         if (!m_frames.oriented(v)) continue;
         m_nodes.push_back({m_frames.sector(f, k), m_head[v]});
         m_head[v] = int(m_nodes.size()) - 1;
+    }
+}
+
+void Umbrellas::remove(const Face& f) {
+    for (int k = 0; k < 3; ++k) {
+        const int v = f[k];
+        if (!m_frames.oriented(v)) continue;
+        // the same face gives the same sector to the bit
+        const Sector s = m_frames.sector(f, k);
+        for (int* link = &m_head[v]; *link >= 0; link = &m_nodes[*link].next)
+            if (m_nodes[*link].sector.from == s.from && m_nodes[*link].sector.span == s.span) {
+                *link = m_nodes[*link].next;
+                break;
+            }
     }
 }
 

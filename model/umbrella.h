@@ -28,13 +28,16 @@ public:
     TangentFrames(const std::vector<Vec3>& p, const std::vector<Vec3>& n, std::vector<char> oriented);
 
     bool oriented(int v) const { return m_oriented[v] != 0; }
-    /// The angle of w about the oriented particle v.
-    double angle(int v, int w) const;
+    /// The counter-clockwise turn about the oriented particle v from the ray
+    /// to a to the ray to b, in [0, 2 pi).
+    double turn(int v, int a, int b) const;
     /// The sector that face f covers at its corner k (an oriented particle):
     /// from the ray to the next corner round to the ray to the one after.
     Sector sector(const Face& f, int k) const;
 
 private:
+    double angle(int v, int w) const;
+
     const std::vector<Vec3>& m_p;
     std::vector<Vec3> m_t1, m_t2;
     std::vector<char> m_oriented;
@@ -50,6 +53,8 @@ public:
     /// way of each (its sector there is under half a turn).
     bool fits(const Face& f) const;
     void add(const Face& f);
+    /// Takes back the sectors of a face added before.
+    void remove(const Face& f);
 
 private:
     struct Node {
