@@ -92,7 +92,11 @@ void candidatesFrom(int begin, int end, const SpatialIndex& index, const std::ve
                 if (uxv2 <= 1e-12 * u.squaredNorm() * v.squaredNorm()) continue;   // degenerate
                 const Vec3 centre = p[i] + (u.squaredNorm() * v - v.squaredNorm() * u).cross(uxv) / (2 * uxv2);
                 const double R = (centre - p[i]).norm();
-                if (R > opt.maxCircumradius * r0 * s) continue;
+                // at the bound counts as over it: a lattice's rows give
+                // triangles of sides 1, 1 and sqrt 3 (120 degrees), whose
+                // radius is the bound exactly, and rounding (the scene's
+                // scale) decided which of them stayed
+                if (R >= opt.maxCircumradius * r0 * s * (1 - 1e-9)) continue;
                 const int corners[3] = {i, j, k};
                 // wind along the oriented corners' normals, reject strong disagreement
                 Vec3 nAvg = Vec3::Zero();
@@ -187,8 +191,8 @@ void keepTwoAtUnorientedEdges(const std::vector<Candidate>& found, const Tangent
     for (auto& [key, list] : edgeFaces(faces)) {
         const int a = int(key >> 32), b = int(key & 0xffffffffu);
         if (list.size() <= 2 || frames.oriented(a) || frames.oriented(b)) continue;
-        std::sort(list.begin(), list.end(),
-                  [&](int x, int y) { return found[of[x]].circumradius < found[of[y]].circumradius; });
+        std::stable_sort(list.begin(), list.end(),
+                         [&](int x, int y) { return found[of[x]].circumradius < found[of[y]].circumradius; });
         for (std::size_t x = 2; x < list.size(); ++x) keep[of[list[x]]] = 0;
     }
 }

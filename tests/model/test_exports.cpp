@@ -4,9 +4,11 @@
 // must be edge- and vertex-manifold, consistently wound and free of
 // degenerate and duplicate faces. At the end it is written as OBJ, PLY,
 // STL, glTF and GLB, read back through assimp and judged again from the raw
-// faces alone, with the components, loops and genus the figure has.
+// faces alone, with the components, loops and genus the figure has. Scaled
+// by 1e-3 or 1e3, each figure triangulates into the same triangles.
 #include "model/io/mesh_io.h"
 #include "model/scenes/figures.h"
+#include "model/scenes/generators.h"
 #include "model/triangulate.h"
 
 #include <QTemporaryDir>
@@ -83,6 +85,13 @@ void TestExports::figuresExportManifoldMeshes() {
     QVERIFY(checked >= 2);
     const Mesh mesh = triangulate(w);
     const TopologyReport own = analyze(mesh);
+    // the same triangles at any scale (the crease and the stretch differed
+    // at 1e-3 and 1e3 by triangles whose circumradius is the bound exactly)
+    for (const double scale : {1e-3, 1e3}) {
+        World scaled = w;
+        scenes::scaleScene(scaled, scale);
+        QVERIFY2(triangulate(scaled).faces == mesh.faces, qPrintable(QString("other triangles at scale %1").arg(scale)));
+    }
     qInfo("%s at step %llu: %s", qPrintable(figure), (unsigned long long)w.stepCount(), qPrintable(describe(own)));
     QVERIFY2(clean(own), qPrintable(describe(own)));
     const Shape want = kEnd.at(figure.toStdString());

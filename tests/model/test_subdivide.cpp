@@ -50,6 +50,7 @@ private slots:
     void comesNearerTheSmoothSurface();
     void flatSheetsStayFlatAndRimsInPlace();
     void creasesStaySharp();
+    void anyScaleSubdividesAlike();
 };
 
 void TestSubdivide::keepsTheTopology() {
@@ -140,6 +141,28 @@ void TestSubdivide::creasesStaySharp() {
     QVERIFY(kept <= straight + 1e-9);
     QVERIFY(rounded > 0.05);
     surfel::test::verifyCleanMesh(analyze(withCrease));
+}
+
+// The crease figure (a fold, a crease row, a rim) scaled by 1e-3 and 1e3:
+// the same faces, and every vertex where the scale puts it, to rounding.
+void TestSubdivide::anyScaleSubdividesAlike() {
+    World w = scenes::creaseScene();
+    while (w.playing()) QVERIFY(w.step().ok);
+    std::vector<char> sharp(w.particles().size());
+    for (int i = 0; i < w.particles().size(); ++i) sharp[i] = w.particles().has(i, ParticleFlag::Unoriented);
+    for (const Subdivision scheme : {Subdivision::Discs, Subdivision::Loop}) {
+        const Mesh reference = subdivide(triangulate(w), scheme, sharp);
+        for (const double scale : {1e-3, 1e3}) {
+            World scaled = w;
+            scenes::scaleScene(scaled, scale);
+            const Mesh fine = subdivide(triangulate(scaled), scheme, sharp);
+            QVERIFY(fine.faces == reference.faces);
+            double worst = 0;
+            for (std::size_t v = 0; v < fine.vertices.size(); ++v)
+                worst = std::max(worst, (fine.vertices[v] / scale - reference.vertices[v]).norm());
+            QVERIFY2(worst < 1e-9, qPrintable(QString("%1 r0 apart at scale %2").arg(worst).arg(scale)));
+        }
+    }
 }
 
 QTEST_GUILESS_MAIN(TestSubdivide)
