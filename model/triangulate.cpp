@@ -92,11 +92,11 @@ void candidatesFrom(int begin, int end, const SpatialIndex& index, const std::ve
                 if (uxv2 <= 1e-12 * u.squaredNorm() * v.squaredNorm()) continue;   // degenerate
                 const Vec3 centre = p[i] + (u.squaredNorm() * v - v.squaredNorm() * u).cross(uxv) / (2 * uxv2);
                 const double R = (centre - p[i]).norm();
-                // at the bound counts as over it: a lattice's rows give
+                // at the bound counts as within it: a lattice's rows give
                 // triangles of sides 1, 1 and sqrt 3 (120 degrees), whose
                 // radius is the bound exactly, and rounding (the scene's
-                // scale) decided which of them stayed
-                if (R >= opt.maxCircumradius * r0 * s * (1 - 1e-9)) continue;
+                // scale) decided which of them stayed; kept, a rim is whole
+                if (R > opt.maxCircumradius * r0 * s * (1 + 1e-9)) continue;
                 const int corners[3] = {i, j, k};
                 // wind along the oriented corners' normals, reject strong disagreement
                 Vec3 nAvg = Vec3::Zero();
