@@ -72,7 +72,8 @@ protected:
 private:
     void add(ToolContext& c, const Pointer& p) {
         const model::SnapshotPtr s = c.snapshot();
-        const std::optional<Vec3> under = s ? c.surfaceUnder(*s, p.x, p.y) : std::nullopt;
+        std::optional<Vec3> under = s ? c.surfaceUnder(*s, p.x, p.y) : std::nullopt;
+        if (m_onSurface && under && throughAHole(c, *s, p, *under)) under.reset();
         if (!m_onSurface) {
             if (under) {
                 meet(c, *s, p, *under);
@@ -98,6 +99,42 @@ private:
         const Vec3 now = under ? *under : onPlane(c, p, m_plane);
         segment(c, m_last, now, p);
         m_last = now;
+    }
+    /// Whether the pointer's ray passed through a hole in the surface the
+    /// stroke runs on to a layer behind it: the point under the pointer lies
+    /// deeper than the stroke's tangent plane goes on, and the plane's point
+    /// there has that surface all round it. A knife's slit opens ahead of a
+    /// slow pointer, and a segment on to the layer behind runs through the
+    /// body: a knife stroke over CGAL's kitten dived 23 r0 to its far side
+    /// and cut a second hole there. Over a hole the stroke follows the plane,
+    /// as off its surface. A layer nearer than the plane (an occluding part)
+    /// and one behind the surface's edge are what the user sees under the
+    /// pointer, and the stroke goes on there.
+    bool throughAHole(ToolContext& c, const model::Snapshot& s, const Pointer& p, const Vec3& under) const {
+        const double r0 = s.params.r0;
+        const Vec3 ahead = onPlane(c, p, m_plane);
+        // a step along a surface curved to radius R leaves its tangent plane
+        // by step^2 / 2R, within the step itself wherever R is over half of it
+        const double reach = std::max(kLayerGap * r0, (ahead - m_last).norm());
+        return c.depthOf(under) - c.depthOf(ahead) > reach && surrounded(s, m_plane.normal, ahead, kHoleReach * r0);
+    }
+    /// Whether particles near the plane through `at` (normal `n`) lie all
+    /// round it within `radius`: the directions to them leave no gap of a
+    /// half turn or more. Inside a hole or at a slit's tip they do; beyond
+    /// the surface's edge they lie on one side.
+    static bool surrounded(const model::Snapshot& s, const Vec3& n, const Vec3& at, double radius) {
+        const Vec3 u = n.unitOrthogonal(), v = n.cross(u);
+        std::vector<double> angles;
+        for (const Vec3& q : s.p) {
+            const Vec3 d = q - at;
+            if (d.squaredNorm() > radius * radius || std::abs(d.dot(n)) > s.params.r0) continue;
+            angles.push_back(std::atan2(d.dot(v), d.dot(u)));
+        }
+        if (angles.size() < 3) return false;
+        std::sort(angles.begin(), angles.end());
+        double widest = angles.front() + 2 * M_PI - angles.back();
+        for (std::size_t k = 1; k < angles.size(); ++k) widest = std::max(widest, angles[k] - angles[k - 1]);
+        return widest < M_PI;
     }
     /// The stroke first meets the surface at `point`, under the pointer at
     /// `at`: what was drawn before, on the surface's tangent plane there,
@@ -142,6 +179,8 @@ private:
         return std::any_of(s.p.begin(), s.p.end(), [&](const Vec3& p) { return (p - at).squaredNorm() < near * near; });
     }
     static constexpr double kProbe = 3;   // pixels
+    static constexpr double kLayerGap = 2;    // (r0) how far behind the stroke's plane a layer is another
+    static constexpr double kHoleReach = 4;   // (r0) how far round a point a hole's rim is looked for
 
     Vec3 m_last = Vec3::Zero();
     TangentPlane m_plane;

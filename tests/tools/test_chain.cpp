@@ -153,14 +153,12 @@ void TestChain::scanFittedEditedExportedIsManifold() {
         QCOMPARE(t.inconsistentEdges, 0);
         QCOMPARE(degenerate, 0);
         QCOMPARE(duplicate, 0);
-        // the cut opened the front: one slit; the handle stays
+        // the cut opened the front: one slit; the handle stays. (The slit
+        // had opened ahead of the pointer, whose ray then met the kitten's
+        // far side through it; the stroke followed it there and cut a
+        // second hole, 18 r0 from the first.)
         QCOMPARE(t.components, 1);
         QCOMPARE(t.genus, 1);
-        // Not yet: on the kitten the knife's slit comes out as two holes
-        // along the stroke (10 and 22 corners, 5.5 and 10.2 r0 across; three
-        // at 300 steps an event). Drawn without lockstep on a quiet machine
-        // the same stroke left one.
-        QEXPECT_FAIL("", "the knife's slit on a curved scan comes out as two or three holes", Continue);
         QCOMPARE(t.boundaryLoops, 1);
     }
 }

@@ -21,6 +21,8 @@ private slots:
     void cutLeavesTwoCleanPieces();
     void cutSlitsTheSphere_data();
     void cutSlitsTheSphere();
+    void slowStrokeCutsOnlyTheFront_data();
+    void slowStrokeCutsOnlyTheFront();
 };
 
 namespace {
@@ -305,6 +307,41 @@ void TestToolCut::cutSlitsTheSphere() {
     QVERIFY2(widthLater > 2, qPrintable(QString("the slit %1 r0 wide 1000 steps on").arg(widthLater)));
     QCOMPARE(b->doc->undoStack().count(), 1);
     QVERIFY(b->undoAllRestores());
+}
+
+void TestToolCut::slowStrokeCutsOnlyTheFront_data() {
+    addCases({{Shape::Sphere, ViewKind::Top}, {Shape::Sphere, ViewKind::Front}, {Shape::Sphere, ViewKind::Orbit}});
+}
+
+// A slow stroke over the sphere: the solver takes 100 steps between two
+// pointer events a third of r0 apart, so the slit opens ahead of the
+// pointer and the pointer's ray passes through it to the far side. The
+// stroke stays on the surface it is drawn on: nothing on the far half is
+// cut, and the slit is one hole. (The stroke followed the ray to the far
+// side and its blade cut through the body: on CGAL's kitten a second hole
+// 18 r0 from the first.)
+void TestToolCut::slowStrokeCutsOnlyTheFront() {
+    QFETCH(int, shape);
+    QFETCH(int, view);
+    auto b = open(sphereWorld(), Shape(shape), ViewKind(view), 200, 100);
+    const auto [from, to] = strokeAcross(*b);
+    const World before = b->doc->worldNow();
+    const Vec3 forward = b->ctx->viewDirection();
+    b->ctx->drag(b->tool("cut"), from, to, 40);
+    QVERIFY(b->run(100));
+    const World after = b->pause();
+    std::set<ParticleId> left(after.particles().id.begin(), after.particles().id.end());
+    int lostFront = 0, lostBack = 0;
+    const ParticleSet& s = before.particles();
+    for (int i = 0; i < s.size(); ++i)
+        if (!left.count(s.id[i])) ++((s.p[i] - b->centre).dot(forward) > 0 ? lostBack : lostFront);
+    const TopologyReport t = analyze(triangulate(after));
+    qInfo("cut %s slowly: %d lost on the near half, %d on the far half; %d component(s), %d loop(s)",
+          QTest::currentDataTag(), lostFront, lostBack, t.components, t.boundaryLoops);
+    QVERIFY(lostFront > 0);
+    QCOMPARE(lostBack, 0);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 1);
 }
 
 QTEST_GUILESS_MAIN(TestToolCut)
