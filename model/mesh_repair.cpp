@@ -15,27 +15,76 @@ namespace {
 
 constexpr std::size_t kMaxHoleCorners = 12;
 
-/// Triangulates a hole, its corners in order, by cutting off the ear of the
-/// shortest diagonal each time; false (nothing made) where a diagonal is an
-/// edge already or one `spans` refuses.
-bool clipEars(const std::vector<Vec3>& p, std::vector<int> v,
+/// Whether face f's winding agrees with the mean normal of its oriented
+/// corners (a face with none agrees).
+bool facesAlong(const Mesh& mesh, const TangentFrames& frames, const Face& f) {
+    const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+    Vec3 normals = Vec3::Zero();
+    for (int v : f)
+        if (frames.oriented(v)) normals += mesh.normals[v];
+    return (b - a).cross(c - a).dot(normals) >= 0;
+}
+
+/// Triangulates a hole, its corners in order, by cutting off ears, each time
+/// the one of the shortest diagonal among those that `spans` allows and that
+/// are not an edge already; with `alongOnly`, also only ears whose face is
+/// wound along its corners' normals. False (nothing made) where no ear is.
+bool clipEars(const Mesh& mesh, const TangentFrames& frames, std::vector<int> v,
               const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
-              const std::function<bool(int, int)>& spans, std::vector<Face>& out) {
+              const std::function<bool(int, int)>& spans, bool alongOnly, std::vector<Face>& out) {
+    const std::vector<Vec3>& p = mesh.vertices;
     while (v.size() > 3) {
         const int n = int(v.size());
         int best = -1;
         double bestLength = 0;
         for (int i = 0; i < n; ++i) {
-            const int a = v[(i + n - 1) % n], b = v[(i + 1) % n];
+            const int a = v[(i + n - 1) % n], c = v[i], b = v[(i + 1) % n];
             const double length = (p[a] - p[b]).squaredNorm();
-            if (best < 0 || length < bestLength) best = i, bestLength = length;
+            if (best >= 0 && length >= bestLength) continue;
+            if (alongOnly && (adj.count(edgeKey(a, b)) || !spans(a, b) || !facesAlong(mesh, frames, {a, c, b}))) continue;
+            best = i, bestLength = length;
         }
+        if (best < 0) return false;
         const int a = v[(best + n - 1) % n], c = v[best], b = v[(best + 1) % n];
         if (adj.count(edgeKey(a, b)) || !spans(a, b)) return false;
         out.push_back({a, c, b});
         v.erase(v.begin() + best);
     }
-    out.push_back({v[0], v[1], v[2]});
+    const Face last{v[0], v[1], v[2]};
+    if (alongOnly && !facesAlong(mesh, frames, last)) return false;
+    out.push_back(last);
+    return true;
+}
+
+/// The faces' area, those wound against their corners' normals counted
+/// negative (r0^2, twice the area).
+double areaFacingAlong(const Mesh& mesh, const TangentFrames& frames, const std::vector<Face>& faces) {
+    double sum = 0;
+    for (const Face& f : faces) {
+        const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+        const double area = (b - a).cross(c - a).norm();
+        sum += facesAlong(mesh, frames, f) ? area : -area;
+    }
+    return sum;
+}
+
+/// A hole's fill: cut wound along its corners' normals where it can be.
+/// Where it cannot (the corners' normals part across a fold: on thin parts
+/// of fitted scans a corner's normal points up to 170 degrees from the
+/// hole's), the cut by shortest diagonals, kept when most of its area faces
+/// along; the faces against it are reported as flipped. A fill that mostly
+/// faces against its corners is the rim of a patch walked as a hole (a
+/// centre and its ring lifted off a sheet by the Move tool were closed from
+/// behind into a pillow) and is none.
+bool fillHole(const Mesh& mesh, const TangentFrames& frames, const std::vector<int>& v,
+              const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
+              const std::function<bool(int, int)>& spans, std::vector<Face>& out) {
+    std::vector<Face> fill;
+    if (!clipEars(mesh, frames, v, adj, spans, true, fill)) {
+        fill.clear();
+        if (!clipEars(mesh, frames, v, adj, spans, false, fill) || areaFacingAlong(mesh, frames, fill) <= 0) return false;
+    }
+    out.insert(out.end(), fill.begin(), fill.end());
     return true;
 }
 
@@ -273,7 +322,7 @@ void joinFans(Mesh& mesh, const TangentFrames& frames, const std::function<bool(
     FanRepair(mesh, frames, spans).repair(std::move(work));
 }
 
-void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans) {
+void closeSmallHoles(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans) {
     const auto adj = edgeFaces(mesh.faces);
     std::vector<Face> extra;
     for (const std::vector<int>& v : holeWalks(mesh, adj, kMaxHoleCorners)) {
@@ -285,8 +334,7 @@ void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans) {
                 for (int c : mesh.faces[f])
                     lonePatch = lonePatch && std::find(v.begin(), v.end(), c) != v.end();
         if (lonePatch) continue;
-        std::vector<Face> fill;
-        if (clipEars(mesh.vertices, v, adj, spans, fill)) extra.insert(extra.end(), fill.begin(), fill.end());
+        fillHole(mesh, frames, v, adj, spans, extra);
     }
     mesh.faces.insert(mesh.faces.end(), extra.begin(), extra.end());
 }

@@ -18,8 +18,9 @@ namespace surfel::model::meshing {
 /// plane, outside its sphere), so all four triangles overlap and the manifold
 /// rule drops some; or where a quad's diagonals are just past the candidate
 /// reach; five and six where such gaps meet a lattice defect. A hole is cut
-/// into triangles along its shortest diagonals when `spans` allows each.
-void closeSmallHoles(Mesh& mesh, const std::function<bool(int, int)>& spans);
+/// into triangles along its shortest diagonals when `spans` allows each and
+/// every triangle is wound along its oriented corners' normals.
+void closeSmallHoles(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans);
 
 
 /// Makes every vertex's faces one fan. Where a vertex's faces form several

@@ -223,7 +223,7 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
         const double sc = scale ? 0.5 * ((*scale)[a] + (*scale)[b]) : 1.0;
         return (p[a] - p[b]).norm() <= 1.25 * opt.candidateRadius * r0 * sc;
     };
-    closeSmallHoles(mesh, spans);
+    closeSmallHoles(mesh, frames, spans);
     joinFans(mesh, frames, spans);
     return mesh;
 }

@@ -140,6 +140,7 @@ void TestFitScans::realModelsStayOnTheirSamples() {
     const TopologyReport& t = r.topology;
     qInfo("| %s | %d, %d, %d | %d, %d, %d | %d | %.1f s | %.2f%% | %.2f |", qPrintable(model), truth.components,
           truth.boundaryLoops, truth.genus, t.components, t.boundaryLoops, t.genus, r.stats.particles, seconds, 100 * d.mean, farthest);
+    qInfo("%s: %d of %d faces wound against their particles' normals (hole fills across a fold)", qPrintable(model), t.flippedFaces, t.faces);
     if (components >= 0) QCOMPARE(t.components, components);
     if (genus >= 0) {
         QCOMPARE(t.boundaryLoops, 0);

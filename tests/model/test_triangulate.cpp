@@ -39,6 +39,7 @@ private slots:
     void aLonePatchIsNotClosedOnItself();
     void vacanciesMeetingAtACornerAreNoHoles();
     void aBentQuadKeepsOneSplit();
+    void aLonePatchStaysADisc();
     void fansMeetingAtAParticleAreJoinedOrParted();
     void aStretchedSheetTriangulatesManifold();
     void theMeshIsTheSameOnAnyThreads();
@@ -222,6 +223,21 @@ void TestTriangulate::vacanciesMeetingAtACornerAreNoHoles() {
 // other three, so all four triangles pass the empty-sphere rule, and both
 // splits overlap. Kept, they ran every rim edge the same way twice (4
 // inconsistent edges, each corner's faces overlapping). One split must stay.
+// A particle and its six neighbours alone (a selection the Move tool lifted
+// off a sheet): a disc of six faces with one rim. Its rim walks like a small
+// hole's, and the hole filling had closed it from behind into a pillow of
+// ten faces, four wound against the particles' normals.
+void TestTriangulate::aLonePatchStaysADisc() {
+    std::vector<Vec3> p{Vec3::Zero()};
+    for (int k = 0; k < 6; ++k) p.push_back({std::cos(k * M_PI / 3), std::sin(k * M_PI / 3), 0});
+    const TopologyReport t = analyze(triangulate(p, std::vector<Vec3>(7, Vec3::UnitZ()), std::vector<bool>(7, true), 1.0));
+    QCOMPARE(t.faces, 6);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 1);
+    QCOMPARE(t.genus, 0);
+    verifyCleanMesh(t);
+}
+
 void TestTriangulate::aBentQuadKeepsOneSplit() {
     const std::vector<Vec3> p{{0, 0, 0}, {1, 0, 0}, {1, 1, 0.2}, {0, 1, -0.2}};
     const std::vector<Vec3> n(4, Vec3::UnitZ());

@@ -7,6 +7,7 @@
 #include "model/creation.h"
 #include "model/scenes/generators.h"
 #include "model/triangulate.h"
+#include "model/mesh_checks.h"
 
 #include <Eigen/Eigenvalues>
 #include <QElapsedTimer>
@@ -18,6 +19,11 @@ namespace surfel::test {
 using namespace surfel::model;
 
 enum class Shape { Sheet, Sphere };
+
+/// A tool's outcome exports as other packages accept it (as test_exports
+/// asks of the figures): its triangulation is edge- and vertex-manifold,
+/// consistently wound, with no degenerate or duplicate face.
+inline void verifyExportable(const World& w) { verifyCleanMesh(analyze(triangulate(w))); }
 
 /// A document running a world, seen through one view.
 struct Bench {

@@ -251,6 +251,7 @@ void TestToolCut::cutLeavesTwoCleanPieces() {
         QVERIFY2(r->surfacePieces == 2 && r->mesh.boundaryLoops == 2, when.constData());
         QVERIFY2(r->mesh.vertices == r->count && r->mesh.nonManifoldEdges == 0, when.constData());
         QVERIFY2(r->closest > 0.5 && r->gap > 2.5, when.constData());
+        verifyCleanMesh(r->mesh);
     }
     QCOMPARE(b->doc->undoStack().count(), 1);
     QVERIFY(b->undoAllRestores());
@@ -293,7 +294,7 @@ void TestToolCut::cutSlitsTheSphere() {
           t.nonManifoldEdges);
     QCOMPARE(t.components, 1);
     QCOMPARE(t.boundaryLoops, 1);
-    QCOMPARE(t.nonManifoldEdges, 0);
+    verifyCleanMesh(t);
     QVERIFY(lost >= 0 && lost <= covered);
     // clean rims: nothing thrown off (before the knife thinned what it pushed
     // onto its faces, 1-7 particles left the surface)
@@ -342,6 +343,7 @@ void TestToolCut::slowStrokeCutsOnlyTheFront() {
     QCOMPARE(lostBack, 0);
     QCOMPARE(t.components, 1);
     QCOMPARE(t.boundaryLoops, 1);
+    verifyCleanMesh(t);
 }
 
 QTEST_GUILESS_MAIN(TestToolCut)

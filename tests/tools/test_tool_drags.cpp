@@ -103,6 +103,7 @@ void TestToolDrags::moveFollowsTheDrag() {
     QCOMPARE(others, 0);
     QCOMPARE(b->doc->undoStack().count(), 1);
     const World after = b->pause();
+    verifyExportable(after);
     for (std::uint8_t f : after.particles().flags) QVERIFY(!(f & ParticleFlag::Fixed));   // let go
     QVERIFY(b->undoAllRestores());
 }
@@ -152,6 +153,7 @@ void TestToolDrags::weldJoins() {
     QCOMPARE(pieces, 1);
     QVERIFY(st.max < 1.5 && st.stddev < 0.1 && st.min > 0.95);
     QVERIFY(zMax < 0.05);
+    verifyExportable(after);
     // what gave way: rows of 8, sqrt(3)/2 r0 apart, within the overlap and kWeldGap beyond it
     const int rows = std::max(0, int(std::ceil((reach - 3 + kWeldGap) / (std::sqrt(3.0) / 2))));
     QVERIFY(after.particles().size() >= 128 - 8 * rows);
@@ -185,6 +187,7 @@ void TestToolDrags::weldJoinsACutSheetAgain() {
     const World cut = b->pause();
     const int before = cut.particles().size();
     QCOMPARE(connectedComponents(cut.particles().p, 1.5), 2);
+    verifyExportable(cut);
     b->resume();
     // a particle of the right-hand piece, 3 r0 from the slit, carried left and a little along it
     const SnapshotPtr s0 = b->doc->host().snapshot();
@@ -203,6 +206,7 @@ void TestToolDrags::weldJoinsACutSheetAgain() {
     QCOMPARE(pieces, 1);
     QVERIFY(zMax < 0.3);
     QVERIFY(st.min > 0.9 && st.max < 1.5);
+    verifyCleanMesh(mesh);
     QVERIFY(b->undoAllRestores());
 }
 
@@ -246,6 +250,7 @@ void TestToolDrags::weldJoinsACapToTheSphere() {
     QCOMPARE(inward, 0);
     QCOMPARE(t.components, 1);
     QCOMPARE(t.genus, 0);
+    verifyCleanMesh(t);
     // Not asserted: from the orbited view the seam (the cap cut off across
     // the lattice's rows at a slant) leaves one loop in the triangulation
     // although no particle is farther than 1.005 r0 from its nearest, still

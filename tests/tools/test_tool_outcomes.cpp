@@ -156,6 +156,7 @@ void TestToolOutcomes::creaseMarksTheRowOnly() {
         for (const Vec3& p : w.particles().p) top = std::max(top, std::abs(b->local(p).z()));
         qInfo("crease %s: flat after 300 steps to max |z| = %.2e r0", QTest::currentDataTag(), top);
         QVERIFY(top < 1e-3);
+        verifyExportable(w);
     }
     QVERIFY(b->undoAllRestores());
 }
@@ -175,6 +176,7 @@ void TestToolOutcomes::creasedSheetFoldsSharply() {
     while (b->doc->host().snapshot()->playing && t.elapsed() < 120000) QThread::msleep(5);
     const World w = b->pause();
     QVERIFY(!w.playing());
+    verifyExportable(w);
     const ParticleSet& s = w.particles();
     auto rows = [&](auto&& in) { return [&s, in](int i) { return in(rowOf(s.id[i])); }; };
     const double across = angleBetween(s, rows([](int r) { return r == 6; }), rows([](int r) { return r == 8; }));
@@ -237,6 +239,7 @@ void TestToolOutcomes::creaseLeavesARumpledSheetAsItWas() {
     // the twin takes the same steps, uncreased
     QVERIFY(b->run(steps) && twin->run(int(b->doc->host().steps() - before)));
     const World w = b->pause(), u = twin->pause();
+    verifyExportable(w);
     const double flat = outOfPlane(w.particles().p), flatTwin = outOfPlane(u.particles().p);
     const double wide = extentAlong(w.particles().p, across), wideTwin = extentAlong(u.particles().p, across);
     qInfo("crease %s: %d marked; after %d steps %.4f r0 out of plane (uncreased %.4f), %.3f r0 across (uncreased "
@@ -290,6 +293,7 @@ void TestToolOutcomes::heatOnlyUnderTheBrush() {
     QCOMPARE(stray, 0);
     QCOMPARE(wrong, 0);
     QVERIFY(hot > 20);
+    verifyExportable(b->pause());
     QCOMPARE(b->doc->undoStack().count(), 1);
     QVERIFY(b->undoAllRestores());
 }
@@ -398,6 +402,7 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
         const World w = b->pause();
         openingAtRelease = widestOpening(w, pinnedAt, sheet ? 7 : 0);
         holeAtRelease = widestHole(w.particles().p);
+        verifyExportable(w);
         piecesAtRelease = connectedComponents(w.particles().p, 1.5);
         countAtRelease = w.particles().size();
         closestAtRelease = spacingStats(nearestDistances(w.particles().p)).min;
@@ -498,7 +503,7 @@ void TestToolOutcomes::stretchFollowsTheCursor() {
     QCOMPARE(topo.components, 1);
     QCOMPARE(topo.genus, 0);
     QCOMPARE(topo.boundaryLoops, sheet ? 1 : 0);
-    QCOMPARE(topo.nonManifoldVertices, 0);
+    verifyCleanMesh(topo);
     if (sheet && ViewKind(view) == ViewKind::Top) {
         QVERIFY(heightSettled < 0.05);   // slid within its plane, it stays flat
         QVERIFY(offPull < 1e-4);         // at the press's depth

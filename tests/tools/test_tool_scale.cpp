@@ -190,6 +190,7 @@ void TestToolScale::toolsDoTheSameAtAnyScale() {
     // not vacuous: the tool did something the solver alone would not have
     const QString did = difference(untouched(Op(op), ViewKind(view), base.steps), base.released, 1, 1e-3);
     QVERIFY2(!did.isEmpty(), "the tool changed nothing");
+    verifyExportable(base.settled);
     for (double s : {1e-3, 1e3}) {
         const Outcome scaled = runAt(Op(op), ViewKind(view), s);
         const QString atRelease = difference(base.released, scaled.released, s, 1e-6);
@@ -200,6 +201,7 @@ void TestToolScale::toolsDoTheSameAtAnyScale() {
         QVERIFY2(d.isEmpty(), qPrintable(QString("x%1 differs in %2").arg(s).arg(d)));
         QCOMPARE(scaled.strokes, base.strokes);
         QCOMPARE(scaled.undoSteps, base.undoSteps);
+        verifyExportable(scaled.settled);
     }
 }
 
