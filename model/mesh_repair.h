@@ -10,7 +10,7 @@
 
 namespace surfel::model::meshing {
 
-/// Fills the holes of three to six corners, wound against their neighbours.
+/// Fills the holes of three to twelve corners, wound against their neighbours.
 /// Where the manifold rule dropped a triangle whose edges each still have
 /// one face, a three-corner hole is left. Four corners are left
 /// where both splits of a bent, nearly co-circular quad pass the empty-sphere
@@ -18,8 +18,11 @@ namespace surfel::model::meshing {
 /// plane, outside its sphere), so all four triangles overlap and the manifold
 /// rule drops some; or where a quad's diagonals are just past the candidate
 /// reach; five and six where such gaps meet a lattice defect. A hole is cut
-/// into triangles along its shortest diagonals when `spans` allows each and
-/// every triangle is wound along its oriented corners' normals.
+/// into triangles along its shortest diagonals when `spans` allows each:
+/// each ear the shortest whose face is wound along its oriented corners'
+/// normals, or, where a fold parts them and no such cut exists, by the
+/// shortest alone when most of the fill's area faces along (the rim of a
+/// lone patch, walked as a hole, faces against them and is left open).
 void closeSmallHoles(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans);
 
 
