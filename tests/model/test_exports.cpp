@@ -48,6 +48,27 @@ QString describe(const TopologyReport& t) {
         .arg(t.duplicateFaces);
 }
 
+/// The mesh's largest piece (faces joined by shared corners), alone.
+Mesh largestPiece(const Mesh& m) {
+    std::vector<int> parent(m.vertices.size());
+    for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = int(v);
+    auto root = [&](int v) {
+        while (parent[v] != v) v = parent[v] = parent[parent[v]];
+        return v;
+    };
+    for (const Face& f : m.faces) parent[root(f[1])] = parent[root(f[2])] = root(f[0]);
+    std::map<int, int> faces;
+    for (const Face& f : m.faces) ++faces[root(f[0])];
+    int largest = -1;
+    for (const auto& [piece, count] : faces)
+        if (largest < 0 || count > faces[largest]) largest = piece;
+    Mesh out = m;
+    out.faces.clear();
+    for (const Face& f : m.faces)
+        if (root(f[0]) == largest) out.faces.push_back(f);
+    return out;
+}
+
 bool clean(const TopologyReport& t) {
     return t.nonManifoldEdges == 0 && t.nonManifoldVertices == 0 && t.inconsistentEdges == 0 &&
            t.degenerateFaces == 0 && t.duplicateFaces == 0;
@@ -101,6 +122,10 @@ void TestExports::figuresExportManifoldMeshes() {
                      Continue);
     QCOMPARE(own.components, want.components);
     QCOMPARE(own.genus, want.genus);
+    // the sheet itself, islands aside: its rim and the ball's hole (two holes
+    // of three corners, where smaller fans had been dropped, were left open
+    // before the small holes were filled again after the fans were parted)
+    if (figure == "stretch") QCOMPARE(analyze(largestPiece(mesh)).boundaryLoops, want.loops);
     const std::pair<const char*, const char*> formats[] = {
         {"objnomtl", "obj"}, {"plyb", "ply"}, {"stlb", "stl"}, {"gltf2", "gltf"}, {"glb2", "glb"}};
     for (const auto& [format, extension] : formats) {
