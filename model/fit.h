@@ -53,6 +53,7 @@ struct FitStats {
     int seeds = 0;             ///< samples that became particles
     int grown = 0;             ///< particles made by growth
     int rounds = 0;            ///< growth rounds run
+    int strays = 0;            ///< particles removed at the end for having no face (off the surface)
     int particles = 0;         ///< in the result
     int boundarySamples = 0;   ///< samples on a boundary of the point set
     int boundaryChains = 0;    ///< boundaries found in the samples (connected runs of boundary samples)

@@ -135,6 +135,8 @@ void TestFitScans::realModelsStayOnTheirSamples() {
     QCOMPARE(r.topology.inconsistentEdges, 0);
     QCOMPARE(r.topology.degenerateFaces, 0);
     QCOMPARE(r.topology.duplicateFaces, 0);
+    // every particle is on the surface: none floats free beside it
+    QCOMPARE(r.topology.vertices, r.world.particles().size());
     // the README's table: the source's topology against the fit's
     const TopologyReport truth = analyze(source);
     const TopologyReport& t = r.topology;
@@ -194,7 +196,10 @@ void TestFitScans::accuracyIsNoWorseThanPoisson() {
         const std::vector<Vec3> points = sampleSurface(source, 2000, 1000u + 2000u, noise).points;
         const FitResult r = fit(points);
         const double chamfer = compareSurfaces(r.mesh, source).chamfer;
-        qInfo("%s: chamfer %.2e (Poisson %.2e)", m.name, chamfer, m.poisson[noise > 0]);
+        qInfo("%s: chamfer %.2e (Poisson %.2e); %d strays removed", m.name, chamfer, m.poisson[noise > 0], r.stats.strays);
+        // noise leaves particles off the surface (or turned against it) that
+        // no face has; none stays to float free beside it
+        QCOMPARE(r.topology.vertices, r.world.particles().size());
         ours.push_back(chamfer);
         theirs.push_back(m.poisson[noise > 0]);
     }
