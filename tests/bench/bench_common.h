@@ -5,8 +5,40 @@
 #include <QChart>
 #include <QChartView>
 #include <QStringList>
+#include <csignal>
+#include <sched.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace surfel::bench {
+
+/// A CPU-bound process pinned to core 0 for as long as this object lives.
+class BusyCore {
+public:
+    BusyCore() {
+        m_pid = fork();
+        if (m_pid == 0) {
+            prctl(PR_SET_PDEATHSIG, SIGKILL);   // never outlive a benchmark that crashed
+            cpu_set_t one;
+            CPU_ZERO(&one);
+            CPU_SET(0, &one);
+            sched_setaffinity(0, sizeof one, &one);
+            volatile unsigned long spin = 0;
+            for (;;) spin = spin + 1;
+        }
+    }
+    ~BusyCore() {
+        if (m_pid <= 0) return;
+        kill(m_pid, SIGKILL);
+        waitpid(m_pid, nullptr, 0);
+    }
+    BusyCore(const BusyCore&) = delete;
+    BusyCore& operator=(const BusyCore&) = delete;
+
+private:
+    pid_t m_pid;
+};
 
 /// Charts render offscreen unless the caller chose a platform: a benchmark
 /// must run on a machine without a display. Call before QApplication.

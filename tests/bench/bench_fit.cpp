@@ -6,12 +6,14 @@
 // the same points. Writes CSVs and charts of accuracy against time.
 //
 // usage: bench_fit [--quick] [--csv FILE] [--chart FILE.png] [--no-torus] [--no-models]
-//                  [--points N,...] [--noise PERCENT,...] [--no-peers] [--no-paper]
+//                  [--points N,...] [--noise PERCENT,...] [--no-peers] [--no-paper] [--load]
 //   --quick: 1k and 10k torus points, three spacings; models at 2,000 points,
 //            clean and with 1% noise
 //   --points, --noise: the models' sample sizes and noise levels (of the
 //            diagonal, in percent) instead; --no-peers: Surfel alone;
-//   --no-paper: without the paper's method (fit --paper) beside Surfel's
+//   --no-paper: without the paper's method (fit --paper) beside Surfel's;
+//   --load: Surfel's fit also on one thread, and both beside a process
+//           pinned to one core, with the ratios of their times
 //   the models' CSV and chart are FILE and FILE.png with "-models" before the extension
 
 #include "model/fit.h"
@@ -147,6 +149,7 @@ int main(int argc, char** argv) {
         for (const QString& x : list("--noise")) mo.noises.push_back(x.toDouble() / 100);
         mo.peers = !args.contains("--no-peers");
         mo.paper = !args.contains("--no-paper");
+        mo.load = args.contains("--load");
         mo.csv = withModels(csvPath);
         mo.chart = withModels(chartPath);
         surfel::bench::runModelBenchmark(mo);

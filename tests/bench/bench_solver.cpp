@@ -27,13 +27,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <csignal>
 #include <fstream>
 #include <map>
-#include <sched.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 using namespace surfel::model;
 
@@ -62,33 +57,6 @@ Params fullModel(int threads) {
     p.threads = threads;   // 0: the governor chooses
     return p;
 }
-
-/// A CPU-bound process pinned to core 0 for as long as this object lives.
-class BusyCore {
-public:
-    BusyCore() {
-        m_pid = fork();
-        if (m_pid == 0) {
-            prctl(PR_SET_PDEATHSIG, SIGKILL);   // never outlive a benchmark that crashed
-            cpu_set_t one;
-            CPU_ZERO(&one);
-            CPU_SET(0, &one);
-            sched_setaffinity(0, sizeof one, &one);
-            volatile unsigned long spin = 0;
-            for (;;) spin = spin + 1;
-        }
-    }
-    ~BusyCore() {
-        if (m_pid <= 0) return;
-        kill(m_pid, SIGKILL);
-        waitpid(m_pid, nullptr, 0);
-    }
-    BusyCore(const BusyCore&) = delete;
-    BusyCore& operator=(const BusyCore&) = delete;
-
-private:
-    pid_t m_pid;
-};
 
 /// Seconds for `steps` steps of a warmed-up world.
 double timeSteps(World& w, int steps) {
@@ -252,7 +220,7 @@ int main(int argc, char** argv) {
     for (int n : {1000, 10000, 100000}) {
         for (const Result& r : measure(n, quiet, quick, false)) results.push_back(r);
         if (!load) continue;
-        BusyCore busy;
+        surfel::bench::BusyCore busy;
         for (const Result& r : measure(n, threaded, quick, true)) results.push_back(r);
     }
 

@@ -70,12 +70,16 @@ Outcome measure(std::string method, const Mesh& result, const Mesh& source, cons
     return o;
 }
 
-/// Surfel's fit, or the paper's method as Surfel implements it.
-Outcome runSurfel(const std::vector<Vec3>& points, const Mesh& source, const TopologyReport& truth, bool paper = false) {
-    const char* method = paper ? "paper" : "surfel";
+/// Surfel's fit, or the paper's method as Surfel implements it; `threads`
+/// 0 for the default count.
+Outcome runSurfel(const std::vector<Vec3>& points, const Mesh& source, const TopologyReport& truth, bool paper = false,
+                  int threads = 0, const char* name = nullptr) {
+    const char* method = name ? name : paper ? "paper" : "surfel";
     const auto t0 = std::chrono::steady_clock::now();
     try {
-        const model::FitResult f = paper ? model::fitPaper(points) : model::fit(points);
+        model::FitOptions fo;
+        fo.threads = threads;
+        const model::FitResult f = paper ? model::fitPaper(points, fo) : model::fit(points, fo);
         const double seconds = since(t0);
         Outcome o = measure(method, f.mesh, source, truth);
         o.seconds = seconds;
@@ -117,6 +121,24 @@ double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     const std::size_t h = v.size() / 2;
     return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
+/// The default thread count's speed against one thread's, quiet and beside a
+/// busy core: the median and range over the cases of t(1 thread) / t(default).
+void summariseThreads(const std::vector<std::pair<Case, Outcome>>& runs) {
+    std::map<std::tuple<std::string, int, double>, std::map<std::string, double>> byCase;
+    for (const auto& [c, o] : runs) byCase[{c.model, c.points, c.noise}][o.method] = o.seconds;
+    for (const char* load : {"", ", loaded"}) {
+        std::vector<double> ratios;
+        for (const auto& [key, times] : byCase) {
+            const auto one = times.find(std::string("surfel, 1 thread") + load), all = times.find(std::string("surfel") + load);
+            if (one != times.end() && all != times.end() && all->second > 0) ratios.push_back(one->second / all->second);
+        }
+        if (ratios.empty()) continue;
+        std::sort(ratios.begin(), ratios.end());
+        std::printf("surfel, default threads against 1%s: %.2fx as fast (median of %zu; %.2fx to %.2fx)\n",
+                    *load ? " beside a busy core" : ", quiet", median(ratios), ratios.size(), ratios.front(), ratios.back());
+    }
 }
 
 /// Per size, noise and method: medians, and how many runs got the topology right.
@@ -225,6 +247,12 @@ bool runModelBenchmark(const ModelBenchOptions& options) {
                 const Case c{name, n, noise};
                 const std::vector<Vec3> points = testing::sampleSurface(source, n, 1000u + unsigned(n), noise).points;
                 std::vector<Outcome> outcomes{runSurfel(points, source, truth)};
+                if (options.load) {
+                    outcomes.push_back(runSurfel(points, source, truth, false, 1, "surfel, 1 thread"));
+                    const BusyCore busy;
+                    outcomes.push_back(runSurfel(points, source, truth, false, 0, "surfel, loaded"));
+                    outcomes.push_back(runSurfel(points, source, truth, false, 1, "surfel, 1 thread, loaded"));
+                }
                 if (options.paper) outcomes.push_back(runSurfel(points, source, truth, /*paper=*/true));
                 if (options.peers) {
                     outcomes.push_back(runPeer("cgal-poisson", poisson(points), source, truth));
@@ -237,6 +265,7 @@ bool runModelBenchmark(const ModelBenchOptions& options) {
             }
     }
     summarise(runs);
+    summariseThreads(runs);
     writeCsv(runs, options.csv);
     writeChart(runs, options.chart);
     std::printf("wrote %s and %s\n", qPrintable(options.csv), qPrintable(options.chart));

@@ -18,6 +18,7 @@ struct ModelBenchOptions {
     std::vector<double> noises;    ///< of the diagonal; empty: 0, 0.5% and 1% (quick: 0 and 1%)
     bool peers = true;      ///< CGAL's reconstructions beside Surfel's
     bool paper = true;      ///< the paper's method (model::fitPaper) beside Surfel's
+    bool load = false;      ///< Surfel also on one thread, and both beside a process keeping a core busy
     QString csv, chart;     ///< where the rows and the chart go
 };
 
