@@ -141,7 +141,9 @@ void MainWindow::buildMenus() {
         else saveTo(m_doc->path());
     });
     add(file, "file.saveAs", "Save &As…", QKeySequence::SaveAs, [this] {
-        const QString p = QFileDialog::getSaveFileName(this, "Save scene", {}, "Surfel scenes (*.surfel)");
+        // beside the scene open (a resource or an untitled scene: the working folder)
+        const QString here = m_doc->path().startsWith(":") ? QString() : m_doc->path();
+        const QString p = QFileDialog::getSaveFileName(this, "Save scene", here, "Surfel scenes (*.surfel)");
         if (!p.isEmpty()) saveTo(p);
     });
     file->addSeparator();
@@ -426,6 +428,10 @@ bool MainWindow::saveTo(const QString& path) {
     try {
         m_doc->save(path);
         rememberRecent(path);
+        // saved, the recovery file is stale: a session killed before the
+        // next autosave would offer the changes just saved, under the name
+        // the scene had before a Save As
+        autosaveNow();
         statusBar()->showMessage("Saved " + path, 3000);
         return true;
     } catch (const io::SceneError& e) {

@@ -127,11 +127,13 @@ void TestRecovery::recoveryOpensTheAutosaveAsUnsaved() {
         // it is this session's work now: kept safe by this session's autosave
         window.autosaver().wait();
         QVERIFY(QFileInfo::exists(window.autosaver().scenePath()));
-        // saving it makes the recovery file unnecessary
+        // saving it makes the recovery file unnecessary: the save removes it
+        // (kept until the next autosave, a session killed meanwhile offered
+        // the changes just saved, under the name the scene had before)
         QVERIFY(window.saveTo(m_dir.filePath("recovered.surfel")));
         QVERIFY(!window.document().modified());
-        window.autosaveNow();
         QVERIFY(!QFileInfo::exists(window.autosaver().scenePath()));
+        QCOMPARE(int(app::Autosaver::orphans(dir).size()), 0);
     }
     QCOMPARE(sessionFiles(dir), 0);
 }
