@@ -7,12 +7,17 @@
 #include "sample_surface.h"
 #include "scenes/generators.h"
 #include "spatial_index.h"
+#include "thread_governor.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <queue>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace surfel::model {
 
@@ -145,6 +150,22 @@ void holdToSurface(ParticleSet& s, const SampleSurface& surface, int threads) {
         s.v[i].setZero();
         s.omega[i].setZero();
     }
+}
+
+/// Threads for the fit's stages outside the solver (the surface's fields,
+/// the triangulations): as given, else all unless another process keeps a
+/// core busy, which every join would wait for (the fields of a 2,000-point
+/// fit took 70 ms against 57 on one thread beside one). Looked at once, as
+/// the fit starts. The solver's steps measure their own choice
+/// (ThreadGovernor).
+int parallelThreads(const FitOptions& o) {
+    if (o.threads > 0) return o.threads;
+#ifdef _OPENMP
+    const int most = omp_get_max_threads();
+#else
+    const int most = 1;
+#endif
+    return ThreadGovernor::othersRunningNow() + most > ThreadGovernor::coresNow() ? 1 : 0;
 }
 
 /// Runs steps holding the particles to the surface, reporting every 20;
@@ -386,6 +407,7 @@ void finish(FitResult& res, const SpatialIndex& samples) {
 
 FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     validate(input);
+    const int threads = parallelThreads(o);
     FitResult res;
     FitStats& st = res.stats;
     if (!report(o, "analysing the points", 0)) return res.cancelled = true, res;
@@ -421,7 +443,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     // spacing)
     const double coarser = r0 / sampleSpacing;
     const int surfaceK = std::clamp(int(std::lround(kSurfaceNeighbours * coarser * coarser)), kSurfaceNeighbours, kMostSurfaceNeighbours);
-    SampleSurface surface(pts, normals, surfaceK, o.threads);
+    SampleSurface surface(pts, normals, surfaceK, threads);
     if (!st.closed) surface.setRegion(st.maxGap, 0.5 * r0);
     // a gap the user asked to bridge has its middle half its width from the samples
     const double containment = std::max(kContainment * r0, o.maxGap > 0 ? 0.5 * st.maxGap : 0.0);
@@ -497,7 +519,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     // the middle of each small boundary loop the surface should not have.
     for (int pass = 0;; ++pass) {
         if (!report(o, "triangulating", 0)) return res.cancelled = true, res;
-        res.mesh = triangulate(s, r0, TriangulationOptions{.threads = o.threads});
+        res.mesh = triangulate(s, r0, TriangulationOptions{.threads = threads});
         if (pass == 3) break;
         int filled = 0;
         for (const std::vector<int>& loop : boundaryLoops(res.mesh)) {
@@ -534,7 +556,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
         if (!relaxOnSurface(w, surface, o.settleSteps, o, "closing holes")) return res.cancelled = true, res;
         w.setParams(fitParams(r0, o.threads));
     }
-    st.strays = dropStrays(res, TriangulationOptions{.threads = o.threads});
+    st.strays = dropStrays(res, TriangulationOptions{.threads = threads});
     finish(res, sampleIndex);
     report(o, "done", 1);
     return res;

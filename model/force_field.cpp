@@ -29,7 +29,8 @@ int availableThreads() {
 
 void ForceField::setParams(const Params& p) {
     m_params = p;
-    if (p.threads == 0 && m_governor.most() != availableThreads()) m_governor.reset(availableThreads());
+    if (p.threads == 0 && m_governor.most() != availableThreads())
+        m_governor.reset(availableThreads(), ThreadGovernor::othersRunningNow(), ThreadGovernor::coresNow());
     m_k = KernelConstants::from(p);
     m_kf = m_k.as<float>();
     m_list.invalidate();

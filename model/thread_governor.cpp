@@ -2,6 +2,14 @@
 #include "thread_governor.h"
 
 #include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <sched.h>
 
 namespace surfel::model {
 
@@ -26,15 +34,76 @@ constexpr double kProbeShare = 0.05;
 // The other count must be this much faster to be taken: a switch on noise
 // alone would only cost another probe, but this keeps the choice steady.
 constexpr double kMargin = 0.9;
+// Beside a busy process the first try of all threads costs most (waking a
+// thread beside it took 72-76 ms at 10,000 particles, 20 steps' worth), and
+// a short job pays it for nothing: fits of 2,000 points ran at 0.84x of one
+// thread's speed. Started on a busy machine, the governor tries later.
+constexpr double kBusyFirstProbeSeconds = 4.0;
+
+/// How many of this process's threads are running or ready to run.
+int ownRunningThreads() {
+    int running = 0;
+    std::error_code error;
+    for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", error)) {
+        std::ifstream stat(task.path() / "stat");
+        std::string line;
+        if (!std::getline(stat, line)) continue;
+        // "pid (name) S ...": the state follows the last parenthesis (a name may hold one)
+        const std::size_t close = line.rfind(')');
+        if (close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'R') ++running;
+    }
+    return running;
+}
 }  // namespace
+
+namespace {
+/// Tasks running or ready to run on the whole machine; -1 where unknown.
+int machineRunning() {
+    std::ifstream stat("/proc/stat");
+    std::string key;
+    long value = 0;
+    while (stat >> key) {
+        if (key == "procs_running" && stat >> value) return int(value);
+        stat.ignore(1 << 16, '\n');
+    }
+    return -1;
+}
+}  // namespace
+
+int ThreadGovernor::othersRunningNow() {
+    // The fewest of three looks a millisecond apart, each with this
+    // process's running threads counted before and after the machine's (an
+    // idle OpenMP thread stops spinning and sleeps at any moment): a lone
+    // look took a thread of ours, or a passing process, for a busy core.
+    int fewest = -1;
+    for (int look = 0; look < 3; ++look) {
+        if (look > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        const int before = ownRunningThreads(), all = machineRunning(), after = ownRunningThreads();
+        if (all < 0) return 0;
+        const int others = std::max(0, all - std::max(before, after));
+        fewest = fewest < 0 ? others : std::min(fewest, others);
+    }
+    return fewest;
+}
+
+int ThreadGovernor::coresNow() {
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) == 0) return CPU_COUNT(&set);
+    return int(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 // Starts on one thread and tries all after its first window: a busy machine
 // then never pays for a slow start, a quiet one pays one window.
-ThreadGovernor::ThreadGovernor(int most)
-    : m_most(most), m_current(1), m_sinceProbe(kFirstProbeSeconds), m_probeEvery(kFirstProbeSeconds) {}
+ThreadGovernor::ThreadGovernor(int most, int othersRunning, int cores)
+    : m_most(most), m_current(1), m_sinceProbe(kFirstProbeSeconds), m_probeEvery(kFirstProbeSeconds) {
+    if (cores > 0 && othersRunning + most > cores) {
+        m_sinceProbe = 0;
+        m_probeEvery = kBusyFirstProbeSeconds;
+    }
+}
 
-void ThreadGovernor::reset(int most) {
-    *this = ThreadGovernor(most);
+void ThreadGovernor::reset(int most, int othersRunning, int cores) {
+    *this = ThreadGovernor(most, othersRunning, cores);
 }
 
 void ThreadGovernor::stepTook(double seconds) {

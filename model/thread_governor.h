@@ -17,15 +17,24 @@ namespace surfel::model {
 
 class ThreadGovernor {
 public:
-    /// `most`: the threads the solver may use (from OMP_NUM_THREADS or the cores).
-    explicit ThreadGovernor(int most = 1);
+    /// `most`: the threads the solver may use (from OMP_NUM_THREADS or the
+    /// cores). `othersRunning`: other processes' threads running or ready to
+    /// run now (othersRunningNow()); where they and `most` threads are more
+    /// than the cores, one of ours would share a core, and the governor starts
+    /// on one thread and first tries all later (kBusyFirstProbeSeconds).
+    explicit ThreadGovernor(int most = 1, int othersRunning = 0, int cores = 0);
 
     /// Threads for the next step.
     int threads() const { return m_probing ? other() : m_current; }
     /// Records the wall time of a step run with threads().
     void stepTook(double seconds);
-    /// Forgets what was measured (the world changed size or the count changed).
-    void reset(int most);
+    /// Forgets what was measured (the count changed).
+    void reset(int most, int othersRunning = 0, int cores = 0);
+    /// Threads of other processes running or waiting for a core now (Linux's
+    /// /proc/stat less this process's running threads); 0 where unknown.
+    static int othersRunningNow();
+    /// Cores this process may run on.
+    static int coresNow();
     int most() const { return m_most; }
     /// Switches so far between one and all threads, for reports and tests.
     int switches() const { return m_switches; }

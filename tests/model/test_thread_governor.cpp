@@ -50,6 +50,21 @@ private slots:
         QVERIFY2(onAll >= steps - 50, qPrintable(QString::number(onAll)));
     }
 
+    void startedBesideABusyProcessItTriesAllThreadsLater() {
+        // told at its start that another process runs (one beside two threads
+        // on two cores), it stays on one thread for its first 4 s; a quiet
+        // start tries two after its first window (0.04 s here). A 2,000-point
+        // fit, 0.7 s long, paid for that first try beside a busy process and
+        // ran at 0.84x to 0.99x of one thread's speed; now 0.96x to 0.99x
+        ThreadGovernor busy(2, 1, 2), quiet(2, 0, 2), roomy(2, 1, 4);
+        QCOMPARE(drive(busy, 900, 0.004, 0.032), 0);      // 3.6 s
+        QVERIFY(drive(quiet, 900, 0.004, 0.032) > 0);      // it tried
+        QVERIFY(drive(roomy, 900, 0.004, 0.032) > 0);      // a core to spare: as quiet
+        // and after the 4 s it looks, and takes two threads where they are faster
+        QVERIFY(drive(busy, 2000, 0.004, 0.004 / 1.8) > 1000);
+        QCOMPARE(busy.threads(), 2);
+    }
+
     void aBusyMachineRunsOnOneThread() {
         // beside a busy process, two threads 8x slower (measured 242 against
         // 29.5 steps/s): the probes of two threads cost a window each, at
