@@ -106,6 +106,16 @@ public:
         return d;
     }
 
+    /// A version 1 file's number restated in the scene's units: refused where
+    /// the restating takes it past the range of numbers (a spring of stiffness
+    /// 1e308 at r0 = 2 read as infinite and was saved as no number at all,
+    /// found by fuzz_scene).
+    double restated(double value, double factor, const QString& what) const {
+        const double d = value * factor;
+        if (!std::isfinite(d) || (value != 0 && d == 0)) fail(what + " is out of range in this build's units");
+        return d;
+    }
+
     int integer(const QJsonValue& v, const QString& what) const {
         const double d = number(v, what);
         if (d != std::floor(d) || std::abs(d) > 1e9) fail(what + " must be an integer");
@@ -393,7 +403,7 @@ World parseScene(const QByteArray& data, const QString& name) {
         init.mass = rd.number(mass[i], at + " mass");
         init.inertia = rd.number(inertia[i], at + " inertia");
         if (init.mass <= 0 || init.inertia <= 0) rd.fail(at + " mass and inertia must be positive");
-        init.inertia *= convert.inertia;
+        init.inertia = rd.restated(init.inertia, convert.inertia, at + " inertia");
         init.heat = rd.number(heat[i], at + " heat");
         if (!scale.isEmpty()) {
             init.scale = rd.number(scale[i], at + " scale");
@@ -421,14 +431,14 @@ World parseScene(const QByteArray& data, const QString& name) {
         const QJsonArray a = o["anchor"].toArray();
         if (a.size() != 3) rd.fail("spring anchor must be [x, y, z]");
         sp.anchor = rd.vec3(a, 0, "spring anchor");
-        sp.stiffness = rd.number(o["stiffness"], "spring stiffness") * convert.spring;
+        sp.stiffness = rd.restated(rd.number(o["stiffness"], "spring stiffness"), convert.spring, "spring stiffness");
         if (s.indexOf(sp.id) < 0) rd.fail("a spring names a particle that does not exist");
         w.springs().push_back(sp);
     }
     for (const QJsonValue v : root["solids"].toArray()) {
         Solid so = rd.solid(v.toObject(), "solid");
-        so.stiffness *= convert.attractor;
-        so.align *= convert.align;
+        so.stiffness = rd.restated(so.stiffness, convert.attractor, "solid stiffness");
+        so.align = rd.restated(so.align, convert.align, "solid align");
         if (w.solid(so.id)) rd.fail(QString("solid id %1 is used twice").arg(so.id));
         for (ParticleId pid : so.held)
             if (s.indexOf(pid) < 0) rd.fail(QString("solid %1 holds particle %2, which does not exist").arg(so.id).arg(pid));

@@ -332,6 +332,21 @@ void TestSceneIo::versionOneFilesStepAsBefore() {
     const World again = io::parseScene(io::serializeScene(v1), "v2.surfel");
     QCOMPARE(again.params().dt, 0.02);
     QCOMPARE(QJsonDocument::fromJson(io::serializeScene(v1)).object()["version"].toInt(), io::kSceneVersion);
+
+    // a number the restating takes past the range of numbers is refused with
+    // the reason: a spring of stiffness 1e308 at r0 = 2 read as infinite and
+    // was saved as no number at all (found by fuzz_scene)
+    QJsonArray springs = root["springs"].toArray();
+    QJsonObject spring = springs[0].toObject();
+    spring["stiffness"] = 1e308;
+    springs[0] = spring;
+    root["springs"] = springs;
+    try {
+        io::parseScene(QJsonDocument(root).toJson(), "v1.surfel");
+        QFAIL("expected an error");
+    } catch (const io::SceneError& e) {
+        QCOMPARE(QString(e.what()), QString("v1.surfel: spring stiffness is out of range in this build's units"));
+    }
 }
 
 QTEST_GUILESS_MAIN(TestSceneIo)
