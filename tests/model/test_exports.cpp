@@ -7,6 +7,7 @@
 // faces alone, with the components, loops and genus the figure has. Scaled
 // by 1e-3 or 1e3, each figure triangulates into the same triangles.
 #include "model/io/mesh_io.h"
+#include "model/mesh_edges.h"
 #include "model/scenes/figures.h"
 #include "model/scenes/generators.h"
 #include "model/triangulate.h"
@@ -50,22 +51,20 @@ QString describe(const TopologyReport& t) {
 
 /// The mesh's largest piece (faces joined by shared corners), alone.
 Mesh largestPiece(const Mesh& m) {
-    std::vector<int> parent(m.vertices.size());
-    for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = int(v);
-    auto root = [&](int v) {
-        while (parent[v] != v) v = parent[v] = parent[parent[v]];
-        return v;
-    };
-    for (const Face& f : m.faces) parent[root(f[1])] = parent[root(f[2])] = root(f[0]);
+    meshing::UnionFind pieces(int(m.vertices.size()));
+    for (const Face& f : m.faces) {
+        pieces.join(f[0], f[1]);
+        pieces.join(f[0], f[2]);
+    }
     std::map<int, int> faces;
-    for (const Face& f : m.faces) ++faces[root(f[0])];
+    for (const Face& f : m.faces) ++faces[pieces.find(f[0])];
     int largest = -1;
     for (const auto& [piece, count] : faces)
         if (largest < 0 || count > faces[largest]) largest = piece;
     Mesh out = m;
     out.faces.clear();
     for (const Face& f : m.faces)
-        if (root(f[0]) == largest) out.faces.push_back(f);
+        if (pieces.find(f[0]) == largest) out.faces.push_back(f);
     return out;
 }
 
