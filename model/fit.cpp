@@ -15,10 +15,6 @@
 #include <numbers>
 #include <queue>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace surfel::model {
 
 namespace fitting {
@@ -159,13 +155,7 @@ void holdToSurface(ParticleSet& s, const SampleSurface& surface, int threads) {
 /// the fit starts. The solver's steps measure their own choice
 /// (ThreadGovernor).
 int parallelThreads(const FitOptions& o) {
-    if (o.threads > 0) return o.threads;
-#ifdef _OPENMP
-    const int most = omp_get_max_threads();
-#else
-    const int most = 1;
-#endif
-    return ThreadGovernor::othersRunningNow() + most > ThreadGovernor::coresNow() ? 1 : 0;
+    return o.threads > 0 ? o.threads : ThreadGovernor::threadsForShortWork();
 }
 
 /// Runs steps holding the particles to the surface, reporting every 20;

@@ -9,28 +9,12 @@
 #include <type_traits>
 #include <utility>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace surfel::model {
-
-namespace {
-int availableThreads() {
-#ifdef _OPENMP
-    // omp_get_max_threads, not the processor count: it honours
-    // OMP_NUM_THREADS (and the affinity mask), so a user can lower it
-    return omp_get_max_threads();
-#else
-    return 1;
-#endif
-}
-}  // namespace
 
 void ForceField::setParams(const Params& p) {
     m_params = p;
-    if (p.threads == 0 && m_governor.most() != availableThreads())
-        m_governor.reset(availableThreads(), ThreadGovernor::othersRunningNow(), ThreadGovernor::coresNow());
+    if (p.threads == 0 && m_governor.most() != ThreadGovernor::threadsAllowed())
+        m_governor.reset(ThreadGovernor::threadsAllowed(), ThreadGovernor::othersRunningNow(), ThreadGovernor::coresNow());
     m_k = KernelConstants::from(p);
     m_kf = m_k.as<float>();
     m_list.invalidate();

@@ -1,14 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "sample_surface.h"
 
+#include "thread_governor.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace surfel::model {
 
@@ -69,9 +67,7 @@ SampleSurface::SampleSurface(const std::vector<Vec3>& points, const std::vector<
     // of steps and projects every particle every few, and refitting 40
     // samples at every projection was two thirds of a 10,000-point fit.
     const int n = int(points.size());
-#ifdef _OPENMP
-    if (threads <= 0) threads = omp_get_max_threads();
-#endif
+    if (threads <= 0) threads = ThreadGovernor::threadsAllowed();
 #pragma omp parallel num_threads(threads) if (threads > 1)
     {
         std::vector<int> near;

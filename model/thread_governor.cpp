@@ -11,6 +11,10 @@
 
 #include <sched.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace surfel::model {
 
 namespace {
@@ -90,6 +94,19 @@ int ThreadGovernor::coresNow() {
     cpu_set_t set;
     if (sched_getaffinity(0, sizeof set, &set) == 0) return CPU_COUNT(&set);
     return int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+int ThreadGovernor::threadsAllowed() {
+#ifdef _OPENMP
+    // omp_get_max_threads, not the processor count: a user can lower it
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
+
+int ThreadGovernor::threadsForShortWork() {
+    return othersRunningNow() + threadsAllowed() > coresNow() ? 1 : 0;
 }
 
 // Starts on one thread and tries all after its first window: a busy machine

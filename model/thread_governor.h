@@ -35,6 +35,14 @@ public:
     static int othersRunningNow();
     /// Cores this process may run on.
     static int coresNow();
+    /// Threads a parallel loop may use: OpenMP's limit, which honours
+    /// OMP_NUM_THREADS and the affinity mask; 1 without OpenMP.
+    static int threadsAllowed();
+    /// Threads for one run of parallel work too short to measure (a fit's
+    /// fields, a triangulation), decided as it starts: 0 (all allowed) on a
+    /// quiet machine, 1 where another process's thread would share a core
+    /// with one of ours, and every join would wait for it.
+    static int threadsForShortWork();
     int most() const { return m_most; }
     /// Switches so far between one and all threads, for reports and tests.
     int switches() const { return m_switches; }

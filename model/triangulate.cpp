@@ -5,6 +5,7 @@
 #include "mesh_repair.h"
 #include "particles.h"
 #include "spatial_index.h"
+#include "thread_governor.h"
 #include "umbrella.h"
 #include "world.h"
 
@@ -17,10 +18,6 @@
 #include <optional>
 #include <unordered_map>
 #include <unordered_set>
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace surfel::model {
 
@@ -137,10 +134,7 @@ std::vector<Candidate> candidates(const std::vector<Vec3>& p, const std::vector<
     const int count = int(p.size()), blocks = (count + kBlock - 1) / kBlock;
     std::vector<std::vector<Candidate>> found(blocks);
     // dynamic blocks: a thread another process holds up leaves the rest to the others
-    int threads = opt.threads > 0 ? opt.threads : 1;
-#ifdef _OPENMP
-    if (opt.threads <= 0) threads = omp_get_max_threads();
-#endif
+    const int threads = opt.threads > 0 ? opt.threads : ThreadGovernor::threadsAllowed();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1 && threads > 1)
     for (int b = 0; b < blocks; ++b)
         candidatesFrom(b * kBlock, std::min(count, (b + 1) * kBlock), index, p, n, isOriented, r0, opt, scale, found[b]);

@@ -128,6 +128,26 @@ private slots:
         QCOMPARE(g.switches(), before);
     }
 
+    void theUsersLimitHoldsEverywhere() {
+        // OMP_NUM_THREADS (here set as a program would) bounds the solver and
+        // the short parallel work alike
+#ifdef _OPENMP
+        omp_set_num_threads(1);
+        QCOMPARE(ThreadGovernor::threadsAllowed(), 1);
+        World w = scenes::perturbedSheet(2000, Params{}, 0.2, 5);
+        for (int k = 0; k < 300; ++k) {
+            w.step();
+            QCOMPARE(w.stepThreads(), 1);
+        }
+        omp_set_num_threads(2);
+        QCOMPARE(ThreadGovernor::threadsAllowed(), 2);
+#else
+        QCOMPARE(ThreadGovernor::threadsAllowed(), 1);
+#endif
+        const int shortWork = ThreadGovernor::threadsForShortWork();
+        QVERIFY(shortWork == 0 || shortWork == 1);
+    }
+
     void theChoiceDoesNotChangeTheResult() {
         // the solver's sums are in an order fixed by the particles: a world
         // left to the governor ends where one on a fixed count ends, bit for bit
