@@ -219,10 +219,14 @@ public:
         }
     }
 
-    void repair(std::vector<int> work) {
+    /// Parts the vertices in `work`; returns the vertices whose faces it
+    /// changed (those given, the corners of the faces added and dropped).
+    std::vector<int> repair(std::vector<int> work) {
+        m_touched.clear();
         while (!work.empty()) {
             const int v = work.back();
             work.pop_back();
+            m_touched.push_back(v);
             std::vector<Fan> fans = fansAt(m_faces, live(v), v);
             while (fans.size() > 1 && closeAGap(v, fans)) fans = fansAt(m_faces, live(v), v);
             if (fans.size() < 2) continue;
@@ -242,6 +246,7 @@ public:
         for (std::size_t f = 0; f < m_faces.size(); ++f)
             if (m_alive[f]) kept.push_back(m_faces[f]);
         m_faces = std::move(kept);
+        return m_touched;
     }
 
 private:
@@ -268,7 +273,10 @@ private:
         const int id = int(m_faces.size());
         m_faces.push_back(*best);
         m_alive.push_back(1);
-        for (int c : *best) m_at[c].push_back(id);
+        for (int c : *best) {
+            m_at[c].push_back(id);
+            m_touched.push_back(c);
+        }
         m_umbrellas.add(*best);
         return true;
     }
@@ -292,7 +300,29 @@ private:
     std::vector<char> m_alive;
     std::vector<std::vector<int>> m_at;
     Umbrellas m_umbrellas;   // the live faces' sectors
+    std::vector<int> m_touched;
 };
+
+/// Fills the small holes (see closeSmallHoles), or where `through` is given
+/// only those with a corner it marks.
+void closeHoles(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans,
+                const std::vector<char>* through) {
+    const auto adj = edgeFaces(mesh.faces);
+    std::vector<Face> extra;
+    for (const std::vector<int>& v : holeWalks(mesh, adj, kMaxHoleCorners)) {
+        if (through && std::none_of(v.begin(), v.end(), [&](int c) { return (*through)[c]; })) continue;
+        // the rim of a lone patch (its faces all on the loop's corners) is
+        // no hole: filling it would close the patch on itself
+        bool lonePatch = true;
+        for (std::size_t i = 0; i < v.size(); ++i)
+            for (int f : adj.at(edgeKey(v[i], v[(i + 1) % v.size()])))
+                for (int c : mesh.faces[f])
+                    lonePatch = lonePatch && std::find(v.begin(), v.end(), c) != v.end();
+        if (lonePatch) continue;
+        fillHole(mesh, frames, v, adj, spans, extra);
+    }
+    mesh.faces.insert(mesh.faces.end(), extra.begin(), extra.end());
+}
 
 }  // namespace
 
@@ -318,25 +348,30 @@ void joinFans(Mesh& mesh, const TangentFrames& frames, const std::function<bool(
                 break;
             }
     }
-    if (work.empty()) return;
-    FanRepair(mesh, frames, spans).repair(std::move(work));
+    // Dropping a fan leaves a hole, and joining two fans turns two holes
+    // that met at a vertex (one walk of many corners, or none) into separate
+    // ones; where the faces round them are whole they are small (at the
+    // stretch figure's end two well-shaped triangles beside the torn rim's
+    // second layer). Those are filled as closeSmallHoles fills, then the
+    // fills' corners made one fan again. Each round works only where the
+    // last one did; two fills settled every case seen, and the fans are
+    // parted once more after the last.
+    constexpr int kFills = 2;
+    for (int fill = 0; !work.empty(); ++fill) {
+        const std::vector<int> touched = FanRepair(mesh, frames, spans).repair(std::move(work));
+        work.clear();
+        if (fill == kFills) break;
+        std::vector<char> through(nv, 0);
+        for (int v : touched) through[v] = 1;
+        const std::size_t before = mesh.faces.size();
+        closeHoles(mesh, frames, spans, &through);
+        for (std::size_t f = before; f < mesh.faces.size(); ++f)
+            work.insert(work.end(), mesh.faces[f].begin(), mesh.faces[f].end());
+    }
 }
 
 void closeSmallHoles(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans) {
-    const auto adj = edgeFaces(mesh.faces);
-    std::vector<Face> extra;
-    for (const std::vector<int>& v : holeWalks(mesh, adj, kMaxHoleCorners)) {
-        // the rim of a lone patch (its faces all on the loop's corners) is
-        // no hole: filling it would close the patch on itself
-        bool lonePatch = true;
-        for (std::size_t i = 0; i < v.size(); ++i)
-            for (int f : adj.at(edgeKey(v[i], v[(i + 1) % v.size()])))
-                for (int c : mesh.faces[f])
-                    lonePatch = lonePatch && std::find(v.begin(), v.end(), c) != v.end();
-        if (lonePatch) continue;
-        fillHole(mesh, frames, v, adj, spans, extra);
-    }
-    mesh.faces.insert(mesh.faces.end(), extra.begin(), extra.end());
+    closeHoles(mesh, frames, spans, nullptr);
 }
 
 }  // namespace surfel::model::meshing

@@ -32,8 +32,9 @@ void closeSmallHoles(Mesh& mesh, const TangentFrames& frames, const std::functio
 /// closed with a face when one fits: under 120 degrees about the vertex in
 /// its tangent plane, its far edge within `spans` and free, overlapping no
 /// corner's faces. What is still more than one fan keeps its largest; the
-/// others' faces are dropped, and the holes they leave are boundary loops
-/// of the mesh, reported as such.
+/// others' faces are dropped. The small holes the drops leave are filled as
+/// closeSmallHoles fills (and those fills' corners made one fan again); the
+/// rest are boundary loops of the mesh, reported as such.
 void joinFans(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans);
 
 }  // namespace surfel::model::meshing

@@ -219,12 +219,6 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
     };
     closeSmallHoles(mesh, frames, spans);
     joinFans(mesh, frames, spans);
-    // parting fans drops faces, and where the faces round a dropped fan are
-    // whole the hole it leaves is small (at the stretch figure's end two
-    // well-shaped triangles beside the torn rim's second layer): filled,
-    // then each vertex made one fan again
-    closeSmallHoles(mesh, frames, spans);
-    joinFans(mesh, frames, spans);
     return mesh;
 }
 
