@@ -311,7 +311,14 @@ void TestToolCut::cutSlitsTheSphere() {
 }
 
 void TestToolCut::slowStrokeCutsOnlyTheFront_data() {
-    addCases({{Shape::Sphere, ViewKind::Top}, {Shape::Sphere, ViewKind::Front}, {Shape::Sphere, ViewKind::Orbit}});
+    QTest::addColumn<int>("view");
+    QTest::addColumn<double>("scale");
+    for (ViewKind v : {ViewKind::Top, ViewKind::Front, ViewKind::Orbit})
+        QTest::newRow(qPrintable(caseName({Shape::Sphere, v}))) << int(v) << 1.0;
+    // the rule that keeps a stroke on its surface measures depths in r0
+    for (double scale : {1e-3, 1e3})
+        QTest::newRow(qPrintable(QString("%1 x%2").arg(caseName({Shape::Sphere, ViewKind::Front})).arg(scale)))
+            << int(ViewKind::Front) << scale;
 }
 
 // A slow stroke over the sphere: the solver takes 100 steps between two
@@ -322,9 +329,11 @@ void TestToolCut::slowStrokeCutsOnlyTheFront_data() {
 // side and its blade cut through the body: on CGAL's kitten a second hole
 // 18 r0 from the first.)
 void TestToolCut::slowStrokeCutsOnlyTheFront() {
-    QFETCH(int, shape);
     QFETCH(int, view);
-    auto b = open(sphereWorld(), Shape(shape), ViewKind(view), 200, 100);
+    QFETCH(double, scale);
+    World sphere = sphereWorld();
+    scenes::scaleScene(sphere, scale);
+    auto b = open(std::move(sphere), Shape::Sphere, ViewKind(view), 200, 100);
     const auto [from, to] = strokeAcross(*b);
     const World before = b->doc->worldNow();
     const Vec3 forward = b->ctx->viewDirection();
