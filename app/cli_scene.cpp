@@ -88,8 +88,7 @@ bool isScenePath(const QString& arg) {
 int infoMesh(const QString& path, bool json) {
     Mesh m;
     try {
-        m = path.endsWith(".xyz", Qt::CaseInsensitive) || path.endsWith(".txt", Qt::CaseInsensitive) ? io::importPoints(path)
-                                                                                                   : io::importMesh(path);
+        m = io::isPointTextPath(path) ? io::importPoints(path) : io::importMesh(path);
     } catch (const io::MeshError& e) {
         throw UsageError{QString::fromStdString(e.what())};
     }

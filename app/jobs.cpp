@@ -70,7 +70,7 @@ void Jobs::exportMeshTo(const QString& path) {
 
 void Jobs::importPoints() {
     const QString path =
-        QFileDialog::getOpenFileName(m_host.window, "Import points", {}, "Point sets (*.xyz *.ply *.obj *.stl *.off)");
+        QFileDialog::getOpenFileName(m_host.window, "Import points", {}, "Point sets (*.xyz *.txt *.pwn *.xyzn *.xyzrgb *.ply *.off *.obj *.stl)");
     if (!path.isEmpty()) importPointsFrom(path);
 }
 

@@ -24,6 +24,7 @@
 #include <unistd.h>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 
 namespace surfel::model::io {
@@ -67,10 +68,15 @@ Mesh weldVertices(const Mesh& in) {
 
 }  // namespace
 
+bool isPointTextPath(const QString& path) {
+    const QString ext = QFileInfo(path).suffix().toLower();
+    return ext == "xyz" || ext == "txt" || ext == "pwn" || ext == "xyzn" || ext == "xyzrgb";
+}
+
 bool isMeshPath(const QString& path) {
     const QString ext = QFileInfo(path).suffix().toLower();
     if (ext.isEmpty()) return false;
-    if (ext == "xyz" || ext == "txt") return true;
+    if (isPointTextPath(path)) return true;
     return Assimp::Importer().IsExtensionSupported(("." + ext).toStdString());
 }
 
@@ -464,6 +470,66 @@ Mesh readXyz(const QString& path) {
     return out;
 }
 
+/// The next line of an OFF file that holds something (comments and blank
+/// lines skipped), split into words; empty at the end.
+QList<QByteArray> offLine(QFile& f, int& line, const QString& path) {
+    while (!f.atEnd()) {
+        ++line;
+        QByteArray text = f.readLine(kMaxXyzLine + 1);
+        if (!text.endsWith('\n') && !f.atEnd())
+            fail(path, QString("line %1 is longer than %2 characters: not OFF text").arg(line).arg(kMaxXyzLine));
+        const int hash = text.indexOf('#');
+        if (hash >= 0) text.truncate(hash);
+        text = text.simplified();
+        if (!text.isEmpty()) return text.split(' ');
+    }
+    return {};
+}
+
+/// The vertices (and, in NOFF, normals) of an OFF file; nullopt for what
+/// this does not read (binary OFF, colours, other dimensions), which assimp
+/// then tries.
+std::optional<Mesh> readOffVertices(const QString& path) {
+    try {
+        checkInput(path, physicalMemory() / 16, "point set");
+    } catch (const FileError& e) {
+        throw MeshError(e.what());
+    }
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
+    int line = 0;
+    QList<QByteArray> words = offLine(f, line, path);
+    if (words.isEmpty() || (words[0] != "OFF" && words[0] != "NOFF")) return std::nullopt;
+    const bool normals = words[0] == "NOFF";
+    words.removeFirst();   // the counts may follow the keyword on its line
+    if (words.isEmpty()) words = offLine(f, line, path);
+    bool ok = words.size() >= 2;
+    const qint64 count = ok ? words[0].toLongLong(&ok) : 0;
+    if (!ok || count < 0) fail(path, QString("line %1: expected the vertex, face and edge counts").arg(line));
+    // a vertex takes at least 6 bytes ("0 0 0\n"): a count the file cannot hold is damage, not a reason to allocate
+    if (count > f.size() / 6 + 1) fail(path, QString("line %1: %2 vertices cannot fit in a file of %3 bytes").arg(line).arg(count).arg(f.size()));
+    Mesh out;
+    out.vertices.reserve(std::size_t(count));
+    const int columns = normals ? 6 : 3;
+    for (qint64 i = 0; i < count; ++i) {
+        words = offLine(f, line, path);
+        if (words.isEmpty()) fail(path, QString("the file ends after %1 of its %2 vertices").arg(i).arg(count));
+        if (words.size() < columns) fail(path, QString("line %1: expected %2 numbers for a vertex, found %3").arg(line).arg(columns).arg(words.size()));
+        double v[6];
+        for (int k = 0; k < columns; ++k) {
+            v[k] = words[k].toDouble(&ok);
+            if (!ok || !std::isfinite(v[k])) fail(path, QString("line %1: '%2' is not a finite number").arg(line).arg(QString(words[k])));
+        }
+        const Vec3 p(v[0], v[1], v[2]);
+        if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
+            fail(path, QString("line %1: the point lies too far from the origin (a coordinate beyond %2)").arg(line).arg(kMaxCoordinate));
+        out.vertices.push_back(p);
+        if (normals) out.normals.push_back(Vec3(v[3], v[4], v[5]));
+    }
+    if (out.vertices.empty()) fail(path, "the file holds no points");
+    return out;
+}
+
 }  // namespace
 
 QString pointColumns(const Mesh& points) {
@@ -474,7 +540,9 @@ QString pointColumns(const Mesh& points) {
 }
 
 Mesh importPoints(const QString& path) {
-    if (path.endsWith(".xyz", Qt::CaseInsensitive) || path.endsWith(".txt", Qt::CaseInsensitive)) return readXyz(path);
+    if (isPointTextPath(path)) return readXyz(path);
+    if (QFileInfo(path).suffix().toLower() == "off")
+        if (std::optional<Mesh> m = readOffVertices(path)) return std::move(*m);
     Mesh m = importMesh(path);
     m.faces.clear();
     return m;

@@ -28,8 +28,11 @@ const std::vector<MeshFormat>& meshFormats();
 const MeshFormat* formatForPath(const QString& path);
 
 /// True when the path names a file importPoints or importMesh reads by its
-/// extension: any format assimp imports, or XYZ text (.xyz, .txt).
+/// extension: any format assimp imports, or point text (isPointTextPath).
 bool isMeshPath(const QString& path);
+/// True for the extensions of points as text columns: .xyz, .txt, .pwn
+/// (CGAL's points with normals), .xyzn and .xyzrgb.
+bool isPointTextPath(const QString& path);
 
 /// Writes the mesh (unused vertices dropped, unit normals, colours when the
 /// mesh has them) in `formatId`, or in the format of the path's extension
@@ -46,10 +49,12 @@ void exportMesh(const Mesh& m, const QString& path, const QString& formatId = {}
 Mesh importMesh(const QString& path);
 
 /// A point set: the vertices of any mesh file assimp reads (PLY and OBJ point
-/// clouds included, with their normals and colours), or plain XYZ text
-/// (".xyz": "x y z", "x y z nx ny nz", "x y z r g b" or "x y z nx ny nz r g b"
-/// per line, '#' comments; six columns are colours when they read as colours,
-/// see looksLikeColours). Normals and colours come along when every point has them.
+/// clouds included, with their normals and colours), the vertices of an OFF
+/// or NOFF file (read here: assimp refuses an OFF without faces, as point
+/// sets are often given), or point text (isPointTextPath: "x y z",
+/// "x y z nx ny nz", "x y z r g b" or "x y z nx ny nz r g b" per line, '#'
+/// comments; six columns are colours when they read as colours, see
+/// looksLikeColours). Normals and colours come along when every point has them.
 Mesh importPoints(const QString& path);
 /// The columns a point set was read with, as a user would name them ("x y z nx ny nz").
 QString pointColumns(const Mesh& points);

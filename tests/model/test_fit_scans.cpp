@@ -70,6 +70,7 @@ private slots:
     void realModelsStayOnTheirSamples_data();
     void realModelsStayOnTheirSamples();
     void aScansOwnNormalsAreUsed();
+    void pointSetsReadInTheirOwnFormats();
     void accuracyIsNoWorseThanPoisson_data();
     void accuracyIsNoWorseThanPoisson();
     void fittedScansHoldTheirTopologyWhenRelaxed_data();
@@ -85,7 +86,8 @@ void TestFitScans::initTestCase() {
     const QStringList members{"data/meshes/bunny00.off", "data/meshes/double-torus-example.off", "data/meshes/camel.off",
                               "data/meshes/elephant-with-holes.off", "data/meshes/mannequin-devil.off",
                               "data/meshes/fandisk.off", "data/meshes/knot1.off", "data/points_3/kitten.xyz",
-                              "data/points_3/fin90_with_PCA_normals.xyz", "data/points_3/half.xyz"};
+                              "data/points_3/fin90_with_PCA_normals.xyz", "data/points_3/half.xyz",
+                              "data/points_3/kitten.off", "data/points_3/oni.pwn"};
     QCOMPARE(QProcess::execute("tar", QStringList{"xzf", kArchive, "-C", m_dir.path()} + members), 0);
     m_data = m_dir.filePath("data");
 }
@@ -209,6 +211,22 @@ void TestFitScans::accuracyIsNoWorseThanPoisson() {
     };
     QVERIFY2(median(ours) <= median(theirs),
              qPrintable(QString("median chamfer %1 against Poisson's %2").arg(median(ours)).arg(median(theirs))));
+}
+
+// CGAL ships point sets as OFF files of vertices alone (kitten.off, the
+// points of kitten.xyz) and as .pwn text with normals (oni.pwn); both read
+// as the point sets they are.
+void TestFitScans::pointSetsReadInTheirOwnFormats() {
+    const Mesh off = io::importPoints(m_data + "/points_3/kitten.off");
+    const Mesh xyz = io::importPoints(m_data + "/points_3/kitten.xyz");
+    QCOMPARE(off.vertices.size(), xyz.vertices.size());
+    double farthest = 0;
+    for (std::size_t i = 0; i < off.vertices.size(); ++i) farthest = std::max(farthest, (off.vertices[i] - xyz.vertices[i]).norm());
+    QVERIFY2(farthest < 1e-5, qPrintable(QString("kitten.off lies %1 from kitten.xyz").arg(farthest)));
+    const Mesh oni = io::importPoints(m_data + "/points_3/oni.pwn");
+    QCOMPARE(int(oni.vertices.size()), 1435);
+    QCOMPARE(io::pointColumns(oni), QString("x y z nx ny nz"));
+    for (const Vec3& n : oni.normals) QVERIFY(std::abs(n.norm() - 1) < 1e-3);
 }
 
 void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed_data() {

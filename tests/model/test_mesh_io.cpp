@@ -25,6 +25,7 @@ private slots:
     void objOfAKnownSceneIsStable();
     void pointSets();
     void pointColumnsAreRecognised();
+    void pointSetsInOtherSpellings();
     void solidsMustBeClosed();
     void failedExportKeepsTheOldFile();
     void badFilesNameTheProblem();
@@ -170,6 +171,54 @@ void TestMeshIo::pointColumnsAreRecognised() {
     io::exportMesh(cloud, m_dir.filePath("cloud.ply"), "plyb");
     m = io::importPoints(m_dir.filePath("cloud.ply"));
     QCOMPARE(io::pointColumns(m), QString("x y z nx ny nz r g b"));
+}
+
+// Point sets as other tools write them: CGAL's .pwn (x y z nx ny nz text),
+// and OFF files of vertices alone (CGAL ships its kitten scan so; assimp
+// refuses an OFF without faces), with normals as NOFF; a damaged OFF names
+// its line.
+void TestMeshIo::pointSetsInOtherSpellings() {
+    const auto write = [this](const char* name, const QByteArray& text) {
+        QFile f(m_dir.filePath(name));
+        f.open(QIODevice::WriteOnly);
+        f.write(text);
+        f.close();
+        return f.fileName();
+    };
+    const QString pwn = write("scan.pwn", "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n1 1 0.1 0 0 1\n");
+    QVERIFY(io::isMeshPath(pwn));
+    Mesh m = io::importPoints(pwn);
+    QCOMPARE(int(m.vertices.size()), 4);
+    QCOMPARE(io::pointColumns(m), QString("x y z nx ny nz"));
+    QCOMPARE(m.vertices[3], Vec3(1, 1, 0.1));
+
+    m = io::importPoints(write("cloud.off", "OFF\n# points only\n4 0 0\n\n 0 0 0\n1 0 0\n0 1 0 # a comment\n1 1 0.5\n"));
+    QCOMPARE(int(m.vertices.size()), 4);
+    QVERIFY(m.normals.empty());
+    QCOMPARE(m.vertices[3], Vec3(1, 1, 0.5));
+    m = io::importPoints(write("oriented.off", "NOFF 3 0 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 1 0\n"));
+    QCOMPARE(io::pointColumns(m), QString("x y z nx ny nz"));
+    QCOMPARE(m.normals[2], Vec3(0, 1, 0));
+    // a mesh's OFF gives its vertices too, its faces dropped
+    m = io::importPoints(write("tri.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+    QCOMPARE(int(m.vertices.size()), 3);
+    QVERIFY(m.faces.empty());
+
+    const std::pair<QByteArray, QString> damaged[] = {
+        {"OFF\n3 0 0\n0 0 0\n1 0 0\n", "ends after 2 of its 3 vertices"},
+        {"OFF\n3 0 0\n0 0 0\n1 zero 0\n0 1 0\n", "line 4"},
+        {"OFF\n900000000 0 0\n0 0 0\n", "cannot fit"},
+        {"OFF\nmany 0 0\n", "counts"},
+    };
+    for (const auto& [text, why] : damaged) {
+        const QString path = write("damaged.off", text);
+        try {
+            io::importPoints(path);
+            QFAIL(qPrintable("accepted " + QString(text)));
+        } catch (const io::MeshError& e) {
+            QVERIFY2(QString(e.what()).startsWith(path + ": ") && QString(e.what()).contains(why), e.what());
+        }
+    }
 }
 
 void TestMeshIo::solidsMustBeClosed() {
