@@ -46,6 +46,7 @@ target_compile_options(surfel_model PRIVATE -ffp-contract=off)
 add_library(surfel_model_io STATIC
   io/scene_file.cpp
   io/mesh_io.cpp
+  io/point_readers.cpp
   io/mesh_export.cpp
   io/safe_file.cpp
 )

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "mesh_io.h"
+#include "point_readers.h"
 
 #include "scene_file.h"
 
@@ -376,161 +377,14 @@ Mesh importMesh(const QString& path) {
         throw MeshError(e.what());
     }
     checkPlyHeader(path);
+    // a PLY point cloud is read here: assimp 5.2 reads binary doubles (as
+    // CGAL writes them) as garbage
+    if (QFileInfo(path).suffix().toLower() == "ply")
+        if (std::optional<Mesh> cloud = points::readPly(path, true)) return weldVertices(*cloud);
     const Mesh out = readIsolated(path);
     if (out.vertices.empty()) fail(path, "the file holds no vertices");
     return weldVertices(out);
 }
-
-namespace {
-
-/// Three columns after x y z are colours, not normals, when they are all
-/// integers in 0..255 beyond 1 somewhere (r g b as bytes), or all in 0..1
-/// and not of unit length (r g b as fractions). Normals of unit length in
-/// 0..1 (a surface facing one octant) stay normals.
-bool looksLikeColours(const std::vector<Vec3>& c) {
-    bool bytes = true, fractions = true, units = true, aboveOne = false;
-    for (const Vec3& v : c) {
-        for (int d = 0; d < 3; ++d) {
-            bytes = bytes && v[d] >= 0 && v[d] <= 255 && v[d] == std::floor(v[d]);
-            fractions = fractions && v[d] >= 0 && v[d] <= 1;
-            aboveOne = aboveOne || v[d] > 1;
-        }
-        units = units && std::abs(v.norm() - 1) < 0.05;
-    }
-    return (bytes && aboveOne) || (fractions && !units);
-}
-
-std::vector<Eigen::Vector3f> asColours(const std::vector<Vec3>& c) {
-    double top = 0;
-    for (const Vec3& v : c) top = std::max(top, v.maxCoeff());
-    const double scale = top > 1 ? 1.0 / 255 : 1.0;
-    std::vector<Eigen::Vector3f> out;
-    out.reserve(c.size());
-    for (const Vec3& v : c) out.push_back((v * scale).cwiseMax(0.0).cwiseMin(1.0).cast<float>());
-    return out;
-}
-
-/// XYZ text is read a line at a time, and a line is at most this long: a
-/// file without line breaks (a sparse or binary file) is refused at once
-/// instead of being read whole as one line.
-constexpr qint64 kMaxXyzLine = 4096;
-
-Mesh readXyz(const QString& path) {
-    try {
-        // a point takes 48 bytes here (position and normal) and at least 6 in the file ("0 0 0\n")
-        checkInput(path, physicalMemory() / 16, "point set");
-    } catch (const FileError& e) {
-        throw MeshError(e.what());
-    }
-    QFile f(path);
-    if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
-    Mesh out;
-    std::vector<Vec3> extra[2];   // columns 4-6 and 7-9, read as they are and named once all are seen
-    int line = 0, columns = 0;
-    bool sameColumns = true;
-    while (!f.atEnd()) {
-        ++line;
-        QByteArray text = f.readLine(kMaxXyzLine + 1);
-        if (!text.endsWith('\n') && !f.atEnd())
-            fail(path, QString("line %1 is longer than %2 characters: not XYZ text").arg(line).arg(kMaxXyzLine));
-        if (text.contains('\0')) fail(path, QString("line %1 holds binary data (a NUL byte): not XYZ text").arg(line));
-        if (line == 1 && text.startsWith("\xEF\xBB\xBF")) text.remove(0, 3);   // a UTF-8 byte order mark
-        text = text.trimmed();
-        if (text.isEmpty() || text.startsWith('#')) continue;
-        const QList<QByteArray> parts = text.simplified().split(' ');
-        if (parts.size() != 3 && parts.size() != 6 && parts.size() != 9)
-            fail(path, QString("line %1: expected 3, 6 or 9 numbers (x y z, then normals or colours), found %2").arg(line).arg(parts.size()));
-        double v[9];
-        for (int k = 0; k < int(parts.size()); ++k) {
-            bool ok = false;
-            v[k] = parts[k].toDouble(&ok);
-            if (!ok || !std::isfinite(v[k])) fail(path, QString("line %1: '%2' is not a finite number").arg(line).arg(QString(parts[k])));
-        }
-        const Vec3 p(v[0], v[1], v[2]);
-        if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
-            fail(path, QString("line %1: the point lies too far from the origin (a coordinate beyond %2)").arg(line).arg(kMaxCoordinate));
-        out.vertices.push_back(p);
-        if (columns == 0) columns = int(parts.size());
-        sameColumns = sameColumns && columns == int(parts.size());
-        for (int g = 0; g < 2 && sameColumns; ++g)
-            if (parts.size() >= 6 + 3 * g) extra[g].push_back(Vec3(v[3 + 3 * g], v[4 + 3 * g], v[5 + 3 * g]));
-    }
-    // lines that disagree on their columns give positions only, and so do
-    // columns that are zero throughout (placeholders some tools write for normals)
-    for (std::vector<Vec3>& e : extra)
-        if (std::all_of(e.begin(), e.end(), [](const Vec3& v) { return v.isZero(0); })) e.clear();
-    if (sameColumns && columns == 9) {
-        out.normals = extra[0];
-        out.colours = asColours(extra[1]);
-    } else if (sameColumns && columns == 6 && !extra[0].empty()) {
-        if (looksLikeColours(extra[0])) out.colours = asColours(extra[0]);
-        else out.normals = extra[0];
-    }
-    if (out.vertices.empty()) fail(path, "the file holds no points");
-    return out;
-}
-
-/// The next line of an OFF file that holds something (comments and blank
-/// lines skipped), split into words; empty at the end.
-QList<QByteArray> offLine(QFile& f, int& line, const QString& path) {
-    while (!f.atEnd()) {
-        ++line;
-        QByteArray text = f.readLine(kMaxXyzLine + 1);
-        if (!text.endsWith('\n') && !f.atEnd())
-            fail(path, QString("line %1 is longer than %2 characters: not OFF text").arg(line).arg(kMaxXyzLine));
-        const int hash = text.indexOf('#');
-        if (hash >= 0) text.truncate(hash);
-        text = text.simplified();
-        if (!text.isEmpty()) return text.split(' ');
-    }
-    return {};
-}
-
-/// The vertices (and, in NOFF, normals) of an OFF file; nullopt for what
-/// this does not read (binary OFF, colours, other dimensions), which assimp
-/// then tries.
-std::optional<Mesh> readOffVertices(const QString& path) {
-    try {
-        checkInput(path, physicalMemory() / 16, "point set");
-    } catch (const FileError& e) {
-        throw MeshError(e.what());
-    }
-    QFile f(path);
-    if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
-    int line = 0;
-    QList<QByteArray> words = offLine(f, line, path);
-    if (words.isEmpty() || (words[0] != "OFF" && words[0] != "NOFF")) return std::nullopt;
-    const bool normals = words[0] == "NOFF";
-    words.removeFirst();   // the counts may follow the keyword on its line
-    if (words.isEmpty()) words = offLine(f, line, path);
-    bool ok = words.size() >= 2;
-    const qint64 count = ok ? words[0].toLongLong(&ok) : 0;
-    if (!ok || count < 0) fail(path, QString("line %1: expected the vertex, face and edge counts").arg(line));
-    // a vertex takes at least 6 bytes ("0 0 0\n"): a count the file cannot hold is damage, not a reason to allocate
-    if (count > f.size() / 6 + 1) fail(path, QString("line %1: %2 vertices cannot fit in a file of %3 bytes").arg(line).arg(count).arg(f.size()));
-    Mesh out;
-    out.vertices.reserve(std::size_t(count));
-    const int columns = normals ? 6 : 3;
-    for (qint64 i = 0; i < count; ++i) {
-        words = offLine(f, line, path);
-        if (words.isEmpty()) fail(path, QString("the file ends after %1 of its %2 vertices").arg(i).arg(count));
-        if (words.size() < columns) fail(path, QString("line %1: expected %2 numbers for a vertex, found %3").arg(line).arg(columns).arg(words.size()));
-        double v[6];
-        for (int k = 0; k < columns; ++k) {
-            v[k] = words[k].toDouble(&ok);
-            if (!ok || !std::isfinite(v[k])) fail(path, QString("line %1: '%2' is not a finite number").arg(line).arg(QString(words[k])));
-        }
-        const Vec3 p(v[0], v[1], v[2]);
-        if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
-            fail(path, QString("line %1: the point lies too far from the origin (a coordinate beyond %2)").arg(line).arg(kMaxCoordinate));
-        out.vertices.push_back(p);
-        if (normals) out.normals.push_back(Vec3(v[3], v[4], v[5]));
-    }
-    if (out.vertices.empty()) fail(path, "the file holds no points");
-    return out;
-}
-
-}  // namespace
 
 QString pointColumns(const Mesh& points) {
     QString c = "x y z";
@@ -540,9 +394,12 @@ QString pointColumns(const Mesh& points) {
 }
 
 Mesh importPoints(const QString& path) {
-    if (isPointTextPath(path)) return readXyz(path);
-    if (QFileInfo(path).suffix().toLower() == "off")
-        if (std::optional<Mesh> m = readOffVertices(path)) return std::move(*m);
+    if (isPointTextPath(path)) return points::readText(path);
+    const QString ext = QFileInfo(path).suffix().toLower();
+    if (ext == "off")
+        if (std::optional<Mesh> m = points::readOff(path)) return std::move(*m);
+    if (ext == "ply")
+        if (std::optional<Mesh> m = points::readPly(path)) return std::move(*m);
     Mesh m = importMesh(path);
     m.faces.clear();
     return m;

@@ -106,7 +106,7 @@ const std::map<QString, Expect>& expectations() {
         {"binary-list-overrun.ply", error("but the mesh has 3")},
         {"nan-vertex.ply", error("vertex 1 is not finite")},
         {"huge-vertex.ply", error("vertex 1 lies too far from the origin")},
-        {"zero-vertices.ply", error("cannot read mesh")},
+        {"zero-vertices.ply", error("holds no points")},
         {"one-point.ply", pointsFitFails(1, "needs at least 4 points")},
         // OBJ
         {"empty.obj", error("too small")},

@@ -87,7 +87,7 @@ void TestFitScans::initTestCase() {
                               "data/meshes/elephant-with-holes.off", "data/meshes/mannequin-devil.off",
                               "data/meshes/fandisk.off", "data/meshes/knot1.off", "data/points_3/kitten.xyz",
                               "data/points_3/fin90_with_PCA_normals.xyz", "data/points_3/half.xyz",
-                              "data/points_3/kitten.off", "data/points_3/oni.pwn"};
+                              "data/points_3/kitten.off", "data/points_3/oni.pwn", "data/points_3/oni.ply"};
     QCOMPARE(QProcess::execute("tar", QStringList{"xzf", kArchive, "-C", m_dir.path()} + members), 0);
     m_data = m_dir.filePath("data");
 }
@@ -214,8 +214,8 @@ void TestFitScans::accuracyIsNoWorseThanPoisson() {
 }
 
 // CGAL ships point sets as OFF files of vertices alone (kitten.off, the
-// points of kitten.xyz) and as .pwn text with normals (oni.pwn); both read
-// as the point sets they are.
+// points of kitten.xyz), as .pwn text with normals (oni.pwn) and as binary
+// PLY of doubles (oni.ply, the same points); each reads as the point set it is.
 void TestFitScans::pointSetsReadInTheirOwnFormats() {
     const Mesh off = io::importPoints(m_data + "/points_3/kitten.off");
     const Mesh xyz = io::importPoints(m_data + "/points_3/kitten.xyz");
@@ -227,6 +227,10 @@ void TestFitScans::pointSetsReadInTheirOwnFormats() {
     QCOMPARE(int(oni.vertices.size()), 1435);
     QCOMPARE(io::pointColumns(oni), QString("x y z nx ny nz"));
     for (const Vec3& n : oni.normals) QVERIFY(std::abs(n.norm() - 1) < 1e-3);
+    const Mesh oniPly = io::importPoints(m_data + "/points_3/oni.ply");
+    QCOMPARE(io::pointColumns(oniPly), QString("x y z nx ny nz"));
+    QCOMPARE(oniPly.vertices.size(), oni.vertices.size());
+    for (std::size_t i = 0; i < oni.vertices.size(); ++i) QVERIFY((oniPly.vertices[i] - oni.vertices[i]).norm() < 1e-6);
 }
 
 void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed_data() {

@@ -26,6 +26,7 @@ private slots:
     void pointSets();
     void pointColumnsAreRecognised();
     void pointSetsInOtherSpellings();
+    void plyPointCloudsReadAsWritten();
     void solidsMustBeClosed();
     void failedExportKeepsTheOldFile();
     void badFilesNameTheProblem();
@@ -215,6 +216,74 @@ void TestMeshIo::pointSetsInOtherSpellings() {
         try {
             io::importPoints(path);
             QFAIL(qPrintable("accepted " + QString(text)));
+        } catch (const io::MeshError& e) {
+            QVERIFY2(QString(e.what()).startsWith(path + ": ") && QString(e.what()).contains(why), e.what());
+        }
+    }
+}
+
+namespace {
+template <typename T>
+QByteArray bytesOf(T v, bool bigEndian) {
+    QByteArray b(reinterpret_cast<const char*>(&v), sizeof v);
+    if (bigEndian) std::reverse(b.begin(), b.end());
+    return b;
+}
+}  // namespace
+
+// PLY point clouds in the layouts other tools write: binary doubles with
+// normals (CGAL's; assimp 5.2 read them as garbage), big-endian floats with
+// byte colours after another element with lists, ASCII; damage names the file.
+void TestMeshIo::plyPointCloudsReadAsWritten() {
+    const auto write = [this](const char* name, const QByteArray& bytes) {
+        QFile f(m_dir.filePath(name));
+        f.open(QIODevice::WriteOnly);
+        f.write(bytes);
+        f.close();
+        return f.fileName();
+    };
+    const Vec3 pts[3] = {{0.125, -2.5, 3}, {1e-7, 4, -0.75}, {5, 6, 7.0625}};
+    QByteArray doubles = "ply\nformat binary_little_endian 1.0\ncomment as CGAL writes\nelement vertex 3\n"
+                         "property double x\nproperty double y\nproperty double z\n"
+                         "property double nx\nproperty double ny\nproperty double nz\nend_header\n";
+    for (const Vec3& p : pts)
+        for (double v : {p.x(), p.y(), p.z(), 0.0, 0.0, 1.0}) doubles += bytesOf(v, false);
+    const QString cgal = write("cgal.ply", doubles);
+    for (const Mesh& m : {io::importPoints(cgal), io::importMesh(cgal)}) {
+        QCOMPARE(int(m.vertices.size()), 3);
+        QCOMPARE(io::pointColumns(m), QString("x y z nx ny nz"));
+        for (int i = 0; i < 3; ++i) QCOMPARE(m.vertices[std::size_t(i)], pts[i]);
+        QCOMPARE(m.normals[2], Vec3(0, 0, 1));
+    }
+
+    QByteArray big = "ply\nformat binary_big_endian 1.0\nelement camera 2\nproperty list uchar float view\n"
+                     "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                     "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty int extra\nend_header\n";
+    big += char(2) + bytesOf(1.0f, true) + bytesOf(2.0f, true) + char(0);   // two lists, one empty
+    for (const Vec3& p : pts) {
+        for (double v : {p.x(), p.y(), p.z()}) big += bytesOf(float(v), true);
+        big += QByteArray("\xff\x80\x00", 3) + bytesOf(std::int32_t(7), true);
+    }
+    const Mesh coloured = io::importPoints(write("big.ply", big));
+    QCOMPARE(io::pointColumns(coloured), QString("x y z r g b"));
+    for (int i = 0; i < 3; ++i) QVERIFY((coloured.vertices[std::size_t(i)] - pts[i]).norm() < 1e-6);
+    QVERIFY((coloured.colours[1] - Eigen::Vector3f(1, 128 / 255.0f, 0)).norm() < 1e-6f);
+
+    const Mesh ascii = io::importPoints(write("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                                                          "property float y\nproperty float z\nend_header\n1 2 3\n4 5 6\n"));
+    QCOMPARE(ascii.vertices[1], Vec3(4, 5, 6));
+
+    const std::pair<QByteArray, QString> damaged[] = {
+        {doubles.left(doubles.size() - 20), "truncated"},
+        {"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+         "end_header\n1 2 3\n4 five 6\n", "vertex 1"},
+        {"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nend_header\n1 2\n4 5\n", "no x, y and z"},
+    };
+    for (const auto& [bytes, why] : damaged) {
+        const QString path = write("damaged.ply", bytes);
+        try {
+            io::importPoints(path);
+            QFAIL(qPrintable("accepted a damaged PLY: expected " + why));
         } catch (const io::MeshError& e) {
             QVERIFY2(QString(e.what()).startsWith(path + ": ") && QString(e.what()).contains(why), e.what());
         }

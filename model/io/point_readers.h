@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The point set readers behind importPoints (mesh_io.h) that do not go
+/// through assimp: text columns, the vertices of OFF files and of PLY files.
+/// Each names the file and the problem in a MeshError; the readers that
+/// return nullopt leave a layout they do not read to assimp.
+
+#include "mesh_io.h"
+
+#include <optional>
+
+namespace surfel::model::io::points {
+
+/// "x y z", "x y z nx ny nz", "x y z r g b" or "x y z nx ny nz r g b" a line.
+Mesh readText(const QString& path);
+/// The vertices of an OFF or NOFF file (faces skipped; assimp refuses an OFF
+/// without faces, as point sets are often given); nullopt for other
+/// keywords (COFF, binary OFF).
+std::optional<Mesh> readOff(const QString& path);
+/// The vertex element of a PLY file, ASCII or binary of either byte order:
+/// x y z, and nx ny nz and red green blue where present (assimp 5.2 reads
+/// double properties of binary PLY as garbage, and CGAL writes doubles);
+/// nullopt where the vertex element holds a list, or, with `cloudsOnly`,
+/// where the file has faces.
+std::optional<Mesh> readPly(const QString& path, bool cloudsOnly = false);
+
+}  // namespace surfel::model::io::points
