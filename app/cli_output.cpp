@@ -247,13 +247,17 @@ int cmdFit(const QStringList& args) {
     const QJsonObject report{
         {"input", pos[0]}, {"output", output}, {"method", p.isSet("paper") ? "paper" : "surfel"}, {"columns", columns}, {"normals_given", !fo.normals.empty()}, {"input_points", st.samples}, {"distinct_points", st.distinctSamples},
         {"topology", st.closed ? "closed" : "open"}, {"spacing", st.r0}, {"noise", st.noise}, {"max_gap", st.maxGap},
-        {"particles", st.particles}, {"seeds", st.seeds}, {"grown", st.grown}, {"strays_removed", st.strays}, {"farthest_from_samples_r0", st.farthest},
+        {"particles", st.particles}, {"seeds", st.seeds}, {"grown", st.grown}, {"strays_removed", st.strays}, {"normals_turned", st.normalsTurned}, {"farthest_from_samples_r0", st.farthest},
         {"vertices", t.vertices}, {"faces", t.faces}, {"seconds", seconds}, {"peak_memory_mib", peakMemoryMiB()},
         {"mean_distance", d.mean / diag}, {"max_distance", d.max / diag}, {"components", t.components},
         {"boundary_loops", t.boundaryLoops}, {"genus", t.genus}, {"non_manifold_edges", t.nonManifoldEdges},
         {"non_manifold_vertices", t.nonManifoldVertices}, {"flipped_faces", t.flippedFaces}};
     out() << QString("read %1 points with columns %2 (%3)\n")
-                 .arg(points.size()).arg(columns, fo.normals.empty() ? "normals estimated" : "normals as given");
+                 .arg(points.size())
+                 .arg(columns, fo.normals.empty() ? "normals estimated"
+                               : st.normalsTurned ? QString("normals as given, %1 of them turned over: the file's signs "
+                                                            "are not consistent").arg(st.normalsTurned)
+                                                  : "normals as given");
     out() << QString("fitted %1 points (%2 surface, spacing %3, noise %16%17) in %4 s, peak memory %5 MiB\n"
                      "wrote %6: %7 vertices, %8 faces, %9 components, %10 boundary loops, genus %11, "
                      "%12 non-manifold edges, %13 flipped faces\n"

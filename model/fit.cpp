@@ -22,6 +22,13 @@ namespace fitting {
 constexpr double kPi = std::numbers::pi;
 constexpr int kSpacingNeighbours = 10;
 constexpr int kNormalNeighbours = 12;
+// Given normals whose signs disagree with the estimate's on more than this
+// share are looked at again (givenNormals): on CGAL's scans with consistent
+// normals at most 0.7% disagree (the fin's thin edge, a ball's).
+constexpr double kSignDisagreement = 0.05;
+// ... and turned where the estimate faces out of the samples' parts by this
+// much more than they do (the cube 0.91 more; elsewhere at most 0.1 more).
+constexpr double kOutwardMargin = 0.5;
 constexpr int kBoundaryNeighbours = 16;
 constexpr int kSurfaceNeighbours = 40;
 constexpr int kMostSurfaceNeighbours = 400;
@@ -276,18 +283,65 @@ std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points) {
 
 namespace {
 
+/// How much the normals face away from the centre of their part of the
+/// samples (parts: samples within 2.5 spacings): the mean over samples of
+/// cos(normal, way out from the centre) over the mean of its size. Near 1
+/// for a closed part oriented outwards, near 0 for one whose normals face
+/// in and out by halves.
+double outwardness(const std::vector<Vec3>& normals, const std::vector<Vec3>& points, const std::vector<int>& part,
+                   int parts) {
+    std::vector<Vec3> centre(std::size_t(parts), Vec3::Zero());
+    std::vector<int> count(std::size_t(parts), 0);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        centre[std::size_t(part[i])] += points[i];
+        ++count[std::size_t(part[i])];
+    }
+    for (int k = 0; k < parts; ++k) centre[std::size_t(k)] /= double(std::max(1, count[std::size_t(k)]));
+    double sum = 0, size = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const double c = (points[i] - centre[std::size_t(part[i])]).normalized().dot(normals[i]);
+        sum += c;
+        size += std::abs(c);
+    }
+    return size > 0 ? sum / size : 0.0;
+}
+
 /// The normals that came with the points, unit length; a zero or non-finite
-/// one is replaced by the estimate from its neighbours.
-std::vector<Vec3> givenNormals(std::vector<Vec3> given, const std::vector<Vec3>& points) {
-    std::vector<Vec3> estimate;
+/// one is replaced by the estimate from its neighbours. Some files give
+/// normals as directions without a consistent sign: CGAL's cube.pwn gives a
+/// box's opposite faces the same normal, and its fit came out in 4 pieces
+/// with genus 8 (1 piece of genus 0 without them). Where the estimate's
+/// signs disagree with more than kSignDisagreement of the given ones and the
+/// estimate faces out of its parts by far more (outwardness: the cube's
+/// given 0.007 against the estimate's 0.917), the given directions are kept
+/// with the estimate's signs. Where the estimate is the field in error
+/// (touching spheres it orients as one, 0.62 against 0.99 given; a noisy
+/// sphere whose estimate flips in patches, 0.48 against 1.00) the given
+/// normals stand. `turned`: the normals whose sign was changed.
+std::vector<Vec3> givenNormals(std::vector<Vec3> given, const std::vector<Vec3>& points, double spacing, int& turned) {
+    const std::vector<Vec3> estimate = estimateNormals(points);
+    int against = 0, along = 0;
     for (std::size_t i = 0; i < given.size(); ++i) {
-        if (given[i].allFinite() && given[i].norm() > 1e-12) {
-            given[i].normalize();
+        if (!given[i].allFinite() || given[i].norm() <= 1e-12) {
+            given[i] = estimate[i];
             continue;
         }
-        if (estimate.empty()) estimate = estimateNormals(points);
-        given[i] = estimate[i];
+        given[i].normalize();
+        const double d = given[i].dot(estimate[i]);
+        against += d < -0.3;
+        along += d > 0.3;
     }
+    turned = 0;
+    const double minority = double(std::min(against, along)) / double(std::max(1, against + along));
+    if (minority <= kSignDisagreement) return given;
+    std::vector<int> part;
+    const int parts = connectedComponents(points, 2.5 * spacing, &part);
+    if (outwardness(estimate, points, part, parts) - outwardness(given, points, part, parts) <= kOutwardMargin) return given;
+    for (std::size_t i = 0; i < given.size(); ++i)
+        if (given[i].dot(estimate[i]) < 0) {
+            given[i] = -given[i];
+            ++turned;
+        }
     return given;
 }
 
@@ -320,7 +374,8 @@ SampleAnalysis analyseSamples(const std::vector<Vec3>& input, const FitOptions& 
     if (pts.size() < 4) throw FitError("needs at least 4 distinct points, got " + std::to_string(pts.size()));
     a.spacing = estimateSpacing(pts);
     st.noise = estimateNoise(pts);
-    a.normals = o.normals.size() == input.size() ? givenNormals(pick(o.normals, distinct), pts) : estimateNormals(pts);
+    a.normals = o.normals.size() == input.size() ? givenNormals(pick(o.normals, distinct), pts, a.spacing, st.normalsTurned)
+                                                 : estimateNormals(pts);
     a.onBoundary = boundarySamples(pts, a.normals);
     std::vector<Vec3> rim;
     for (std::size_t i = 0; i < pts.size(); ++i)

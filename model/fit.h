@@ -40,7 +40,10 @@ struct FitOptions {
     int releaseSteps = 250;    ///< steps after the samples are released
     int threads = 0;           ///< solver threads, 0: all cores
     /// The points' own normals (a scan's), one per point and used as they are
-    /// oriented; empty: estimated from each point's neighbours and oriented consistently.
+    /// oriented, unless their signs are plainly inconsistent (a box's opposite
+    /// faces given the same normal), when their directions are used with the
+    /// estimate's signs; empty: estimated from each point's neighbours and
+    /// oriented consistently.
     std::vector<Vec3> normals;
     /// Called between stages and during relaxation with what it is doing and
     /// the fraction done; returning false cancels the fit.
@@ -54,6 +57,7 @@ struct FitStats {
     int grown = 0;             ///< particles made by growth
     int rounds = 0;            ///< growth rounds run
     int strays = 0;            ///< particles removed at the end for having no face (off the surface)
+    int normalsTurned = 0;     ///< given normals turned over: the file's signs were not consistent (see FitOptions::normals)
     int particles = 0;         ///< in the result
     int boundarySamples = 0;   ///< samples on a boundary of the point set
     int boundaryChains = 0;    ///< boundaries found in the samples (connected runs of boundary samples)

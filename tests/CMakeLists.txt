@@ -130,7 +130,7 @@ add_dependencies(test_readme surfel)
 # at every barrier (the fit took 311 s instead of 81 beside another test).
 # Tests of the thread count set it themselves.
 set_tests_properties(test_fit PROPERTIES COST 160)
-set_tests_properties(test_fit_scans PROPERTIES COST 150)
+set_tests_properties(test_fit_scans PROPERTIES COST 170)
 set_tests_properties(test_cli PROPERTIES COST 55)
 set_tests_properties(test_cli_files PROPERTIES COST 30)
 set_tests_properties(test_stability PROPERTIES COST 32)

@@ -62,6 +62,7 @@ private slots:
     void pointSetsWithNoSurface_data();
     void pointSetsWithNoSurface();
     void cancels();
+    void normalsWithoutConsistentSignsAreTurned();
     void paperMethod_data();
     void paperMethod();
 };
@@ -243,6 +244,47 @@ void TestFit::pointSetsWithNoSurface() {
     FitOptions tiny;
     tiny.spacing = 1e-5;
     QVERIFY_THROWS_EXCEPTION(FitError, fit(sample(sphereShape(), {500, true, 0.0, 2}), tiny));
+}
+
+// Normals given as directions whose signs follow the axes, not the surface
+// (as CGAL's cube.pwn gives a box's opposite faces the same normal): their
+// directions are used with signs that agree with their neighbours', and the
+// fit is one closed surface facing out. Consistent normals, outwards or
+// inwards, are used as they are.
+void TestFit::normalsWithoutConsistentSignsAreTurned() {
+    const Shape shape = ellipsoidShape();
+    SampleOptions so;
+    so.count = points(2000);
+    const std::vector<Vec3> pts = sample(shape, so);
+    FitOptions byAxes, outwards, inwards;
+    for (const Vec3& p : pts) {
+        const Vec3 n = shape.gradient(p).normalized();
+        int axis = 0;
+        n.cwiseAbs().maxCoeff(&axis);
+        byAxes.normals.push_back(n[axis] < 0 ? -n : n);   // towards +x, +y or +z
+        outwards.normals.push_back(n);
+        inwards.normals.push_back(-n);
+    }
+    const auto facingOut = [](const FitResult& r) {
+        const ParticleSet& s = r.world.particles();
+        int out = 0;
+        for (int i = 0; i < s.size(); ++i) out += s.normal(i).dot(s.p[i]) > 0;
+        return double(out) / s.size();
+    };
+    const FitResult turned = fit(pts, byAxes);
+    qInfo("normals by the axes: %d of %zu turned; %d components, %d loops, genus %d; %.1f%% of the particles face out",
+          turned.stats.normalsTurned, pts.size(), turned.topology.components, turned.topology.boundaryLoops,
+          turned.topology.genus, 100 * facingOut(turned));
+    QVERIFY(turned.stats.normalsTurned > int(pts.size()) / 4);
+    QCOMPARE(turned.topology.components, 1);
+    QCOMPARE(turned.topology.boundaryLoops, 0);
+    QCOMPARE(turned.topology.genus, 0);
+    QVERIFY(facingOut(turned) > 0.99);
+    const FitResult out = fit(pts, outwards), in = fit(pts, inwards);
+    QCOMPARE(out.stats.normalsTurned, 0);
+    QCOMPARE(in.stats.normalsTurned, 0);
+    QVERIFY(facingOut(out) > 0.99);
+    QVERIFY(facingOut(in) < 0.01);
 }
 
 void TestFit::cancels() {

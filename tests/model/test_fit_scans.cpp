@@ -71,6 +71,7 @@ private slots:
     void realModelsStayOnTheirSamples();
     void aScansOwnNormalsAreUsed();
     void pointSetsReadInTheirOwnFormats();
+    void aScanWithUnsignedNormalsFitsWhole();
     void accuracyIsNoWorseThanPoisson_data();
     void accuracyIsNoWorseThanPoisson();
     void fittedScansHoldTheirTopologyWhenRelaxed_data();
@@ -87,7 +88,8 @@ void TestFitScans::initTestCase() {
                               "data/meshes/elephant-with-holes.off", "data/meshes/mannequin-devil.off",
                               "data/meshes/fandisk.off", "data/meshes/knot1.off", "data/points_3/kitten.xyz",
                               "data/points_3/fin90_with_PCA_normals.xyz", "data/points_3/half.xyz",
-                              "data/points_3/kitten.off", "data/points_3/oni.pwn", "data/points_3/oni.ply"};
+                              "data/points_3/kitten.off", "data/points_3/oni.pwn", "data/points_3/oni.ply",
+                              "data/points_3/cube.pwn"};
     QCOMPARE(QProcess::execute("tar", QStringList{"xzf", kArchive, "-C", m_dir.path()} + members), 0);
     m_data = m_dir.filePath("data");
 }
@@ -231,6 +233,24 @@ void TestFitScans::pointSetsReadInTheirOwnFormats() {
     QCOMPARE(io::pointColumns(oniPly), QString("x y z nx ny nz"));
     QCOMPARE(oniPly.vertices.size(), oni.vertices.size());
     for (std::size_t i = 0; i < oni.vertices.size(); ++i) QVERIFY((oniPly.vertices[i] - oni.vertices[i]).norm() < 1e-6);
+}
+
+// CGAL's cube.pwn (a block with a groove and a boss, 50,000 points) gives
+// its normals as directions: a face and the face opposite have the same
+// one. Used as given, the fit came out in 4 pieces with 11 loops and genus
+// 8; turned to agree with their neighbours, it is one closed piece.
+void TestFitScans::aScanWithUnsignedNormalsFitsWhole() {
+    const Mesh scan = io::importPoints(m_data + "/points_3/cube.pwn");
+    FitOptions o;
+    o.normals.assign(scan.normals.begin(), scan.normals.end());
+    const FitResult r = fit(std::vector<Vec3>(scan.vertices.begin(), scan.vertices.end()), o);
+    const TopologyReport& t = r.topology;
+    qInfo("cube.pwn: %d of %zu normals turned; %d components, %d loops, genus %d, %d flipped faces", r.stats.normalsTurned,
+          scan.vertices.size(), t.components, t.boundaryLoops, t.genus, t.flippedFaces);
+    QVERIFY(r.stats.normalsTurned > 0);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 0);
+    QCOMPARE(t.genus, 0);
 }
 
 void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed_data() {
