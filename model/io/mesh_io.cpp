@@ -83,15 +83,6 @@ bool isMeshPath(const QString& path) {
 
 namespace {
 
-/// Bytes one PLY scalar type takes in a binary file, 0 when unknown.
-int plyTypeSize(const QByteArray& t) {
-    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
-    if (t == "double" || t == "float64") return 8;
-    return 0;
-}
-
 /// Refuses a file whose first bytes cannot begin its extension's format,
 /// before assimp reads all of it: a sparse or zero-filled file of gigabytes
 /// is named at once. Text formats hold no NUL byte; glTF binary, 3MF (a zip)
@@ -152,7 +143,7 @@ void checkPlyHeader(const QString& path) {
             // a scalar takes its size in binary and at least two characters ("0 ") in ASCII;
             // a list at least its count
             const bool list = w.size() >= 2 && w[1] == "list";
-            const int size = plyTypeSize(list ? (w.size() > 2 ? w[2] : QByteArray()) : (w.size() > 1 ? w[1] : QByteArray()));
+            const int size = points::plyTypeSize(list ? (w.size() > 2 ? w[2] : QByteArray()) : (w.size() > 1 ? w[1] : QByteArray()));
             if (size == 0) fail(path, QString("PLY header line %1: a property of unknown type").arg(line));
             elementBytes += binary ? size : 2;
         } else if (key != "comment" && key != "obj_info" && !raw.isEmpty()) {

@@ -18,6 +18,37 @@ namespace {
     throw MeshError((path + ": " + what).toStdString());
 }
 
+/// Opens a point set for reading after checking what the path names (a
+/// regular file small enough: a point takes 48 bytes here, position and
+/// normal, and at least 6 in a file, "0 0 0\n").
+void openPointSet(QFile& f, const QString& path) {
+    try {
+        checkInput(path, physicalMemory() / 16, "point set");
+    } catch (const FileError& e) {
+        throw MeshError(e.what());
+    }
+    f.setFileName(path);
+    if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
+}
+
+/// The first `count` words as finite numbers; `where` names the line.
+void readNumbers(const QList<QByteArray>& words, int count, double* v, const QString& where, const QString& path) {
+    for (int k = 0; k < count; ++k) {
+        bool ok = false;
+        v[k] = words[k].toDouble(&ok);
+        if (!ok || !std::isfinite(v[k])) fail(path, QString("%1: '%2' is not a finite number").arg(where, QString(words[k])));
+    }
+}
+
+/// x y z as a point, refused beyond kMaxCoordinate.
+Vec3 checkedPoint(const double* v, const QString& where, const QString& path) {
+    const Vec3 p(v[0], v[1], v[2]);
+    if (!p.allFinite()) fail(path, where + " is not finite");
+    if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
+        fail(path, QString("%1: the point lies too far from the origin (a coordinate beyond %2)").arg(where).arg(kMaxCoordinate));
+    return p;
+}
+
 /// Three columns after x y z are colours, not normals, when they are all
 /// integers in 0..255 beyond 1 somewhere (r g b as bytes), or all in 0..1
 /// and not of unit length (r g b as fractions). Normals of unit length in
@@ -83,14 +114,6 @@ struct PlyHeader {
     qint64 bodyStart = 0;
 };
 
-int plySize(const QByteArray& t) {
-    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
-    if (t == "double" || t == "float64") return 8;
-    return 0;
-}
-
 PlyHeader readPlyHeader(QFile& f, const QString& path) {
     if (f.size() == 0) fail(path, "the file is empty");
     PlyHeader h;
@@ -118,7 +141,7 @@ PlyHeader readPlyHeader(QFile& f, const QString& path) {
             if (p.list) p.countType = w[2];
             p.type = p.list ? w[3] : w.size() == 3 ? w[1] : QByteArray();
             p.name = w.back();
-            if (plySize(p.type) == 0 || (p.list && plySize(p.countType) == 0))
+            if (plyTypeSize(p.type) == 0 || (p.list && plyTypeSize(p.countType) == 0))
                 fail(path, QString("PLY header line %1: a property of unknown type").arg(line));
             h.elements.back().properties.push_back(p);
         } else if (w[0] != "comment" && w[0] != "obj_info" && !raw.isEmpty()) {
@@ -133,7 +156,7 @@ PlyHeader readPlyHeader(QFile& f, const QString& path) {
 /// A binary scalar of `type` at `at`, in the file's byte order.
 double plyValue(const char* at, const QByteArray& type, bool bigEndian) {
     char b[8];
-    const int n = plySize(type);
+    const int n = plyTypeSize(type);
     for (int i = 0; i < n; ++i) b[i] = at[bigEndian ? n - 1 - i : i];   // the host is little-endian
     const auto as = [&b]<typename T>(T) {
         T v;
@@ -153,10 +176,10 @@ double plyValue(const char* at, const QByteArray& type, bool bigEndian) {
 /// Skips one record of an element holding lists, in a binary body.
 void skipBinaryRecord(QFile& f, const PlyElement& e, bool bigEndian, const QString& path) {
     for (const PlyProperty& p : e.properties) {
-        qint64 bytes = plySize(p.type);
+        qint64 bytes = plyTypeSize(p.type);
         if (p.list) {
-            const QByteArray count = f.read(plySize(p.countType));
-            if (count.size() < plySize(p.countType)) fail(path, "truncated: the file ends inside element '" + QString(e.name) + "'");
+            const QByteArray count = f.read(plyTypeSize(p.countType));
+            if (count.size() < plyTypeSize(p.countType)) fail(path, "truncated: the file ends inside element '" + QString(e.name) + "'");
             bytes *= qint64(plyValue(count.constData(), p.countType, bigEndian));
         }
         if (bytes < 0 || !f.seek(f.pos() + bytes) || f.pos() > f.size())
@@ -179,7 +202,7 @@ void skipElements(QFile& f, const PlyHeader& h, const PlyElement& until, const Q
                 skipBinaryRecord(f, e, h.format == PlyHeader::BigEndian, path);
             } else {
                 qint64 bytes = 0;
-                for (const PlyProperty& p : e.properties) bytes += plySize(p.type);
+                for (const PlyProperty& p : e.properties) bytes += plyTypeSize(p.type);
                 if (!f.seek(f.pos() + bytes * (e.count - r)) || f.pos() > f.size())
                     fail(path, "truncated: the file ends inside element '" + QString(e.name) + "'");
                 break;
@@ -190,15 +213,17 @@ void skipElements(QFile& f, const PlyHeader& h, const PlyElement& until, const Q
 
 }  // namespace
 
+int plyTypeSize(const QByteArray& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+}
+
 Mesh readText(const QString& path) {
-    try {
-        // a point takes 48 bytes here (position and normal) and at least 6 in the file ("0 0 0\n")
-        checkInput(path, physicalMemory() / 16, "point set");
-    } catch (const FileError& e) {
-        throw MeshError(e.what());
-    }
-    QFile f(path);
-    if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
+    QFile f;
+    openPointSet(f, path);
     Mesh out;
     std::vector<Vec3> extra[2];   // columns 4-6 and 7-9, read as they are and named once all are seen
     int line = 0, columns = 0;
@@ -216,15 +241,9 @@ Mesh readText(const QString& path) {
         if (parts.size() != 3 && parts.size() != 6 && parts.size() != 9)
             fail(path, QString("line %1: expected 3, 6 or 9 numbers (x y z, then normals or colours), found %2").arg(line).arg(parts.size()));
         double v[9];
-        for (int k = 0; k < int(parts.size()); ++k) {
-            bool ok = false;
-            v[k] = parts[k].toDouble(&ok);
-            if (!ok || !std::isfinite(v[k])) fail(path, QString("line %1: '%2' is not a finite number").arg(line).arg(QString(parts[k])));
-        }
-        const Vec3 p(v[0], v[1], v[2]);
-        if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
-            fail(path, QString("line %1: the point lies too far from the origin (a coordinate beyond %2)").arg(line).arg(kMaxCoordinate));
-        out.vertices.push_back(p);
+        const QString where = QString("line %1").arg(line);
+        readNumbers(parts, int(parts.size()), v, where, path);
+        out.vertices.push_back(checkedPoint(v, where, path));
         if (columns == 0) columns = int(parts.size());
         sameColumns = sameColumns && columns == int(parts.size());
         for (int g = 0; g < 2 && sameColumns; ++g)
@@ -249,13 +268,8 @@ Mesh readText(const QString& path) {
 /// this does not read (binary OFF, colours, other dimensions), which assimp
 /// then tries.
 std::optional<Mesh> readOff(const QString& path) {
-    try {
-        checkInput(path, physicalMemory() / 16, "point set");
-    } catch (const FileError& e) {
-        throw MeshError(e.what());
-    }
-    QFile f(path);
-    if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
+    QFile f;
+    openPointSet(f, path);
     int line = 0;
     QList<QByteArray> words = offLine(f, line, path);
     if (words.isEmpty() || (words[0] != "OFF" && words[0] != "NOFF")) return std::nullopt;
@@ -275,14 +289,9 @@ std::optional<Mesh> readOff(const QString& path) {
         if (words.isEmpty()) fail(path, QString("the file ends after %1 of its %2 vertices").arg(i).arg(count));
         if (words.size() < columns) fail(path, QString("line %1: expected %2 numbers for a vertex, found %3").arg(line).arg(columns).arg(words.size()));
         double v[6];
-        for (int k = 0; k < columns; ++k) {
-            v[k] = words[k].toDouble(&ok);
-            if (!ok || !std::isfinite(v[k])) fail(path, QString("line %1: '%2' is not a finite number").arg(line).arg(QString(words[k])));
-        }
-        const Vec3 p(v[0], v[1], v[2]);
-        if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
-            fail(path, QString("line %1: the point lies too far from the origin (a coordinate beyond %2)").arg(line).arg(kMaxCoordinate));
-        out.vertices.push_back(p);
+        const QString where = QString("line %1").arg(line);
+        readNumbers(words, columns, v, where, path);
+        out.vertices.push_back(checkedPoint(v, where, path));
         if (normals) out.normals.push_back(Vec3(v[3], v[4], v[5]));
     }
     if (out.vertices.empty()) fail(path, "the file holds no points");
@@ -291,13 +300,8 @@ std::optional<Mesh> readOff(const QString& path) {
 
 
 std::optional<Mesh> readPly(const QString& path, bool cloudsOnly) {
-    try {
-        checkInput(path, physicalMemory() / 16, "point set");
-    } catch (const FileError& e) {
-        throw MeshError(e.what());
-    }
-    QFile f(path);
-    if (!f.open(QIODevice::ReadOnly)) fail(path, "cannot open: " + f.errorString());
+    QFile f;
+    openPointSet(f, path);
     const PlyHeader h = readPlyHeader(f, path);
     const auto vertex = std::find_if(h.elements.begin(), h.elements.end(), [](const PlyElement& e) { return e.name == "vertex"; });
     if (vertex == h.elements.end()) fail(path, "the PLY file has no vertex element");
@@ -313,7 +317,7 @@ std::optional<Mesh> readPly(const QString& path, bool cloudsOnly) {
         if (p.list) return std::nullopt;
         for (int w = 0; w < 9; ++w)
             if (p.name == wanted[w]) slot[w] = k, offset[w] = recordBytes;
-        recordBytes += plySize(p.type);
+        recordBytes += plyTypeSize(p.type);
     }
     if (slot[0] < 0 || slot[1] < 0 || slot[2] < 0) fail(path, "the PLY vertices have no x, y and z");
     const bool hasNormals = slot[3] >= 0 && slot[4] >= 0 && slot[5] >= 0;
@@ -346,11 +350,7 @@ std::optional<Mesh> readPly(const QString& path, bool cloudsOnly) {
             for (int w = 0; w < 9; ++w)
                 if (slot[w] >= 0) v[w] = plyValue(record.constData() + offset[w], vertex->properties[std::size_t(slot[w])].type, big);
         }
-        const Vec3 p(v[0], v[1], v[2]);
-        if (!p.allFinite()) fail(path, QString("vertex %1 is not finite").arg(i));
-        if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
-            fail(path, QString("vertex %1 lies too far from the origin (a coordinate beyond %2)").arg(i).arg(kMaxCoordinate));
-        out.vertices.push_back(p);
+        out.vertices.push_back(checkedPoint(v, QString("vertex %1").arg(i), path));
         if (hasNormals) normals.push_back(Vec3(v[3], v[4], v[5]));
         if (hasColours) colours.push_back(Vec3(v[6], v[7], v[8]));
     }
@@ -360,7 +360,7 @@ std::optional<Mesh> readPly(const QString& path, bool cloudsOnly) {
         out.normals = std::move(normals);
     if (hasColours) {
         // bytes by their type, fractions as floats
-        const bool bytes = plySize(vertex->properties[std::size_t(slot[6])].type) == 1;
+        const bool bytes = plyTypeSize(vertex->properties[std::size_t(slot[6])].type) == 1;
         out.colours.reserve(colours.size());
         for (const Vec3& c : colours) out.colours.push_back((bytes ? c / 255 : c).cwiseMax(0.0).cwiseMin(1.0).cast<float>());
     }

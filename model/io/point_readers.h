@@ -23,5 +23,7 @@ std::optional<Mesh> readOff(const QString& path);
 /// nullopt where the vertex element holds a list, or, with `cloudsOnly`,
 /// where the file has faces.
 std::optional<Mesh> readPly(const QString& path, bool cloudsOnly = false);
+/// Bytes one PLY scalar type takes in a binary file, 0 when unknown.
+int plyTypeSize(const QByteArray& type);
 
 }  // namespace surfel::model::io::points

@@ -105,7 +105,7 @@ const std::map<QString, Expect>& expectations() {
         {"binary-negative-index.ply", error("but the mesh has 3")},
         {"binary-list-overrun.ply", error("but the mesh has 3")},
         {"nan-vertex.ply", error("vertex 1 is not finite")},
-        {"huge-vertex.ply", error("vertex 1 lies too far from the origin")},
+        {"huge-vertex.ply", error("vertex 1: the point lies too far from the origin")},
         {"zero-vertices.ply", error("holds no points")},
         {"one-point.ply", pointsFitFails(1, "needs at least 4 points")},
         // OBJ

@@ -174,18 +174,21 @@ void TestMeshIo::pointColumnsAreRecognised() {
     QCOMPARE(io::pointColumns(m), QString("x y z nx ny nz r g b"));
 }
 
+namespace {
+/// Writes `bytes` to `name` in `dir`; the file's path.
+QString writeFile(const QTemporaryDir& dir, const char* name, const QByteArray& bytes) {
+    QFile f(dir.filePath(name));
+    if (!f.open(QIODevice::WriteOnly) || f.write(bytes) != bytes.size()) qFatal("cannot write %s", qPrintable(f.fileName()));
+    return f.fileName();
+}
+}  // namespace
+
 // Point sets as other tools write them: CGAL's .pwn (x y z nx ny nz text),
 // and OFF files of vertices alone (CGAL ships its kitten scan so; assimp
 // refuses an OFF without faces), with normals as NOFF; a damaged OFF names
 // its line.
 void TestMeshIo::pointSetsInOtherSpellings() {
-    const auto write = [this](const char* name, const QByteArray& text) {
-        QFile f(m_dir.filePath(name));
-        f.open(QIODevice::WriteOnly);
-        f.write(text);
-        f.close();
-        return f.fileName();
-    };
+    const auto write = [this](const char* name, const QByteArray& bytes) { return writeFile(m_dir, name, bytes); };
     const QString pwn = write("scan.pwn", "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n1 1 0.1 0 0 1\n");
     QVERIFY(io::isMeshPath(pwn));
     Mesh m = io::importPoints(pwn);
@@ -235,13 +238,7 @@ QByteArray bytesOf(T v, bool bigEndian) {
 // normals (CGAL's; assimp 5.2 read them as garbage), big-endian floats with
 // byte colours after another element with lists, ASCII; damage names the file.
 void TestMeshIo::plyPointCloudsReadAsWritten() {
-    const auto write = [this](const char* name, const QByteArray& bytes) {
-        QFile f(m_dir.filePath(name));
-        f.open(QIODevice::WriteOnly);
-        f.write(bytes);
-        f.close();
-        return f.fileName();
-    };
+    const auto write = [this](const char* name, const QByteArray& bytes) { return writeFile(m_dir, name, bytes); };
     const Vec3 pts[3] = {{0.125, -2.5, 3}, {1e-7, 4, -0.75}, {5, 6, 7.0625}};
     QByteArray doubles = "ply\nformat binary_little_endian 1.0\ncomment as CGAL writes\nelement vertex 3\n"
                          "property double x\nproperty double y\nproperty double z\n"
