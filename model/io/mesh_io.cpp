@@ -368,8 +368,9 @@ Mesh importMesh(const QString& path) {
         throw MeshError(e.what());
     }
     checkPlyHeader(path);
-    // a PLY point cloud is read here: assimp 5.2 reads binary doubles (as
-    // CGAL writes them) as garbage
+    // a PLY point cloud is read here: assimp 5.2 skips a line feed that
+    // begins a binary body as the header's line end and reads every value a
+    // byte off (CGAL's oni.ply: "vertex 0 is not finite")
     if (QFileInfo(path).suffix().toLower() == "ply")
         if (std::optional<Mesh> cloud = points::readPly(path, true)) return weldVertices(*cloud);
     const Mesh out = readIsolated(path);

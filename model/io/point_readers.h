@@ -18,8 +18,9 @@ Mesh readText(const QString& path);
 /// keywords (COFF, binary OFF).
 std::optional<Mesh> readOff(const QString& path);
 /// The vertex element of a PLY file, ASCII or binary of either byte order:
-/// x y z, and nx ny nz and red green blue where present (assimp 5.2 reads
-/// double properties of binary PLY as garbage, and CGAL writes doubles);
+/// x y z, and nx ny nz and red green blue where present (assimp 5.2 reads a
+/// binary body whose first byte is a line feed a byte off, as it read
+/// CGAL's oni.ply);
 /// nullopt where the vertex element holds a list, or, with `cloudsOnly`,
 /// where the file has faces.
 std::optional<Mesh> readPly(const QString& path, bool cloudsOnly = false);

@@ -9,6 +9,8 @@
 
 #include <QTemporaryDir>
 #include <QtTest>
+#include <bit>
+#include <cstdint>
 #include <csignal>
 #include <sys/resource.h>
 
@@ -235,11 +237,14 @@ QByteArray bytesOf(T v, bool bigEndian) {
 }  // namespace
 
 // PLY point clouds in the layouts other tools write: binary doubles with
-// normals (CGAL's; assimp 5.2 read them as garbage), big-endian floats with
-// byte colours after another element with lists, ASCII; damage names the file.
+// normals as CGAL writes them, the body's first byte a line feed (assimp 5.2
+// skips it as the header's line end and reads every value a byte off: CGAL's
+// oni.ply failed so), big-endian floats with byte colours after another
+// element with lists, ASCII; damage names the file.
 void TestMeshIo::plyPointCloudsReadAsWritten() {
     const auto write = [this](const char* name, const QByteArray& bytes) { return writeFile(m_dir, name, bytes); };
-    const Vec3 pts[3] = {{0.125, -2.5, 3}, {1e-7, 4, -0.75}, {5, 6, 7.0625}};
+    const double lineFeedFirst = std::bit_cast<double>(std::uint64_t{0x3FC000000000000A});   // 0.125 and a little
+    const Vec3 pts[3] = {{lineFeedFirst, -2.5, 3}, {1e-7, 4, -0.75}, {5, 6, 7.0625}};
     QByteArray doubles = "ply\nformat binary_little_endian 1.0\ncomment as CGAL writes\nelement vertex 3\n"
                          "property double x\nproperty double y\nproperty double z\n"
                          "property double nx\nproperty double ny\nproperty double nz\nend_header\n";
