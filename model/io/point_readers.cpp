@@ -6,6 +6,7 @@
 
 #include <QFile>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -97,7 +98,6 @@ QList<QByteArray> offLine(QFile& f, int& line, const QString& path) {
     return {};
 }
 
-
 /// One property of a PLY element: a scalar, or a list with its count's type.
 struct PlyProperty {
     QByteArray name, type, countType;
@@ -127,8 +127,10 @@ PlyHeader readPlyHeader(QFile& f, const QString& path) {
         } else if (w[0] == "end_header") {
             break;
         } else if (w[0] == "format" && w.size() >= 3) {
-            h.format = w[1] == "ascii" ? PlyHeader::Ascii : w[1] == "binary_little_endian" ? PlyHeader::LittleEndian
-                       : w[1] == "binary_big_endian" ? PlyHeader::BigEndian : (fail(path, "unknown PLY format '" + QString(w[1]) + "'"), PlyHeader::Ascii);
+            if (w[1] == "ascii") h.format = PlyHeader::Ascii;
+            else if (w[1] == "binary_little_endian") h.format = PlyHeader::LittleEndian;
+            else if (w[1] == "binary_big_endian") h.format = PlyHeader::BigEndian;
+            else fail(path, "unknown PLY format '" + QString(w[1]) + "'");
             haveFormat = true;
         } else if (w[0] == "element" && w.size() == 3) {
             bool ok = false;
@@ -157,7 +159,8 @@ PlyHeader readPlyHeader(QFile& f, const QString& path) {
 double plyValue(const char* at, const QByteArray& type, bool bigEndian) {
     char b[8];
     const int n = plyTypeSize(type);
-    for (int i = 0; i < n; ++i) b[i] = at[bigEndian ? n - 1 - i : i];   // the host is little-endian
+    static_assert(std::endian::native == std::endian::little, "the readers assume a little-endian host");
+    for (int i = 0; i < n; ++i) b[i] = at[bigEndian ? n - 1 - i : i];
     const auto as = [&b]<typename T>(T) {
         T v;
         std::memcpy(&v, b, sizeof v);
@@ -203,7 +206,8 @@ void skipElements(QFile& f, const PlyHeader& h, const PlyElement& until, const Q
             } else {
                 qint64 bytes = 0;
                 for (const PlyProperty& p : e.properties) bytes += plyTypeSize(p.type);
-                if (!f.seek(f.pos() + bytes * (e.count - r)) || f.pos() > f.size())
+                // in doubles first: a damaged count times the record may pass any integer's range
+                if (double(bytes) * double(e.count - r) > double(f.size() - f.pos()) || !f.seek(f.pos() + bytes * (e.count - r)))
                     fail(path, "truncated: the file ends inside element '" + QString(e.name) + "'");
                 break;
             }
@@ -335,7 +339,10 @@ std::optional<Mesh> readPly(const QString& path, bool cloudsOnly) {
     double v[9] = {};
     for (qint64 i = 0; i < vertex->count; ++i) {
         if (h.format == PlyHeader::Ascii) {
-            const QList<QByteArray> words = f.readLine(kMaxXyzLine + 1).simplified().split(' ');
+            const QByteArray text = f.readLine(kMaxXyzLine + 1);
+            if (!text.endsWith('\n') && !f.atEnd())
+                fail(path, QString("vertex %1: the line is longer than %2 characters").arg(i).arg(kMaxXyzLine));
+            const QList<QByteArray> words = text.simplified().split(' ');
             if (words.size() < int(vertex->properties.size()))
                 fail(path, QString("vertex %1: expected %2 numbers, found %3 (truncated?)").arg(i).arg(vertex->properties.size()).arg(words.size()));
             for (int w = 0; w < 9; ++w) {

@@ -280,6 +280,10 @@ void TestMeshIo::plyPointCloudsReadAsWritten() {
         {"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
          "end_header\n1 2 3\n4 five 6\n", "vertex 1"},
         {"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nend_header\n1 2\n4 5\n", "no x, y and z"},
+        // a count no integer product of it holds, in an element before the vertices
+        {"ply\nformat binary_little_endian 1.0\nelement camera 9223372036854775807\nproperty double f\n"
+         "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n" + QByteArray(12, 'x'),
+         "ends inside element 'camera'"},
     };
     for (const auto& [bytes, why] : damaged) {
         const QString path = write("damaged.ply", bytes);
