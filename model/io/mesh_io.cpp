@@ -108,51 +108,18 @@ void checkPlyHeader(const QString& path) {
     checkSignature(path, head);
     // assimp takes "PLY" in any case as PLY (and loops on what follows "pLy")
     if (!head.left(3).toLower().startsWith("ply")) return;   // not PLY after all: assimp decides
-    bool binary = false, haveFormat = false, ended = false;
-    double minBytes = 0;           // the least the body can hold for the declared counts
-    double elementCount = 0, elementBytes = 0;
-    auto closeElement = [&] { minBytes += elementCount * elementBytes; };
-    qsizetype at = 0, bodyStart = 0;
-    for (int line = 1; !ended; ++line) {
-        const qsizetype eol = head.indexOf('\n', at);
-        if (eol < 0) fail(path, "the PLY header has no end_header line (truncated or not PLY)");
-        const QByteArray raw = head.mid(at, eol - at).trimmed();
-        at = eol + 1;
-        const QList<QByteArray> w = raw.simplified().split(' ');
-        const QByteArray& key = w[0];
-        if (line == 1) {
-            if (raw != "ply") fail(path, "the first line is not 'ply'");
-        } else if (key == "end_header") {
-            ended = true;
-            bodyStart = at;
-        } else if (key == "format") {
-            if (w.size() < 3) fail(path, "the PLY format line is incomplete");
-            if (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")
-                fail(path, "unknown PLY format '" + QString(w[1]) + "'");
-            if (w[2] != "1.0") fail(path, "unsupported PLY version " + QString(w[2]) + " (only 1.0 exists)");
-            binary = w[1] != "ascii";
-            haveFormat = true;
-        } else if (key == "element") {
-            closeElement();
-            bool ok = false;
-            elementCount = w.size() == 3 ? w[2].toDouble(&ok) : 0;
-            if (!ok || elementCount < 0 || elementCount != std::floor(elementCount))
-                fail(path, QString("PLY header line %1: the element has no valid count").arg(line));
-            elementBytes = 0;
-        } else if (key == "property") {
-            // a scalar takes its size in binary and at least two characters ("0 ") in ASCII;
-            // a list at least its count
-            const bool list = w.size() >= 2 && w[1] == "list";
-            const int size = points::plyTypeSize(list ? (w.size() > 2 ? w[2] : QByteArray()) : (w.size() > 1 ? w[1] : QByteArray()));
-            if (size == 0) fail(path, QString("PLY header line %1: a property of unknown type").arg(line));
-            elementBytes += binary ? size : 2;
-        } else if (key != "comment" && key != "obj_info" && !raw.isEmpty()) {
-            fail(path, QString("PLY header line %1 is not a PLY header line").arg(line));
-        }
+    f.seek(0);
+    const points::PlyHeader h = points::readPlyHeader(f, path);
+    // the least the body can hold for the declared counts: a scalar takes its
+    // size in binary and at least two characters ("0 ") in ASCII, a list at least its count
+    double minBytes = 0;
+    for (const points::PlyElement& e : h.elements) {
+        double bytes = 0;
+        for (const points::PlyProperty& p : e.properties)
+            bytes += h.format == points::PlyHeader::Ascii ? 2 : points::plyTypeSize(p.list ? p.countType : p.type);
+        minBytes += double(e.count) * bytes;
     }
-    closeElement();
-    if (!haveFormat) fail(path, "the PLY header has no format line");
-    const double body = double(f.size()) - double(bodyStart);
+    const double body = double(f.size()) - double(h.bodyStart);
     if (minBytes > body + 1)
         fail(path, QString("truncated: the PLY header declares data of at least %1 bytes, the file holds %2")
                        .arg(minBytes, 0, 'f', 0).arg(body, 0, 'f', 0));

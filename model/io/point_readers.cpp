@@ -98,63 +98,6 @@ QList<QByteArray> offLine(QFile& f, int& line, const QString& path) {
     return {};
 }
 
-/// One property of a PLY element: a scalar, or a list with its count's type.
-struct PlyProperty {
-    QByteArray name, type, countType;
-    bool list = false;
-};
-struct PlyElement {
-    QByteArray name;
-    qint64 count = 0;
-    std::vector<PlyProperty> properties;
-};
-struct PlyHeader {
-    enum Format { Ascii, LittleEndian, BigEndian } format = Ascii;
-    std::vector<PlyElement> elements;
-    qint64 bodyStart = 0;
-};
-
-PlyHeader readPlyHeader(QFile& f, const QString& path) {
-    if (f.size() == 0) fail(path, "the file is empty");
-    PlyHeader h;
-    bool haveFormat = false;
-    for (int line = 1;; ++line) {
-        if (f.atEnd() || f.pos() > (1 << 20)) fail(path, "the PLY header has no end_header line (truncated or not PLY)");
-        const QByteArray raw = f.readLine(kMaxXyzLine + 1).trimmed();
-        const QList<QByteArray> w = raw.simplified().split(' ');
-        if (line == 1) {
-            if (raw != "ply") fail(path, "the first line is not 'ply'");
-        } else if (w[0] == "end_header") {
-            break;
-        } else if (w[0] == "format" && w.size() >= 3) {
-            if (w[1] == "ascii") h.format = PlyHeader::Ascii;
-            else if (w[1] == "binary_little_endian") h.format = PlyHeader::LittleEndian;
-            else if (w[1] == "binary_big_endian") h.format = PlyHeader::BigEndian;
-            else fail(path, "unknown PLY format '" + QString(w[1]) + "'");
-            haveFormat = true;
-        } else if (w[0] == "element" && w.size() == 3) {
-            bool ok = false;
-            const qint64 count = w[2].toLongLong(&ok);
-            if (!ok || count < 0) fail(path, QString("PLY header line %1: the element has no valid count").arg(line));
-            h.elements.push_back({w[1], count, {}});
-        } else if (w[0] == "property" && !h.elements.empty()) {
-            PlyProperty p;
-            p.list = w.size() == 5 && w[1] == "list";
-            if (p.list) p.countType = w[2];
-            p.type = p.list ? w[3] : w.size() == 3 ? w[1] : QByteArray();
-            p.name = w.back();
-            if (plyTypeSize(p.type) == 0 || (p.list && plyTypeSize(p.countType) == 0))
-                fail(path, QString("PLY header line %1: a property of unknown type").arg(line));
-            h.elements.back().properties.push_back(p);
-        } else if (w[0] != "comment" && w[0] != "obj_info" && !raw.isEmpty()) {
-            fail(path, QString("PLY header line %1 is not a PLY header line").arg(line));
-        }
-    }
-    if (!haveFormat) fail(path, "the PLY header has no format line");
-    h.bodyStart = f.pos();
-    return h;
-}
-
 /// A binary scalar of `type` at `at`, in the file's byte order.
 double plyValue(const char* at, const QByteArray& type, bool bigEndian) {
     char b[8];
@@ -223,6 +166,50 @@ int plyTypeSize(const QByteArray& t) {
     if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
     if (t == "double" || t == "float64") return 8;
     return 0;
+}
+
+PlyHeader readPlyHeader(QFile& f, const QString& path) {
+    if (f.size() == 0) fail(path, "the file is empty");
+    PlyHeader h;
+    bool haveFormat = false;
+    for (int line = 1;; ++line) {
+        if (f.atEnd() || f.pos() > (1 << 20)) fail(path, "the PLY header has no end_header line (truncated or not PLY)");
+        const QByteArray raw = f.readLine(kMaxXyzLine + 1).trimmed();
+        const QList<QByteArray> w = raw.simplified().split(' ');
+        if (line == 1) {
+            if (raw != "ply") fail(path, "the first line is not 'ply'");
+        } else if (w[0] == "end_header") {
+            break;
+        } else if (w[0] == "format") {
+            if (w.size() < 3) fail(path, "the PLY format line is incomplete");
+            if (w[1] == "ascii") h.format = PlyHeader::Ascii;
+            else if (w[1] == "binary_little_endian") h.format = PlyHeader::LittleEndian;
+            else if (w[1] == "binary_big_endian") h.format = PlyHeader::BigEndian;
+            else fail(path, "unknown PLY format '" + QString(w[1]) + "'");
+            if (w[2] != "1.0") fail(path, "unsupported PLY version " + QString(w[2]) + " (only 1.0 exists)");
+            haveFormat = true;
+        } else if (w[0] == "element") {
+            bool ok = w.size() == 3;
+            const qint64 count = ok ? w[2].toLongLong(&ok) : 0;
+            if (!ok || count < 0) fail(path, QString("PLY header line %1: the element has no valid count").arg(line));
+            h.elements.push_back({w[1], count, {}});
+        } else if (w[0] == "property") {
+            if (h.elements.empty()) fail(path, QString("PLY header line %1: a property before any element").arg(line));
+            PlyProperty p;
+            p.list = w.size() == 5 && w[1] == "list";
+            if (p.list) p.countType = w[2];
+            p.type = p.list ? w[3] : w.size() == 3 ? w[1] : QByteArray();
+            p.name = w.back();
+            if (plyTypeSize(p.type) == 0 || (p.list && plyTypeSize(p.countType) == 0))
+                fail(path, QString("PLY header line %1: a property of unknown type").arg(line));
+            h.elements.back().properties.push_back(p);
+        } else if (w[0] != "comment" && w[0] != "obj_info" && !raw.isEmpty()) {
+            fail(path, QString("PLY header line %1 is not a PLY header line").arg(line));
+        }
+    }
+    if (!haveFormat) fail(path, "the PLY header has no format line");
+    h.bodyStart = f.pos();
+    return h;
 }
 
 Mesh readText(const QString& path) {

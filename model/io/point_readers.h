@@ -7,7 +7,9 @@
 
 #include "mesh_io.h"
 
+#include <QFile>
 #include <optional>
+#include <vector>
 
 namespace surfel::model::io::points {
 
@@ -26,5 +28,25 @@ std::optional<Mesh> readOff(const QString& path);
 std::optional<Mesh> readPly(const QString& path, bool cloudsOnly = false);
 /// Bytes one PLY scalar type takes in a binary file, 0 when unknown.
 int plyTypeSize(const QByteArray& type);
+
+/// One property of a PLY element: a scalar, or a list with its count's type.
+struct PlyProperty {
+    QByteArray name, type, countType;
+    bool list = false;
+};
+struct PlyElement {
+    QByteArray name;
+    qint64 count = 0;
+    std::vector<PlyProperty> properties;
+};
+struct PlyHeader {
+    enum Format { Ascii, LittleEndian, BigEndian } format = Ascii;
+    std::vector<PlyElement> elements;
+    qint64 bodyStart = 0;
+};
+
+/// Reads a PLY header from the start of `f`, leaving `f` at the body;
+/// anything but a well-formed header of PLY 1.0 is an error naming the line.
+PlyHeader readPlyHeader(QFile& f, const QString& path);
 
 }  // namespace surfel::model::io::points

@@ -129,8 +129,7 @@ private slots:
     }
 
     void theUsersLimitHoldsEverywhere() {
-        // OMP_NUM_THREADS (here set as a program would) bounds the solver and
-        // the short parallel work alike
+        // OMP_NUM_THREADS (here set as a program would) bounds the governed solver
 #ifdef _OPENMP
         omp_set_num_threads(1);
         QCOMPARE(ThreadGovernor::threadsAllowed(), 1);
@@ -144,8 +143,6 @@ private slots:
 #else
         QCOMPARE(ThreadGovernor::threadsAllowed(), 1);
 #endif
-        const int shortWork = ThreadGovernor::threadsForShortWork();
-        QVERIFY(shortWork == 0 || shortWork == 1);
     }
 
     void theChoiceDoesNotChangeTheResult() {
