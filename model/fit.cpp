@@ -22,6 +22,10 @@ namespace fitting {
 constexpr double kPi = std::numbers::pi;
 constexpr int kSpacingNeighbours = 10;
 constexpr int kNormalNeighbours = 12;
+// Noisy samples' normals from more neighbours (normalNeighbours): this many
+// where the noise is 1/kNoiseSpacing of the samples' spacing ...
+constexpr int kNoisyNormalNeighbours = 24;
+constexpr int kMostNormalNeighbours = 120;   // ... and never more
 // Given normals whose signs disagree with the estimate's on more than this
 // share are looked at again (givenNormals): on CGAL's scans with consistent
 // normals at most 0.7% disagree (the fin's thin edge, a ball's).
@@ -224,10 +228,10 @@ double estimateNoise(const std::vector<Vec3>& points) {
     return sigma[n / 2];
 }
 
-std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points) {
+std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points, int neighbours) {
     const int n = int(points.size());
     const SpatialIndex index(points);
-    const int k = std::min(kNormalNeighbours, n);
+    const int k = std::min(neighbours, n);
     std::vector<std::vector<int>> graph(n);
     std::vector<Vec3> normal(n);
     std::vector<int> near;
@@ -318,8 +322,9 @@ double outwardness(const std::vector<Vec3>& normals, const std::vector<Vec3>& po
 /// (touching spheres it orients as one, 0.62 against 0.99 given; a noisy
 /// sphere whose estimate flips in patches, 0.48 against 1.00) the given
 /// normals stand. `turned`: the normals whose sign was changed.
-std::vector<Vec3> givenNormals(std::vector<Vec3> given, const std::vector<Vec3>& points, double spacing, int& turned) {
-    const std::vector<Vec3> estimate = estimateNormals(points);
+std::vector<Vec3> givenNormals(std::vector<Vec3> given, const std::vector<Vec3>& points, double spacing, int neighbours,
+                               int& turned) {
+    const std::vector<Vec3> estimate = estimateNormals(points, neighbours);
     int against = 0, along = 0;
     for (std::size_t i = 0; i < given.size(); ++i) {
         if (!given[i].allFinite() || given[i].norm() <= 1e-12) {
@@ -360,6 +365,23 @@ std::vector<bool> boundarySamples(const std::vector<Vec3>& points, const std::ve
 
 namespace fitting {
 
+/// Neighbours for the samples' normals. A plane through the 12 nearest
+/// tilts with noise of a third of the spacing or more, and the orientation
+/// that propagates through those planes flips in patches: CGAL's
+/// sphere_20k.xyz (noise 0.4 of its spacing) fitted in 15 pieces with 31
+/// loops. With the neighbourhood's radius growing with the noise (their
+/// count with its square) it is one closed piece of genus 0. 10,000 points
+/// of nine models with noise of 1% of the diagonal (0.8 of their spacing)
+/// fit in 39 pieces where they were 73, nearer (median chamfer 3.00e-3
+/// against 3.12e-3) and faster (median 2.23 s against 2.71); at 0.5%, 26
+/// pieces against 31. Clean samples keep 12: 24 took detail off their
+/// normals (median chamfer 5.28e-4 against 4.91e-4).
+int normalNeighbours(double noise, double spacing) {
+    const double reach = kNoiseSpacing * noise / spacing;
+    const double k = kNoisyNormalNeighbours * reach * reach;
+    return int(std::lround(std::clamp(k, double(kNormalNeighbours), double(kMostNormalNeighbours))));
+}
+
 SampleAnalysis analyseSamples(const std::vector<Vec3>& input, const FitOptions& o, FitStats& st) {
     SampleAnalysis a;
     st.samples = int(input.size());
@@ -374,8 +396,9 @@ SampleAnalysis analyseSamples(const std::vector<Vec3>& input, const FitOptions& 
     if (pts.size() < 4) throw FitError("needs at least 4 distinct points, got " + std::to_string(pts.size()));
     a.spacing = estimateSpacing(pts);
     st.noise = estimateNoise(pts);
-    a.normals = o.normals.size() == input.size() ? givenNormals(pick(o.normals, distinct), pts, a.spacing, st.normalsTurned)
-                                                 : estimateNormals(pts);
+    const int k = normalNeighbours(st.noise, a.spacing);
+    a.normals = o.normals.size() == input.size() ? givenNormals(pick(o.normals, distinct), pts, a.spacing, k, st.normalsTurned)
+                                                 : estimateNormals(pts, k);
     a.onBoundary = boundarySamples(pts, a.normals);
     std::vector<Vec3> rim;
     for (std::size_t i = 0; i < pts.size(); ++i)

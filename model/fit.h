@@ -80,11 +80,11 @@ struct FitResult {
 /// same for grid-like and random sampling of one density.
 double estimateSpacing(const std::vector<Vec3>& points);
 
-/// Unit normals from the plane of each point's 12 nearest neighbours, oriented
+/// Unit normals from the plane of each point's `neighbours` nearest, oriented
 /// consistently by propagation along a minimum spanning tree of the
 /// neighbour graph (Hoppe et al. 1992), each connected part outwards from its
 /// centroid on balance.
-std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points);
+std::vector<Vec3> estimateNormals(const std::vector<Vec3>& points, int neighbours = 12);
 
 /// The samples' noise across the surface: the median over samples of the
 /// standard deviation of their 12 nearest neighbours from the plane fitted

@@ -72,6 +72,7 @@ private slots:
     void aScansOwnNormalsAreUsed();
     void pointSetsReadInTheirOwnFormats();
     void aScanWithUnsignedNormalsFitsWhole();
+    void aNoisyScanWithoutNormalsFitsWhole();
     void accuracyIsNoWorseThanPoisson_data();
     void accuracyIsNoWorseThanPoisson();
     void fittedScansHoldTheirTopologyWhenRelaxed_data();
@@ -89,7 +90,7 @@ void TestFitScans::initTestCase() {
                               "data/meshes/fandisk.off", "data/meshes/knot1.off", "data/points_3/kitten.xyz",
                               "data/points_3/fin90_with_PCA_normals.xyz", "data/points_3/half.xyz",
                               "data/points_3/kitten.off", "data/points_3/oni.pwn", "data/points_3/oni.ply",
-                              "data/points_3/cube.pwn"};
+                              "data/points_3/cube.pwn", "data/points_3/sphere_20k.xyz"};
     QCOMPARE(QProcess::execute("tar", QStringList{"xzf", kArchive, "-C", m_dir.path()} + members), 0);
     m_data = m_dir.filePath("data");
 }
@@ -251,6 +252,32 @@ void TestFitScans::aScanWithUnsignedNormalsFitsWhole() {
     QCOMPARE(t.components, 1);
     QCOMPARE(t.boundaryLoops, 0);
     QCOMPARE(t.genus, 0);
+}
+
+// CGAL's sphere_20k.xyz: 21,000 points of a sphere, no normals, noise 0.4
+// of their spacing. Normals from the planes of 12 neighbours flipped in
+// patches there, and the fit came out in 15 pieces with 31 loops; from a
+// neighbourhood that grows with the noise they are one closed sphere.
+void TestFitScans::aNoisyScanWithoutNormalsFitsWhole() {
+    const Mesh scan = io::importPoints(m_data + "/points_3/sphere_20k.xyz");
+    QVERIFY(scan.normals.empty());
+    const std::vector<Vec3> points(scan.vertices.begin(), scan.vertices.end());
+    const FitResult r = fit(points);
+    const TopologyReport& t = r.topology;
+    qInfo("sphere_20k.xyz: noise %.3g, spacing %.3g; %d components, %d loops, genus %d, %d flipped faces", r.stats.noise,
+          r.stats.r0, t.components, t.boundaryLoops, t.genus, t.flippedFaces);
+    QVERIFY(r.stats.closed);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 0);
+    QCOMPARE(t.genus, 0);
+    // every particle faces out of the sphere
+    Vec3 centre = Vec3::Zero();
+    for (const Vec3& x : points) centre += x;
+    centre /= double(points.size());
+    const ParticleSet& s = r.world.particles();
+    int out = 0;
+    for (int i = 0; i < s.size(); ++i) out += s.normal(i).dot(s.p[i] - centre) > 0;
+    QCOMPARE(out, s.size());
 }
 
 void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed_data() {
