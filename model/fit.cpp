@@ -368,7 +368,7 @@ namespace fitting {
 /// Neighbours for the samples' normals. A plane through the 12 nearest
 /// tilts with noise of a third of the spacing or more, and the orientation
 /// that propagates through those planes flips in patches: CGAL's
-/// sphere_20k.xyz (noise 0.4 of its spacing) fitted in 15 pieces with 31
+/// sphere_20k.xyz (noise half its spacing) fitted in 15 pieces with 31
 /// loops. With the neighbourhood's radius growing with the noise (their
 /// count with its square) it is one closed piece of genus 0. 10,000 points
 /// of nine models with noise of 1% of the diagonal (0.8 of their spacing)

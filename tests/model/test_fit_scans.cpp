@@ -254,8 +254,8 @@ void TestFitScans::aScanWithUnsignedNormalsFitsWhole() {
     QCOMPARE(t.genus, 0);
 }
 
-// CGAL's sphere_20k.xyz: 21,000 points of a sphere, no normals, noise 0.4
-// of their spacing. Normals from the planes of 12 neighbours flipped in
+// CGAL's sphere_20k.xyz: 21,000 points of a sphere, no normals, noise half
+// their spacing. Normals from the planes of 12 neighbours flipped in
 // patches there, and the fit came out in 15 pieces with 31 loops; from a
 // neighbourhood that grows with the noise they are one closed sphere.
 void TestFitScans::aNoisyScanWithoutNormalsFitsWhole() {
