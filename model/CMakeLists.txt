@@ -24,6 +24,7 @@ add_library(surfel_model STATIC
   creation.cpp
   adaptive_spacing.cpp
   fit.cpp
+  fit_cleanup.cpp
   fit_measures.cpp
   fit_paper.cpp
   sample_surface.cpp

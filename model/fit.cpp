@@ -434,27 +434,6 @@ void setSpacing(double r0, const SampleAnalysis& a, const FitOptions& o, FitStat
     st.maxGap = o.maxGap > 0 ? o.maxGap : kDefaultGap * r0;
 }
 
-/// Removes the particles no face of the fit's mesh has, and triangulates
-/// again. They are no part of the surface: strays the growth left off it,
-/// or a particle turned across or against its neighbours where they crowd
-/// (2,000 points of a bunny with noise of 1% of the diagonal left 22 of
-/// 2,151, three of them alone); kept, they float free in the editor and count
-/// as pieces of the particles' own. Returns how many went.
-int dropStrays(FitResult& res, const TriangulationOptions& options) {
-    ParticleSet& s = res.world.particles();
-    std::vector<char> used(s.size(), 0);
-    for (const Face& f : res.mesh.faces)
-        for (int v : f) used[v] = 1;
-    std::vector<ParticleId> strays;
-    for (int i = 0; i < s.size(); ++i)
-        if (!used[i]) strays.push_back(s.id[i]);
-    if (strays.empty()) return 0;
-    for (ParticleId id : strays) s.remove(id);
-    res.world.touch();
-    res.mesh = triangulate(s, res.stats.r0, options);
-    return int(strays.size());
-}
-
 void finish(FitResult& res, const SpatialIndex& samples) {
     ParticleSet& s = res.world.particles();
     FitStats& st = res.stats;
@@ -588,6 +567,11 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     for (int pass = 0;; ++pass) {
         if (!report(o, "triangulating", 0)) return res.cancelled = true, res;
         res.mesh = triangulate(s, r0, TriangulationOptions{.threads = threads});
+        // islands first: the holes they leave in the surface are filled below
+        if (const int dropped = dropIslands(w, res.mesh, r0); dropped > 0) {
+            st.islands += dropped;
+            res.mesh = triangulate(s, r0, TriangulationOptions{.threads = threads});
+        }
         if (pass == 3) break;
         int filled = 0;
         for (const std::vector<int>& loop : boundaryLoops(res.mesh)) {

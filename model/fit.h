@@ -57,6 +57,7 @@ struct FitStats {
     int grown = 0;             ///< particles made by growth
     int rounds = 0;            ///< growth rounds run
     int strays = 0;            ///< particles removed at the end for having no face (off the surface)
+    int islands = 0;           ///< particles removed for making a small piece against a larger one (a second layer)
     int normalsTurned = 0;     ///< given normals turned over: the file's signs were not consistent (see FitOptions::normals)
     int particles = 0;         ///< in the result
     int boundarySamples = 0;   ///< samples on a boundary of the point set

@@ -31,6 +31,17 @@ SampleAnalysis analyseSamples(const std::vector<Vec3>& input, const FitOptions& 
 /// Checks r0 and sets it and the largest gap in the stats; throws FitError
 /// for a spacing that would need an absurd number of particles.
 void setSpacing(double r0, const SampleAnalysis& a, const FitOptions& o, FitStats& st);
+/// Removes the particles no face of the fit's mesh has, and triangulates
+/// again; returns how many went (fit_cleanup.cpp says why).
+int dropStrays(FitResult& res, const TriangulationOptions& options);
+/// Removes the particles of the mesh's islands: pieces of a few faces (at
+/// most 40, and 1% of the mesh) whose every vertex lies within 2.5 r0 of
+/// a larger piece. Noise leaves particles standing off the surface by
+/// about a spacing, and where a few of them triangulate together they are
+/// a second layer over the surface, or a patch a gap apart from it inside
+/// a hole, not a part of their own. The mesh must be of the world's
+/// particles, vertex i particle i. Returns how many went.
+int dropIslands(World& w, const Mesh& mesh, double r0);
 /// Frees every particle of the result, counts it and measures how far it
 /// reaches from the samples; analyses res.mesh (made by the caller).
 void finish(FitResult& res, const SpatialIndex& samples);
