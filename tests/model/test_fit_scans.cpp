@@ -285,21 +285,25 @@ void TestFitScans::aNoisyScanWithoutNormalsFitsWhole() {
 // bench_fit samples them. Particles the noise leaves standing about a
 // spacing off the surface triangulated as islands beside it: the fit came
 // out in 4 pieces with 3 loops. Their particles go, the holes under them
-// are filled, and the knot is one closed piece of genus 1.
+// are filled, and the knot is one closed piece of genus 1, at any scale.
 void TestFitScans::noiseLeavesNoIslands() {
     using namespace surfel::testing;
     const Mesh source = normalised(io::importMesh(m_data + "/meshes/knot1.off"));
     const std::vector<Vec3> points = sampleSurface(source, 10000, 1000u + 10000u, 0.01).points;
-    const FitResult r = fit(points);
-    const TopologyReport& t = r.topology;
-    qInfo("knot1, 1%% noise: %d particles of islands removed; %d components, %d loops, genus %d", r.stats.islands,
-          t.components, t.boundaryLoops, t.genus);
-    QCOMPARE(t.components, 1);
-    QCOMPARE(t.boundaryLoops, 0);
-    QCOMPARE(t.genus, 1);
-    QVERIFY(r.stats.islands > 0);
-    QCOMPARE(t.vertices, r.world.particles().size());
-    QVERIFY(r.stats.farthest <= 2.0 + 1e-9);
+    for (const double scale : {1.0, 1e-3, 1e3}) {
+        std::vector<Vec3> scaled(points);
+        for (Vec3& x : scaled) x *= scale;
+        const FitResult r = fit(scaled);
+        const TopologyReport& t = r.topology;
+        qInfo("knot1 x%g, 1%% noise: %d particles of islands removed; %d components, %d loops, genus %d", scale,
+              r.stats.islands, t.components, t.boundaryLoops, t.genus);
+        QCOMPARE(t.components, 1);
+        QCOMPARE(t.boundaryLoops, 0);
+        QCOMPARE(t.genus, 1);
+        QVERIFY(r.stats.islands > 0);
+        QCOMPARE(t.vertices, r.world.particles().size());
+        QVERIFY(r.stats.farthest <= 2.0 + 1e-9);
+    }
 }
 
 void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed_data() {
