@@ -58,7 +58,7 @@ int dropIslands(World& w, const Mesh& mesh, double r0) {
     for (int v = 0; v < n; ++v) {
         const auto it = faces.find(pieces.find(v));
         if (it == faces.end() || it->second > most) continue;
-        const auto [entry, fresh] = island.try_emplace(it->first, true);
+        const auto entry = island.try_emplace(it->first, true).first;
         if (!entry->second) continue;
         index.within(mesh.vertices[v], kIslandReach * r0, near);
         entry->second = std::any_of(near.begin(), near.end(), [&](int u) {
