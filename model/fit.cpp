@@ -496,12 +496,21 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     const double containment = std::max(kContainment * r0, o.maxGap > 0 ? 0.5 * st.maxGap : 0.0);
     surface.setContainment(containment);
     std::vector<ParticleId> rimSeeds;   // an open surface's edge stays on its boundary samples
+    // The thinning is of the samples, the spacing is of their projections:
+    // noise a few tenths of r0 deep puts samples 0.8 r0 apart, one above the
+    // other, onto nearly one spot. Kept, such seeds stayed crowded (pinned
+    // pairs are never thinned), and CGAL's noisy sphere_20k.xyz was fitted
+    // at 0.75 r0 with 51% more particles than its area holds; let go in
+    // the editor, it burst into 530 pieces within 830 steps.
+    PointGrid placed(0.8 * r0);
     for (int i : thin(pts, 0.8 * r0)) {
         ParticleInit init;
         init.p = pts[i];
         // no facing: noise may have turned this sample's normal, and its
         // neighbours' normals turn it back
         init.q = frameFromNormal(surface.project(init.p));
+        if (placed.anyWithin(init.p, 0.8 * r0)) continue;
+        placed.add(init.p);
         init.flags = ParticleFlag::Fixed;
         const ParticleId id = w.add(init);
         if (!st.closed && onBoundary[i]) rimSeeds.push_back(id);

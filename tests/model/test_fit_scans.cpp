@@ -3,6 +3,7 @@
 // Debian's libcgal-demo ships them (data.tar.gz; extracted here, never
 // committed). What holds today is asserted; the topology of most of these
 // models is not yet right (see the README's fitting section).
+#include "model/analysis.h"
 #include "model/fit.h"
 #include "model/guarded_run.h"
 #include "model/io/mesh_io.h"
@@ -279,6 +280,18 @@ void TestFitScans::aNoisyScanWithoutNormalsFitsWhole() {
     int out = 0;
     for (int i = 0; i < s.size(); ++i) out += s.normal(i).dot(s.p[i] - centre) > 0;
     QCOMPARE(out, s.size());
+    // at the spacing it was fitted at, as many particles as the area holds
+    // (seeds thinned in 3-D but not on the surface crowded to 0.75 r0 with
+    // 51% more, and let go the sphere burst into 530 pieces in 830 steps)
+    const double spacing = spacingStats(nearestDistances(s.p)).mean / r.stats.r0;
+    const double lattice = t.area / (std::sqrt(3.0) / 2 * r.stats.r0 * r.stats.r0);
+    qInfo("mean nearest spacing %.3f r0; %d particles, %.0f in a lattice of the area", spacing, s.size(), lattice);
+    QVERIFY(spacing > 0.9);
+    QVERIFY(s.size() < 1.05 * lattice);
+    // and it holds together as the user's surface: 1,000 free steps on
+    World w = r.world;
+    for (int k = 0; k < 1000; ++k) w.step();
+    QCOMPARE(connectedComponents(w.particles().p, 1.5 * r.stats.r0), 1);
 }
 
 // 10,000 points of the knot (genus 1) with noise of 1% of the diagonal, as
