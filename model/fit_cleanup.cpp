@@ -17,6 +17,8 @@ constexpr int kIslandFaces = 40;
 constexpr double kIslandShare = 0.01;
 /// ... and each of its vertices has a vertex of a larger piece within this (r0).
 constexpr double kIslandReach = 2.5;
+/// Triangulations at most, each without the strays of the one before.
+constexpr int kStrayRounds = 4;
 
 }  // namespace
 
@@ -25,20 +27,26 @@ constexpr double kIslandReach = 2.5;
 /// or a particle turned across or against its neighbours where they crowd
 /// (2,000 points of a bunny with noise of 1% of the diagonal left 22 of
 /// 2,151, three of them alone); kept, they float free in the editor and count
-/// as pieces of the particles' own. Returns how many went.
+/// as pieces of the particles' own. The triangulation without them can
+/// leave another (a noisy knot's fit kept one of 1,895), so it goes round
+/// until none is left, a few times at most. Returns how many went.
 int dropStrays(FitResult& res, const TriangulationOptions& options) {
     ParticleSet& s = res.world.particles();
-    std::vector<char> used(s.size(), 0);
-    for (const Face& f : res.mesh.faces)
-        for (int v : f) used[v] = 1;
-    std::vector<ParticleId> strays;
-    for (int i = 0; i < s.size(); ++i)
-        if (!used[i]) strays.push_back(s.id[i]);
-    if (strays.empty()) return 0;
-    for (ParticleId id : strays) s.remove(id);
-    res.world.touch();
-    res.mesh = triangulate(s, res.stats.r0, options);
-    return int(strays.size());
+    int dropped = 0;
+    for (int round = 0; round < kStrayRounds; ++round) {
+        std::vector<char> used(s.size(), 0);
+        for (const Face& f : res.mesh.faces)
+            for (int v : f) used[v] = 1;
+        std::vector<ParticleId> strays;
+        for (int i = 0; i < s.size(); ++i)
+            if (!used[i]) strays.push_back(s.id[i]);
+        if (strays.empty()) break;
+        for (ParticleId id : strays) s.remove(id);
+        res.world.touch();
+        res.mesh = triangulate(s, res.stats.r0, options);
+        dropped += int(strays.size());
+    }
+    return dropped;
 }
 
 int dropIslands(World& w, const Mesh& mesh, double r0) {
