@@ -149,10 +149,14 @@ Params fitParams(double r0, int threads) {
 /// Puts every particle on the sample surface, turning its frame the short way
 /// to the surface normal; velocities are dropped (the projection is the
 /// constraint, the spacing forces only slide particles along it).
-void holdToSurface(ParticleSet& s, const SampleSurface& surface, int threads) {
+/// `nearest`: each particle's nearest sample at its last hold, by particle id.
+void holdToSurface(ParticleSet& s, const SampleSurface& surface, int threads, std::vector<int>& nearest) {
+    ParticleId last = 0;
+    for (ParticleId id : s.id) last = std::max(last, id);
+    if (nearest.size() <= last) nearest.resize(last + 1, -1);
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads) if (threads > 1)
     for (int i = 0; i < s.size(); ++i) {
-        const Vec3 n = surface.hold(s.p[i], s.normal(i));
+        const Vec3 n = surface.hold(s.p[i], s.normal(i), &nearest[s.id[i]]);
         s.q[i] = (Quat::FromTwoVectors(s.normal(i), n) * s.q[i]).normalized();
         s.v[i].setZero();
         s.omega[i].setZero();
@@ -172,7 +176,7 @@ int parallelThreads(const FitOptions& o) {
 /// Runs steps holding the particles to the surface, reporting every 20;
 /// false when cancelled.
 bool relaxOnSurface(World& w, const SampleSurface& surface, int steps, const FitOptions& o,
-                    const std::string& stage) {
+                    const std::string& stage, std::vector<int>& nearest) {
     // A step moves a particle at most maxStep (0.1 r0), mostly along the
     // surface: projecting every few steps costs a quarter and changes little.
     for (int k = 0; k < steps; ++k) {
@@ -181,7 +185,7 @@ bool relaxOnSurface(World& w, const SampleSurface& surface, int steps, const Fit
             // on the threads the solver's governor chose for this step: a
             // fixed two beside a busy process waits at every join (the fits
             // of bench_fit ran at 0.76-0.81x of one thread that way)
-            holdToSurface(w.particles(), surface, w.stepThreads());
+            holdToSurface(w.particles(), surface, w.stepThreads(), nearest);
             w.moved();
         }
         if (k % 20 == 0 && !report(o, stage, double(k) / steps)) return false;
@@ -491,6 +495,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     const double coarser = r0 / sampleSpacing;
     const int surfaceK = std::clamp(int(std::lround(kSurfaceNeighbours * coarser * coarser)), kSurfaceNeighbours, kMostSurfaceNeighbours);
     SampleSurface surface(pts, normals, surfaceK, threads);
+    std::vector<int> nearest;   // each particle's nearest sample at its last hold (holdToSurface)
     if (!st.closed) surface.setRegion(st.maxGap, 0.5 * r0);
     // a gap the user asked to bridge has its middle half its width from the samples
     const double containment = std::max(kContainment * r0, o.maxGap > 0 ? 0.5 * st.maxGap : 0.0);
@@ -553,7 +558,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     const int few = std::max(1, st.seeds / 100);
     for (st.rounds = 0; st.rounds < o.maxRounds; ++st.rounds) {
         if (create() < few) break;
-        if (!relaxOnSurface(w, surface, o.settleSteps, o, "growing")) return res.cancelled = true, res;
+        if (!relaxOnSurface(w, surface, o.settleSteps, o, "growing", nearest)) return res.cancelled = true, res;
     }
 
     // Release: the samples' particles move too, held to the surface, so the
@@ -566,7 +571,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     w.touch();
     const int chunk = std::max(1, o.releaseSteps / 10);
     for (int done = 0; done < o.releaseSteps; done += chunk) {
-        if (!relaxOnSurface(w, surface, chunk, o, "smoothing")) return res.cancelled = true, res;
+        if (!relaxOnSurface(w, surface, chunk, o, "smoothing", nearest)) return res.cancelled = true, res;
         if (done < o.releaseSteps / 2) create();
     }
     w.setParams(fitParams(r0, o.threads));   // the editable surface keeps its shape with bending terms
@@ -614,7 +619,7 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
         if (filled == 0) break;
         st.grown += filled;
         w.setParams(relaxing);
-        if (!relaxOnSurface(w, surface, o.settleSteps, o, "closing holes")) return res.cancelled = true, res;
+        if (!relaxOnSurface(w, surface, o.settleSteps, o, "closing holes", nearest)) return res.cancelled = true, res;
         w.setParams(fitParams(r0, o.threads));
     }
     st.strays = dropStrays(res, TriangulationOptions{.threads = threads});

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace surfel::model {
 
@@ -31,6 +32,13 @@ constexpr int kBlend = 8;
 /// off the true surface; with no limit the uniform one had a loop, genus 3
 /// and particles up to 1.9 r0 off.
 constexpr double kDisagreement = 0.1;
+/// Samples in each sample's ring (see SampleSurface::hold). A ring has to
+/// reach past the blend's nearest by as far as a particle is from the ring's
+/// sample: with 24, 11% of the holds of a 10,000-point bunny's fit fell back
+/// to the k-d tree, and 23% with noise of 1% of the diagonal (the particles
+/// lie on the smoothed surface, the samples up to a spacing off it); with
+/// 32, 1.2% and 6.6%; with 48, 0.1% and 1.2%, but each hold looks at more.
+constexpr int kRing = 32;
 
 /// True when a segment between two of the first `count` samples `near`
 /// (all when count < 0), at most `gap` long, passes within `reach` of the point.
@@ -62,7 +70,8 @@ bool bridged(const Vec3& at, const std::vector<Vec3>& p, const SpatialIndex& ind
 }
 
 SampleSurface::SampleSurface(const std::vector<Vec3>& points, const std::vector<Vec3>& normals, int k, int threads)
-    : m_p(points), m_n(normals), m_index(points), m_k(k), m_fields(points.size()) {
+    : m_p(points), m_n(normals), m_index(points), m_k(k), m_fields(points.size()),
+      m_ring(points.size() * kRing, -1), m_ringReach(points.size(), 0) {
     // Fitted once per sample, not per projection: a fit relaxes for hundreds
     // of steps and projects every particle every few, and refitting 40
     // samples at every projection was two thirds of a 10,000-point fit.
@@ -73,8 +82,39 @@ SampleSurface::SampleSurface(const std::vector<Vec3>& points, const std::vector<
         std::vector<int> near;
         std::vector<double> dist;
 #pragma omp for schedule(dynamic, 256)
-        for (int i = 0; i < n; ++i) m_fields[i] = fitAt(m_p[i], m_n[i], near, dist);
+        for (int i = 0; i < n; ++i) {
+            m_fields[i] = fitAt(m_p[i], m_n[i], near, dist);
+            m_index.nearestK(m_p[i], kRing, near, &dist);
+            std::copy(near.begin(), near.end(), m_ring.begin() + std::ptrdiff_t(i) * kRing);
+            // fewer than kRing samples in all: the ring holds every one, and
+            // the nearest are always among them
+            m_ringReach[i] = int(near.size()) < kRing ? std::numeric_limits<double>::infinity() : dist.back();
+        }
     }
+}
+
+/// x's kBlend + 1 nearest samples, nearest first, found among the ring of
+/// sample `from`: every sample within reach(from) - |x - from| of x is in that
+/// ring, so when the last of them is that near, they are the nearest of all
+/// (the k-d tree's answer). False when they may not be.
+bool SampleSurface::nearestFromRing(const Vec3& x, int from, std::vector<int>& near, std::vector<double>& dist) const {
+    if (from < 0 || from >= int(m_p.size())) return false;
+    const int* ring = m_ring.data() + std::ptrdiff_t(from) * kRing;
+    std::array<std::pair<double, int>, kRing> found;
+    int count = 0;
+    for (int a = 0; a < kRing && ring[a] >= 0; ++a) found[count++] = {(x - m_p[ring[a]]).squaredNorm(), ring[a]};
+    const int want = std::min(count, kBlend + 1);
+    std::partial_sort(found.begin(), found.begin() + want, found.begin() + count);
+    const double sure = m_ringReach[from] - (x - m_p[from]).norm();
+    if (want < kBlend + 1 && std::isfinite(m_ringReach[from])) return false;
+    if (!(std::sqrt(found[want - 1].first) <= sure)) return false;
+    near.resize(want);
+    dist.resize(want);
+    for (int a = 0; a < want; ++a) {
+        near[a] = found[a].second;
+        dist[a] = std::sqrt(found[a].first);
+    }
+    return true;
 }
 
 /// The weighted quadratic height field over the plane of the k samples
@@ -189,7 +229,7 @@ Vec3 SampleSurface::project(Vec3& x, const Vec3* facing) const {
     return normal;
 }
 
-Vec3 SampleSurface::hold(Vec3& x, const Vec3& facing) const {
+Vec3 SampleSurface::hold(Vec3& x, const Vec3& facing, int* lastNearest) const {
     // The zero set of a partition of unity over the nearest samples' fields:
     // their signed distances, weighted by (1 - d^2/R^2)^2 falling to zero at
     // the next sample out (so the surface does not jump where one sample
@@ -199,9 +239,10 @@ Vec3 SampleSurface::hold(Vec3& x, const Vec3& facing) const {
     // surface stays where it is: a blend of the fields' own projections
     // would move it sideways, by as much as their frames differ, at every
     // hold, and the particles drifted into clusters and tears.
-    std::vector<int> near;
-    std::vector<double> dist;
-    m_index.nearestK(x, kBlend + 1, near, &dist);
+    thread_local std::vector<int> near;
+    thread_local std::vector<double> dist;
+    if (!lastNearest || !nearestFromRing(x, *lastNearest, near, dist)) m_index.nearestK(x, kBlend + 1, near, &dist);
+    if (lastNearest && !near.empty()) *lastNearest = near.front();
     // keepInRegion's first test is on these same nearest kBlend: when it
     // passes, keepInRegion would leave x alone (its own search for them was
     // a sixth of a 10,000-point fit); otherwise it decides, and the search

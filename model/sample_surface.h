@@ -53,7 +53,11 @@ public:
     /// samples. Away from the samples the blend has zeros of its own, where
     /// fields of different slopes cancel (a noisy two-holed fit grew a sheet
     /// inside itself, 2-3 r0 deep, when new particles were placed with it).
-    Vec3 hold(Vec3& x, const Vec3& facing) const;
+    /// `lastNearest`, when given, is the sample nearest x at its last hold (-1:
+    /// none yet), and is set to the one nearest now: a held particle moves a
+    /// fraction of the spacing between holds, and its samples are then found
+    /// among that sample's ring of neighbours instead of in the k-d tree.
+    Vec3 hold(Vec3& x, const Vec3& facing, int* lastNearest = nullptr) const;
 
     const SpatialIndex& index() const { return m_index; }
 
@@ -86,12 +90,17 @@ private:
     void keepInRegion(Vec3& x) const;
     void contain(Vec3& x) const;
     bool keepFacing(const Vec3& facing, std::vector<int>& near, std::vector<double>& dist) const;
+    bool nearestFromRing(const Vec3& x, int from, std::vector<int>& near, std::vector<double>& dist) const;
 
     const std::vector<Vec3>& m_p;
     const std::vector<Vec3>& m_n;
     SpatialIndex m_index;
     int m_k;
     std::vector<HeightField> m_fields;
+    /// Each sample's kRing nearest samples (itself first), and the distance
+    /// to the farthest of them.
+    std::vector<int> m_ring;
+    std::vector<double> m_ringReach;
     double m_gap = 0, m_reach = 0, m_contain = 0;
 };
 

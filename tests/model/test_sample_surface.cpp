@@ -51,6 +51,8 @@ private slots:
     void holdLeavesASurfacePointWhereItIs();
     void thinPartKeepsItsSides();
     void regionStopsAtAHole();
+    void holdStartingFromAnySampleIsTheSame_data();
+    void holdStartingFromAnySampleIsTheSame();
 };
 
 void TestSampleSurface::bothProjectionsLandOnTheSurface_data() {
@@ -174,6 +176,51 @@ void TestSampleSurface::regionStopsAtAHole() {
     surface.hold(x, Vec3(0, 0, 1));
     QVERIFY2(x.head<2>().norm() > 3 * r0, qPrintable(QString::number(x.head<2>().norm() / r0)));   // pulled towards the rim
     QVERIFY2(std::abs(x.z()) < 1e-9, qPrintable(QString::number(x.z())));
+}
+
+void TestSampleSurface::holdStartingFromAnySampleIsTheSame_data() {
+    QTest::addColumn<int>("count");
+    QTest::addColumn<double>("offset");   // (r0) how far the points start from a sample
+    QTest::addRow("near the samples") << 2000 << 0.3;
+    QTest::addRow("far from them") << 2000 << 3.0;
+    QTest::addRow("fewer samples than a ring") << 12 << 0.5;
+}
+
+void TestSampleSurface::holdStartingFromAnySampleIsTheSame() {
+    // A held particle's samples are looked for among the neighbours of the
+    // sample nearest it at its last hold, and the k-d tree is asked only
+    // when those may not be the nearest. Whatever sample the search starts
+    // from (the right one, a stale one, one across the shape, none, one out
+    // of range) the hold must land exactly where the k-d tree's would: the
+    // fit's results did not change by a digit when it came in.
+    QFETCH(int, count);
+    QFETCH(double, offset);
+    const Shape sh = torusShape();
+    // four times as dense at one end as at the other: rings of every reach
+    const Samples s = onShape(sh, {count, false, 0.0, 5});
+    const SampleSurface surface(s.p, s.n, std::min<int>(40, int(s.p.size())), 1);
+    std::mt19937 rng(17);
+    std::uniform_int_distribution<int> anySample(0, int(s.p.size()) - 1);
+    int points = 0, differ = 0, hintsWrong = 0;
+    for (const Vec3& start : nearSamples(s, offset, count > 100 ? 5 : 1, 23)) {
+        const Vec3 facing = sh.gradient(start).normalized();
+        Vec3 plain = start;
+        const Vec3 plainNormal = surface.hold(plain, facing);
+        const int own = surface.index().nearest(start);
+        for (const int from : {own, anySample(rng), -1, int(s.p.size()) + 5}) {
+            Vec3 held = start;
+            int last = from;
+            const Vec3 n = surface.hold(held, facing, &last);
+            differ += held != plain || n != plainNormal;
+            hintsWrong += (s.p[last] - start).norm() != (s.p[own] - start).norm();   // the nearest, or as near
+        }
+        ++points;
+    }
+    qInfo("%d points held from four starting samples each: %d differ from the k-d tree's, %d left a wrong nearest",
+          points, differ, hintsWrong);
+    QVERIFY(points > 0);
+    QCOMPARE(differ, 0);
+    QCOMPARE(hintsWrong, 0);
 }
 
 QTEST_APPLESS_MAIN(TestSampleSurface)
