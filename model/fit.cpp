@@ -151,9 +151,7 @@ Params fitParams(double r0, int threads) {
 /// constraint, the spacing forces only slide particles along it).
 /// `nearest`: each particle's nearest sample at its last hold, by particle id.
 void holdToSurface(ParticleSet& s, const SampleSurface& surface, int threads, std::vector<int>& nearest) {
-    ParticleId last = 0;
-    for (ParticleId id : s.id) last = std::max(last, id);
-    if (nearest.size() <= last) nearest.resize(last + 1, -1);
+    if (nearest.size() < s.nextId()) nearest.resize(s.nextId(), -1);   // ids are below nextId
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads) if (threads > 1)
     for (int i = 0; i < s.size(); ++i) {
         const Vec3 n = surface.hold(s.p[i], s.normal(i), &nearest[s.id[i]]);

@@ -83,12 +83,17 @@ SampleSurface::SampleSurface(const std::vector<Vec3>& points, const std::vector<
         std::vector<double> dist;
 #pragma omp for schedule(dynamic, 256)
         for (int i = 0; i < n; ++i) {
-            m_fields[i] = fitAt(m_p[i], m_n[i], near, dist);
-            m_index.nearestK(m_p[i], kRing, near, &dist);
-            std::copy(near.begin(), near.end(), m_ring.begin() + std::ptrdiff_t(i) * kRing);
+            // one search for both: the ring is the first kRing of the field's
+            // k nearest (or the field's the first k of the ring's)
+            m_index.nearestK(m_p[i], std::max(m_k, kRing), near, &dist);
+            const int ring = std::min<int>(kRing, int(near.size()));
+            std::copy(near.begin(), near.begin() + ring, m_ring.begin() + std::ptrdiff_t(i) * kRing);
             // fewer than kRing samples in all: the ring holds every one, and
             // the nearest are always among them
-            m_ringReach[i] = int(near.size()) < kRing ? std::numeric_limits<double>::infinity() : dist.back();
+            m_ringReach[i] = ring < kRing ? std::numeric_limits<double>::infinity() : dist[kRing - 1];
+            near.resize(std::min<std::size_t>(m_k, near.size()));
+            dist.resize(near.size());
+            m_fields[i] = fitNear(m_n[i], near, dist);
         }
     }
 }
@@ -125,6 +130,13 @@ bool SampleSurface::nearestFromRing(const Vec3& x, int from, std::vector<int>& n
 SampleSurface::HeightField SampleSurface::fitAt(const Vec3& at, const Vec3& facing, std::vector<int>& near,
                                                 std::vector<double>& dist) const {
     m_index.nearestK(at, m_k, near, &dist);
+    return fitNear(facing, near, dist);
+}
+
+/// fitAt's field over `near`, the k samples nearest a point, nearest first,
+/// with their distances (those facing away are dropped from them).
+SampleSurface::HeightField SampleSurface::fitNear(const Vec3& facing, std::vector<int>& near,
+                                                  std::vector<double>& dist) const {
     if (!facing.isZero()) keepFacing(facing, near, dist);
     const double h2 = std::max(dist.back() * dist.back(), 1e-300) / 2;
     std::vector<double> w(near.size());

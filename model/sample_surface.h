@@ -87,6 +87,7 @@ private:
     };
 
     HeightField fitAt(const Vec3& at, const Vec3& facing, std::vector<int>& near, std::vector<double>& dist) const;
+    HeightField fitNear(const Vec3& facing, std::vector<int>& near, std::vector<double>& dist) const;
     void keepInRegion(Vec3& x) const;
     void contain(Vec3& x) const;
     bool keepFacing(const Vec3& facing, std::vector<int>& near, std::vector<double>& dist) const;
