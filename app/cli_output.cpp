@@ -247,7 +247,7 @@ int cmdFit(const QStringList& args) {
     const QJsonObject report{
         {"input", pos[0]}, {"output", output}, {"method", p.isSet("paper") ? "paper" : "surfel"}, {"columns", columns}, {"normals_given", !fo.normals.empty()}, {"input_points", st.samples}, {"distinct_points", st.distinctSamples},
         {"topology", st.closed ? "closed" : "open"}, {"spacing", st.r0}, {"noise", st.noise}, {"max_gap", st.maxGap},
-        {"particles", st.particles}, {"seeds", st.seeds}, {"grown", st.grown}, {"strays_removed", st.strays}, {"islands_removed", st.islands}, {"normals_turned", st.normalsTurned}, {"farthest_from_samples_r0", st.farthest},
+        {"particles", st.particles}, {"seeds", st.seeds}, {"grown", st.grown}, {"strays_removed", st.strays}, {"islands_removed", st.islands}, {"crowded_removed", st.crowded}, {"normals_turned", st.normalsTurned}, {"farthest_from_samples_r0", st.farthest},
         {"vertices", t.vertices}, {"faces", t.faces}, {"seconds", seconds}, {"peak_memory_mib", peakMemoryMiB()},
         {"mean_distance", d.mean / diag}, {"max_distance", d.max / diag}, {"components", t.components},
         {"boundary_loops", t.boundaryLoops}, {"genus", t.genus}, {"non_manifold_edges", t.nonManifoldEdges},

@@ -36,6 +36,15 @@ constexpr double kOutwardMargin = 0.5;
 constexpr int kBoundaryNeighbours = 16;
 constexpr int kSurfaceNeighbours = 40;
 constexpr int kMostSurfaceNeighbours = 400;
+// No two particles of the fit are handed over closer than this (r0). Held
+// to the samples' surface, particles pile up where it folds sharply (a
+// bunny's ear, where the projection draws both sides to the ridge): 11 of a
+// 10,000-point bunny's stood 0.35 to 0.65 r0 from a neighbour, where the LJ
+// wall pushes them with up to 1,500 eps / r0, and let go they flew off the
+// surface (6 sets of particles after 500 steps, 4 after 2,000). Over the 54 cases of
+// bench_fit --relax 2000, 27 kept their topology with this bound, 18 with
+// none, 25 with 0.68 and 0.82 r0.
+constexpr double kHandoverSpacing = 0.75;
 constexpr double kNoiseSpacing = 2.5;   // the finest spacing, in units of the samples' noise
 /// (r0) no particle is made farther than this from the nearest sample
 /// (or half the largest gap to bridge, when one is given).
@@ -578,6 +587,8 @@ FitResult fit(const std::vector<Vec3>& input, const FitOptions& o) {
     // the middle of each small boundary loop the surface should not have.
     for (int pass = 0;; ++pass) {
         if (!report(o, "triangulating", 0)) return res.cancelled = true, res;
+        // the holes this may open are filled as the others are
+        st.crowded += removeCrowded(w, kHandoverSpacing);
         res.mesh = triangulate(s, r0, TriangulationOptions{.threads = threads});
         // islands first: the holes they leave in the surface are filled below
         if (const int dropped = dropIslands(w, res.mesh, r0); dropped > 0) {

@@ -58,6 +58,7 @@ struct FitStats {
     int rounds = 0;            ///< growth rounds run
     int strays = 0;            ///< particles removed at the end for having no face (off the surface)
     int islands = 0;           ///< particles removed for making a small piece against a larger one (a second layer)
+    int crowded = 0;           ///< particles removed at the end for standing too close to another (under 0.75 r0)
     int normalsTurned = 0;     ///< given normals turned over: the file's signs were not consistent (see FitOptions::normals)
     int particles = 0;         ///< in the result
     int boundarySamples = 0;   ///< samples on a boundary of the point set

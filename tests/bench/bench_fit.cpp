@@ -7,6 +7,7 @@
 //
 // usage: bench_fit [--quick] [--csv FILE] [--chart FILE.png] [--no-torus] [--no-models]
 //                  [--points N,...] [--noise PERCENT,...] [--no-peers] [--no-paper] [--load]
+//                  [--relax STEPS]
 //   --quick: 1k and 10k torus points, three spacings; models at 2,000 points,
 //            clean and with 1% noise
 //   --points, --noise: the models' sample sizes and noise levels (of the
@@ -14,6 +15,8 @@
 //   --no-paper: without the paper's method (fit --paper) beside Surfel's;
 //   --load: Surfel's fit also on one thread, and both beside a process
 //           pinned to one core, with the ratios of their times
+//   --relax: each of Surfel's fits then runs STEPS free steps, as in the
+//           editor, and whether it kept its topology and particle sets is reported
 //   the models' CSV and chart are FILE and FILE.png with "-models" before the extension
 
 #include "model/fit.h"
@@ -150,6 +153,7 @@ int main(int argc, char** argv) {
         mo.peers = !args.contains("--no-peers");
         mo.paper = !args.contains("--no-paper");
         mo.load = args.contains("--load");
+        if (const QStringList r = list("--relax"); !r.isEmpty()) mo.relaxSteps = std::max(0, r.front().toInt());
         mo.csv = withModels(csvPath);
         mo.chart = withModels(chartPath);
         surfel::bench::runModelBenchmark(mo);

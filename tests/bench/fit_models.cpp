@@ -3,7 +3,9 @@
 
 #include "bench_common.h"
 #include "cgal_peers.h"
+#include "model/analysis.h"
 #include "model/fit.h"
+#include "model/guarded_run.h"
 #include "model/io/mesh_io.h"
 #include "../model/mesh_samples.h"
 
@@ -42,6 +44,10 @@ struct Case {
     double noise = 0;   ///< of the bounding-box diagonal
 };
 
+bool sameTopology(const TopologyReport& a, const TopologyReport& b) {
+    return a.components == b.components && a.boundaryLoops == b.boundaryLoops && a.genus == b.genus;
+}
+
 struct Outcome {
     std::string method;
     bool ran = false;
@@ -50,14 +56,15 @@ struct Outcome {
     SurfaceDistance distance;
     TopologyReport topology;
     bool topologyRight = false;
+    // after the free steps of ModelBenchOptions::relaxSteps (relaxed: 0 when not run)
+    int relaxed = 0;
+    TopologyReport relaxedTopology;
+    int sets = 0, relaxedSets = 0;   ///< particles connected within 1.5 r0
+    bool kept() const { return sameTopology(topology, relaxedTopology) && sets == relaxedSets; }
 };
 
 double since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-bool sameTopology(const TopologyReport& a, const TopologyReport& b) {
-    return a.components == b.components && a.boundaryLoops == b.boundaryLoops && a.genus == b.genus;
 }
 
 Outcome measure(std::string method, const Mesh& result, const Mesh& source, const TopologyReport& truth) {
@@ -70,19 +77,31 @@ Outcome measure(std::string method, const Mesh& result, const Mesh& source, cons
     return o;
 }
 
+/// Lets the fitted surface run free as the editor does (guarded steps, the
+/// parameters the fit handed over) and records what it became.
+void relax(Outcome& o, model::FitResult& f, int steps) {
+    const double link = 1.5 * f.stats.r0;
+    o.sets = model::connectedComponents(f.world.particles().p, link);
+    const model::RunReport run = model::runGuarded(f.world, steps);
+    o.relaxed = run.failed ? -1 : steps;
+    o.relaxedTopology = model::analyze(model::triangulate(f.world));
+    o.relaxedSets = model::connectedComponents(f.world.particles().p, link);
+}
+
 /// Surfel's fit, or the paper's method as Surfel implements it; `threads`
 /// 0 for the default count.
 Outcome runSurfel(const std::vector<Vec3>& points, const Mesh& source, const TopologyReport& truth, bool paper = false,
-                  int threads = 0, const char* name = nullptr) {
+                  int threads = 0, const char* name = nullptr, int relaxSteps = 0) {
     const char* method = name ? name : paper ? "paper" : "surfel";
     const auto t0 = std::chrono::steady_clock::now();
     try {
         model::FitOptions fo;
         fo.threads = threads;
-        const model::FitResult f = paper ? model::fitPaper(points, fo) : model::fit(points, fo);
+        model::FitResult f = paper ? model::fitPaper(points, fo) : model::fit(points, fo);
         const double seconds = since(t0);
         Outcome o = measure(method, f.mesh, source, truth);
         o.seconds = seconds;
+        if (relaxSteps > 0) relax(o, f, relaxSteps);
         return o;
     } catch (const std::exception& e) {
         Outcome o;
@@ -113,6 +132,16 @@ void print(const Case& c, const Outcome& o) {
                 c.model.c_str(), c.points, 100 * c.noise, o.method.c_str(), o.seconds, o.distance.chamfer,
                 o.distance.hausdorff, o.distance.normalConsistency, o.topology.components, o.topology.boundaryLoops,
                 o.topology.genus, o.topologyRight ? "" : "  (wrong)");
+    if (o.relaxed != 0) {
+        const TopologyReport& t = o.relaxedTopology;
+        if (o.relaxed < 0)
+            std::printf("    the free steps failed\n");
+        else if (o.kept())
+            std::printf("    kept through %d free steps\n", o.relaxed);
+        else
+            std::printf("    after %d free steps: C/B/g %d/%d/%d, particles in %d sets (%d before)\n", o.relaxed,
+                        t.components, t.boundaryLoops, t.genus, o.relaxedSets, o.sets);
+    }
     std::fflush(stdout);
 }
 
@@ -169,15 +198,38 @@ void summarise(const std::vector<std::pair<Case, Outcome>>& runs) {
     }
 }
 
+/// How many of Surfel's fits kept their topology and particle sets through the free steps.
+void summariseRelaxed(const std::vector<std::pair<Case, Outcome>>& runs) {
+    std::map<std::pair<int, double>, std::pair<int, int>> byGroup;   // kept, relaxed
+    int steps = 0;
+    for (const auto& [c, o] : runs) {
+        if (o.relaxed == 0) continue;
+        auto& [kept, all] = byGroup[{c.points, c.noise}];
+        kept += o.relaxed > 0 && o.kept();
+        ++all;
+        steps = std::max(steps, o.relaxed);
+    }
+    if (byGroup.empty()) return;
+    std::printf("\n| points | noise | fits that kept their topology and particle sets through %d free steps |\n|---|---|---|\n", steps);
+    int kept = 0, all = 0;
+    for (const auto& [key, counts] : byGroup) {
+        std::printf("| %d | %.1f%% | %d of %d |\n", key.first, 100 * key.second, counts.first, counts.second);
+        kept += counts.first, all += counts.second;
+    }
+    std::printf("| all | | %d of %d |\n", kept, all);
+}
+
 void writeCsv(const std::vector<std::pair<Case, Outcome>>& runs, const QString& path) {
     std::ofstream csv(path.toStdString());
     csv << "model,points,noise,method,ran,seconds,chamfer,hausdorff,normal_consistency,components,boundary_loops,"
-           "genus,topology_right\n";
+           "genus,topology_right,relaxed_steps,relaxed_components,relaxed_boundary_loops,relaxed_genus,sets,relaxed_sets\n";
     for (const auto& [c, o] : runs)
         csv << c.model << "," << c.points << "," << c.noise << "," << o.method << "," << o.ran << "," << o.seconds
             << "," << o.distance.chamfer << "," << o.distance.hausdorff << "," << o.distance.normalConsistency << ","
             << o.topology.components << "," << o.topology.boundaryLoops << "," << o.topology.genus << ","
-            << o.topologyRight << "\n";
+            << o.topologyRight << "," << o.relaxed << "," << o.relaxedTopology.components << ","
+            << o.relaxedTopology.boundaryLoops << "," << o.relaxedTopology.genus << "," << o.sets << "," << o.relaxedSets
+            << "\n";
 }
 
 /// Time against chamfer, a series per method and size.
@@ -246,7 +298,7 @@ bool runModelBenchmark(const ModelBenchOptions& options) {
             for (double noise : noises) {
                 const Case c{name, n, noise};
                 const std::vector<Vec3> points = testing::sampleSurface(source, n, 1000u + unsigned(n), noise).points;
-                std::vector<Outcome> outcomes{runSurfel(points, source, truth)};
+                std::vector<Outcome> outcomes{runSurfel(points, source, truth, false, 0, nullptr, options.relaxSteps)};
                 if (options.load) {
                     outcomes.push_back(runSurfel(points, source, truth, false, 1, "surfel, 1 thread"));
                     const BusyCore busy;
@@ -266,6 +318,7 @@ bool runModelBenchmark(const ModelBenchOptions& options) {
     }
     summarise(runs);
     summariseThreads(runs);
+    summariseRelaxed(runs);
     writeCsv(runs, options.csv);
     writeChart(runs, options.chart);
     std::printf("wrote %s and %s\n", qPrintable(options.csv), qPrintable(options.chart));

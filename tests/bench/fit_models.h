@@ -19,6 +19,9 @@ struct ModelBenchOptions {
     bool peers = true;      ///< CGAL's reconstructions beside Surfel's
     bool paper = true;      ///< the paper's method (model::fitPaper) beside Surfel's
     bool load = false;      ///< Surfel also on one thread, and both beside a process keeping a core busy
+    /// Steps Surfel's fitted surface then runs free, as in the editor, to see
+    /// whether it keeps its topology and stays one set of particles; 0: none.
+    int relaxSteps = 0;
     QString csv, chart;     ///< where the rows and the chart go
 };
 

@@ -77,6 +77,8 @@ private slots:
     void noiseLeavesNoIslands();
     void accuracyIsNoWorseThanPoisson_data();
     void accuracyIsNoWorseThanPoisson();
+    void sampledModelsHoldTheirTopologyWhenRelaxed_data();
+    void sampledModelsHoldTheirTopologyWhenRelaxed();
     void fittedScansHoldTheirTopologyWhenRelaxed_data();
     void fittedScansHoldTheirTopologyWhenRelaxed();
 
@@ -89,7 +91,7 @@ void TestFitScans::initTestCase() {
     if (!QFileInfo::exists(kArchive)) QSKIP("CGAL's test data is not installed (apt install libcgal-demo)");
     const QStringList members{"data/meshes/bunny00.off", "data/meshes/double-torus-example.off", "data/meshes/camel.off",
                               "data/meshes/elephant-with-holes.off", "data/meshes/mannequin-devil.off",
-                              "data/meshes/fandisk.off", "data/meshes/knot1.off", "data/points_3/kitten.xyz",
+                              "data/meshes/fandisk.off", "data/meshes/knot1.off", "data/meshes/blobby_3cc.off", "data/points_3/kitten.xyz",
                               "data/points_3/fin90_with_PCA_normals.xyz", "data/points_3/half.xyz",
                               "data/points_3/kitten.off", "data/points_3/oni.pwn", "data/points_3/oni.ply",
                               "data/points_3/cube.pwn", "data/points_3/sphere_20k.xyz"};
@@ -317,6 +319,45 @@ void TestFitScans::noiseLeavesNoIslands() {
         QCOMPARE(t.vertices, r.world.particles().size());
         QVERIFY(r.stats.farthest <= 2.0 + 1e-9);
     }
+}
+
+void TestFitScans::sampledModelsHoldTheirTopologyWhenRelaxed_data() {
+    QTest::addColumn<QString>("model");
+    QTest::addColumn<double>("noise");
+    // with the build before the fit kept its particles apart, 10,000 free
+    // steps left the camel in 3 pieces with 5 sets of particles, the knot's
+    // fit (genus 2 then) in 2 sets and closed one of blobby's loops
+    QTest::newRow("camel, noise 1%") << "camel" << 0.01;
+    QTest::newRow("knot, noise 1%") << "knot1" << 0.01;
+    QTest::newRow("blobby_3cc, noise 1%") << "blobby_3cc" << 0.01;
+}
+
+// 2,000 points of a model, as bench_fit samples them: the fit hands over no
+// two particles closer than 0.75 r0 (held to the samples, they piled up
+// where the surface folds, and let go they flew off it), and let go the
+// surface keeps its components, boundary loops and genus through 10,000
+// steps, its particles one connected set.
+void TestFitScans::sampledModelsHoldTheirTopologyWhenRelaxed() {
+    using namespace surfel::testing;
+    QFETCH(QString, model);
+    QFETCH(double, noise);
+    const Mesh source = normalised(io::importMesh(m_data + "/meshes/" + model + ".off"));
+    FitResult r = fit(sampleSurface(source, 2000, 1000u + 2000u, noise).points);
+    const double r0 = r.stats.r0;
+    const std::vector<double> nearest = nearestDistances(r.world.particles().p);
+    QVERIFY(*std::min_element(nearest.begin(), nearest.end()) >= 0.75 * r0);
+    const TopologyReport before = r.topology;
+    QCOMPARE(connectedComponents(r.world.particles().p, 1.5 * r0), 1);
+    const RunReport run = runGuarded(r.world, 10'000);
+    QVERIFY2(!run.failed, run.error.c_str());
+    const TopologyReport after = analyze(triangulate(r.world));
+    qInfo("%s: %d particles (%d crowded removed); components, loops, genus %d, %d, %d fitted and %d, %d, %d after 10,000 steps",
+          qPrintable(model), r.world.particles().size(), r.stats.crowded, before.components, before.boundaryLoops,
+          before.genus, after.components, after.boundaryLoops, after.genus);
+    QCOMPARE(connectedComponents(r.world.particles().p, 1.5 * r0), 1);
+    QCOMPARE(after.components, before.components);
+    QCOMPARE(after.boundaryLoops, before.boundaryLoops);
+    QCOMPARE(after.genus, before.genus);
 }
 
 void TestFitScans::fittedScansHoldTheirTopologyWhenRelaxed_data() {
