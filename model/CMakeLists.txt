@@ -27,6 +27,7 @@ add_library(surfel_model STATIC
   fit_cleanup.cpp
   fit_measures.cpp
   fit_paper.cpp
+  fit_samples.cpp
   sample_surface.cpp
   analysis.cpp
   sculpt.cpp

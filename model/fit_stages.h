@@ -20,8 +20,15 @@ struct SampleAnalysis {
     double spacing = 0;   ///< of a hexagonal lattice as dense as the samples
 };
 
+/// The finest spacing a fit takes, in units of the samples' noise (fit.cpp
+/// says why), and the reach of noisy samples' normals in the same units.
+inline constexpr double kNoiseSpacing = 2.5;
+
 /// Throws FitError for points with no surface (too few, not finite, identical, collinear).
 void validate(const std::vector<Vec3>& points);
+/// Greedy thinning in input order: keeps a point unless a kept one lies
+/// within `radius`. Returns the kept indices.
+std::vector<int> thin(const std::vector<Vec3>& p, double radius);
 /// Reports progress; false when the caller cancels.
 bool report(const FitOptions& o, const std::string& stage, double fraction);
 /// The editable surface's parameters: spacing, co-normality and co-circularity.
