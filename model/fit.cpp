@@ -23,9 +23,10 @@ constexpr int kMostSurfaceNeighbours = 400;
 // bunny's ear, where the projection draws both sides to the ridge): 11 of a
 // 10,000-point bunny's stood 0.35 to 0.65 r0 from a neighbour, where the LJ
 // wall pushes them with up to 1,500 eps / r0, and let go they flew off the
-// surface (6 sets of particles after 500 steps, 4 after 2,000). Over the 54 cases of
-// bench_fit --relax 2000, 27 kept their topology with this bound, 18 with
-// none, 25 with 0.68 and 0.82 r0.
+// surface (6 sets of particles after 500 steps, 4 after 2,000). Of the 54
+// fits of bench_fit let go for 2,000 steps, 27 kept their topology and
+// particle sets with this bound (bench_fit --relax 2000), 18 with none and
+// 25 with 0.68 or 0.82 r0 (scratch runs).
 constexpr double kHandoverSpacing = 0.75;
 /// (r0) no particle is made farther than this from the nearest sample
 /// (or half the largest gap to bridge, when one is given).
