@@ -324,12 +324,18 @@ void TestFitScans::noiseLeavesNoIslands() {
 void TestFitScans::sampledModelsHoldTheirTopologyWhenRelaxed_data() {
     QTest::addColumn<QString>("model");
     QTest::addColumn<double>("noise");
+    QTest::addColumn<double>("scale");
     // with the build before the fit kept its particles apart, 10,000 free
     // steps left the camel in 3 pieces with 5 sets of particles, the knot's
     // fit (genus 2 then) in 2 sets and closed one of blobby's loops
-    QTest::newRow("camel, noise 1%") << "camel" << 0.01;
-    QTest::newRow("knot, noise 1%") << "knot1" << 0.01;
-    QTest::newRow("blobby_3cc, noise 1%") << "blobby_3cc" << 0.01;
+    QTest::newRow("camel, noise 1%") << "camel" << 0.01 << 1.0;
+    QTest::newRow("knot, noise 1%") << "knot1" << 0.01 << 1.0;
+    QTest::newRow("blobby_3cc, noise 1%") << "blobby_3cc" << 0.01 << 1.0;
+    // at any scale: the knot's fit is the same scaled (the camel's and
+    // blobby's are not yet: rounding in the growth changes them, and scaled
+    // they lose a loop or a handle let go)
+    QTest::newRow("knot, noise 1%, x0.001") << "knot1" << 0.01 << 1e-3;
+    QTest::newRow("knot, noise 1%, x1000") << "knot1" << 0.01 << 1e3;
 }
 
 // 2,000 points of a model, as bench_fit samples them: the fit hands over no
@@ -341,8 +347,11 @@ void TestFitScans::sampledModelsHoldTheirTopologyWhenRelaxed() {
     using namespace surfel::testing;
     QFETCH(QString, model);
     QFETCH(double, noise);
+    QFETCH(double, scale);
     const Mesh source = normalised(io::importMesh(m_data + "/meshes/" + model + ".off"));
-    FitResult r = fit(sampleSurface(source, 2000, 1000u + 2000u, noise).points);
+    std::vector<Vec3> points = sampleSurface(source, 2000, 1000u + 2000u, noise).points;
+    for (Vec3& x : points) x *= scale;
+    FitResult r = fit(points);
     const double r0 = r.stats.r0;
     const std::vector<double> nearest = nearestDistances(r.world.particles().p);
     QVERIFY(*std::min_element(nearest.begin(), nearest.end()) >= 0.75 * r0);
