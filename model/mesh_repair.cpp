@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <unordered_set>
@@ -14,6 +15,10 @@ namespace surfel::model::meshing {
 namespace {
 
 constexpr std::size_t kMaxHoleCorners = 12;
+// Bands round a fold sharper than the spacing (acrossAFold) are filled up to
+// this many corners: over the 54 fits of bench_fit at 2,000 and 10,000
+// points, those left open had 13 to 51.
+constexpr std::size_t kMaxFoldCorners = 96;
 
 /// Whether face f's winding agrees with the mean normal of its oriented
 /// corners (a face with none agrees).
@@ -41,18 +46,73 @@ bool clipEars(const Mesh& mesh, const TangentFrames& frames, std::vector<int> v,
             const int a = v[(i + n - 1) % n], c = v[i], b = v[(i + 1) % n];
             const double length = (p[a] - p[b]).squaredNorm();
             if (best >= 0 && length >= bestLength) continue;
-            if (alongOnly && (adj.count(edgeKey(a, b)) || !spans(a, b) || !facesAlong(mesh, frames, {a, c, b}))) continue;
+            if (adj.count(edgeKey(a, b)) || !spans(a, b) || (alongOnly && !facesAlong(mesh, frames, {a, c, b}))) continue;
             best = i, bestLength = length;
         }
         if (best < 0) return false;
         const int a = v[(best + n - 1) % n], c = v[best], b = v[(best + 1) % n];
-        if (adj.count(edgeKey(a, b)) || !spans(a, b)) return false;
         out.push_back({a, c, b});
         v.erase(v.begin() + best);
     }
     const Face last{v[0], v[1], v[2]};
     if (alongOnly && !facesAlong(mesh, frames, last)) return false;
     out.push_back(last);
+    return true;
+}
+
+/// Triangulates a hole, its corners in order, by the cut of least cost over
+/// all cuts whose diagonals `spans` allows and are not an edge already
+/// (dynamic programming over the polygon's chords, O(n^3)), the cost of a
+/// triangle its squared edge lengths, four times more for a sliver. Where
+/// the ear cuts get stuck (a band round a fold, 13 to 51 corners, whose
+/// shortest ears leave a remainder wider than the reach or cut along edges
+/// the far side already has) a cut of short diagonals often still exists.
+/// False where none does.
+bool cutByChords(const Mesh& mesh, const std::vector<int>& v, const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
+                 const std::function<bool(int, int)>& spans, std::vector<Face>& out) {
+    const std::vector<Vec3>& p = mesh.vertices;
+    const int n = int(v.size());
+    if (n < 3) return false;
+    // a chord (i, j) may close a triangle: a side of the polygon, or a free diagonal within reach
+    std::vector<char> chord(std::size_t(n) * n, 0);
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            const bool side = j == i + 1 || (i == 0 && j == n - 1);
+            chord[i * n + j] = side || (v[i] != v[j] && !adj.count(edgeKey(v[i], v[j])) && spans(v[i], v[j]));
+        }
+    constexpr double kNone = std::numeric_limits<double>::infinity();
+    const auto cost = [&](int i, int k, int j) {
+        const Vec3 &a = p[v[i]], &b = p[v[k]], &c = p[v[j]];
+        const double edges = (a - b).squaredNorm() + (b - c).squaredNorm() + (c - a).squaredNorm();
+        const double area = (b - a).cross(c - a).norm();   // twice the area
+        if (area <= 1e-6 * edges) return kNone;   // corners on one line: no face
+        return area < 0.1 * edges ? 4 * edges : edges;   // a sliver: its angles near 0 or 180 degrees
+    };
+    std::vector<double> best(std::size_t(n) * n, kNone);
+    std::vector<int> split(std::size_t(n) * n, -1);
+    for (int i = 0; i + 1 < n; ++i) best[i * n + i + 1] = 0;
+    for (int span = 2; span < n; ++span)
+        for (int i = 0; i + span < n; ++i) {
+            const int j = i + span;
+            if (!chord[i * n + j]) continue;
+            for (int k = i + 1; k < j; ++k) {
+                const double c = best[i * n + k] + best[k * n + j];
+                if (c == kNone) continue;
+                const double total = c + cost(i, k, j);   // infinite for a face on one line
+                if (total < best[i * n + j]) best[i * n + j] = total, split[i * n + j] = k;
+            }
+        }
+    if (best[n - 1] == kNone) return false;
+    std::vector<std::pair<int, int>> todo{{0, n - 1}};
+    while (!todo.empty()) {
+        const auto [i, j] = todo.back();
+        todo.pop_back();
+        if (j - i < 2) continue;
+        const int k = split[i * n + j];
+        out.push_back({v[i], v[k], v[j]});
+        todo.push_back({i, k});
+        todo.push_back({k, j});
+    }
     return true;
 }
 
@@ -71,21 +131,55 @@ double areaFacingAlong(const Mesh& mesh, const TangentFrames& frames, const std:
 /// A hole's fill: cut wound along its corners' normals where it can be.
 /// Where it cannot (the corners' normals part across a fold: on thin parts
 /// of fitted scans a corner's normal points up to 170 degrees from the
-/// hole's), the cut by shortest diagonals, kept when most of its area faces
-/// along; the faces against it are reported as flipped. A fill that mostly
-/// faces against its corners is the rim of a patch walked as a hole (a
-/// centre and its ring lifted off a sheet by the Move tool were closed from
-/// behind into a pillow) and is none.
+/// hole's), the cut by shortest diagonals (each ear the shortest, or, across
+/// a `fold` where those get stuck, the best cut over all: cutByChords), kept
+/// when most of its area faces along; the faces against it are reported as
+/// flipped. A fill that mostly faces against its corners is the rim of a
+/// patch walked as a hole (a centre and its ring lifted off a sheet by the
+/// Move tool were closed from behind into a pillow) and is none. In a
+/// smooth surface a hole the ear cuts cannot close within reach is a gap
+/// (a vacancy stretched past the reach, that relaxation widens further),
+/// and stays open.
 bool fillHole(const Mesh& mesh, const TangentFrames& frames, const std::vector<int>& v,
               const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
-              const std::function<bool(int, int)>& spans, std::vector<Face>& out) {
+              const std::function<bool(int, int)>& spans, bool fold, std::vector<Face>& out) {
     std::vector<Face> fill;
     if (!clipEars(mesh, frames, v, adj, spans, true, fill)) {
         fill.clear();
-        if (!clipEars(mesh, frames, v, adj, spans, false, fill) || areaFacingAlong(mesh, frames, fill) <= 0) return false;
+        if (!clipEars(mesh, frames, v, adj, spans, false, fill)) {
+            fill.clear();
+            if (!fold || !cutByChords(mesh, v, adj, spans, fill)) return false;
+        }
+        if (areaFacingAlong(mesh, frames, fill) <= 0) return false;
     }
     out.insert(out.end(), fill.begin(), fill.end());
     return true;
+}
+
+/// Whether a hole's fill keeps every edge on at most two faces: each side of
+/// the hole gets one face, each new edge two, and no edge is one the mesh
+/// or an earlier fill (`added`) already has. Holes that share a corner
+/// (one walked twice through a pinch, or two neighbours') could otherwise
+/// both cut along one diagonal.
+bool fillIsManifold(const std::vector<Face>& fill, const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
+                    const std::unordered_set<std::uint64_t>& added) {
+    std::unordered_map<std::uint64_t, int> uses;
+    for (const Face& f : fill)
+        for (int e = 0; e < 3; ++e) ++uses[edgeKey(f[e], f[(e + 1) % 3])];
+    for (const auto& [key, count] : uses) {
+        const auto side = adj.find(key);
+        const int wanted = side == adj.end() ? 2 : side->second.size() == 1 ? 1 : 0;
+        if (count != wanted || added.count(key)) return false;
+    }
+    return true;
+}
+
+/// Whether the oriented corners' normals part by more than 90 degrees.
+bool acrossAFold(const Mesh& mesh, const TangentFrames& frames, const std::vector<int>& v) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+        for (std::size_t j = i + 1; j < v.size(); ++j)
+            if (frames.oriented(v[i]) && frames.oriented(v[j]) && mesh.normals[v[i]].dot(mesh.normals[v[j]]) < 0) return true;
+    return false;
 }
 
 /// The walks round the holes of a mesh, each hole's corners in order. A
@@ -308,9 +402,12 @@ private:
 void closeHoles(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans,
                 const std::vector<char>* through) {
     const auto adj = edgeFaces(mesh.faces);
-    std::vector<Face> extra;
-    for (const std::vector<int>& v : holeWalks(mesh, adj, kMaxHoleCorners)) {
+    std::vector<Face> extra, fill;
+    std::unordered_set<std::uint64_t> added;   // the edges of the fills so far
+    for (const std::vector<int>& v : holeWalks(mesh, adj, kMaxFoldCorners)) {
         if (through && std::none_of(v.begin(), v.end(), [&](int c) { return (*through)[c]; })) continue;
+        const bool fold = acrossAFold(mesh, frames, v);
+        if (v.size() > kMaxHoleCorners && !fold) continue;
         // the rim of a lone patch (its faces all on the loop's corners) is
         // no hole: filling it would close the patch on itself
         bool lonePatch = true;
@@ -319,7 +416,11 @@ void closeHoles(Mesh& mesh, const TangentFrames& frames, const std::function<boo
                 for (int c : mesh.faces[f])
                     lonePatch = lonePatch && std::find(v.begin(), v.end(), c) != v.end();
         if (lonePatch) continue;
-        fillHole(mesh, frames, v, adj, spans, extra);
+        fill.clear();
+        if (!fillHole(mesh, frames, v, adj, spans, fold, fill) || !fillIsManifold(fill, adj, added)) continue;
+        for (const Face& f : fill)
+            for (int e = 0; e < 3; ++e) added.insert(edgeKey(f[e], f[(e + 1) % 3]));
+        extra.insert(extra.end(), fill.begin(), fill.end());
     }
     mesh.faces.insert(mesh.faces.end(), extra.begin(), extra.end());
 }

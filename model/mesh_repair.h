@@ -23,6 +23,12 @@ namespace surfel::model::meshing {
 /// normals, or, where a fold parts them and no such cut exists, by the
 /// shortest alone when most of the fill's area faces along (the rim of a
 /// lone patch, walked as a hole, faces against them and is left open).
+/// Holes of up to 96 corners are filled too where their corners' normals
+/// part by more than 90 degrees: a band round a fold sharper than the
+/// spacing (a thin part's rim, as fitted scans have at ears and fins), whose
+/// fill, where the ear cuts get stuck, is the cut of shortest diagonals over
+/// all cuts. A longer hole in a smooth surface (a cut) stays open. No fill
+/// puts an edge on a third face.
 void closeSmallHoles(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans);
 
 

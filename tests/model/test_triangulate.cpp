@@ -18,6 +18,25 @@ namespace {
 
 TopologyReport topologyOf(const World& w) { return analyze(triangulate(w.particles(), w.params().r0)); }
 
+struct Oriented {
+    std::vector<Vec3> p, n;
+    void add(const Vec3& at, const Vec3& normal) {
+        p.push_back(at);
+        n.push_back(normal);
+    }
+    TopologyReport topology() const { return analyze(triangulate(p, n, std::vector<bool>(p.size(), true), 1.0)); }
+};
+
+/// A hexagonal lattice of spacing 1 in the plane z, the points within `radius` of the axis.
+template <class Keep>
+void addLattice(Oriented& s, double z, const Vec3& normal, const Vec3& offset, Keep keep) {
+    for (int i = -20; i <= 20; ++i)
+        for (int j = -20; j <= 20; ++j) {
+            const Vec3 at = Vec3(i + 0.5 * j, j * std::sqrt(3.0) / 2, z) + offset;
+            if (keep(at)) s.add(at, normal);
+        }
+}
+
 void relax(World& w, int steps) {
     for (int s = 0; s < steps; ++s) QVERIFY(w.step().ok);
 }
@@ -42,6 +61,8 @@ private slots:
     void aLonePatchStaysADisc();
     void fansMeetingAtAParticleAreJoinedOrParted();
     void aStretchedSheetTriangulatesManifold();
+    void aFoldsRimIsClosedWhereItsParticlesAreMissing();
+    void aLongSlitInAFlatSheetStaysOpen();
     void theMeshIsTheSameOnAnyThreads();
 };
 
@@ -304,6 +325,51 @@ void TestTriangulate::aStretchedSheetTriangulatesManifold() {
 
 // The candidates are searched in blocks of particles on every thread and
 // joined in block order: the faces, in order, are the same on 1, 2 or 3.
+// A coin thinner than the spacing (0.9 r0, radius 8 r0): its faces' normals
+// are opposed, and round its rim the surface turns 180 degrees within one
+// spacing. Where the rim's particles are missing over a quarter turn, the
+// gap is a band of 30-odd corners round the fold that the ear cuts could not
+// close (their shortest ears cut along edges the far face already has, or
+// left a remainder wider than the reach); fitted scans leave such bands at
+// their thin parts (the bunny's ears: 2 of its loops at 10,000 points).
+void TestTriangulate::aFoldsRimIsClosedWhereItsParticlesAreMissing() {
+    constexpr double radius = 8, thickness = 0.9;
+    const auto inside = [&](const Vec3& at) { return at.head<2>().norm() <= radius; };
+    Oriented coin;
+    addLattice(coin, thickness / 2, Vec3::UnitZ(), Vec3::Zero(), inside);
+    addLattice(coin, -thickness / 2, -Vec3::UnitZ(), Vec3(0.5, 0.29, 0), inside);
+    const double rim = radius + 0.3;
+    const int around = int(2 * std::numbers::pi * rim);
+    for (int i = 0; i < around; ++i) {
+        const double a = 2 * std::numbers::pi * i / around;
+        if (a < 1.5 * std::numbers::pi) coin.add(Vec3(rim * std::cos(a), rim * std::sin(a), 0), Vec3(std::cos(a), std::sin(a), 0));
+    }
+    const TopologyReport t = coin.topology();
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 0);
+    QCOMPARE(t.genus, 0);
+    QCOMPARE(t.nonManifoldEdges, 0);
+    QCOMPARE(t.nonManifoldVertices, 0);
+    QCOMPARE(t.inconsistentEdges, 0);
+    QCOMPARE(t.degenerateFaces, 0);
+    QCOMPARE(t.duplicateFaces, 0);
+}
+
+// The same reach across a flat sheet: a row of ten particles missing leaves
+// a slit 1.7 r0 wide and 22 corners round, a cut the user made, and its
+// sides' normals agree, so no fold: it stays open.
+void TestTriangulate::aLongSlitInAFlatSheetStaysOpen() {
+    Oriented sheet;
+    addLattice(sheet, 0, Vec3::UnitZ(), Vec3::Zero(), [](const Vec3& at) {
+        const bool slit = std::abs(at.y()) < 0.1 && std::abs(at.x()) < 5;
+        return at.head<2>().norm() <= 12 && !slit;
+    });
+    const TopologyReport t = sheet.topology();
+    verifyCleanMesh(t);
+    QCOMPARE(t.components, 1);
+    QCOMPARE(t.boundaryLoops, 2);
+}
+
 void TestTriangulate::theMeshIsTheSameOnAnyThreads() {
     World w = scenes::sphere(5000);
     relax(w, 20);
