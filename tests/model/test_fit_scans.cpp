@@ -75,6 +75,7 @@ private slots:
     void aScanWithUnsignedNormalsFitsWhole();
     void aNoisyScanWithoutNormalsFitsWhole();
     void noiseLeavesNoIslands();
+    void aNoisyFitsHoleFillsShareNoEdge();
     void accuracyIsNoWorseThanPoisson_data();
     void accuracyIsNoWorseThanPoisson();
     void sampledModelsHoldTheirTopologyWhenRelaxed_data();
@@ -319,6 +320,25 @@ void TestFitScans::noiseLeavesNoIslands() {
         QCOMPARE(t.vertices, r.world.particles().size());
         QVERIFY(r.stats.farthest <= 2.0 + 1e-9);
     }
+}
+
+// 10,000 points of the bunny with noise of 1% of the diagonal, as bench_fit
+// samples them. Two holes that met at its particles were filled each on its
+// own, both along one diagonal: the fit's mesh had 2 edges on three faces, a
+// vertex of two fans, an edge run the same way by both its faces and 2
+// faces on one line. No fill now uses an edge the mesh or another fill has.
+void TestFitScans::aNoisyFitsHoleFillsShareNoEdge() {
+    using namespace surfel::testing;
+    const Mesh source = normalised(io::importMesh(m_data + "/meshes/bunny00.off"));
+    const FitResult r = fit(sampleSurface(source, 10000, 1000u + 10000u, 0.01).points);
+    const TopologyReport& t = r.topology;
+    qInfo("bunny00, 10,000 points, 1%% noise: %d components, %d loops, genus %d, %d faces against their normals",
+          t.components, t.boundaryLoops, t.genus, t.flippedFaces);
+    QCOMPARE(t.nonManifoldEdges, 0);
+    QCOMPARE(t.nonManifoldVertices, 0);
+    QCOMPARE(t.inconsistentEdges, 0);
+    QCOMPARE(t.degenerateFaces, 0);
+    QCOMPARE(t.duplicateFaces, 0);
 }
 
 void TestFitScans::sampledModelsHoldTheirTopologyWhenRelaxed_data() {
