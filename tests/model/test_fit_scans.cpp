@@ -9,6 +9,7 @@
 #include "model/io/mesh_io.h"
 #include "model/solver_host.h"
 #include "model/spatial_index.h"
+#include "mesh_checks.h"
 #include "mesh_samples.h"
 
 #include <QDir>
@@ -334,11 +335,7 @@ void TestFitScans::aNoisyFitsHoleFillsShareNoEdge() {
     const TopologyReport& t = r.topology;
     qInfo("bunny00, 10,000 points, 1%% noise: %d components, %d loops, genus %d, %d faces against their normals",
           t.components, t.boundaryLoops, t.genus, t.flippedFaces);
-    QCOMPARE(t.nonManifoldEdges, 0);
-    QCOMPARE(t.nonManifoldVertices, 0);
-    QCOMPARE(t.inconsistentEdges, 0);
-    QCOMPARE(t.degenerateFaces, 0);
-    QCOMPARE(t.duplicateFaces, 0);
+    surfel::test::verifyManifoldMesh(t);
 }
 
 void TestFitScans::sampledModelsHoldTheirTopologyWhenRelaxed_data() {

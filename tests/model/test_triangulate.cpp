@@ -348,11 +348,7 @@ void TestTriangulate::aFoldsRimIsClosedWhereItsParticlesAreMissing() {
     QCOMPARE(t.components, 1);
     QCOMPARE(t.boundaryLoops, 0);
     QCOMPARE(t.genus, 0);
-    QCOMPARE(t.nonManifoldEdges, 0);
-    QCOMPARE(t.nonManifoldVertices, 0);
-    QCOMPARE(t.inconsistentEdges, 0);
-    QCOMPARE(t.degenerateFaces, 0);
-    QCOMPARE(t.duplicateFaces, 0);
+    verifyManifoldMesh(t);
 }
 
 // The same reach across a flat sheet: a row of ten particles missing leaves
