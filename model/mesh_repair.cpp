@@ -128,11 +128,19 @@ double areaFacingAlong(const Mesh& mesh, const TangentFrames& frames, const std:
     return sum;
 }
 
+/// Whether the oriented corners' normals part by more than 90 degrees.
+bool acrossAFold(const Mesh& mesh, const TangentFrames& frames, const std::vector<int>& v) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+        for (std::size_t j = i + 1; j < v.size(); ++j)
+            if (frames.oriented(v[i]) && frames.oriented(v[j]) && mesh.normals[v[i]].dot(mesh.normals[v[j]]) < 0) return true;
+    return false;
+}
+
 /// A hole's fill: cut wound along its corners' normals where it can be.
 /// Where it cannot (the corners' normals part across a fold: on thin parts
 /// of fitted scans a corner's normal points up to 170 degrees from the
 /// hole's), the cut by shortest diagonals (each ear the shortest, or, across
-/// a `fold` where those get stuck, the best cut over all: cutByChords), kept
+/// a fold where those get stuck, the best cut over all: cutByChords), kept
 /// when most of its area faces along; the faces against it are reported as
 /// flipped. A fill that mostly faces against its corners is the rim of a
 /// patch walked as a hole (a centre and its ring lifted off a sheet by the
@@ -142,13 +150,13 @@ double areaFacingAlong(const Mesh& mesh, const TangentFrames& frames, const std:
 /// and stays open.
 bool fillHole(const Mesh& mesh, const TangentFrames& frames, const std::vector<int>& v,
               const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
-              const std::function<bool(int, int)>& spans, bool fold, std::vector<Face>& out) {
+              const std::function<bool(int, int)>& spans, std::vector<Face>& out) {
     std::vector<Face> fill;
     if (!clipEars(mesh, frames, v, adj, spans, true, fill)) {
         fill.clear();
         if (!clipEars(mesh, frames, v, adj, spans, false, fill)) {
             fill.clear();
-            if (!fold || !cutByChords(mesh, v, adj, spans, fill)) return false;
+            if (!acrossAFold(mesh, frames, v) || !cutByChords(mesh, v, adj, spans, fill)) return false;
         }
         if (areaFacingAlong(mesh, frames, fill) <= 0) return false;
     }
@@ -163,23 +171,12 @@ bool fillHole(const Mesh& mesh, const TangentFrames& frames, const std::vector<i
 /// both cut along one diagonal.
 bool fillIsManifold(const std::vector<Face>& fill, const std::unordered_map<std::uint64_t, std::vector<int>>& adj,
                     const std::unordered_set<std::uint64_t>& added) {
-    std::unordered_map<std::uint64_t, int> uses;
-    for (const Face& f : fill)
-        for (int e = 0; e < 3; ++e) ++uses[edgeKey(f[e], f[(e + 1) % 3])];
-    for (const auto& [key, count] : uses) {
+    for (const auto& [key, faces] : edgeFaces(fill)) {
         const auto side = adj.find(key);
-        const int wanted = side == adj.end() ? 2 : side->second.size() == 1 ? 1 : 0;
-        if (count != wanted || added.count(key)) return false;
+        const std::size_t wanted = side == adj.end() ? 2 : side->second.size() == 1 ? 1 : 0;
+        if (faces.size() != wanted || added.count(key)) return false;
     }
     return true;
-}
-
-/// Whether the oriented corners' normals part by more than 90 degrees.
-bool acrossAFold(const Mesh& mesh, const TangentFrames& frames, const std::vector<int>& v) {
-    for (std::size_t i = 0; i < v.size(); ++i)
-        for (std::size_t j = i + 1; j < v.size(); ++j)
-            if (frames.oriented(v[i]) && frames.oriented(v[j]) && mesh.normals[v[i]].dot(mesh.normals[v[j]]) < 0) return true;
-    return false;
 }
 
 /// The walks round the holes of a mesh, each hole's corners in order. A
@@ -406,8 +403,7 @@ void closeHoles(Mesh& mesh, const TangentFrames& frames, const std::function<boo
     std::unordered_set<std::uint64_t> added;   // the edges of the fills so far
     for (const std::vector<int>& v : holeWalks(mesh, adj, kMaxFoldCorners)) {
         if (through && std::none_of(v.begin(), v.end(), [&](int c) { return (*through)[c]; })) continue;
-        const bool fold = acrossAFold(mesh, frames, v);
-        if (v.size() > kMaxHoleCorners && !fold) continue;
+        if (v.size() > kMaxHoleCorners && !acrossAFold(mesh, frames, v)) continue;
         // the rim of a lone patch (its faces all on the loop's corners) is
         // no hole: filling it would close the patch on itself
         bool lonePatch = true;
@@ -417,7 +413,7 @@ void closeHoles(Mesh& mesh, const TangentFrames& frames, const std::function<boo
                     lonePatch = lonePatch && std::find(v.begin(), v.end(), c) != v.end();
         if (lonePatch) continue;
         fill.clear();
-        if (!fillHole(mesh, frames, v, adj, spans, fold, fill) || !fillIsManifold(fill, adj, added)) continue;
+        if (!fillHole(mesh, frames, v, adj, spans, fill) || !fillIsManifold(fill, adj, added)) continue;
         for (const Face& f : fill)
             for (int e = 0; e < 3; ++e) added.insert(edgeKey(f[e], f[(e + 1) % 3]));
         extra.insert(extra.end(), fill.begin(), fill.end());
