@@ -18,16 +18,21 @@ namespace {
 
 TopologyReport topologyOf(const World& w) { return analyze(triangulate(w.particles(), w.params().r0)); }
 
+/// Oriented particles laid out by hand, triangulated at spacing 1 scaled by `scale`.
 struct Oriented {
     std::vector<Vec3> p, n;
     void add(const Vec3& at, const Vec3& normal) {
         p.push_back(at);
         n.push_back(normal);
     }
-    TopologyReport topology() const { return analyze(triangulate(p, n, std::vector<bool>(p.size(), true), 1.0)); }
+    TopologyReport topology(double scale = 1) const {
+        std::vector<Vec3> scaled(p);
+        for (Vec3& x : scaled) x *= scale;
+        return analyze(triangulate(scaled, n, std::vector<bool>(p.size(), true), scale));
+    }
 };
 
-/// A hexagonal lattice of spacing 1 in the plane z, the points within `radius` of the axis.
+/// A hexagonal lattice of spacing 1 in the plane z, moved by `offset`: the points `keep` is true for.
 template <class Keep>
 void addLattice(Oriented& s, double z, const Vec3& normal, const Vec3& offset, Keep keep) {
     for (int i = -20; i <= 20; ++i)
@@ -323,15 +328,14 @@ void TestTriangulate::aStretchedSheetTriangulatesManifold() {
     QCOMPARE(t.genus, 0);
 }
 
-// The candidates are searched in blocks of particles on every thread and
-// joined in block order: the faces, in order, are the same on 1, 2 or 3.
 // A coin thinner than the spacing (0.9 r0, radius 8 r0): its faces' normals
 // are opposed, and round its rim the surface turns 180 degrees within one
 // spacing. Where the rim's particles are missing over a quarter turn, the
 // gap is a band of 30-odd corners round the fold that the ear cuts could not
 // close (their shortest ears cut along edges the far face already has, or
 // left a remainder wider than the reach); fitted scans leave such bands at
-// their thin parts (the bunny's ears: 2 of its loops at 10,000 points).
+// their thin parts (the bunny's ears: 2 of its loops at 10,000 points). The
+// same at r0 1e-3 and 1e3.
 void TestTriangulate::aFoldsRimIsClosedWhereItsParticlesAreMissing() {
     constexpr double radius = 8, thickness = 0.9;
     const auto inside = [&](const Vec3& at) { return at.head<2>().norm() <= radius; };
@@ -344,11 +348,13 @@ void TestTriangulate::aFoldsRimIsClosedWhereItsParticlesAreMissing() {
         const double a = 2 * std::numbers::pi * i / around;
         if (a < 1.5 * std::numbers::pi) coin.add(Vec3(rim * std::cos(a), rim * std::sin(a), 0), Vec3(std::cos(a), std::sin(a), 0));
     }
-    const TopologyReport t = coin.topology();
-    QCOMPARE(t.components, 1);
-    QCOMPARE(t.boundaryLoops, 0);
-    QCOMPARE(t.genus, 0);
-    verifyManifoldMesh(t);
+    for (const double scale : {1.0, 1e-3, 1e3}) {
+        const TopologyReport t = coin.topology(scale);
+        QCOMPARE(t.components, 1);
+        QCOMPARE(t.boundaryLoops, 0);
+        QCOMPARE(t.genus, 0);
+        verifyManifoldMesh(t);
+    }
 }
 
 // The same reach across a flat sheet: a row of ten particles missing leaves
@@ -366,6 +372,8 @@ void TestTriangulate::aLongSlitInAFlatSheetStaysOpen() {
     QCOMPARE(t.boundaryLoops, 2);
 }
 
+// The candidates are searched in blocks of particles on every thread and
+// joined in block order: the faces, in order, are the same on 1, 2 or 3.
 void TestTriangulate::theMeshIsTheSameOnAnyThreads() {
     World w = scenes::sphere(5000);
     relax(w, 20);
