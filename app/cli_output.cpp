@@ -178,9 +178,12 @@ int cmdExport(const QStringList& args) {
         throw UsageError{QString::fromStdString(e.what())};
     }
     const TopologyReport t = analyze(m);
-    out() << QString("wrote %1: %2 vertices, %3 faces, %4 components, genus %5, %6 boundary loops\n")
+    // the particles no face has: a lump's second layer (see dropLayers), a stray
+    const int off = int(m.vertices.size()) - t.vertices;
+    out() << QString("wrote %1: %2 vertices, %3 faces, %4 components, genus %5, %6 boundary loops%7\n")
                  .arg(p.value("output")).arg(t.vertices).arg(t.faces).arg(t.components).arg(t.genus)
-                 .arg(t.boundaryLoops);
+                 .arg(t.boundaryLoops)
+                 .arg(off > 0 ? QString("; %1 particle(s) off the mesh, standing on the surface or alone").arg(off) : QString());
     return 0;
 }
 

@@ -258,6 +258,7 @@ int cmdInfo(const QStringList& args) {
     for (const ParamDef& d : paramTable())
         if (d.summary) o[d.key] = d.get(prm);
     addTopology(o, triangulate(w));
+    o["particles_off_mesh"] = s.size() - o["vertices"].toInt();   // no face has them (a lump's second layer, a stray)
     print(o, p.isSet("json"));
     return 0;
 }

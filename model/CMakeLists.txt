@@ -20,6 +20,7 @@ add_library(surfel_model STATIC
   triangulate.cpp
   umbrella.cpp
   mesh_repair.cpp
+  mesh_layers.cpp
   subdivide.cpp
   creation.cpp
   adaptive_spacing.cpp

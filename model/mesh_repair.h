@@ -43,4 +43,20 @@ void closeSmallHoles(Mesh& mesh, const TangentFrames& frames, const std::functio
 /// rest are boundary loops of the mesh, reported as such.
 void joinFans(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans);
 
+/// Drops the faces of pieces that stand as a second layer on a larger piece,
+/// and returns how many vertices they had. Where particles crowd (the rim a
+/// ball drags through a sheet, compressed until it buckles; a noisy scan
+/// fitted within the noise's thickness) some stand off the surface within a
+/// neighbour's reach of it: a lump, not a part. They triangulate as small
+/// pieces that no triangle can join to the surface (it would stand across
+/// both layers). A piece of at most 40 faces and an eighth of the largest
+/// piece that the particles' neighbours (within 1.5 r0, the reach
+/// `surfel info` counts components by) join it to is such a layer when its
+/// every neighbour faces its way, or when no neighbour of it lies on another
+/// piece's boundary (the surface beside it is whole, so it covers nothing).
+/// A piece facing against a neighbour at another's rim is kept: a fold's far
+/// side. The surface it lay on keeps its faces and loops; its particles
+/// stay in the world, off the mesh.
+int dropLayers(Mesh& mesh, const std::vector<char>& oriented, double r0, const std::vector<double>* scale);
+
 }  // namespace surfel::model::meshing

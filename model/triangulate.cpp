@@ -219,6 +219,7 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
     };
     closeSmallHoles(mesh, frames, spans);
     joinFans(mesh, frames, spans);
+    dropLayers(mesh, isOriented, r0, scale);
     return mesh;
 }
 

@@ -36,6 +36,7 @@ private slots:
     void defaultSceneIsEmbedded();
     void exportAndTopology();
     void runPlaysAFigureToItsEnd();
+    void particlesOffTheMeshAreCounted();
     void fitPointsToAMeshWithAReport();
     void badInputExitsTwoWithOneLine_data();
     void badInputExitsTwoWithOneLine();
@@ -97,6 +98,7 @@ void TestCli::exportAndTopology() {
         QVERIFY2(scene.contains(key), key);
     QCOMPARE(scene["genus"].toInt(), 1);
     QCOMPARE(scene["components"].toInt(), 1);
+    QCOMPARE(scene["particles_off_mesh"].toInt(), 0);
     const Run r = surfel({"export", torus, "-o", mesh});
     QCOMPARE(r.code, 0);
     QVERIFY(r.out.contains("genus 1"));
@@ -130,6 +132,22 @@ void TestCli::runPlaysAFigureToItsEnd() {
     QCOMPARE(surfel({"run", done, "--steps", "10", "-o", done}).code, 0);
     QCOMPARE(surfel({"render", done, "-o", m_dir.filePath("cut.png"), "--size", "64x48"}).code, 0);
     QCOMPARE(surfel({"export", done, "-o", m_dir.filePath("cut.ply")}).code, 0);
+}
+
+// The stretch's rim, crowded round the ball, stands as a lump on the sheet
+// whose layers are no part of the mesh: info and export count them.
+void TestCli::particlesOffTheMeshAreCounted() {
+    const QString done = m_dir.filePath("stretch-done.surfel"), mesh = m_dir.filePath("stretch.obj");
+    QCOMPARE(surfel({"run", ":stretch", "-o", done}).code, 0);
+    const QJsonObject o = QJsonDocument::fromJson(surfel({"info", done, "--json"}).out.toUtf8()).object();
+    QCOMPARE(o["components"].toInt(), 1);
+    QCOMPARE(o["connected_components"].toInt(), 1);
+    QCOMPARE(o["boundary_loops"].toInt(), 2);
+    const int off = o["particles_off_mesh"].toInt();
+    QVERIFY2(off > 0 && off == o["particles"].toInt() - o["vertices"].toInt(), qPrintable(QString::number(off)));
+    const Run r = surfel({"export", done, "-o", mesh});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.out.contains(QString("; %1 particle(s) off the mesh").arg(off)), qPrintable(r.out));
 }
 
 namespace {

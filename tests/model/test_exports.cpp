@@ -4,10 +4,12 @@
 // must be edge- and vertex-manifold, consistently wound and free of
 // degenerate and duplicate faces. At the end it is written as OBJ, PLY,
 // STL, glTF and GLB, read back through assimp and judged again from the raw
-// faces alone, with the components, loops and genus the figure has. Scaled
+// faces alone, with the components, loops and genus the figure has. At
+// every check the mesh has as many components as the particles themselves
+// (neighbours within 1.5 r0, counted without the triangulation). Scaled
 // by 1e-3 or 1e3, each figure triangulates into the same triangles.
+#include "model/analysis.h"
 #include "model/io/mesh_io.h"
-#include "model/mesh_edges.h"
 #include "model/scenes/figures.h"
 #include "model/scenes/generators.h"
 #include "model/triangulate.h"
@@ -49,25 +51,6 @@ QString describe(const TopologyReport& t) {
         .arg(t.duplicateFaces);
 }
 
-/// The mesh's largest piece (faces joined by shared corners), alone.
-Mesh largestPiece(const Mesh& m) {
-    meshing::UnionFind pieces(int(m.vertices.size()));
-    for (const Face& f : m.faces) {
-        pieces.join(f[0], f[1]);
-        pieces.join(f[0], f[2]);
-    }
-    std::map<int, int> faces;
-    for (const Face& f : m.faces) ++faces[pieces.find(f[0])];
-    int largest = -1;
-    for (const auto& [piece, count] : faces)
-        if (largest < 0 || count > faces[largest]) largest = piece;
-    Mesh out = m;
-    out.faces.clear();
-    for (const Face& f : m.faces)
-        if (pieces.find(f[0]) == largest) out.faces.push_back(f);
-    return out;
-}
-
 bool clean(const TopologyReport& t) {
     return t.nonManifoldEdges == 0 && t.nonManifoldVertices == 0 && t.inconsistentEdges == 0 &&
            t.degenerateFaces == 0 && t.duplicateFaces == 0;
@@ -100,6 +83,11 @@ void TestExports::figuresExportManifoldMeshes() {
         if (w.stepCount() % 500 != 0) continue;
         const TopologyReport t = analyze(triangulate(w));
         QVERIFY2(clean(t), qPrintable(QString("step %1: %2").arg(w.stepCount()).arg(describe(t))));
+        // the stretch's rim, crowded into a lump against the ball, had made
+        // pieces of 3 to 13 faces standing on the sheet from step 3,750 on
+        const int particles = connectedComponents(w.particles().p, 1.5 * w.params().r0);
+        QVERIFY2(t.components == particles, qPrintable(QString("step %1: %2 piece(s) of mesh over %3 of particles: %4")
+                                                           .arg(w.stepCount()).arg(t.components).arg(particles).arg(describe(t))));
         ++checked;
     }
     QVERIFY(checked >= 2);
@@ -115,16 +103,12 @@ void TestExports::figuresExportManifoldMeshes() {
     qInfo("%s at step %llu: %s", qPrintable(figure), (unsigned long long)w.stepCount(), qPrintable(describe(own)));
     QVERIFY2(clean(own), qPrintable(describe(own)));
     const Shape want = kEnd.at(figure.toStdString());
-    if (figure == "stretch")
-        QEXPECT_FAIL("", "where the ball broke through, the crowded rim folds into a second layer that triangulates as "
-                         "small islands",
-                     Continue);
     QCOMPARE(own.components, want.components);
     QCOMPARE(own.genus, want.genus);
-    // the sheet itself, islands aside: its rim and the ball's hole (two holes
-    // of three corners, where smaller fans had been dropped, were left open
-    // before the small holes were filled again after the fans were parted)
-    if (figure == "stretch") QCOMPARE(analyze(largestPiece(mesh)).boundaryLoops, want.loops);
+    // the stretch's: its rim and the ball's hole (two holes of three corners,
+    // where smaller fans had been dropped, were left open before the small
+    // holes were filled again after the fans were parted)
+    QCOMPARE(own.boundaryLoops, want.loops);
     const std::pair<const char*, const char*> formats[] = {
         {"objnomtl", "obj"}, {"plyb", "ply"}, {"stlb", "stl"}, {"gltf2", "gltf"}, {"glb2", "glb"}};
     for (const auto& [format, extension] : formats) {
@@ -137,7 +121,6 @@ void TestExports::figuresExportManifoldMeshes() {
                      back.genus == own.genus,
                  qPrintable(what));
     }
-    if (figure != "stretch") QCOMPARE(own.boundaryLoops, want.loops);
 }
 
 QTEST_GUILESS_MAIN(TestExports)

@@ -68,6 +68,7 @@ private slots:
     void aStretchedSheetTriangulatesManifold();
     void aFoldsRimIsClosedWhereItsParticlesAreMissing();
     void aLongSlitInAFlatSheetStaysOpen();
+    void aPatchStandingOnASheetIsNoPieceOfItsOwn();
     void theMeshIsTheSameOnAnyThreads();
 };
 
@@ -370,6 +371,42 @@ void TestTriangulate::aLongSlitInAFlatSheetStaysOpen() {
     verifyCleanMesh(t);
     QCOMPARE(t.components, 1);
     QCOMPARE(t.boundaryLoops, 2);
+}
+
+// Particles crowded off a sheet (the stretch figure's rim, pressed against
+// the ball) stand as a patch within a neighbour's reach of it, facing its
+// way; no triangle joins the two. The patch is a lump on the sheet, not a
+// piece: the mesh is the sheet's, with its one loop. So is a patch facing
+// against the sheet over its middle, where the sheet is whole (a noisy
+// fit's particles turned inside out). Facing against it at its rim (a fold's
+// far side) or beyond the reach, the patch is a piece.
+void TestTriangulate::aPatchStandingOnASheetIsNoPieceOfItsOwn() {
+    const auto sheetWithPatch = [](const Vec3& centre, const Vec3& facing) {
+        Oriented s;
+        addLattice(s, 0, Vec3::UnitZ(), Vec3::Zero(), [](const Vec3& at) { return at.head<2>().norm() <= 8; });
+        addLattice(s, centre.z(), facing, Vec3(0.5, 0.29, 0),
+                   [&](const Vec3& at) { return (at.head<2>() - centre.head<2>()).norm() <= 1.6; });
+        return s;
+    };
+    const Vec3 up = Vec3::UnitZ(), down = -Vec3::UnitZ();
+    for (const Vec3& facing : {up, down}) {
+        const Oriented layered = sheetWithPatch(Vec3(2, 1, 0.9 * facing.z()), facing);
+        for (const double scale : {1.0, 1e-3, 1e3}) {
+            const TopologyReport t = layered.topology(scale);
+            verifyCleanMesh(t);
+            QCOMPARE(t.components, 1);
+            QCOMPARE(t.boundaryLoops, 1);
+            QCOMPARE(t.genus, 0);
+            QVERIFY(t.vertices < int(layered.p.size()) - 6);   // the patch's are off the mesh
+        }
+    }
+    for (const auto& [centre, facing] : {std::pair{Vec3(7.6, 0, -0.9), down}, std::pair{Vec3(2, 1, 1.6), up}}) {
+        const Oriented piece = sheetWithPatch(centre, facing);
+        const TopologyReport t = piece.topology();
+        QCOMPARE(t.components, 2);
+        QCOMPARE(t.boundaryLoops, 2);
+        QCOMPARE(t.vertices, int(piece.p.size()));
+    }
 }
 
 // The candidates are searched in blocks of particles on every thread and
