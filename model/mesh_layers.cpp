@@ -40,7 +40,7 @@ std::vector<int> pieceOfVertex(const Mesh& mesh, std::vector<int>& faces) {
 /// How a small piece meets the particles of other pieces.
 struct Contact {
     bool touches = false;   ///< a neighbour is a vertex of another piece
-    bool against = false;   ///< a neighbour faces against it
+    bool against = false;   ///< a neighbour faces against it (or one of the two has no facing: a crease)
     bool rim = false;       ///< a neighbour is on its own piece's boundary
 };
 
@@ -48,6 +48,8 @@ struct Contact {
 
 int dropLayers(Mesh& mesh, const std::vector<char>& oriented, double r0, const std::vector<double>* scale) {
     const int n = int(mesh.vertices.size());
+    if (int(oriented.size()) < n || int(mesh.normals.size()) < n) return 0;   // no facing to go by
+    if (scale && int(scale->size()) != n) scale = nullptr;
     std::vector<int> faces;
     const std::vector<int> piece = pieceOfVertex(mesh, faces);
     const auto small = [&](int root) { return root >= 0 && faces[root] <= kLayerFaces; };
@@ -61,21 +63,28 @@ int dropLayers(Mesh& mesh, const std::vector<char>& oriented, double r0, const s
     std::vector<char> rim(n, 0);
     for (const auto& [key, list] : edgeFaces(mesh.faces))
         if (list.size() == 1) rim[int(key >> 32)] = rim[int(key & 0xffffffffu)] = 1;
-    // the particles' own components, and how each small piece meets the rest
+    // the particles' own components (a piece is in one, whatever its edges'
+    // lengths), and how each small piece meets the rest
     const double most = scale ? *std::max_element(scale->begin(), scale->end()) : 1.0;
     const SpatialIndex index(mesh.vertices);
     UnionFind neighbours(n);
+    for (const Face& f : mesh.faces) {
+        neighbours.join(f[0], f[1]);
+        neighbours.join(f[1], f[2]);
+    }
     std::vector<Contact> contact(n);   // at small pieces' roots
     std::vector<int> near;
     const auto meet = [&](int v, int u) {   // v's piece is small; u is a neighbour in no piece or another
         Contact& c = contact[piece[v]];
-        c.against = c.against || (oriented[u] && oriented[v] && mesh.normals[u].dot(mesh.normals[v]) <= 0);
+        // a crease particle has no facing: it is not known to face v's way
+        c.against = c.against || !oriented[u] || !oriented[v] || mesh.normals[u].dot(mesh.normals[v]) <= 0;
         if (piece[u] < 0) return;
         c.touches = true;
         c.rim = c.rim || rim[u];
     };
     for (int v = 0; v < n; ++v) {
-        index.within(mesh.vertices[v], kNeighbourReach * r0 * most, near);
+        // as far as v's largest pair with any particle reaches
+        index.within(mesh.vertices[v], kNeighbourReach * r0 * (scale ? 0.5 * ((*scale)[v] + most) : 1.0), near);
         for (int u : near) {
             if (u <= v) continue;
             const double sc = scale ? 0.5 * ((*scale)[u] + (*scale)[v]) : 1.0;

@@ -51,8 +51,9 @@ void joinFans(Mesh& mesh, const TangentFrames& frames, const std::function<bool(
 /// pieces that no triangle can join to the surface (it would stand across
 /// both layers). A piece of at most 40 faces and an eighth of the largest
 /// piece that the particles' neighbours (within 1.5 r0, the reach
-/// `surfel info` counts components by) join it to is such a layer when its
-/// every neighbour faces its way, or when no neighbour of it lies on another
+/// `surfel info` counts components by; a piece's own faces join it whole)
+/// join it to is such a layer when its every neighbour faces its way (a crease
+/// particle faces none), or when no neighbour of it lies on another
 /// piece's boundary (the surface beside it is whole, so it covers nothing).
 /// A piece facing against a neighbour at another's rim is kept: a fold's far
 /// side. The surface it lay on keeps its faces and loops; its particles

@@ -10,6 +10,7 @@
 
 #include <QtTest>
 #include <numbers>
+#include <tuple>
 
 using namespace surfel::model;
 using namespace surfel::test;
@@ -381,27 +382,33 @@ void TestTriangulate::aLongSlitInAFlatSheetStaysOpen() {
 // fit's particles turned inside out). Facing against it at its rim (a fold's
 // far side) or beyond the reach, the patch is a piece.
 void TestTriangulate::aPatchStandingOnASheetIsNoPieceOfItsOwn() {
-    const auto sheetWithPatch = [](const Vec3& centre, const Vec3& facing) {
-        Oriented s;
-        addLattice(s, 0, Vec3::UnitZ(), Vec3::Zero(), [](const Vec3& at) { return at.head<2>().norm() <= 8; });
+    Oriented sheet;
+    addLattice(sheet, 0, Vec3::UnitZ(), Vec3::Zero(), [](const Vec3& at) { return at.head<2>().norm() <= 8; });
+    const int sheetParticles = int(sheet.p.size());
+    const auto sheetWithPatch = [&](const Vec3& centre, const Vec3& facing, double radius = 1.6) {
+        Oriented s = sheet;
         addLattice(s, centre.z(), facing, Vec3(0.5, 0.29, 0),
-                   [&](const Vec3& at) { return (at.head<2>() - centre.head<2>()).norm() <= 1.6; });
+                   [&](const Vec3& at) { return (at.head<2>() - centre.head<2>()).norm() <= radius; });
         return s;
     };
     const Vec3 up = Vec3::UnitZ(), down = -Vec3::UnitZ();
     for (const Vec3& facing : {up, down}) {
         const Oriented layered = sheetWithPatch(Vec3(2, 1, 0.9 * facing.z()), facing);
+        QVERIFY(int(layered.p.size()) > sheetParticles + 6);
         for (const double scale : {1.0, 1e-3, 1e3}) {
             const TopologyReport t = layered.topology(scale);
             verifyCleanMesh(t);
             QCOMPARE(t.components, 1);
             QCOMPARE(t.boundaryLoops, 1);
             QCOMPARE(t.genus, 0);
-            QVERIFY(t.vertices < int(layered.p.size()) - 6);   // the patch's are off the mesh
+            QCOMPARE(t.vertices, sheetParticles);   // the sheet's, all of them; the patch's are off the mesh
         }
     }
-    for (const auto& [centre, facing] : {std::pair{Vec3(7.6, 0, -0.9), down}, std::pair{Vec3(2, 1, 1.6), up}}) {
-        const Oriented piece = sheetWithPatch(centre, facing);
+    // a fold's far side; beyond the reach; more than a lump's 40 faces
+    for (const auto& [centre, facing, radius] : {std::tuple{Vec3(7.6, 0, -0.9), down, 1.6},
+                                                 std::tuple{Vec3(2, 1, 1.6), up, 1.6},
+                                                 std::tuple{Vec3(2, 1, 0.9), up, 3.6}}) {
+        const Oriented piece = sheetWithPatch(centre, facing, radius);
         const TopologyReport t = piece.topology();
         QCOMPARE(t.components, 2);
         QCOMPARE(t.boundaryLoops, 2);
