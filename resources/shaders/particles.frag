@@ -3,7 +3,7 @@ in vec3 vColour;
 in vec3 vNormalView;
 in vec2 vLocal;
 uniform int uShade;   // 1: light discs by their normal
-uniform int uRound;   // 1: keep the disc of radius r0 / 2 inside the square
+uniform int uRound;   // 1: keep the disc of radius r0 / 2 inside the triangle
 out vec4 fragColour;
 
 void main() {

@@ -95,6 +95,7 @@ private slots:
     void wrongCameraFails();
     void missingMeshFails();
     void backgroundAndCoverage();
+    void particlesDrawnAPartAtATimeLookTheSame();
 };
 
 void TestRender::modesMatchReferences_data() {
@@ -149,6 +150,36 @@ void TestRender::backgroundAndCoverage() {
     const double share = double(covered) / (img.width() * img.height());
     qInfo("surface covers %.1f%% of the image", 100 * share);
     QVERIFY(share > 0.15 && share < 0.9);
+}
+
+// A GL may give a buffer texture as few as 65,536 texels, 21,845 particles:
+// more are drawn a part at a time. Parts of 100 of the fixture's 700
+// particles must give the very image one draw gives, in every particle mode.
+void TestRender::particlesDrawnAPartAtATimeLookTheSame() {
+    const World w = fixture();
+    std::vector<float> heat;
+    const render::RenderScene scene = render::sceneOf(w.particles(), w.params().r0, nullptr, heat);
+    const views::Camera cam = fixedCamera();
+    render::OffscreenContext context;
+    std::string error;
+    QVERIFY2(context.create(cam.width, cam.height, &error), error.c_str());
+    render::Renderer renderer;
+    QVERIFY2(renderer.initialize(&render::OffscreenContext::getProcAddress, nullptr, &error), error.c_str());
+    for (auto m : {render::RenderMode::Points, render::RenderMode::Axes, render::RenderMode::Discs}) {
+        renderer.setParticlesPerDrawCap(0);
+        renderer.draw(scene, cam, m);
+        const std::vector<std::uint8_t> whole = context.pixels();
+        renderer.setParticlesPerDrawCap(100);
+        renderer.draw(scene, cam, m);
+        const std::vector<std::uint8_t> parts = context.pixels();
+        long differ = 0;
+        for (std::size_t k = 0; k < whole.size(); ++k) differ += whole[k] != parts[k];
+        qInfo("%s in parts of 100: %ld of %zu bytes differ", render::toString(m), differ, whole.size());
+        QCOMPARE(differ, 0L);
+        const QImage img(parts.data(), cam.width, cam.height, 4 * cam.width, QImage::Format_RGBA8888);
+        QVERIFY(similar(compare(img, QImage(baselinePath(m)).convertToFormat(QImage::Format_RGBA8888))));
+    }
+    renderer.release();
 }
 
 QTEST_GUILESS_MAIN(TestRender)

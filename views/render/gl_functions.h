@@ -36,7 +36,6 @@ using GetProcAddress = void* (*)(const char* name, void* user);
     X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                       \
     X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                           \
     X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)                   \
-    X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)                           \
     X(PFNGLCREATESHADERPROC, CreateShader)                                         \
     X(PFNGLSHADERSOURCEPROC, ShaderSource)                                         \
     X(PFNGLCOMPILESHADERPROC, CompileShader)                                       \
@@ -56,7 +55,13 @@ using GetProcAddress = void* (*)(const char* name, void* user);
     X(PFNGLUNIFORM1IPROC, Uniform1i)                                               \
     X(PFNGLUNIFORM3FPROC, Uniform3f)                                               \
     X(PFNGLDRAWARRAYSPROC, DrawArrays)                                             \
-    X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)                           \
+    X(PFNGLGETINTEGERVPROC, GetIntegerv)                                           \
+    X(PFNGLGENTEXTURESPROC, GenTextures)                                           \
+    X(PFNGLBINDTEXTUREPROC, BindTexture)                                           \
+    X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                     \
+    X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                                       \
+    X(PFNGLTEXBUFFERPROC, TexBuffer)                                               \
+    X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                             \
     X(PFNGLDRAWELEMENTSPROC, DrawElements)
 
 /// The table; `load` fills it and names the first missing entry point.

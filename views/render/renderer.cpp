@@ -3,6 +3,7 @@
 
 #include "shaders.inc"   // generated from resources/shaders by CMake
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -12,7 +13,7 @@ namespace {
 
 constexpr const char* kModeNames[] = {"points", "axes", "discs", "wireframe", "flat", "smooth"};
 enum Icon { PointIcon, AxesIcon, DiscIcon };
-constexpr int kInstanceFloats = 10;   // position 3, quaternion 4, colour 3
+constexpr int kParticleFloats = 12;   // three texels: (position, 0), quaternion, (colour, 0)
 constexpr int kMeshFloats = 9;        // position 3, normal 3, colour 3
 constexpr float kBackground[3] = {0.13f, 0.14f, 0.16f};
 
@@ -21,7 +22,8 @@ void toFloats(const Eigen::Matrix4d& m, float* out) {
         for (int r = 0; r < 4; ++r) out[4 * c + r] = float(m(r, c));   // column-major
 }
 
-/// Icon geometry in the particle frame (units of r0): position and colour.
+/// Icon corners in the particle frame (units of r0): position and colour.
+/// A disc's triangle has the disc of radius 1/2 for its inscribed circle.
 std::vector<float> iconGeometry(Icon icon) {
     std::vector<float> v;
     auto add = [&](float x, float y, float z, float r, float g, float b) {
@@ -34,10 +36,10 @@ std::vector<float> iconGeometry(Icon icon) {
         add(0, 0, 0, 0.2f, 0.9f, 0.2f), add(0, s, 0, 0.2f, 0.9f, 0.2f);
         add(0, 0, 0, 0.3f, 0.4f, 1), add(0, 0, s, 0.3f, 0.4f, 1);
     }
-    if (icon == DiscIcon) {   // a triangle around the disc of radius r0 / 2, which the shader cuts round
+    if (icon == DiscIcon) {
         for (int k = 0; k < 3; ++k) {
             const double a = 2 * std::numbers::pi * k / 3 + std::numbers::pi / 2;
-            add(float(std::cos(a)), float(std::sin(a)), 0, 1, 1, 1);   // at twice the inradius
+            add(float(std::cos(a)), float(std::sin(a)), 0, 1, 1, 1);
         }
     }
     return v;
@@ -111,29 +113,14 @@ bool Renderer::initialize(GetProcAddress getProc, void* user, std::string* error
     m_meshProgram = compile(shaders::kMeshVert, shaders::kMeshFrag, error);
     if (!m_particleProgram || !m_meshProgram) return false;
 
-    m_gl.GenBuffers(1, &m_instanceVbo);
-    for (int icon = 0; icon < 3; ++icon) {
-        const std::vector<float> geo = iconGeometry(Icon(icon));
-        m_iconVertices[icon] = int(geo.size() / 6);
-        m_gl.GenVertexArrays(1, &m_iconVao[icon]);
-        m_gl.GenBuffers(1, &m_iconVbo[icon]);
-        m_gl.BindVertexArray(m_iconVao[icon]);
-        m_gl.BindBuffer(GL_ARRAY_BUFFER, m_iconVbo[icon]);
-        m_gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(geo.size() * sizeof(float)), geo.data(), GL_STATIC_DRAW);
-        m_gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-        m_gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (void*)(3 * sizeof(float)));
-        m_gl.EnableVertexAttribArray(0);
-        m_gl.EnableVertexAttribArray(1);
-        m_gl.BindBuffer(GL_ARRAY_BUFFER, m_instanceVbo);
-        const GLsizei stride = kInstanceFloats * sizeof(float);
-        m_gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
-        m_gl.VertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, stride, (void*)(3 * sizeof(float)));
-        m_gl.VertexAttribPointer(4, 3, GL_FLOAT, GL_FALSE, stride, (void*)(7 * sizeof(float)));
-        for (int a = 2; a <= 4; ++a) {
-            m_gl.EnableVertexAttribArray(a);
-            m_gl.VertexAttribDivisor(a, 1);
-        }
-    }
+    // the particles' buffer texture, and an empty vertex array: the particle
+    // shader reads nothing but gl_VertexID and the texture
+    m_gl.GenBuffers(1, &m_particleBuffer);
+    m_gl.GenTextures(1, &m_particleTexture);
+    m_gl.GenVertexArrays(1, &m_particleVao);
+    GLint texels = 0;
+    m_gl.GetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &texels);
+    m_maxParticlesPerDraw = std::max(1, int(texels) / 3);
     m_gl.GenVertexArrays(1, &m_meshVao);
     m_gl.GenBuffers(1, &m_meshVbo);
     m_gl.GenBuffers(1, &m_meshEbo);
@@ -213,33 +200,53 @@ void Renderer::draw(const RenderScene& scene, const views::Camera& camera, Rende
 void Renderer::drawParticles(const RenderScene& s, RenderMode mode) {
     const int n = s.positions ? int(s.positions->size()) : 0;
     if (n == 0 || !s.frames || int(s.frames->size()) != n) return;
-    m_instances.resize(std::size_t(n) * kInstanceFloats);
+    m_particleData.resize(std::size_t(n) * kParticleFloats);
     for (int i = 0; i < n; ++i) {
-        float* d = &m_instances[std::size_t(i) * kInstanceFloats];
         const Eigen::Vector3d& p = (*s.positions)[i];
         const Eigen::Quaterniond& q = (*s.frames)[i];
         const Eigen::Vector3f c = particleColour(s.flags ? (*s.flags)[i] : 0, s.heat ? (*s.heat)[i] : 0.0f,
                                                  s.selected && i < int(s.selected->size()) && (*s.selected)[i]);
-        const float values[kInstanceFloats] = {float(p.x()), float(p.y()), float(p.z()), float(q.x()), float(q.y()),
-                                               float(q.z()), float(q.w()), c.x(), c.y(), c.z()};
-        std::copy(values, values + kInstanceFloats, d);
+        const float values[kParticleFloats] = {float(p.x()), float(p.y()), float(p.z()), 0.0f,
+                                               float(q.x()), float(q.y()), float(q.z()), float(q.w()),
+                                               c.x(),        c.y(),        c.z(),        0.0f};
+        std::copy(values, values + kParticleFloats, &m_particleData[std::size_t(i) * kParticleFloats]);
     }
-    upload(m_instanceVbo, m_instanceCapacity, m_instances.data(), m_instances.size() * sizeof(float), GL_ARRAY_BUFFER);
 
     const Icon icon = mode == RenderMode::Points ? PointIcon : mode == RenderMode::Axes ? AxesIcon : DiscIcon;
-    m_gl.UseProgram(m_particleProgram);
+    const std::vector<float> geo = iconGeometry(icon);
+    const int corners = int(geo.size() / 6);
+    float corner[18] = {}, cornerColour[18] = {};
+    for (int k = 0; k < corners; ++k)
+        for (int d = 0; d < 3; ++d) corner[3 * k + d] = geo[6 * k + d], cornerColour[3 * k + d] = geo[6 * k + 3 + d];
+
     const unsigned prog = m_particleProgram;
+    m_gl.UseProgram(prog);
     m_gl.UniformMatrix4fv(m_gl.GetUniformLocation(prog, "uView"), 1, GL_FALSE, m_view);
     m_gl.UniformMatrix4fv(m_gl.GetUniformLocation(prog, "uProj"), 1, GL_FALSE, m_proj);
     m_gl.Uniform1f(m_gl.GetUniformLocation(prog, "uScale"), float(s.r0));
     m_gl.Uniform1f(m_gl.GetUniformLocation(prog, "uPointSize"), 5.0f);
+    m_gl.Uniform1i(m_gl.GetUniformLocation(prog, "uCorners"), corners);
+    m_gl.Uniform3fv(m_gl.GetUniformLocation(prog, "uCorner"), corners, corner);
+    m_gl.Uniform3fv(m_gl.GetUniformLocation(prog, "uCornerColour"), corners, cornerColour);
     m_gl.Uniform1i(m_gl.GetUniformLocation(prog, "uUseLocalColour"), icon == AxesIcon);
     m_gl.Uniform1i(m_gl.GetUniformLocation(prog, "uShade"), icon == DiscIcon);
     m_gl.Uniform1i(m_gl.GetUniformLocation(prog, "uRound"), icon == DiscIcon);
+    m_gl.Uniform1i(m_gl.GetUniformLocation(prog, "uParticles"), 0);
+    m_gl.ActiveTexture(GL_TEXTURE0);
+    m_gl.BindTexture(GL_TEXTURE_BUFFER, m_particleTexture);
     if (icon == PointIcon) m_gl.Enable(GL_PROGRAM_POINT_SIZE);
-    m_gl.BindVertexArray(m_iconVao[icon]);
+    m_gl.BindVertexArray(m_particleVao);
     const GLenum prim = icon == PointIcon ? GL_POINTS : icon == AxesIcon ? GL_LINES : GL_TRIANGLES;
-    m_gl.DrawArraysInstanced(prim, 0, m_iconVertices[icon], n);
+    // a buffer texture may hold as few as 65,536 texels (the GL 3.3 minimum):
+    // more particles than that are drawn a part at a time from the buffer's start
+    const int perDraw = std::min(m_maxParticlesPerDraw, m_particlesPerDrawCap > 0 ? m_particlesPerDrawCap : n);
+    for (int first = 0; first < n; first += perDraw) {
+        const int count = std::min(perDraw, n - first);
+        upload(m_particleBuffer, m_particleCapacity, &m_particleData[std::size_t(first) * kParticleFloats],
+               std::size_t(count) * kParticleFloats * sizeof(float), GL_TEXTURE_BUFFER);
+        m_gl.TexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, m_particleBuffer);
+        m_gl.DrawArrays(prim, 0, count * corners);
+    }
 }
 
 void Renderer::drawMesh(const RenderScene& s, RenderMode mode) {
@@ -328,10 +335,10 @@ void Renderer::release() {
     if (!m_ready) return;
     m_gl.DeleteProgram(m_particleProgram);
     m_gl.DeleteProgram(m_meshProgram);
-    m_gl.DeleteVertexArrays(3, m_iconVao);
-    m_gl.DeleteBuffers(3, m_iconVbo);
-    m_gl.DeleteVertexArrays(1, &m_meshVao);
-    const unsigned buffers[3] = {m_instanceVbo, m_meshVbo, m_meshEbo};
+    m_gl.DeleteTextures(1, &m_particleTexture);
+    const unsigned arrays[2] = {m_particleVao, m_meshVao};
+    m_gl.DeleteVertexArrays(2, arrays);
+    const unsigned buffers[3] = {m_particleBuffer, m_meshVbo, m_meshEbo};
     m_gl.DeleteBuffers(3, buffers);
     m_ready = false;
 }

@@ -58,6 +58,9 @@ public:
     /// Frees GL objects; call with the context current.
     void release();
     const GlFunctions& gl() const { return m_gl; }
+    /// At most this many particles a draw call (0: as many as the GL allows),
+    /// for tests of drawing a large set a part at a time.
+    void setParticlesPerDrawCap(int cap) { m_particlesPerDrawCap = cap; }
 
 private:
     unsigned compile(const char* vertex, const char* fragment, std::string* error);
@@ -69,11 +72,11 @@ private:
     GlFunctions m_gl;
     bool m_ready = false;
     unsigned m_particleProgram = 0, m_meshProgram = 0;
-    unsigned m_iconVao[3] = {0, 0, 0}, m_iconVbo[3] = {0, 0, 0};
-    int m_iconVertices[3] = {0, 0, 0};
-    unsigned m_instanceVbo = 0, m_meshVao = 0, m_meshVbo = 0, m_meshEbo = 0;
-    std::size_t m_instanceCapacity = 0, m_meshCapacity = 0, m_indexCapacity = 0;
-    std::vector<float> m_instances, m_meshVertices;
+    unsigned m_particleVao = 0, m_particleBuffer = 0, m_particleTexture = 0;
+    int m_maxParticlesPerDraw = 1, m_particlesPerDrawCap = 0;
+    unsigned m_meshVao = 0, m_meshVbo = 0, m_meshEbo = 0;
+    std::size_t m_particleCapacity = 0, m_meshCapacity = 0, m_indexCapacity = 0;
+    std::vector<float> m_particleData, m_meshVertices;
     std::vector<unsigned> m_indices;
     float m_view[16], m_proj[16];
 };
