@@ -23,7 +23,10 @@ void GuardedStepper::checkpoint(const World& w, double energy) {
 // The first divergence returns to the last step that held and ends the
 // probing until the next edit.
 void GuardedStepper::adapt(World& w) {
-    const bool restart = m_sinceEstimate == (1 << 30) || (m_editedSinceEstimate && m_sinceEstimate >= 10);
+    const double estimateWork = m_set.estimateIterations + 1.0;
+    const bool editDue = m_editedSinceEstimate && m_sinceEstimate >= 10 &&
+                         m_workSinceEstimate >= m_set.editEstimateWork * estimateWork;
+    const bool restart = m_sinceEstimate == (1 << 30) || editDue;
     const bool capping = m_set.capAtLimit && !m_set.adaptive;
     const bool periodic = (m_set.estimateEvery > 0 && m_sinceEstimate >= m_set.estimateEvery) ||
                           (capping && m_sinceEstimate >= m_set.capEvery);
@@ -32,6 +35,7 @@ void GuardedStepper::adapt(World& w) {
     m_stability = estimateStability(w, m_set.estimateIterations);
     ++m_estimates;
     m_sinceEstimate = 0;
+    m_workSinceEstimate = 0;
     if (capping) applyCap(w);
     if (!m_set.adaptive || !restart) return;
     const Params& pr = w.params();
@@ -83,6 +87,8 @@ StepResult GuardedStepper::step(World& w) {
     ++m_sinceEstimate;
     if (!m_haveCheckpoint) checkpoint(w, std::numeric_limits<double>::infinity());   // energy known after the step
     StepResult r = w.step();
+    const int n = w.particles().size();
+    m_workSinceEstimate += n > 0 ? double(n - r.asleep) / n : 0.0;
     // the energy at the start of the step: its potential and the kinetic
     // energy the last step left (the kinetic energy after a step belongs to
     // the next configuration, and under a huge force it leads the potential)

@@ -48,6 +48,14 @@ struct GuardSettings {
     /// every capEvery steps (12 force evaluations each: 2.4% at 500).
     bool capAtLimit = true;
     int capEvery = 500;
+    /// After an edit the limit is estimated again once the steps since the
+    /// last estimate have done this many times an estimate's work, and no
+    /// sooner than 10 steps after it. A step's work is the awake share of one
+    /// evaluation of every pair, an estimate's estimateIterations + 1 whole
+    /// evaluations. A stroke edits the world at every pointer event: estimated
+    /// 10 steps after each, a 100,000-particle sheet stepped 23 times a second
+    /// against 89 unedited; at 4 the estimates take at most a fifth of the work.
+    double editEstimateWork = 4;
 };
 
 class GuardedStepper {
@@ -93,6 +101,7 @@ private:
     int m_growWait, m_sinceGrowth = 1 << 30;   ///< calm steps before growing back; steps since the last growth
     StabilityEstimate m_stability;
     int m_sinceEstimate = 1 << 30, m_estimates = 0;
+    double m_workSinceEstimate = 0;   ///< steps' work since the last estimate, in evaluations of every pair
     bool m_editedSinceEstimate = false;
     bool m_probing = false;     ///< adaptive: the step grows at calm checkpoints
     double m_heldScale = 0;     ///< adaptive: the largest scale that reached a calm checkpoint

@@ -52,6 +52,7 @@ private slots:
     void tethersHoldAndFade();
     void keptTethersAreSpringsThatToolsCarry();
     void knifeStrokeClearsItsEarlierBlades();
+    void aPullKeepsTheNeighbourListHonest();
 };
 
 void TestCreation::sheetAtRestHasTheGapsOfThePaper() {
@@ -393,6 +394,33 @@ void TestCreation::knifeStrokeClearsItsEarlierBlades() {
         index.within(w.particles().p[i], 1.5, near);
         QVERIFY2(near.size() >= 3, "a pushed particle on fewer than two bonds");   // itself and two
     }
+}
+
+// A pull moves particles without rebuilding the neighbour list (a stroke
+// pulls at every pointer event); the list must notice by itself when they
+// pass its skin. Pulled 3.6 r0 in 20 steps, stepping between, the forces
+// are those of a world whose list is built afresh.
+void TestCreation::aPullKeepsTheNeighbourListHonest() {
+    World w = scenes::hexSheet(400);
+    const ParticleId held = w.particles().id[nearestTo(w, Vec3::Zero())];
+    double worst = 0;
+    for (int k = 0; k < 20; ++k) {
+        pull(w, held, Vec3(0.15, 0, 0.1), 0.5, nullptr);   // alone: to particles that were out of reach
+        World fresh = w;
+        fresh.touch();
+        ForceResult a, b;
+        const ConfigView c{w.particles().p, w.particles().q, w.particles().flags};
+        w.forcesAt(c, a);
+        fresh.forcesAt(ConfigView{fresh.particles().p, fresh.particles().q, fresh.particles().flags}, b);
+        for (int i = 0; i < w.particles().size(); ++i)
+            worst = std::max({worst, (a.f[i] - b.f[i]).norm(), (a.t[i] - b.t[i]).norm()});
+        QVERIFY(std::abs(a.energy - b.energy) <= 1e-9 * std::max(1.0, std::abs(b.energy)));
+        w.step();
+    }
+    qInfo("pulled 3.6 r0: largest force or torque difference from a fresh list %.3g", worst);
+    QVERIFY(worst < 1e-9);
+    const int i = w.particles().indexOf(held);
+    QVERIFY(w.particles().p[i].x() > 1.5);   // the pull did move it, far past the skin
 }
 
 QTEST_GUILESS_MAIN(TestCreation)

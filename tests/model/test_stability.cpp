@@ -11,6 +11,7 @@
 #include "test_util.h"
 
 #include "model/scenes/generators.h"
+#include "model/sculpt.h"
 #include "model/stability.h"
 #include "model/step_guard.h"
 
@@ -132,6 +133,7 @@ private slots:
     void hugeToolForce();
     void extremeWeights();
     void editsSurviveARollback();
+    void aStrokesEditsAreEstimatedWithinABudget();
 };
 
 void TestStability::limitsAndTheGuard_data() {
@@ -363,6 +365,40 @@ void TestStability::editsSurviveARollback() {
     for (int i = 0; i < 2000; ++i) guard.step(w);
     QVERIFY(guard.rollbacks() > before);
     QVERIFY(w.particles().indexOf(id) >= 0);
+}
+
+void TestStability::aStrokesEditsAreEstimatedWithinABudget() {
+    // A stroke edits the world before every step. The limit is estimated
+    // again only when the steps since the last estimate have done 4 times an
+    // estimate's work (13 evaluations): 10 steps after every edit, the
+    // estimates cost more than the steps. A stiff spring the stroke adds is
+    // still capped within that budget, and nothing turns non-finite.
+    World w = perturbedSheet(IntegratorKind::SymplecticEuler, 0.01);
+    GuardedStepper guard;
+    QCOMPARE(stepGuarded(w, guard, 20), 0);
+    const int before = guard.estimates();
+    const ParticleId held = w.particles().id[200];
+    for (int k = 0; k < 300; ++k) {
+        pull(w, held, Vec3(0, 0, 0.002), 2.5, nullptr);
+        guard.edited();
+        QCOMPARE(stepGuarded(w, guard, 1), 0);
+    }
+    const int estimates = guard.estimates() - before;
+    qInfo("300 edited steps: %d estimates (one each 10 steps would be 30)", estimates);
+    QVERIFY(estimates >= 4 && estimates <= 300 / (4 * 13) + 1);
+    QCOMPARE(guard.cap(), 1.0);
+
+    w.springs().push_back({held, w.particles().p[w.particles().indexOf(held)] + Vec3(0, 0, 3), 1e6});
+    int capped = -1;
+    for (int k = 0; k < 200 && capped < 0; ++k) {
+        pull(w, held, Vec3(0, 0, 0.002), 2.5, nullptr);
+        guard.edited();
+        QCOMPARE(stepGuarded(w, guard, 1), 0);
+        if (guard.cap() < 0.2) capped = k;
+    }
+    qInfo("a spring of stiffness 1e6 added mid-stroke: capped at %.3f after %d steps", guard.cap(), capped);
+    QVERIFY(capped >= 0 && capped <= 4 * 13 + 1);
+    QVERIFY(std::abs(guard.cap() - 0.17) < 0.01);
 }
 
 QTEST_GUILESS_MAIN(TestStability)
