@@ -53,8 +53,9 @@ struct GuardSettings {
     /// sooner than 10 steps after it. A step's work is the awake share of one
     /// evaluation of every pair, an estimate's estimateIterations + 1 whole
     /// evaluations. A stroke edits the world at every pointer event: estimated
-    /// 10 steps after each, a 100,000-particle sheet stepped 23 times a second
-    /// against 89 unedited; at 4 the estimates take at most a fifth of the work.
+    /// 10 steps after each, a 100,000-particle sheet edited every third step
+    /// stepped 23 times a second against 89 unedited (40 with this budget); at
+    /// 4 the estimates take at most a fifth of the work.
     double editEstimateWork = 4;
 };
 
