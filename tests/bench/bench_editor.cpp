@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The editor at scale: a sheet of 10,000 and 100,000 particles opened in the
-// real main window, drawn as points and as discs. For each mode it reports
+// real main window, with sleeping off and on, drawn as points and as discs.
+// For each mode it reports
 //   - orbit: the frame time of the view turning around a paused scene (the
 //     solver idle: what the renderer alone costs), median of the frames;
 //   - stroke: a Stretch stroke dragged across the view for a few seconds
@@ -180,27 +181,35 @@ int main(int argc, char** argv) {
     }
     QTemporaryDir dir;
     std::ofstream csv(csvPath);
-    csv << "particles,mode,open_s,orbit_frame_ms,run_fps,run_steps_per_s,stroke_fps,stroke_steps_per_s,particles_after\n";
+    csv << "particles,sleeping,mode,open_s,orbit_frame_ms,run_fps,run_steps_per_s,stroke_fps,stroke_steps_per_s,particles_after\n";
     std::printf("window 1366x768; stroke: Stretch dragged for 4 s with the solver running\n");
-    std::printf("%9s  %-6s %8s %14s %8s %11s %11s %14s %9s\n", "particles", "mode", "open s", "orbit frame ms", "run fps",
-                "run steps/s", "stroke fps", "stroke steps/s", "after");
+    std::printf("%9s  %-8s %-6s %8s %14s %8s %11s %11s %14s %9s\n", "particles", "sleeping", "mode", "open s",
+                "orbit frame ms", "run fps", "run steps/s", "stroke fps", "stroke steps/s", "after");
     for (int n : sizes) {
-        model::World w;
-        model::scenes::byName("sheet", n, 1.0, w);
-        const QString path = dir.filePath(QString("sheet-%1.surfel").arg(n));
-        model::io::saveScene(w, path);
-        for (render::RenderMode mode : {render::RenderMode::Points, render::RenderMode::Discs}) {
-            Figures f;
-            if (!measure(path, mode, 4.0, f)) {
-                std::fprintf(stderr, "bench_editor: the view drew no frame of %s\n", qPrintable(path));
-                return 1;
+        // the generator's sheet as it is (sleeping off) and with sleeping on,
+        // as the default scene has it: settled particles then cost nothing
+        for (bool sleeping : {false, true}) {
+            model::World w;
+            model::scenes::byName("sheet", n, 1.0, w);
+            model::Params p = w.params();
+            p.sleeping = sleeping;
+            w.setParams(p);
+            const QString path = dir.filePath(QString("sheet-%1-%2.surfel").arg(n).arg(sleeping ? "sleeping" : "awake"));
+            model::io::saveScene(w, path);
+            for (render::RenderMode mode : {render::RenderMode::Points, render::RenderMode::Discs}) {
+                Figures f;
+                if (!measure(path, mode, 4.0, f)) {
+                    std::fprintf(stderr, "bench_editor: the view drew no frame of %s\n", qPrintable(path));
+                    return 1;
+                }
+                std::printf("%9d  %-8s %-6s %8.2f %14.1f %8.1f %11.1f %11.1f %14.1f %9d\n", w.particles().size(),
+                            sleeping ? "on" : "off", render::toString(mode), f.openSeconds, f.orbitFrameMs, f.runFps,
+                            f.runStepsPerS, f.strokeFps, f.strokeStepsPerS, f.particlesAfter);
+                std::fflush(stdout);
+                csv << w.particles().size() << "," << (sleeping ? "on" : "off") << "," << render::toString(mode) << ","
+                    << f.openSeconds << "," << f.orbitFrameMs << "," << f.runFps << "," << f.runStepsPerS << ","
+                    << f.strokeFps << "," << f.strokeStepsPerS << "," << f.particlesAfter << "\n";
             }
-            std::printf("%9d  %-6s %8.2f %14.1f %8.1f %11.1f %11.1f %14.1f %9d\n", w.particles().size(),
-                        render::toString(mode), f.openSeconds, f.orbitFrameMs, f.runFps, f.runStepsPerS, f.strokeFps,
-                        f.strokeStepsPerS, f.particlesAfter);
-            std::fflush(stdout);
-            csv << w.particles().size() << "," << render::toString(mode) << "," << f.openSeconds << ","
-                << f.orbitFrameMs << "," << f.runFps << "," << f.runStepsPerS << "," << f.strokeFps << "," << f.strokeStepsPerS << "," << f.particlesAfter << "\n";
         }
     }
     std::printf("wrote %s\n", csvPath.c_str());
