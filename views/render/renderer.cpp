@@ -247,6 +247,7 @@ void Renderer::drawParticles(const RenderScene& s, RenderMode mode) {
         m_gl.TexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, m_particleBuffer);
         m_gl.DrawArrays(prim, 0, count * corners);
     }
+    m_gl.BindTexture(GL_TEXTURE_BUFFER, 0);   // no buffer texture left bound for the host's own drawing
 }
 
 void Renderer::drawMesh(const RenderScene& s, RenderMode mode) {
