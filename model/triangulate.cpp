@@ -154,18 +154,30 @@ std::vector<Candidate> candidates(const std::vector<Vec3>& p, const std::vector<
 /// quad, a triangle folded over its neighbour where a stretched surface
 /// crowds. Kept, they ran their shared edge the same way (an inconsistent
 /// edge) and split their corners' faces into several fans.
-std::vector<char> reconciled(const std::vector<Candidate>& found, const TangentFrames& frames, int particles) {
+/// The acceptance is in order and stays on one thread; the candidates'
+/// sectors (two arc tangents a corner, a tenth of a 100,000-particle
+/// triangulation on one thread) are computed beforehand on every thread.
+std::vector<char> reconciled(const std::vector<Candidate>& found, const TangentFrames& frames, int particles,
+                             int threads) {
+    const int count = int(found.size());
+    std::vector<Sector> sectors(3 * std::size_t(count), Sector{0, 0});
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && count > 4096)
+    for (int f = 0; f < count; ++f)
+        for (int k = 0; k < 3; ++k)
+            if (frames.oriented(found[f].face[k])) sectors[3 * std::size_t(f) + k] = frames.sector(found[f].face, k);
     std::vector<int> order(found.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
                      [&](int a, int b) { return found[a].circumradius < found[b].circumradius; });
     Umbrellas umbrellas(frames, particles);
     std::vector<char> keep(found.size(), 0);
-    for (int f : order)
-        if (umbrellas.fits(found[f].face)) {
-            umbrellas.add(found[f].face);
+    for (int f : order) {
+        const Sector* at = &sectors[3 * std::size_t(f)];
+        if (umbrellas.fits(found[f].face, at)) {
+            umbrellas.add(found[f].face, at);
             keep[f] = 1;
         }
+    }
     return keep;
 }
 
@@ -207,7 +219,8 @@ Mesh triangulate(const std::vector<Vec3>& p, const std::vector<Vec3>& n, const s
     std::vector<Candidate> found = candidates(p, n, isOriented, r0, opt, scale);
     propagateWinding(found);
     const TangentFrames frames(p, n, isOriented);
-    std::vector<char> keep = reconciled(found, frames, count);
+    const int threads = opt.threads > 0 ? opt.threads : ThreadGovernor::threadsAllowed();
+    std::vector<char> keep = reconciled(found, frames, count, threads);
     keepTwoAtUnorientedEdges(found, frames, keep);
     for (std::size_t f = 0; f < found.size(); ++f)
         if (keep[f]) mesh.faces.push_back(found[f].face);

@@ -49,9 +49,16 @@ Sector TangentFrames::sector(const Face& f, int k) const {
 }
 
 bool Umbrellas::fits(const Face& f) const {
+    Sector sectors[3];
+    for (int k = 0; k < 3; ++k)
+        if (m_frames.oriented(f[k])) sectors[k] = m_frames.sector(f, k);
+    return fits(f, sectors);
+}
+
+bool Umbrellas::fits(const Face& f, const Sector* sectors) const {
     for (int k = 0; k < 3; ++k) {
         if (!m_frames.oriented(f[k])) continue;
-        const Sector s = m_frames.sector(f, k);
+        const Sector& s = sectors[k];
         if (s.span >= std::numbers::pi) return false;   // seen from behind
         for (int node = m_head[f[k]]; node >= 0; node = m_nodes[node].next)
             if (overlap(s, m_nodes[node].sector)) return false;
@@ -60,10 +67,17 @@ bool Umbrellas::fits(const Face& f) const {
 }
 
 void Umbrellas::add(const Face& f) {
+    Sector sectors[3];
+    for (int k = 0; k < 3; ++k)
+        if (m_frames.oriented(f[k])) sectors[k] = m_frames.sector(f, k);
+    add(f, sectors);
+}
+
+void Umbrellas::add(const Face& f, const Sector* sectors) {
     for (int k = 0; k < 3; ++k) {
         const int v = f[k];
         if (!m_frames.oriented(v)) continue;
-        m_nodes.push_back({m_frames.sector(f, k), m_head[v]});
+        m_nodes.push_back({sectors[k], m_head[v]});
         m_head[v] = int(m_nodes.size()) - 1;
     }
 }

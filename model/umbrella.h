@@ -53,6 +53,11 @@ public:
     /// way of each (its sector there is under half a turn).
     bool fits(const Face& f) const;
     void add(const Face& f);
+    /// The same, with f's sectors at its corners given (`sectors[k]` as
+    /// TangentFrames::sector(f, k) gives it; unoriented corners' unread):
+    /// a caller trying many faces computes them beforehand, on every thread.
+    bool fits(const Face& f, const Sector* sectors) const;
+    void add(const Face& f, const Sector* sectors);
     /// Takes back the sectors of a face added before.
     void remove(const Face& f);
 
