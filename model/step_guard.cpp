@@ -25,7 +25,8 @@ void GuardedStepper::checkpoint(const World& w, double energy) {
 void GuardedStepper::adapt(World& w) {
     const double estimateWork = m_set.estimateIterations + 1.0;
     const bool editDue = m_editedSinceEstimate && m_sinceEstimate >= 10 &&
-                         m_workSinceEstimate >= m_set.editEstimateWork * estimateWork;
+                         (m_workSinceEstimate >= m_set.editEstimateWork * estimateWork ||
+                          m_sinceEstimate >= m_set.editEstimateWithin);
     const bool restart = m_sinceEstimate == (1 << 30) || editDue;
     const bool capping = m_set.capAtLimit && !m_set.adaptive;
     const bool periodic = (m_set.estimateEvery > 0 && m_sinceEstimate >= m_set.estimateEvery) ||

@@ -57,6 +57,9 @@ struct GuardSettings {
     /// stepped 23 times a second against 89 unedited (40 with this budget); at
     /// 4 the estimates take at most a fifth of the work.
     double editEstimateWork = 4;
+    /// ... and no later than this many steps after the last estimate, where
+    /// few particles are awake and steps do little work.
+    int editEstimateWithin = 250;
 };
 
 class GuardedStepper {

@@ -399,6 +399,27 @@ void TestStability::aStrokesEditsAreEstimatedWithinABudget() {
     qInfo("a spring of stiffness 1e6 added mid-stroke: capped at %.3f after %d steps", guard.cap(), capped);
     QVERIFY(capped >= 0 && capped <= 4 * 13 + 1);
     QVERIFY(std::abs(guard.cap() - 0.17) < 0.01);
+
+    // Asleep, steps do little work, and the work budget alone would wait
+    // thousands of steps: an edited world is still estimated every 250 steps
+    // (the periodic cap's own estimate comes every 500).
+    Params p;
+    p.integrator = IntegratorKind::SymplecticEuler;
+    p.dt = 0.01;
+    p.threads = 1;
+    p.sleeping = true;
+    World calm = scenes::perturbedSheet(2000, p);
+    GuardedStepper slow;
+    int asleep = 0;
+    for (int k = 0; k < 4000 && asleep < calm.particles().size(); ++k) asleep = slow.step(calm).asleep;
+    QCOMPARE(asleep, calm.particles().size());
+    const int settled = slow.estimates();
+    for (int k = 0; k < 1000; ++k) {
+        slow.edited();   // an edit that moves nothing: everything stays asleep
+        QCOMPARE(stepGuarded(calm, slow, 1), 0);
+    }
+    qInfo("asleep and edited for 1000 steps: %d estimates", slow.estimates() - settled);
+    QVERIFY(slow.estimates() - settled >= 4 && slow.estimates() - settled <= 5);
 }
 
 QTEST_GUILESS_MAIN(TestStability)
