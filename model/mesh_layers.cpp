@@ -46,9 +46,9 @@ struct Contact {
 
 }  // namespace
 
-int dropLayers(Mesh& mesh, const std::vector<char>& oriented, double r0, const std::vector<double>* scale) {
+void dropLayers(Mesh& mesh, const std::vector<char>& oriented, double r0, const std::vector<double>* scale) {
     const int n = int(mesh.vertices.size());
-    if (int(oriented.size()) < n || int(mesh.normals.size()) < n) return 0;   // no facing to go by
+    if (int(oriented.size()) < n || int(mesh.normals.size()) < n) return;   // no facing to go by
     if (scale && int(scale->size()) != n) scale = nullptr;
     std::vector<int> faces;
     const std::vector<int> piece = pieceOfVertex(mesh, faces);
@@ -58,7 +58,7 @@ int dropLayers(Mesh& mesh, const std::vector<char>& oriented, double r0, const s
         pieces += faces[v] > 0;
         smallPieces += faces[v] > 0 && small(v);
     }
-    if (pieces < 2 || smallPieces == 0) return 0;   // most meshes: nothing to look at
+    if (pieces < 2 || smallPieces == 0) return;   // most meshes: nothing to look at
 
     std::vector<char> rim(n, 0);
     for (const auto& [key, list] : edgeFaces(mesh.faces))
@@ -108,9 +108,6 @@ int dropLayers(Mesh& mesh, const std::vector<char>& oriented, double r0, const s
         layer[v] = small(v) && c.touches && (!c.against || !c.rim) && faces[v] * kLayerShare <= largest[neighbours.find(v)];
     }
     std::erase_if(mesh.faces, [&](const Face& f) { return layer[piece[f[0]]] != 0; });
-    int left = 0;
-    for (int v = 0; v < n; ++v) left += piece[v] >= 0 && layer[piece[v]];
-    return left;
 }
 
 }  // namespace surfel::model::meshing

@@ -43,8 +43,7 @@ void closeSmallHoles(Mesh& mesh, const TangentFrames& frames, const std::functio
 /// rest are boundary loops of the mesh, reported as such.
 void joinFans(Mesh& mesh, const TangentFrames& frames, const std::function<bool(int, int)>& spans);
 
-/// Drops the faces of pieces that stand as a second layer on a larger piece,
-/// and returns how many vertices they had. Where particles crowd (the rim a
+/// Drops the faces of pieces that stand as a second layer on a larger piece. Where particles crowd (the rim a
 /// ball drags through a sheet, compressed until it buckles; a noisy scan
 /// fitted within the noise's thickness) some stand off the surface within a
 /// neighbour's reach of it: a lump, not a part. They triangulate as small
@@ -58,6 +57,6 @@ void joinFans(Mesh& mesh, const TangentFrames& frames, const std::function<bool(
 /// A piece facing against a neighbour at another's rim is kept: a fold's far
 /// side. The surface it lay on keeps its faces and loops; its particles
 /// stay in the world, off the mesh.
-int dropLayers(Mesh& mesh, const std::vector<char>& oriented, double r0, const std::vector<double>* scale);
+void dropLayers(Mesh& mesh, const std::vector<char>& oriented, double r0, const std::vector<double>* scale);
 
 }  // namespace surfel::model::meshing

@@ -311,8 +311,9 @@ int pull(World& w, ParticleId centre, const Vec3& delta, double radius, std::vec
     w.carrySprings(by);   // a spring on a pulled particle (an earlier pull's hold) goes with it
     if (moved) moved->insert(moved->end(), by.begin(), by.end());
     // moves only: the neighbour list stays until a particle passes its skin
-    // (a stroke pulls at every pointer event, and a list rebuilt for each
-    // held a 100,000-particle sheet to 36 steps a second against 62)
+    // (a stroke pulls at every pointer event; an edit before every step that
+    // rebuilt the list held a 100,000-particle sheet to 36 steps a second,
+    // against 62 with the list kept)
     w.moved();
     return n;
 }

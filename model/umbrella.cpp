@@ -48,10 +48,14 @@ Sector TangentFrames::sector(const Face& f, int k) const {
     return {angle(v, a), turn(v, a, b)};
 }
 
+void Umbrellas::sectorsOf(const Face& f, Sector* out) const {
+    for (int k = 0; k < 3; ++k)
+        if (m_frames.oriented(f[k])) out[k] = m_frames.sector(f, k);
+}
+
 bool Umbrellas::fits(const Face& f) const {
     Sector sectors[3];
-    for (int k = 0; k < 3; ++k)
-        if (m_frames.oriented(f[k])) sectors[k] = m_frames.sector(f, k);
+    sectorsOf(f, sectors);
     return fits(f, sectors);
 }
 
@@ -68,8 +72,7 @@ bool Umbrellas::fits(const Face& f, const Sector* sectors) const {
 
 void Umbrellas::add(const Face& f) {
     Sector sectors[3];
-    for (int k = 0; k < 3; ++k)
-        if (m_frames.oriented(f[k])) sectors[k] = m_frames.sector(f, k);
+    sectorsOf(f, sectors);
     add(f, sectors);
 }
 

@@ -62,6 +62,7 @@ public:
     void remove(const Face& f);
 
 private:
+    void sectorsOf(const Face& f, Sector* out) const;
     struct Node {
         Sector sector;
         int next;
